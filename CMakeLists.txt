@@ -1,0 +1,130 @@
+cmake_minimum_required(VERSION 3.10)
+project(object_search_planner)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# OSP_CORE_ONLY builds the ROS-free core, its CLIs, unit tests and benchmarks with plain CMake
+# (used by the sanitizer and fuzzer builds); the default is the full catkin package.
+option(OSP_CORE_ONLY "Build only the ROS-free core (no catkin)" OFF)
+option(OSP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(OSP_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(OSP_BENCH "Build the benchmark programs" ON)
+
+if(OSP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
+find_package(octomap REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+get_filename_component(OSP_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}" REALPATH)
+get_filename_component(OSP_SHARED_DIR "${OSP_SOURCE_DIR}/../shared" ABSOLUTE)
+
+set(ROS_COMPONENTS
+  roscpp rosbag std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
+  tf2 tf2_ros tf2_geometry_msgs message_filters actionlib move_base_msgs cv_bridge)
+
+if(NOT OSP_CORE_ONLY)
+  find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS} message_generation rostest)
+  add_message_files(FILES
+    CandidateObject.msg CandidateObjectArray.msg Viewpoint.msg ViewpointPlan.msg ObservationResult.msg)
+  add_service_files(FILES PlanSearch.srv)
+  generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+    CATKIN_DEPENDS ${ROS_COMPONENTS} message_runtime)
+else()
+  enable_testing()
+  set(CATKIN_PACKAGE_BIN_DESTINATION bin)
+endif()
+
+# ---------------------------------------------------------------- core library (no ROS headers)
+add_library(${PROJECT_NAME}_core
+  src/core/problem.cpp
+  src/core/solvers/solver.cpp
+  src/core/solvers/dp.cpp
+  src/io/problem_yaml.cpp
+  src/io/sop_format.cpp
+  src/io/plan_json.cpp
+  src/io/problem_file.cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC
+  PkgConfig::CBC ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+
+# ---------------------------------------------------------------- command-line tools
+add_executable(object_search_solve src/tools/solve_main.cpp)
+target_link_libraries(object_search_solve ${PROJECT_NAME}_core)
+
+# ---------------------------------------------------------------- ROS library and nodes
+if(NOT OSP_CORE_ONLY)
+  add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp)
+  target_include_directories(${PROJECT_NAME}_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+endif()
+
+# ---------------------------------------------------------------- unit tests (core only)
+set(OSP_TEST_DEFS
+  OSP_TEST_DATA_DIR="${OSP_SOURCE_DIR}/test/data"
+  OSP_CONFIG_DIR="${OSP_SOURCE_DIR}/config"
+  OSP_SHARED_DIR="${OSP_SHARED_DIR}"
+  OSP_SOLVE_CLI="$<TARGET_FILE:object_search_solve>")
+
+function(osp_unit_test name)
+  if(OSP_CORE_ONLY)
+    find_package(GTest REQUIRED)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} ${PROJECT_NAME}_core GTest::gtest GTest::gtest_main)
+    add_test(NAME ${name} COMMAND ${name})
+  else()
+    catkin_add_gtest(${name} ${ARGN})
+    target_link_libraries(${name} ${PROJECT_NAME}_core GTest::gtest_main)
+  endif()
+  target_include_directories(${name} PRIVATE test/unit)
+  target_compile_definitions(${name} PRIVATE ${OSP_TEST_DEFS})
+endfunction()
+
+if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
+  osp_unit_test(test_problem test/unit/test_problem.cpp)
+  osp_unit_test(test_io test/unit/test_io.cpp)
+  osp_unit_test(test_dp test/unit/test_dp.cpp)
+  osp_unit_test(test_cli test/unit/test_cli.cpp)
+  add_dependencies(test_cli object_search_solve)
+endif()
+
+# ---------------------------------------------------------------- fuzzers and benchmarks
+if(OSP_FUZZ)
+  foreach(target fuzz_problem_yaml fuzz_sop)
+    add_executable(${target} test/fuzz/${target}.cpp)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${target} ${PROJECT_NAME}_core)
+  endforeach()
+endif()
+
+if(OSP_BENCH)
+  add_executable(bench_sop bench/bench_sop.cpp)
+  target_link_libraries(bench_sop ${PROJECT_NAME}_core)
+  target_compile_definitions(bench_sop PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")
+endif()
+
+if(NOT OSP_CORE_ONLY)
+  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+  install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+endif()

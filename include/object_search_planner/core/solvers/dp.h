@@ -1,0 +1,31 @@
+// Exact solver: forward label-setting dynamic programming over the acyclic DMDP of the paper's
+// Sec. III-B (states = identified-object set x current viewpoint), i.e. the Bellman recursion
+// (Eq. 1, gamma = 1) evaluated in topological order (by number of identified objects).
+//
+// Each state keeps the Pareto set of (time, reward) labels, so the result is the exact
+// lexicographic optimum of DESIGN.md section 3 for any non-negative matrix and any p_v, r_i.
+// Pruning: the budget (with a lower bound on the time back to the start), dominance within a
+// state, and a completion bound (reward of every object still reachable within the budget).
+#pragma once
+
+#include "object_search_planner/core/solvers/solver.h"
+
+namespace osp {
+
+class DpSolver : public Solver {
+ public:
+  std::string name() const override { return "dp"; }
+  /// Throws ProblemTooLarge above 64 objects or when the labels exceed options.max_states.
+  SolveResult solve(const SearchProblem& problem, const SolveOptions& options) override;
+};
+
+/// All-pairs lower bound on the time from node u (after observing there) to node w (observation at w
+/// included) over any sequence of viewpoints, row-major N x N.
+std::vector<double> shortestPathClosure(const SearchProblem& problem);
+
+/// Lower bound on the time from each node (after observing there) back to the start over any
+/// sequence of further viewpoints: shortest paths with arc cost t(u,w) + o_w. Exact when the
+/// matrix violates the triangle inequality, where t(v, start) is not a bound.
+std::vector<double> returnTimeLowerBounds(const SearchProblem& problem);
+
+}  // namespace osp

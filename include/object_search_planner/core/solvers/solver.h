@@ -1,0 +1,71 @@
+// One interface and one result type for every planner solver (DESIGN.md section 5).
+#pragma once
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "object_search_planner/core/problem.h"
+
+namespace osp {
+
+enum class SolveStatus { Optimal, Feasible, Infeasible };
+std::string toString(SolveStatus status);
+
+struct SolveOptions {
+  double budget = 0.0;            ///< mission-time budget B (s), >= 0
+  double min_reward = 0.0;        ///< > 0: fastest plan with reward >= min_reward (the CMDP query)
+  double time_limit_s = 60.0;     ///< wall-clock limit for the whole solve
+  unsigned seed = 1;              ///< for randomised solvers
+  std::string strategy;           ///< Alg. 1 strategy for the iterative MILP ("" = solver default)
+  std::size_t max_states = 30'000'000;  ///< DP / DMDP size cap (labels or states); above it: ProblemTooLarge
+  bool verbose = false;
+};
+
+/// One MILP (or DP pass) solved inside Alg. 1.
+struct IterationRecord {
+  double min_reward = 0.0;
+  SolveStatus status = SolveStatus::Infeasible;
+  double mission_time = 0.0;
+  double solve_time_s = 0.0;
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::Infeasible;
+  Plan plan;
+  double reward = 0.0;
+  double mission_time = 0.0;
+  std::optional<double> bound;  ///< proven upper bound on reward, when known
+  std::string solver;
+  std::string strategy;
+  double solve_time_s = 0.0;
+  std::vector<IterationRecord> iterations;
+  std::string message;                ///< e.g. why the result is not proven optimal
+  std::string auto_choice;            ///< set by the auto solver: what it chose and why
+  std::map<std::string, double> stats;  ///< solver-specific counters (labels, nodes, cuts, ...)
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string name() const = 0;
+  /// Throws InputError for bad options, ProblemTooLarge when the method cannot handle the size.
+  virtual SolveResult solve(const SearchProblem& problem, const SolveOptions& options) = 0;
+};
+
+/// Names accepted by makeSolver, in the order the CLI lists them.
+std::vector<std::string> solverNames();
+/// Throws InputError("solver: unknown ...") for names not in solverNames().
+std::unique_ptr<Solver> makeSolver(const std::string& name);
+
+/// Checks the options against the problem (budget, min_reward, time limit); throws InputError.
+void validateOptions(const SolveOptions& options);
+
+/// Fills reward, mission_time from evaluatePlan and checks the plan against the options; throws
+/// SolverError if a solver produced an invalid or over-budget plan (a bug, never silent).
+void finishResult(const SearchProblem& problem, const SolveOptions& options, SolveResult& result);
+
+}  // namespace osp

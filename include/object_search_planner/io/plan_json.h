@@ -1,0 +1,17 @@
+// Plan JSON of DESIGN.md section 4 (the CLI's output and the node's plan dumps).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/solvers/solver.h"
+
+namespace osp {
+
+nlohmann::json planToJson(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
+
+/// Human-readable table of the plan (the demo's output).
+std::string planToTable(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
+
+}  // namespace osp

@@ -1,0 +1,18 @@
+// Conversions between the core library's types and the package's ROS messages.
+#pragma once
+
+#include <object_search_planner/ViewpointPlan.h>
+
+#include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/solvers/solver.h"
+
+namespace osp {
+
+geometry_msgs::Pose toPoseMsg(const Pose2D& pose, double z = 0.0);
+Pose2D fromPoseMsg(const geometry_msgs::Pose& pose);
+
+/// The solved plan as a ViewpointPlan message (header left to the caller).
+object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& problem, const SolveOptions& options,
+                                               const SolveResult& result);
+
+}  // namespace osp

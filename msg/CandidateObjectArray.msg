@@ -1,0 +1,2 @@
+Header header                  # positions are in header.frame_id
+CandidateObject[] candidates

@@ -1,0 +1,7 @@
+# One planned observation: go to pose, observe object_id for observe_time seconds.
+string object_id
+geometry_msgs/Pose pose
+float64 observe_time           # s
+float64 p_success              # identification probability from this pose
+float64 arrival_time           # s after the plan starts
+float64 departure_time         # s after the plan starts

@@ -1,0 +1,235 @@
+#include "object_search_planner/core/solvers/dp.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+
+#include "object_search_planner/core/errors.h"
+
+namespace osp {
+
+std::vector<double> shortestPathClosure(const SearchProblem& p) {
+  // Floyd-Warshall on arc costs t(u,w) + o_w: O(N^3), a fraction of a second for the sizes the
+  // DP can handle anyway (at most 64 objects).
+  const std::size_t n = p.numNodes();
+  std::vector<double> d(n * n);
+  for (std::size_t u = 0; u < n; ++u)
+    for (std::size_t w = 0; w < n; ++w)
+      d[u * n + w] = u == w ? 0.0 : p.travel(static_cast<int>(u), static_cast<int>(w)) + p.observeTime(static_cast<int>(w));
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t u = 0; u < n; ++u) {
+      const double uk = d[u * n + k];
+      double* row = &d[u * n];
+      const double* krow = &d[k * n];
+      for (std::size_t w = 0; w < n; ++w) row[w] = std::min(row[w], uk + krow[w]);
+    }
+  return d;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+struct Label {
+  double time;
+  double reward;
+  std::uint64_t mask;
+  std::uint32_t parent;
+  std::uint32_t node;
+  std::uint32_t next;  // next label of the same state (Pareto list)
+  bool dead;
+};
+
+struct StateKey {
+  std::uint64_t mask;
+  std::uint32_t node;
+  bool operator==(const StateKey& o) const { return mask == o.mask && node == o.node; }
+};
+struct StateKeyHash {
+  std::size_t operator()(const StateKey& k) const {
+    std::uint64_t h = k.mask * 0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(k.node) + 0x632BE59BD9B4E019ULL);
+    h ^= h >> 29;
+    return static_cast<std::size_t>(h * 0xBF58476D1CE4E5B9ULL);
+  }
+};
+
+std::vector<double> column0(const std::vector<double>& d, std::size_t n) {
+  std::vector<double> h(n);
+  for (std::size_t u = 0; u < n; ++u) h[u] = d[u * n];
+  return h;
+}
+
+class LabelSetting {
+ public:
+  LabelSetting(const SearchProblem& p, const SolveOptions& o)
+      : p_(p), o_(o), n_(p.numNodes()), d_(shortestPathClosure(p)), h_(column0(d_, n_)),
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
+
+  SolveResult run() {
+    SolveResult res;
+    res.solver = "dp";
+    const bool min_reward_mode = o_.min_reward > 0;
+    // The empty plan (T = 0) is the first incumbent when no reward is required.
+    if (!min_reward_mode) {
+      have_best_ = true;
+      best_reward_ = 0.0;
+      best_time_ = 0.0;
+      best_label_ = kNone;
+    }
+    labels_.push_back({0.0, 0.0, 0, kNone, 0, kNone, false});
+    std::size_t layer_begin = 0, layer_end = 1;
+    bool timed_out = false;
+    for (std::size_t k = 0; k < p_.numObjects() && layer_begin < layer_end && !timed_out; ++k) {
+      states_.clear();
+      for (std::size_t li = layer_begin; li < layer_end; ++li) {
+        if ((li & 255) == 0 && Clock::now() > deadline_) {
+          timed_out = true;
+          break;
+        }
+        if (labels_[li].dead || !worthExpanding(li, min_reward_mode)) continue;
+        expand(static_cast<std::uint32_t>(li), min_reward_mode);
+      }
+      layer_begin = layer_end;
+      layer_end = labels_.size();
+    }
+    res.stats["labels"] = static_cast<double>(labels_.size());
+    if (have_best_) {
+      std::vector<int> nodes;
+      for (std::uint32_t l = best_label_; l != kNone && l != 0; l = labels_[l].parent)
+        nodes.push_back(static_cast<int>(labels_[l].node));
+      res.plan = planFromNodes(p_, std::vector<int>(nodes.rbegin(), nodes.rend()));
+      res.status = timed_out ? SolveStatus::Feasible : SolveStatus::Optimal;
+    } else {
+      res.status = SolveStatus::Infeasible;
+    }
+    if (timed_out) {
+      res.message = "dp: time limit reached; the plan is the best found, not proven optimal";
+      res.bound = p_.maxReward();
+    } else if (res.status == SolveStatus::Optimal) {
+      res.bound = min_reward_mode ? std::optional<double>() : std::optional<double>(best_reward_);
+    } else {
+      res.message = "no plan reaches min_reward within the budget";
+    }
+    return res;
+  }
+
+ private:
+  // Completion bound: can this label still beat the incumbent?
+  bool worthExpanding(std::size_t li, bool min_reward_mode) const {
+    const Label& L = labels_[li];
+    if (have_best_ && L.time + h_[L.node] >= best_time_ - toleranceFor(best_time_)) {
+      // Cannot finish faster; in maximise mode it could still win on reward.
+      if (min_reward_mode) return false;
+    }
+    double ub = L.reward;
+    for (std::size_t j = 0; j < p_.numObjects(); ++j) {
+      if (L.mask >> j & 1) continue;
+      const SearchObject& obj = p_.objects[j];
+      double best_p = 0.0;
+      for (std::size_t v = 0; v < obj.viewpoints.size(); ++v) {
+        const int w = p_.node(static_cast<int>(j), static_cast<int>(v));
+        if (obj.viewpoints[v].p_success > best_p && fitsBudget(L.time + d_[L.node * n_ + w] + h_[w], o_.budget))
+          best_p = obj.viewpoints[v].p_success;
+      }
+      ub += obj.reward * best_p;
+    }
+    if (min_reward_mode) return rewardReaches(ub, o_.min_reward);
+    if (!have_best_) return true;
+    const double tol = toleranceFor(best_reward_);
+    if (ub < best_reward_ - tol) return false;
+    if (ub <= best_reward_ + tol && L.time + h_[L.node] >= best_time_ - toleranceFor(best_time_)) return false;
+    return true;
+  }
+
+  void expand(std::uint32_t li, bool min_reward_mode) {
+    const Label L = labels_[li];
+    for (std::size_t j = 0; j < p_.numObjects(); ++j) {
+      if (L.mask >> j & 1) continue;
+      const SearchObject& obj = p_.objects[j];
+      const std::uint64_t mask = L.mask | (std::uint64_t{1} << j);
+      for (std::size_t v = 0; v < obj.viewpoints.size(); ++v) {
+        const std::uint32_t w = static_cast<std::uint32_t>(p_.node(static_cast<int>(j), static_cast<int>(v)));
+        const double t = L.time + p_.travel(static_cast<int>(L.node), static_cast<int>(w)) + obj.viewpoints[v].observe_time;
+        if (!fitsBudget(t + h_[w], o_.budget)) continue;
+        const double r = L.reward + obj.reward * obj.viewpoints[v].p_success;
+        const std::uint32_t id = insert(mask, w, t, r, li);
+        if (id == kNone) continue;
+        const double total = t + p_.travel(static_cast<int>(w), 0);
+        if (!fitsBudget(total, o_.budget)) continue;
+        if (min_reward_mode) {
+          if (rewardReaches(r, o_.min_reward) &&
+              (!have_best_ || total < best_time_ - toleranceFor(best_time_))) setBest(r, total, id);
+        } else if (!have_best_ || lexBetter(r, total, best_reward_, best_time_)) {
+          setBest(r, total, id);
+        }
+      }
+    }
+  }
+
+  void setBest(double r, double t, std::uint32_t id) {
+    have_best_ = true;
+    best_reward_ = r;
+    best_time_ = t;
+    best_label_ = id;
+  }
+
+  // Adds a label to state (mask, w) unless dominated; removes the labels it dominates.
+  std::uint32_t insert(std::uint64_t mask, std::uint32_t w, double t, double r, std::uint32_t parent) {
+    std::uint32_t& head = states_.try_emplace(StateKey{mask, w}, kNone).first->second;  // stable on rehash
+    std::uint32_t tail = kNone;  // last surviving label of the list (indices, not pointers: labels_ grows)
+    for (std::uint32_t cur = head; cur != kNone;) {
+      Label& e = labels_[cur];
+      if (e.time <= t + toleranceFor(t) && e.reward >= r - toleranceFor(r)) return kNone;
+      const std::uint32_t next = e.next;
+      if (t <= e.time && r >= e.reward) {
+        e.dead = true;
+        (tail == kNone ? head : labels_[tail].next) = next;
+      } else {
+        tail = cur;
+      }
+      cur = next;
+    }
+    if (labels_.size() >= o_.max_states)
+      throw ProblemTooLarge("dp: the state space exceeds max_states = " + std::to_string(o_.max_states) +
+                            " labels; use a MILP or heuristic solver for this size");
+    const std::uint32_t id = static_cast<std::uint32_t>(labels_.size());
+    labels_.push_back({t, r, mask, parent, w, kNone, false});
+    (tail == kNone ? head : labels_[tail].next) = id;
+    return id;
+  }
+
+  const SearchProblem& p_;
+  const SolveOptions& o_;
+  const std::size_t n_;
+  const std::vector<double> d_;  // shortest-path closure: a lower bound on reaching w from u (incl. o_w)
+  const std::vector<double> h_;  // lower bound on returning to the start from u
+  const Clock::time_point deadline_;
+  std::vector<Label> labels_;
+  std::unordered_map<StateKey, std::uint32_t, StateKeyHash> states_;
+  bool have_best_ = false;
+  double best_reward_ = 0.0;
+  double best_time_ = 0.0;
+  std::uint32_t best_label_ = kNone;
+};
+
+}  // namespace
+
+std::vector<double> returnTimeLowerBounds(const SearchProblem& p) { return column0(shortestPathClosure(p), p.numNodes()); }
+
+SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& options) {
+  validateOptions(options);
+  if (problem.numObjects() > 64)
+    throw ProblemTooLarge("dp: at most 64 objects (the problem has " + std::to_string(problem.numObjects()) + ")");
+  const auto t0 = Clock::now();
+  SolveOptions o = options;
+  o.max_states = std::min<std::size_t>(o.max_states, std::numeric_limits<std::uint32_t>::max() - 1);
+  SolveResult res = LabelSetting(problem, o).run();
+  res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  finishResult(problem, options, res);
+  return res;
+}
+
+}  // namespace osp

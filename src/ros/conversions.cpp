@@ -1,0 +1,49 @@
+#include "object_search_planner/ros/conversions.h"
+
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
+
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+namespace osp {
+
+geometry_msgs::Pose toPoseMsg(const Pose2D& pose, double z) {
+  geometry_msgs::Pose m;
+  m.position.x = pose.x;
+  m.position.y = pose.y;
+  m.position.z = z;
+  tf2::Quaternion q;
+  q.setRPY(0.0, 0.0, pose.yaw);
+  m.orientation = tf2::toMsg(q);
+  return m;
+}
+
+Pose2D fromPoseMsg(const geometry_msgs::Pose& m) {
+  return {m.position.x, m.position.y, tf2::getYaw(m.orientation)};
+}
+
+object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& p, const SolveOptions& o, const SolveResult& r) {
+  object_search_planner::ViewpointPlan msg;
+  const PlanEvaluation ev = evaluatePlan(p, r.plan);
+  for (std::size_t k = 0; k < r.plan.steps.size(); ++k) {
+    const PlanStep& s = r.plan.steps[k];
+    const Viewpoint& v = p.objects[s.object].viewpoints[s.viewpoint];
+    object_search_planner::Viewpoint vm;
+    vm.object_id = p.objects[s.object].id;
+    vm.pose = toPoseMsg(v.pose);
+    vm.observe_time = v.observe_time;
+    vm.p_success = v.p_success;
+    vm.arrival_time = ev.arrival[k];
+    vm.departure_time = ev.departure[k];
+    msg.viewpoints.push_back(vm);
+  }
+  msg.time_budget = o.budget;
+  msg.mission_time = r.mission_time;
+  msg.expected_reward = r.reward;
+  msg.objects = static_cast<std::uint32_t>(r.plan.steps.size());
+  msg.solver = r.solver;
+  msg.status = toString(r.status);
+  return msg;
+}
+
+}  // namespace osp

@@ -1,0 +1,104 @@
+// object_search_solve: solves a problem file and prints the plan JSON (DESIGN.md section 4).
+// Exit codes: 0 solved (including an infeasible min-reward query), 2 bad input, 1 internal error.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/io/plan_json.h"
+#include "object_search_planner/io/problem_file.h"
+
+namespace {
+
+int fail(int code, const std::string& msg) {
+  std::cerr << "object_search_solve: " << msg << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Plans the viewpoint order that identifies the most objects within a time budget."};
+  std::string path, out_path, solver_name = "auto", format = "json";
+  std::string budget_text, min_reward_text, time_limit_text = "60";
+  osp::SolveOptions opts;
+  app.add_option("problem", path, "problem file (.yaml, .yml, .json or .sop)")->required();
+  app.add_option("--budget", budget_text, "mission-time budget in s (overrides the file's budget)");
+  app.add_option("--min-reward", min_reward_text, "fastest plan with at least this reward (the CMDP query)");
+  std::string solvers;
+  for (const auto& n : osp::solverNames()) solvers += (solvers.empty() ? "" : "|") + n;
+  app.add_option("--solver", solver_name, "solver: " + solvers)->capture_default_str();
+  app.add_option("--strategy", opts.strategy, "Alg. 1 strategy for dmdp-milp (ascending|descending|bisect|direct)");
+  app.add_option("--time-limit", time_limit_text, "wall-clock limit in s")->capture_default_str();
+  app.add_option("--seed", opts.seed, "seed of randomised solvers")->capture_default_str();
+  app.add_option("--max-states", opts.max_states, "DP/DMDP size cap (labels/states)")->capture_default_str();
+  app.add_option("--format", format, "output: json or table")->check(CLI::IsMember({"json", "table"}))->capture_default_str();
+  app.add_option("--out", out_path, "write the output here instead of stdout");
+  app.add_flag("--verbose", opts.verbose, "solver log on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(2, e.what());
+  }
+
+  // Numbers are parsed here, not by CLI11, so that 'nan', 'inf' and garbage get one clear message.
+  auto number = [](const std::string& text, const char* flag) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      throw osp::InputError(std::string(flag) + ": expected a number, got '" + text + "'");
+    }
+    if (used != text.size() || !std::isfinite(v))
+      throw osp::InputError(std::string(flag) + ": expected a finite number, got '" + text + "'");
+    return v;
+  };
+
+  try {
+    osp::SearchProblem problem = osp::readProblemFile(path);
+    if (!budget_text.empty()) {
+      opts.budget = number(budget_text, "--budget");
+      if (opts.budget < 0) throw osp::InputError("--budget: must be >= 0");
+    } else if (problem.budget) {
+      opts.budget = *problem.budget;
+    } else {
+      throw osp::InputError("budget: missing (give 'budget' in " + path + " or --budget)");
+    }
+    if (!min_reward_text.empty()) {
+      opts.min_reward = number(min_reward_text, "--min-reward");
+      if (opts.min_reward < 0) throw osp::InputError("--min-reward: must be >= 0");
+    }
+    opts.time_limit_s = number(time_limit_text, "--time-limit");
+    if (!(opts.time_limit_s > 0)) throw osp::InputError("--time-limit: must be > 0");
+
+    auto solver = osp::makeSolver(solver_name);
+    const osp::SolveResult result = solver->solve(problem, opts);
+
+    std::ofstream file;
+    if (!out_path.empty()) {
+      file.open(out_path);
+      if (!file) throw osp::InputError(out_path + ": cannot open for writing");
+    }
+    std::ostream& out = out_path.empty() ? std::cout : file;
+    if (format == "table")
+      out << osp::planToTable(problem, opts, result);
+    else
+      out << osp::planToJson(problem, opts, result).dump(2) << "\n";
+    if (!result.message.empty() && format == "json") std::cerr << "object_search_solve: " << result.message << "\n";
+    return 0;
+  } catch (const osp::InputError& e) {
+    return fail(2, e.what());
+  } catch (const osp::ProblemTooLarge& e) {
+    return fail(2, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(2, "out of memory: the problem is too large for this solver");
+  } catch (const std::exception& e) {
+    return fail(1, std::string("internal error: ") + e.what());
+  }
+}

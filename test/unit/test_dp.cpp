@@ -1,0 +1,183 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/io/sop_format.h"
+#include "test_support.h"
+
+using namespace osp;
+using namespace osp::test;
+
+namespace {
+
+SolveResult runDp(const SearchProblem& p, double budget, double min_reward = 0.0) {
+  SolveOptions o;
+  o.budget = budget;
+  o.min_reward = min_reward;
+  return DpSolver().solve(p, o);
+}
+
+void expectSameAsBruteForce(const SearchProblem& p, double budget, double min_reward, const std::string& what) {
+  const BruteForceResult bf = bruteForce(p, budget, min_reward);
+  const SolveResult dp = runDp(p, budget, min_reward);
+  if (!bf.found) {
+    EXPECT_EQ(dp.status, SolveStatus::Infeasible) << what;
+    EXPECT_TRUE(dp.plan.steps.empty()) << what;
+    return;
+  }
+  ASSERT_EQ(dp.status, SolveStatus::Optimal) << what;
+  EXPECT_TRUE(near(dp.reward, bf.reward)) << what << " dp " << dp.reward << " bf " << bf.reward;
+  EXPECT_TRUE(near(dp.mission_time, bf.time)) << what << " dp " << dp.mission_time << " bf " << bf.time;
+  const PlanEvaluation ev = evaluatePlan(p, dp.plan);
+  EXPECT_TRUE(ev.valid);
+  EXPECT_TRUE(fitsBudget(ev.mission_time, budget)) << what;
+  if (min_reward > 0) EXPECT_TRUE(rewardReaches(ev.reward, min_reward)) << what;
+}
+
+}  // namespace
+
+TEST(DpProperty, EqualsBruteForceOnRandomTinyInstances) {
+  std::mt19937 rng(20261212);
+  int instances = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    RandomSpec spec;
+    spec.unit_rewards = trial % 3 == 0;
+    spec.symmetric = trial % 5 == 0;
+    spec.max_objects = trial % 4 == 0 ? 6 : 5;
+    const SearchProblem p = randomProblem(rng, spec);
+    const double full = generousBudget(p);
+    std::uniform_real_distribution<double> frac(0.0, 0.6);
+    for (double budget : {0.0, frac(rng) * full, frac(rng) * full, full}) {
+      expectSameAsBruteForce(p, budget, 0.0, "trial " + std::to_string(trial) + " budget " + std::to_string(budget));
+      ++instances;
+    }
+    // The budget exactly equal to an optimal mission time is feasible (T = B).
+    const BruteForceResult at = bruteForce(p, frac(rng) * full);
+    if (at.found && at.time > 0) {
+      const SolveResult dp = runDp(p, at.time);
+      EXPECT_TRUE(near(dp.reward, at.reward)) << "trial " << trial << " budget = optimal time " << at.time << " dp " << dp.reward << "/" << dp.mission_time << " bf " << at.reward << " " << toString(dp.status);
+      EXPECT_TRUE(near(dp.mission_time, at.time)) << "trial " << trial << " budget = optimal time";
+      ++instances;
+    }
+  }
+  EXPECT_GE(instances, 1200);
+}
+
+TEST(DpProperty, MinRewardQueryEqualsBruteForce) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    RandomSpec spec;
+    spec.unit_rewards = trial % 2 == 0;
+    spec.max_objects = 5;
+    const SearchProblem p = randomProblem(rng, spec);
+    const double full = generousBudget(p);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double budget = trial % 4 == 0 ? full : u(rng) * 0.5 * full;
+    const double min_reward = (0.05 + u(rng)) * p.maxReward();  // sometimes above the total: infeasible
+    expectSameAsBruteForce(p, budget, min_reward, "trial " + std::to_string(trial));
+  }
+}
+
+TEST(Dp, BudgetZeroGivesTheEmptyPlan) {
+  std::mt19937 rng(3);
+  const SearchProblem p = randomProblem(rng);
+  const SolveResult r = runDp(p, 0.0);
+  EXPECT_EQ(r.status, SolveStatus::Optimal);
+  // Only zero-time tours fit; a random instance may have one, so compare with brute force.
+  EXPECT_TRUE(near(r.reward, bruteForce(p, 0.0).reward));
+  EXPECT_EQ(r.mission_time, 0.0);
+}
+
+TEST(Dp, NonMetricShortcutThroughAViewpointIsUsed) {
+  // Going 0 -> 1 -> 0 directly costs 100 back, but 1 -> 2 -> 0 costs 1 + 1: the DP must not use
+  // t(v, start) as a lower bound on the way home.
+  SearchProblem p;
+  p.start = {0, 0, 0};
+  p.objects = {{"a", 1.0, {{{1, 0, 0}, 0.0, 1.0}}}, {"b", 1.0, {{{2, 0, 0}, 0.0, 1.0}}}};
+  p.travelMatrix() = {0, 1, 50, 100, 0, 1, 1, 50, 0};
+  p.finalize();
+  const SolveResult r = runDp(p, 3.0);
+  EXPECT_EQ(r.plan.steps.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.mission_time, 3.0);
+  const auto h = returnTimeLowerBounds(p);
+  EXPECT_DOUBLE_EQ(h[1], 2.0);
+  EXPECT_DOUBLE_EQ(h[2], 1.0);
+}
+
+TEST(Dp, RefusesOversizedStateSpaces) {
+  SearchProblem big;
+  big.start = {0, 0, 0};
+  for (int i = 0; i < 70; ++i) big.objects.push_back({"o" + std::to_string(i), 1.0, {{{1.0 * i, 0, 0}, 0.0, 1.0}}});
+  big.finalize(1.0);
+  SolveOptions o;
+  o.budget = 10;
+  EXPECT_THROW(DpSolver().solve(big, o), ProblemTooLarge);
+
+  std::mt19937 rng(11);
+  RandomSpec spec;
+  spec.max_objects = 6;
+  SearchProblem p = randomProblem(rng, spec);
+  while (p.numObjects() < 5) p = randomProblem(rng, spec);
+  o.budget = generousBudget(p);
+  o.max_states = 10;
+  try {
+    DpSolver().solve(p, o);
+    FAIL() << "expected ProblemTooLarge";
+  } catch (const ProblemTooLarge& e) {
+    EXPECT_NE(std::string(e.what()).find("max_states"), std::string::npos);
+  }
+}
+
+TEST(Dp, RejectsBadOptions) {
+  std::mt19937 rng(5);
+  const SearchProblem p = randomProblem(rng);
+  SolveOptions o;
+  o.budget = -1;
+  EXPECT_THROW(DpSolver().solve(p, o), InputError);
+  o.budget = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(DpSolver().solve(p, o), InputError);
+  o.budget = 5;
+  o.min_reward = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(DpSolver().solve(p, o), InputError);
+}
+
+TEST(Dp, MinRewardAboveTheTotalIsInfeasible) {
+  std::mt19937 rng(9);
+  const SearchProblem p = randomProblem(rng);
+  const SolveResult r = runDp(p, generousBudget(p), p.maxReward() + 1.0);
+  EXPECT_EQ(r.status, SolveStatus::Infeasible);
+  EXPECT_TRUE(r.plan.steps.empty());
+  EXPECT_FALSE(r.message.empty());
+}
+
+// The DP reaches the published best known (proven optimal) rewards on the small SOP files.
+TEST(DpSop, ReachesBestKnownOnSmallFiles) {
+  const std::string dir = sharedDir() + "/benchmarks/sop";
+  if (!std::filesystem::exists(dir + "/best_known.csv")) GTEST_SKIP() << "no " << dir << " (../shared absent)";
+  std::map<std::string, double> best;
+  std::ifstream csv(dir + "/best_known.csv");
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    best[line.substr(0, c1)] = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
+  }
+  for (const std::string name : {"11berlin52", "11eil51", "14st70", "16eil76"})
+    for (const std::string profit : {"p1", "p2"}) {
+      const std::string file = name + "_T40_" + profit + ".sop";
+      const SearchProblem p = readSop(dir + "/instances/" + file);
+      SolveOptions o;
+      o.budget = *p.budget;
+      o.time_limit_s = 120;
+      const SolveResult r = DpSolver().solve(p, o);
+      EXPECT_EQ(r.status, SolveStatus::Optimal) << file;
+      ASSERT_TRUE(best.count(file)) << file;
+      EXPECT_DOUBLE_EQ(r.reward, best[file]) << file;
+      EXPECT_LE(r.mission_time, o.budget) << file;
+    }
+}

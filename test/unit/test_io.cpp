@@ -1,0 +1,243 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/io/plan_json.h"
+#include "object_search_planner/io/problem_file.h"
+#include "object_search_planner/io/problem_yaml.h"
+#include "object_search_planner/io/sop_format.h"
+#include "test_support.h"
+
+using namespace osp;
+
+namespace {
+
+const char* kSmall = R"(
+name: small
+budget: 12.5
+start: {x: 1.0, y: 2.0}
+objects:
+  - id: mug
+    viewpoints:
+      - {x: 1.0, y: 3.0}
+      - {x: 2.0, y: 2.0, yaw: 0.5, observe_time: 1.5, p_success: 0.25}
+  - id: 7
+    reward: 3
+    viewpoints:
+      - {x: 0.0, y: 0.0}
+travel_time:
+  - [0, 1, 2, 3]
+  - [1, 0, 4, 5]
+  - [2, 4, 0, 6]
+  - [3, 5, 6.5, 0]
+)";
+
+void expectYamlError(const std::string& text, const std::string& needle) {
+  try {
+    parseProblemYaml(text, "bad.yaml");
+    FAIL() << "expected an InputError containing '" << needle << "' for:\n" << text;
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+    EXPECT_EQ(msg.rfind("bad.yaml", 0), 0u) << "message must start with the source: " << msg;
+  }
+}
+
+void expectSopError(const std::string& text, const std::string& needle) {
+  try {
+    parseSop(text, "bad.sop");
+    FAIL() << "expected an InputError containing '" << needle << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+const char* kSop = R"(NAME: tiny
+TYPE: TSP
+DIMENSION: 4
+TMAX: 10
+SETS: 3
+EDGE_WEIGHT_TYPE: CEIL_2D
+NODE_COORD_SECTION
+1 0.0 0.0
+2 3.0 4.0
+3 1.0 1.0
+4 0.0 2.5
+GTSP_SET_SECTION: set_id set_profit id-vertex-list
+0 0 1
+1 5 2 3
+2 2 4
+)";
+
+}  // namespace
+
+TEST(ProblemYaml, ReadsFieldsAndDefaults) {
+  const SearchProblem p = parseProblemYaml(kSmall, "small.yaml");
+  EXPECT_EQ(p.name, "small");
+  ASSERT_TRUE(p.budget.has_value());
+  EXPECT_DOUBLE_EQ(*p.budget, 12.5);
+  EXPECT_DOUBLE_EQ(p.start.y, 2.0);
+  EXPECT_DOUBLE_EQ(p.start.yaw, 0.0);
+  ASSERT_EQ(p.objects.size(), 2u);
+  EXPECT_EQ(p.objects[1].id, "7");
+  EXPECT_DOUBLE_EQ(p.objects[0].reward, 1.0);
+  EXPECT_DOUBLE_EQ(p.objects[1].reward, 3.0);
+  EXPECT_DOUBLE_EQ(p.objects[0].viewpoints[0].p_success, 1.0);
+  EXPECT_DOUBLE_EQ(p.objects[0].viewpoints[0].observe_time, 0.0);
+  EXPECT_DOUBLE_EQ(p.objects[0].viewpoints[1].p_success, 0.25);
+  EXPECT_DOUBLE_EQ(p.travel(3, 2), 6.5);
+  EXPECT_DOUBLE_EQ(p.travel(2, 3), 6.0);
+}
+
+TEST(ProblemYaml, EuclideanWhenNoMatrix) {
+  const SearchProblem p = parseProblemYaml(
+      "speed: 2\nstart: {x: 0, y: 0}\nobjects:\n  - id: a\n    viewpoints: [{x: 6, y: 8}]\n", "e.yaml");
+  EXPECT_DOUBLE_EQ(p.travel(0, 1), 5.0);
+  EXPECT_FALSE(p.budget.has_value());
+}
+
+TEST(ProblemYaml, RoundTripsThroughTheWriter) {
+  std::mt19937 rng(1);
+  for (int i = 0; i < 20; ++i) {
+    SearchProblem p = osp::test::randomProblem(rng);
+    p.budget = 17.25;
+    std::ostringstream os;
+    writeProblemYaml(p, os);
+    const SearchProblem q = parseProblemYaml(os.str(), "roundtrip.yaml");
+    ASSERT_EQ(q.numNodes(), p.numNodes());
+    EXPECT_EQ(q.travelMatrix(), p.travelMatrix());
+    for (std::size_t o = 0; o < p.numObjects(); ++o) {
+      EXPECT_EQ(q.objects[o].id, p.objects[o].id);
+      EXPECT_EQ(q.objects[o].reward, p.objects[o].reward);
+      for (std::size_t v = 0; v < p.objects[o].viewpoints.size(); ++v) {
+        EXPECT_EQ(q.objects[o].viewpoints[v].p_success, p.objects[o].viewpoints[v].p_success);
+        EXPECT_EQ(q.objects[o].viewpoints[v].observe_time, p.objects[o].viewpoints[v].observe_time);
+        EXPECT_EQ(q.objects[o].viewpoints[v].pose.x, p.objects[o].viewpoints[v].pose.x);
+      }
+    }
+    EXPECT_EQ(*q.budget, 17.25);
+  }
+}
+
+TEST(ProblemYaml, MalformedInputsNameTheField) {
+  const std::string base = "start: {x: 0, y: 0}\nspeed: 1\n";
+  expectYamlError("start: {x: 0, y: [\n", "malformed YAML");
+  expectYamlError("- 1\n- 2\n", "expected a mapping");
+  expectYamlError("speed: 1\nobjects: []\n", "start: missing");
+  expectYamlError("start: {x: 0}\nspeed: 1\nobjects: []\n", "start.y: missing");
+  expectYamlError("start: {x: abc, y: 0}\nspeed: 1\nobjects: []\n", "start.x: expected a number, got 'abc'");
+  expectYamlError(base, "objects: missing");
+  expectYamlError(base + "objects: 3\n", "objects: expected a list");
+  expectYamlError(base + "objects:\n  - {reward: 1, viewpoints: []}\n", "objects[0].id: missing");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: []}\n  - {id: a, viewpoints: []}\n", "duplicate object id");
+  expectYamlError(base + "objects:\n  - {id: a, reward: -1, viewpoints: []}\n", "objects[0].reward: must be > 0");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: .nan}]}\n", "objects[0].viewpoints[0].y");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, p_success: 0}]}\n", "p_success: must be in (0, 1]");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, p_success: 1.01}]}\n", "p_success");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, observe_time: -2}]}\n", "observe_time: must be >= 0");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, obsrve_time: 2}]}\n", "obsrve_time: unknown key");
+  expectYamlError(base + "budget: -5\nobjects: []\n", "budget: must be >= 0");
+  expectYamlError(base + "budget: .inf\nobjects: []\n", "budget: must be a finite number");
+  expectYamlError("start: {x: 0, y: 0}\nobjects: []\n", "speed: required when travel_time is absent");
+  expectYamlError("start: {x: 0, y: 0}\nspeed: 0\nobjects: []\n", "speed: must be > 0");
+  expectYamlError(base + "speed: 2\nobjects: []\n", "speed: duplicate key");
+  const std::string one = "start: {x: 0, y: 0}\nobjects:\n  - {id: a, viewpoints: [{x: 1, y: 1}]}\n";
+  expectYamlError(one + "travel_time: [[0, 1]]\n", "travel_time: expected 2 rows");
+  expectYamlError(one + "travel_time: [[0, 1], [1]]\n", "travel_time[1]: expected 2 columns");
+  expectYamlError(one + "travel_time: [[0, 1], [1, -1]]\n", "travel_time[1][1]: must be >= 0");
+  expectYamlError(one + "travel_time: [[0, 1], [1, x]]\n", "travel_time[1][1]: expected a number");
+}
+
+TEST(ProblemYaml, ErrorsCarryLineNumbers) {
+  try {
+    parseProblemYaml("start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - id: a\n    reward: zero\n    viewpoints: []\n", "f.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("f.yaml:5:", 0), 0u) << e.what();
+  }
+}
+
+TEST(ProblemFile, ReadsExamplesAndRejectsUnknownExtensions) {
+  for (const auto& entry : std::filesystem::directory_iterator(OSP_CONFIG_DIR "/examples")) {
+    const SearchProblem p = readProblemFile(entry.path().string());
+    EXPECT_GT(p.numObjects(), 0u) << entry.path();
+    EXPECT_TRUE(p.budget.has_value()) << entry.path();
+  }
+  EXPECT_THROW(readProblemFile("problem.txt"), InputError);
+  EXPECT_THROW(readProblemFile("/nonexistent/problem.yaml"), InputError);
+}
+
+TEST(Sop, ParsesSetsAsObjects) {
+  const SearchProblem p = parseSop(kSop, "tiny.sop");
+  EXPECT_EQ(p.name, "tiny");
+  EXPECT_DOUBLE_EQ(*p.budget, 10.0);
+  ASSERT_EQ(p.numObjects(), 2u);
+  EXPECT_EQ(p.objects[0].id, "1");
+  EXPECT_DOUBLE_EQ(p.objects[0].reward, 5.0);
+  EXPECT_EQ(p.objects[0].viewpoints.size(), 2u);
+  EXPECT_DOUBLE_EQ(p.travel(0, 1), 5.0);   // (0,0)-(3,4)
+  EXPECT_DOUBLE_EQ(p.travel(0, 2), 2.0);   // ceil(1.414)
+  EXPECT_DOUBLE_EQ(p.travel(2, 3), 2.0);   // ceil(1.803)
+  EXPECT_DOUBLE_EQ(p.travel(0, 3), 3.0);   // ceil(2.5)
+  EXPECT_EQ(p.observeTime(1), 0.0);
+}
+
+TEST(Sop, MalformedFilesNameTheProblem) {
+  std::string s = kSop;
+  expectSopError(std::string(kSop).replace(s.find("CEIL_2D"), 7, "GEO"), "EDGE_WEIGHT_TYPE");
+  expectSopError(std::string(kSop).replace(s.find("TMAX: 10"), 8, "TMAX: x"), "TMAX: expected a number");
+  expectSopError(std::string(kSop).replace(s.find("DIMENSION: 4"), 12, "DIMENSION: 5"), "DIMENSION");
+  expectSopError(std::string(kSop).replace(s.find("SETS: 3"), 7, "SETS: 4"), "SETS");
+  expectSopError(std::string(kSop).replace(s.find("0 0 1\n"), 6, "3 1 1\n"), "no set 0");
+  expectSopError(std::string(kSop).replace(s.find("2 2 4"), 5, "2 2 9"), "node 9 has no coordinates");
+  expectSopError(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0"), "expected 'id x y'");
+  expectSopError(std::string(kSop).replace(s.find("1 5 2 3"), 7, "1 -5 2 3"), "profit must be > 0");
+  try {
+    parseSop(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0 zz"), "bad.sop");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bad.sop:10:", 0), 0u) << e.what();
+  }
+}
+
+TEST(Sop, ReadsARealBenchmarkFile) {
+  const std::string file = osp::test::sharedDir() + "/benchmarks/sop/instances/11berlin52_T40_p1.sop";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no " << file;
+  const SearchProblem p = readSop(file);
+  EXPECT_EQ(p.numObjects(), 11u);
+  EXPECT_EQ(p.numViewpoints(), 51u);
+  EXPECT_DOUBLE_EQ(*p.budget, 1616.0);
+  EXPECT_TRUE(p.isSymmetric());
+}
+
+TEST(PlanJson, WritesTheDesignFields) {
+  const SearchProblem p = parseProblemYaml(kSmall, "small.yaml");
+  SolveOptions o;
+  o.budget = 12.5;
+  const SolveResult r = DpSolver().solve(p, o);
+  const nlohmann::json j = planToJson(p, o, r);
+  EXPECT_EQ(j["status"], "optimal");
+  EXPECT_EQ(j["solver"], "dp");
+  EXPECT_DOUBLE_EQ(j["budget"].get<double>(), 12.5);
+  EXPECT_DOUBLE_EQ(j["reward"].get<double>(), r.reward);
+  EXPECT_DOUBLE_EQ(j["mission_time"].get<double>(), r.mission_time);
+  ASSERT_EQ(j["plan"].size(), r.plan.steps.size());
+  EXPECT_EQ(j["objects"].get<std::size_t>(), r.plan.steps.size());
+  ASSERT_FALSE(r.plan.steps.empty());
+  double last_departure = 0.0;
+  for (std::size_t k = 0; k < j["plan"].size(); ++k) {
+    const auto& s = j["plan"][k];
+    EXPECT_EQ(s["object"], p.objects[r.plan.steps[k].object].id);
+    EXPECT_EQ(s["viewpoint"], r.plan.steps[k].viewpoint);
+    EXPECT_GE(s["arrival"].get<double>(), last_departure);
+    last_departure = s["departure"].get<double>();
+  }
+  EXPECT_LE(last_departure, r.mission_time);
+  EXPECT_TRUE(j.contains("bound"));
+  EXPECT_TRUE(j.contains("solve_time_s"));
+  const std::string table = planToTable(p, o, r);
+  EXPECT_NE(table.find("status optimal"), std::string::npos);
+}

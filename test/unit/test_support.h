@@ -1,0 +1,116 @@
+// Shared test helpers: random tiny instances and an independent brute-force reference.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "object_search_planner/core/problem.h"
+
+namespace osp::test {
+
+struct RandomSpec {
+  int max_objects = 6;
+  int max_viewpoints = 3;
+  bool unit_rewards = false;  ///< r = 1, p = 1 (the paper's deterministic case)
+  bool symmetric = false;
+};
+
+/// Random problem with an asymmetric, non-metric matrix (some zero and some long arcs).
+inline SearchProblem randomProblem(std::mt19937& rng, const RandomSpec& spec = {}) {
+  std::uniform_int_distribution<int> n_obj(1, spec.max_objects), n_vp(1, spec.max_viewpoints);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  SearchProblem p;
+  p.name = "random";
+  const int n = n_obj(rng);
+  for (int i = 0; i < n; ++i) {
+    SearchObject o;
+    o.id = "o" + std::to_string(i);
+    o.reward = spec.unit_rewards ? 1.0 : (u01(rng) < 0.5 ? 1.0 : 0.5 + 2.5 * u01(rng));
+    const int m = n_vp(rng);
+    for (int j = 0; j < m; ++j) {
+      Viewpoint v;
+      v.pose = {10 * u01(rng), 10 * u01(rng), 0.0};
+      v.observe_time = u01(rng) < 0.3 ? 0.0 : 2.0 * u01(rng);
+      v.p_success = spec.unit_rewards ? 1.0 : (u01(rng) < 0.3 ? 1.0 : 0.1 + 0.9 * u01(rng));
+      o.viewpoints.push_back(v);
+    }
+    p.objects.push_back(o);
+  }
+  std::size_t nodes = 1;
+  for (const auto& o : p.objects) nodes += o.viewpoints.size();
+  auto& m = p.travelMatrix();
+  m.assign(nodes * nodes, 0.0);
+  for (std::size_t a = 0; a < nodes; ++a)
+    for (std::size_t b = 0; b < nodes; ++b) {
+      if (a == b) continue;
+      if (spec.symmetric && b < a) {
+        m[a * nodes + b] = m[b * nodes + a];
+        continue;
+      }
+      const double x = u01(rng);
+      m[a * nodes + b] = x < 0.1 ? 0.0 : (x < 0.2 ? 30.0 * u01(rng) : 10.0 * u01(rng));
+    }
+  p.finalize();
+  return p;
+}
+
+/// Sum of every arc out of every node: no plan takes longer than this plus all observations.
+inline double generousBudget(const SearchProblem& p) {
+  double total = 0.0;
+  for (double t : p.travelMatrix()) total += t;
+  for (const auto& o : p.objects)
+    for (const auto& v : o.viewpoints) total += v.observe_time;
+  return total + 1.0;
+}
+
+struct BruteForceResult {
+  bool found = false;
+  std::vector<int> nodes;
+  double reward = 0.0;
+  double time = 0.0;
+};
+
+/// Enumerates every ordered plan (at most one viewpoint per object) and keeps the optimum of
+/// DESIGN.md section 3: with min_reward == 0 the lexicographic (max reward, min time) plan within
+/// the budget; otherwise the fastest plan within the budget reaching min_reward.
+inline BruteForceResult bruteForce(const SearchProblem& p, double budget, double min_reward = 0.0) {
+  BruteForceResult best;
+  std::vector<int> seq;
+  std::vector<char> used(p.numObjects(), 0);
+  const int n = static_cast<int>(p.numNodes());
+  std::function<void(int, double, double)> dfs = [&](int here, double t, double r) {
+    const double total = seq.empty() ? 0.0 : t + p.travel(here, 0);
+    if (fitsBudget(total, budget)) {
+      bool better;
+      if (min_reward > 0)
+        better = rewardReaches(r, min_reward) && (!best.found || total < best.time - toleranceFor(best.time));
+      else
+        better = !best.found || lexBetter(r, total, best.reward, best.time);
+      if (better) best = {true, seq, r, total};
+    }
+    for (int w = 1; w < n; ++w) {
+      const int obj = p.objectOf(w);
+      if (used[obj]) continue;
+      used[obj] = 1;
+      seq.push_back(w);
+      dfs(w, t + p.travel(here, w) + p.observeTime(w), r + p.nodeReward(w));
+      seq.pop_back();
+      used[obj] = 0;
+    }
+  };
+  dfs(0, 0.0, 0.0);
+  return best;
+}
+
+inline bool near(double a, double b) { return std::abs(a - b) <= 1e-7 * (1.0 + std::abs(a) + std::abs(b)); }
+
+/// Directory of the shared benchmark data, or "" when it is not beside the repository.
+inline std::string sharedDir() {
+  if (const char* env = std::getenv("OSP_SHARED_DIR")) return env;
+  return OSP_SHARED_DIR;
+}
+
+}  // namespace osp::test
