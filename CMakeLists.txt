@@ -55,6 +55,11 @@ add_library(${PROJECT_NAME}_core
   src/core/problem.cpp
   src/core/solvers/solver.cpp
   src/core/solvers/dp.cpp
+  src/core/dmdp.cpp
+  src/core/iterative.cpp
+  src/core/solvers/cbc_milp.cpp
+  src/core/solvers/dmdp_milp.cpp
+  src/core/solvers/insertion.cpp
   src/io/problem_yaml.cpp
   src/io/sop_format.cpp
   src/io/plan_json.cpp
@@ -100,6 +105,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_problem test/unit/test_problem.cpp)
   osp_unit_test(test_io test/unit/test_io.cpp)
   osp_unit_test(test_dp test/unit/test_dp.cpp)
+  osp_unit_test(test_dmdp_milp test/unit/test_dmdp_milp.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   add_dependencies(test_cli object_search_solve)
 endif()

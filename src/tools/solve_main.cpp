@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--strategy", opts.strategy, "Alg. 1 strategy for dmdp-milp (ascending|descending|bisect|direct)");
   app.add_option("--time-limit", time_limit_text, "wall-clock limit in s")->capture_default_str();
   app.add_option("--seed", opts.seed, "seed of randomised solvers")->capture_default_str();
-  app.add_option("--max-states", opts.max_states, "DP/DMDP size cap (labels/states)")->capture_default_str();
+  app.add_option("--max-states", opts.max_states, "size cap: DP labels (default 30M) or DMDP states (default 200k)");
   app.add_option("--format", format, "output: json or table")->check(CLI::IsMember({"json", "table"}))->capture_default_str();
   app.add_option("--out", out_path, "write the output here instead of stdout");
   app.add_flag("--verbose", opts.verbose, "solver log on stderr");

@@ -1,6 +1,7 @@
 #include "object_search_planner/core/solvers/dp.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -66,7 +67,28 @@ class LabelSetting {
  public:
   LabelSetting(const SearchProblem& p, const SolveOptions& o)
       : p_(p), o_(o), n_(p.numNodes()), d_(shortestPathClosure(p)), h_(column0(d_, n_)),
-        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
+    // Cheapest arc into each node from any node of another object (or the start).
+    std::vector<double> in(n_, std::numeric_limits<double>::infinity());
+    for (std::size_t w = 0; w < n_; ++w)
+      for (std::size_t u = 0; u < n_; ++u)
+        if (u != w && (u == 0 || w == 0 || p.objectOf(static_cast<int>(u)) != p.objectOf(static_cast<int>(w))))
+          in[w] = std::min(in[w], d_[u * n_ + w]);
+    min_in_start_ = n_ > 1 ? in[0] : 0.0;
+    object_weight_.assign(p.numObjects(), std::numeric_limits<double>::infinity());
+    std::vector<double> value(p.numObjects(), 0.0);
+    for (std::size_t j = 0; j < p.numObjects(); ++j) {
+      for (std::size_t v = 0; v < p.objects[j].viewpoints.size(); ++v) {
+        object_weight_[j] = std::min(object_weight_[j], in[p.node(static_cast<int>(j), static_cast<int>(v))]);
+        value[j] = std::max(value[j], p.objects[j].reward * p.objects[j].viewpoints[v].p_success);
+      }
+      if (!p.objects[j].viewpoints.empty()) objects_by_ratio_.push_back(static_cast<int>(j));
+    }
+    // Best value per unit of time first; weightless objects lead.
+    std::stable_sort(objects_by_ratio_.begin(), objects_by_ratio_.end(), [&](int a, int b) {
+      return value[a] * object_weight_[b] > value[b] * object_weight_[a];
+    });
+  }
 
   SolveResult run() {
     SolveResult res;
@@ -124,17 +146,30 @@ class LabelSetting {
       // Cannot finish faster; in maximise mode it could still win on reward.
       if (min_reward_mode) return false;
     }
-    double ub = L.reward;
-    for (std::size_t j = 0; j < p_.numObjects(); ++j) {
+    // Fractional knapsack over the objects still reachable within the budget: object j weighs at
+    // least the cheapest arc into any of its viewpoints (closure, so valid for non-metric
+    // matrices) and is worth at most r_j * max p; the return arc takes at least min_in_start_.
+    const double capacity = o_.budget + toleranceFor(o_.budget) - L.time - min_in_start_;
+    double ub = L.reward, room = capacity;
+    for (int j : objects_by_ratio_) {
+      if (room <= 0) break;
       if (L.mask >> j & 1) continue;
       const SearchObject& obj = p_.objects[j];
       double best_p = 0.0;
       for (std::size_t v = 0; v < obj.viewpoints.size(); ++v) {
-        const int w = p_.node(static_cast<int>(j), static_cast<int>(v));
+        const int w = p_.node(j, static_cast<int>(v));
         if (obj.viewpoints[v].p_success > best_p && fitsBudget(L.time + d_[L.node * n_ + w] + h_[w], o_.budget))
           best_p = obj.viewpoints[v].p_success;
       }
-      ub += obj.reward * best_p;
+      if (best_p == 0.0) continue;
+      const double value = obj.reward * best_p;
+      if (object_weight_[j] <= room) {
+        ub += value;
+        room -= object_weight_[j];
+      } else {
+        ub += value * room / object_weight_[j];
+        room = 0;
+      }
     }
     if (min_reward_mode) return rewardReaches(ub, o_.min_reward);
     if (!have_best_) return true;
@@ -206,6 +241,9 @@ class LabelSetting {
   const std::size_t n_;
   const std::vector<double> d_;  // shortest-path closure: a lower bound on reaching w from u (incl. o_w)
   const std::vector<double> h_;  // lower bound on returning to the start from u
+  double min_in_start_ = 0.0;
+  std::vector<double> object_weight_;
+  std::vector<int> objects_by_ratio_;
   const Clock::time_point deadline_;
   std::vector<Label> labels_;
   std::unordered_map<StateKey, std::uint32_t, StateKeyHash> states_;
@@ -225,6 +263,7 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
     throw ProblemTooLarge("dp: at most 64 objects (the problem has " + std::to_string(problem.numObjects()) + ")");
   const auto t0 = Clock::now();
   SolveOptions o = options;
+  if (o.max_states == 0) o.max_states = kDefaultDpMaxLabels;
   o.max_states = std::min<std::size_t>(o.max_states, std::numeric_limits<std::uint32_t>::max() - 1);
   SolveResult res = LabelSetting(problem, o).run();
   res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();

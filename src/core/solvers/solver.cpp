@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
 
 namespace osp {
@@ -31,11 +32,13 @@ class AutoSolver : public Solver {
 
 }  // namespace
 
-std::vector<std::string> solverNames() { return {"auto", "dp"}; }
+std::vector<std::string> solverNames() { return {"auto", "dp", "dmdp-milp", "dmdp-lp"}; }
 
 std::unique_ptr<Solver> makeSolver(const std::string& name) {
   if (name == "auto") return std::make_unique<AutoSolver>();
   if (name == "dp") return std::make_unique<DpSolver>();
+  if (name == "dmdp-milp") return std::make_unique<DmdpMilpSolver>();
+  if (name == "dmdp-lp") return std::make_unique<DmdpLpSolver>();
   std::string known;
   for (const auto& n : solverNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("solver: unknown solver '" + name + "' (known: " + known + ")");

@@ -21,7 +21,8 @@ struct SolveOptions {
   double time_limit_s = 60.0;     ///< wall-clock limit for the whole solve
   unsigned seed = 1;              ///< for randomised solvers
   std::string strategy;           ///< Alg. 1 strategy for the iterative MILP ("" = solver default)
-  std::size_t max_states = 30'000'000;  ///< DP / DMDP size cap (labels or states); above it: ProblemTooLarge
+  /// Size cap, above which solvers throw ProblemTooLarge: DP labels, DMDP states (0 = defaults).
+  std::size_t max_states = 0;
   bool verbose = false;
 };
 
@@ -47,6 +48,9 @@ struct SolveResult {
   std::string auto_choice;            ///< set by the auto solver: what it chose and why
   std::map<std::string, double> stats;  ///< solver-specific counters (labels, nodes, cuts, ...)
 };
+
+constexpr std::size_t kDefaultDpMaxLabels = 30'000'000;    // about 1.5 GB
+constexpr std::size_t kDefaultDmdpMaxStates = 200'000;      // MILP.7 columns grow ~ states x viewpoints
 
 class Solver {
  public:

@@ -1,0 +1,44 @@
+// The one place that talks to CBC: solves a MILP held in an OsiClpSolverInterface through the
+// stand-alone solver's driver (CbcMain0/CbcMain1: its presolve, cuts and heuristics) with a
+// wall-clock limit, an optional MIP start and optional extra cut generators.
+#pragma once
+
+#include <string>
+#include <vector>
+
+class OsiClpSolverInterface;
+class CglCutGenerator;
+
+namespace osp {
+
+struct CbcCutGeneratorSpec {
+  CglCutGenerator* generator = nullptr;  ///< not owned
+  std::string name;
+  bool at_solution = true;  ///< also called on integer solutions (lazy constraints)
+};
+
+struct CbcSettings {
+  double time_limit_s = 60.0;
+  bool verbose = false;
+  std::vector<double> start;  ///< full column vector of a feasible solution (MIP start), or empty
+  std::vector<CbcCutGeneratorSpec> cut_generators;
+  bool preprocess = true;     ///< CBC preprocessing; off when lazy cuts complete the model
+};
+
+struct CbcOutcome {
+  enum class Status { Optimal, Feasible, Infeasible, NoSolution };
+  Status status = Status::NoSolution;  ///< Feasible / NoSolution: a limit stopped the search
+  std::vector<double> x;
+  double objective = 0.0;
+  double best_bound = 0.0;  ///< proven lower bound on the (minimised) objective
+  int nodes = 0;
+  double seconds = 0.0;
+};
+
+/// Names every column "x<i>" (needed for MIP starts); call before solveWithCbc.
+void nameColumns(OsiClpSolverInterface& model);
+
+/// Minimises the model's objective. The model is copied, not changed.
+CbcOutcome solveWithCbc(const OsiClpSolverInterface& model, const CbcSettings& settings);
+
+}  // namespace osp

@@ -1,0 +1,311 @@
+#include "object_search_planner/core/iterative.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <set>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/dmdp_milp.h"
+#include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/core/solvers/insertion.h"
+
+namespace osp {
+
+std::vector<std::string> iterativeStrategies() { return {"ascending", "descending", "bisect", "direct"}; }
+
+namespace {
+
+std::vector<double> dedupe(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  std::vector<double> out;
+  for (double x : v)
+    if (out.empty() || x > out.back() + toleranceFor(out.back())) out.push_back(x);
+  return out;
+}
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+std::vector<double> achievableRewardLevels(const SearchProblem& p, std::size_t cap) {
+  std::vector<double> levels{0.0};
+  for (const auto& obj : p.objects) {
+    std::vector<double> next = levels;
+    for (const auto& v : obj.viewpoints)
+      for (double l : levels) next.push_back(l + obj.reward * v.p_success);
+    levels = dedupe(std::move(next));
+    if (levels.size() > cap)
+      throw ProblemTooLarge("dmdp-milp: more than " + std::to_string(cap) + " distinct reward levels for Alg. 1");
+  }
+  return levels;
+}
+
+namespace {
+
+class IterativeMilp {
+ public:
+  IterativeMilp(const SearchProblem& p, const SolveOptions& o)
+      : p_(p), o_(o), milp_(p, o.max_states),
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
+
+  SolveResult run() {
+    res_.solver = "dmdp-milp";
+    res_.strategy = o_.strategy.empty() ? "ascending" : o_.strategy;
+    res_.stats["states"] = static_cast<double>(milp_.dmdp().states().size());
+    res_.stats["state_actions"] = static_cast<double>(milp_.dmdp().actions().size());
+    if (o_.min_reward > 0) {
+      minRewardQuery();
+    } else {
+      const std::vector<double> all = achievableRewardLevels(p_);
+      // Only levels that the objects reachable on their own within the budget can add up to.
+      const double reachable = reachableReward();
+      for (double l : all)
+        if (l > 0 && l <= reachable + toleranceFor(reachable)) levels_.push_back(l);
+      if (res_.strategy == "ascending") ascending();
+      else if (res_.strategy == "descending") descending();
+      else if (res_.strategy == "bisect") bisect();
+      else if (res_.strategy == "direct") direct();
+      else throw InputError("strategy: unknown strategy '" + res_.strategy + "' (ascending, descending, bisect, direct)");
+      res_.plan = planFromNodes(p_, best_);
+      res_.status = proven_ ? SolveStatus::Optimal : SolveStatus::Feasible;
+      if (proven_) res_.bound = tourReward(p_, best_);
+      else if (res_.message.empty()) res_.message = "dmdp-milp: time limit reached; the plan is the best found, not proven optimal";
+    }
+    res_.stats["milps"] = static_cast<double>(res_.iterations.size());
+    return res_;
+  }
+
+ private:
+  double remaining() const { return std::chrono::duration<double>(deadline_ - Clock::now()).count(); }
+
+  // One MILP.7 solve at R_min = level, recorded as an Alg. 1 iteration.
+  DmdpMilp::Solution solveAt(double level, const std::vector<int>* start) {
+    milp_.setMinReward(level);
+    DmdpMilp::Solution sol = milp_.solve(std::max(0.05, remaining()), start, o_.verbose);
+    IterationRecord it;
+    it.min_reward = level;
+    it.solve_time_s = sol.seconds;
+    it.mission_time = evaluatePlan(p_, sol.plan).mission_time;
+    it.status = sol.status == CbcOutcome::Status::Optimal    ? SolveStatus::Optimal
+                : sol.status == CbcOutcome::Status::Feasible ? SolveStatus::Feasible
+                                                             : SolveStatus::Infeasible;
+    res_.iterations.push_back(it);
+    return sol;
+  }
+
+  static bool hasPlan(const DmdpMilp::Solution& s) {
+    return s.status == CbcOutcome::Status::Optimal || s.status == CbcOutcome::Status::Feasible;
+  }
+
+  double reachableReward() const {
+    const std::vector<double> d = shortestPathClosure(p_);
+    const std::size_t n = p_.numNodes();
+    double total = 0.0;
+    for (std::size_t j = 0; j < p_.numObjects(); ++j) {
+      double best = 0.0;
+      for (std::size_t v = 0; v < p_.objects[j].viewpoints.size(); ++v) {
+        const int w = p_.node(static_cast<int>(j), static_cast<int>(v));
+        if (fitsBudget(d[w] + d[w * n], o_.budget)) best = std::max(best, p_.nodeReward(w));
+      }
+      total += best;
+    }
+    return total;
+  }
+
+  // Index of the first level above `reward` (levels reached by a plan need no MILP of their own).
+  std::size_t firstLevelAbove(double reward) const {
+    std::size_t i = 0;
+    while (i < levels_.size() && levels_[i] <= reward + toleranceFor(reward)) ++i;
+    return i;
+  }
+
+  // Accepts a plan that fits the budget as the incumbent.
+  void accept(const DmdpMilp::Solution& s) {
+    best_ = nodesOfPlan(p_, s.plan);
+    best_exact_ = s.status == CbcOutcome::Status::Optimal;
+  }
+
+  void ascending() {
+    bool complete = true;
+    for (std::size_t i = 0; i < levels_.size();) {
+      if (remaining() <= 0) {
+        complete = false;
+        break;
+      }
+      // Warm start: the last plan extended by cheapest insertions until it reaches the level.
+      std::vector<int> start = best_;
+      const bool have_start = extendToReward(p_, start, levels_[i]);
+      const DmdpMilp::Solution s = solveAt(levels_[i], have_start ? &start : nullptr);
+      if (s.status == CbcOutcome::Status::Infeasible) break;
+      if (!hasPlan(s)) {
+        complete = false;
+        break;
+      }
+      const double t = evaluatePlan(p_, s.plan).mission_time;
+      if (!fitsBudget(t, o_.budget)) {
+        complete = s.status == CbcOutcome::Status::Optimal;  // a faster plan might exist otherwise
+        break;
+      }
+      accept(s);
+      i = firstLevelAbove(evaluatePlan(p_, s.plan).reward);
+    }
+    proven_ = complete && best_exact_;
+  }
+
+  void descending() {
+    bool complete = true;
+    std::vector<int> previous;
+    bool have_previous = false;
+    for (std::size_t k = levels_.size(); k-- > 0;) {
+      if (remaining() <= 0) {
+        complete = false;
+        break;
+      }
+      // The plan of a higher level is feasible for this one (MILP.7 has no budget row here).
+      const DmdpMilp::Solution s = solveAt(levels_[k], have_previous ? &previous : nullptr);
+      if (s.status == CbcOutcome::Status::Infeasible) continue;
+      if (!hasPlan(s)) {
+        complete = false;
+        continue;
+      }
+      const double t = evaluatePlan(p_, s.plan).mission_time;
+      if (fitsBudget(t, o_.budget)) {
+        accept(s);
+        break;
+      }
+      if (s.status != CbcOutcome::Status::Optimal) complete = false;
+      previous = nodesOfPlan(p_, s.plan);
+      have_previous = true;
+    }
+    proven_ = complete && best_exact_;
+  }
+
+  void bisect() {
+    bool complete = true;
+    // Invariant: level index lo is reached by the incumbent (lo = 0: the empty plan), hi is not
+    // reachable within the budget (hi = levels + 1: past the end).
+    std::size_t lo = 0, hi = levels_.size() + 1;
+    std::vector<std::vector<int>> over_budget;  // plans seen, all with reward >= their level
+    while (hi - lo > 1) {
+      if (remaining() <= 0) {
+        complete = false;
+        break;
+      }
+      const std::size_t mid = (lo + hi) / 2;
+      const double level = levels_[mid - 1];
+      // Warm start: the fastest known plan reaching the level, else the incumbent extended.
+      std::vector<int> start;
+      bool have_start = false;
+      for (const auto& plan : over_budget)
+        if (rewardReaches(tourReward(p_, plan), level) && (!have_start || tourTime(p_, plan) < tourTime(p_, start))) {
+          start = plan;
+          have_start = true;
+        }
+      if (!have_start) {
+        start = best_;
+        have_start = extendToReward(p_, start, level);
+      }
+      const DmdpMilp::Solution s = solveAt(level, have_start ? &start : nullptr);
+      if (s.status == CbcOutcome::Status::Infeasible) {
+        hi = mid;
+        continue;
+      }
+      if (!hasPlan(s)) {
+        complete = false;
+        hi = mid;
+        continue;
+      }
+      const PlanEvaluation ev = evaluatePlan(p_, s.plan);
+      if (fitsBudget(ev.mission_time, o_.budget)) {
+        accept(s);
+        lo = std::max(mid, firstLevelAbove(ev.reward));  // levels 1..lo are reached
+      } else {
+        if (s.status != CbcOutcome::Status::Optimal) complete = false;
+        over_budget.push_back(nodesOfPlan(p_, s.plan));
+        hi = mid;
+      }
+    }
+    proven_ = complete && best_exact_;
+  }
+
+  void direct() {
+    milp_.setBudgetRow(o_.budget);
+    milp_.setMinReward(0.0);
+    // Rewards of two plans differ by at least the smallest gap between levels, so a weight M
+    // with M * gap > budget makes "time - M * reward" lexicographic. Use it while the scale stays
+    // numerically safe for CBC's tolerances; otherwise solve twice.
+    double gap = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < levels_.size(); ++i) gap = std::min(gap, levels_[i] - (i ? levels_[i - 1] : 0.0));
+    const double top = levels_.empty() ? 0.0 : levels_.back();
+    const double weight = levels_.empty() ? 0.0 : (o_.budget + 1.0) / gap;
+    const std::vector<int> start = greedyInsertion(p_, o_.budget);
+    DmdpMilp::Solution s;
+    if (weight * top < 1e7) {
+      milp_.setObjectiveWeights(1.0, weight);
+      s = solveAt(0.0, &start);
+      res_.message = "";
+    } else {
+      milp_.setObjectiveWeights(0.0, 1.0);
+      const DmdpMilp::Solution most = solveAt(0.0, &start);
+      if (!hasPlan(most)) {
+        proven_ = false;
+        return;
+      }
+      milp_.setObjectiveWeights(1.0, 0.0);
+      const std::vector<int> best_reward = nodesOfPlan(p_, most.plan);
+      s = solveAt(tourReward(p_, best_reward), &best_reward);
+      if (most.status != CbcOutcome::Status::Optimal) s.status = CbcOutcome::Status::Feasible;
+    }
+    milp_.setObjectiveWeights(1.0, 0.0);
+    if (hasPlan(s)) accept(s);
+    proven_ = s.status == CbcOutcome::Status::Optimal;
+  }
+
+  // The CMDP query: the fastest plan with reward >= min_reward, infeasible if over the budget.
+  void minRewardQuery() {
+    std::vector<int> start;
+    const bool have_start = extendToReward(p_, start, o_.min_reward);
+    const DmdpMilp::Solution s = solveAt(o_.min_reward, have_start ? &start : nullptr);
+    res_.status = SolveStatus::Infeasible;
+    if (!hasPlan(s)) {
+      res_.message = s.status == CbcOutcome::Status::Infeasible
+                         ? "no plan reaches min_reward"
+                         : "dmdp-milp: time limit reached before any plan reaching min_reward was found";
+      return;
+    }
+    const double t = evaluatePlan(p_, s.plan).mission_time;
+    if (!fitsBudget(t, o_.budget)) {
+      res_.message = s.status == CbcOutcome::Status::Optimal
+                         ? "the fastest plan reaching min_reward needs more than the budget"
+                         : "dmdp-milp: time limit reached; no plan reaching min_reward within the budget was found";
+      return;
+    }
+    res_.plan = s.plan;
+    res_.status = s.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal : SolveStatus::Feasible;
+    if (res_.status == SolveStatus::Feasible) res_.message = "dmdp-milp: time limit reached; not proven fastest";
+  }
+
+  const SearchProblem& p_;
+  const SolveOptions& o_;
+  DmdpMilp milp_;
+  const Clock::time_point deadline_;
+  SolveResult res_;
+  std::vector<double> levels_;
+  std::vector<int> best_;     // incumbent within the budget (starts as the empty plan)
+  bool best_exact_ = true;    // the incumbent is the proven-fastest plan of its level
+  bool proven_ = false;
+};
+
+}  // namespace
+
+SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions& options) {
+  const auto t0 = Clock::now();
+  SolveResult r = IterativeMilp(problem, options).run();
+  r.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace osp

@@ -1,0 +1,66 @@
+#include "object_search_planner/core/solvers/cbc_milp.h"
+
+#include <coin/CbcModel.hpp>
+#include <coin/CbcSolver.hpp>
+#include <coin/CoinTime.hpp>
+#include <coin/OsiClpSolverInterface.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+namespace osp {
+
+void nameColumns(OsiClpSolverInterface& model) {
+  model.setIntParam(OsiNameDiscipline, 2);
+  for (int i = 0; i < model.getNumCols(); ++i) model.setColName(i, "x" + std::to_string(i));
+}
+
+CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s) {
+  // CbcMain1 keeps global state in this CBC version: one solve at a time per process.
+  static std::mutex cbc_mutex;
+  std::lock_guard<std::mutex> lock(cbc_mutex);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  OsiClpSolverInterface solver(base);
+  solver.messageHandler()->setLogLevel(s.verbose ? 1 : 0);
+  solver.getModelPtr()->messageHandler()->setLogLevel(s.verbose ? 1 : 0);
+  CbcModel model(solver);
+  model.messageHandler()->setLogLevel(s.verbose ? 1 : 0);
+  for (const auto& g : s.cut_generators)
+    model.addCutGenerator(g.generator, 1, g.name.c_str(), true, g.at_solution);
+  if (!s.start.empty()) {
+    std::vector<std::pair<std::string, double>> start;
+    start.reserve(s.start.size());
+    for (std::size_t i = 0; i < s.start.size(); ++i) start.emplace_back(solver.getColName(static_cast<int>(i)), s.start[i]);
+    model.setMIPStart(start);
+  }
+  CbcMain0(model);
+  const std::string secs = std::to_string(std::max(0.01, s.time_limit_s));
+  std::vector<std::string> args = {"object_search_planner", "-log", s.verbose ? "1" : "0", "-timeMode", "elapsed",
+                                   "-seconds", secs, "-ratioGap", "0", "-allowableGap", "1e-9"};
+  if (!s.preprocess) args.insert(args.end(), {"-preprocess", "off"});
+  args.insert(args.end(), {"-solve", "-quit"});
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  CbcMain1(static_cast<int>(argv.size()), argv.data(), model);
+
+  CbcOutcome out;
+  out.nodes = model.getNodeCount();
+  out.best_bound = model.getBestPossibleObjValue();
+  const bool has_solution = model.bestSolution() != nullptr;
+  if (has_solution) {
+    out.x.assign(model.bestSolution(), model.bestSolution() + model.getNumCols());
+    out.objective = model.getObjValue();
+  }
+  if (model.isProvenOptimal() && has_solution)
+    out.status = CbcOutcome::Status::Optimal;
+  else if (model.isProvenInfeasible() || (!has_solution && model.status() == 0))
+    out.status = CbcOutcome::Status::Infeasible;
+  else
+    out.status = has_solution ? CbcOutcome::Status::Feasible : CbcOutcome::Status::NoSolution;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace osp

@@ -1,0 +1,207 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "object_search_planner/core/dmdp.h"
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/iterative.h"
+#include "object_search_planner/core/solvers/dmdp_milp.h"
+#include "object_search_planner/core/solvers/dp.h"
+#include "test_support.h"
+
+using namespace osp;
+using namespace osp::test;
+
+namespace {
+
+SolveResult solveWith(Solver&& solver, const SearchProblem& p, double budget, double min_reward = 0.0,
+                      const std::string& strategy = "") {
+  SolveOptions o;
+  o.budget = budget;
+  o.min_reward = min_reward;
+  o.strategy = strategy;
+  o.time_limit_s = 60;
+  return solver.solve(p, o);
+}
+
+SearchProblem uniformProblem(int objects, int viewpoints, unsigned seed) {
+  std::mt19937 rng(seed);
+  SearchProblem p;
+  p.start = {0, 0, 0};
+  std::uniform_real_distribution<double> u(0, 10);
+  for (int i = 0; i < objects; ++i) {
+    SearchObject o{"o" + std::to_string(i), 1.0, {}};
+    for (int j = 0; j < viewpoints; ++j) o.viewpoints.push_back({{u(rng), u(rng), 0}, 1.0, 1.0});
+    p.objects.push_back(o);
+  }
+  p.finalize(1.0);
+  return p;
+}
+
+}  // namespace
+
+TEST(Dmdp, ReachableGraphIsAcyclicAndCountedExactly) {
+  for (int n = 1; n <= 5; ++n)
+    for (int m = 1; m <= 3; ++m) {
+      const SearchProblem p = uniformProblem(n, m, n * 10 + m);
+      const Dmdp d(p, 1'000'000);
+      const auto [states, pairs] = Dmdp::countReachable(p);
+      EXPECT_DOUBLE_EQ(states, static_cast<double>(d.states().size())) << n << "x" << m;
+      EXPECT_DOUBLE_EQ(pairs, static_cast<double>(d.actions().size())) << n << "x" << m;
+      for (const DmdpAction& a : d.actions()) {
+        EXPECT_GT(a.to, a.from);  // topological order: acyclic
+        if (a.viewpoint == 0) EXPECT_EQ(a.to, d.finalState());
+        else EXPECT_DOUBLE_EQ(a.reward, p.nodeReward(a.viewpoint));
+      }
+      EXPECT_EQ(d.states()[d.finalState()].num_actions, 0);
+    }
+}
+
+TEST(Dmdp, RefusesGraphsAboveTheSizeLimit) {
+  const SearchProblem p = uniformProblem(12, 5, 1);
+  try {
+    Dmdp d(p, 10'000);
+    FAIL() << "expected ProblemTooLarge";
+  } catch (const ProblemTooLarge& e) {
+    EXPECT_NE(std::string(e.what()).find("max_states"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("states"), std::string::npos);
+  }
+  EXPECT_THROW(solveWith(DmdpMilpSolver(), uniformProblem(30, 4, 2), 10.0), ProblemTooLarge);
+}
+
+TEST(DmdpMilp, TheoremOnePathPropertyIsChecked) {
+  const SearchProblem p = uniformProblem(3, 2, 4);
+  const DmdpMilp milp(p, 100'000);
+  const std::vector<int> nodes{3, 1, 6};
+  std::vector<double> x = milp.occupationOf(nodes);
+  EXPECT_EQ(milp.pathOf(x), nodes);
+  // A second action out of s0, a fractional measure, an off-path measure: each is caught.
+  std::vector<double> two = x;
+  const auto& s0 = milp.dmdp().states()[0];
+  for (int a = s0.first_action; a < s0.first_action + s0.num_actions; ++a) two[a] = 1.0;
+  EXPECT_THROW(milp.pathOf(two), SolverError);
+  std::vector<double> frac = x;
+  for (double& v : frac)
+    if (v == 1.0) {
+      v = 0.5;
+      break;
+    }
+  EXPECT_THROW(milp.pathOf(frac), SolverError);
+  std::vector<double> off = x;
+  off.back() = 1.0;  // the stop action of the last state created, not on this path
+  EXPECT_THROW(milp.pathOf(off), SolverError);
+}
+
+TEST(DmdpMilpProperty, EveryStrategyEqualsTheDp) {
+  std::mt19937 rng(424242);
+  int compared = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    RandomSpec spec;
+    spec.max_objects = trial % 10 == 0 ? 5 : 4;
+    spec.max_viewpoints = 3;
+    spec.unit_rewards = trial % 2 == 0;
+    const SearchProblem p = randomProblem(rng, spec);
+    const double full = generousBudget(p);
+    std::uniform_real_distribution<double> frac(0.05, 0.5);
+    std::vector<double> budgets{0.0, full, frac(rng) * full};
+    const SolveResult at = solveWith(DpSolver(), p, frac(rng) * full);
+    if (at.mission_time > 0) budgets.push_back(at.mission_time);  // T = B exactly
+    for (double b : budgets) {
+      const SolveResult dp = solveWith(DpSolver(), p, b);
+      for (const std::string& strategy : iterativeStrategies()) {
+        const SolveResult m = solveWith(DmdpMilpSolver(), p, b, 0.0, strategy);
+        ASSERT_EQ(m.status, SolveStatus::Optimal) << "trial " << trial << " " << strategy;
+        EXPECT_TRUE(near(m.reward, dp.reward)) << "trial " << trial << " " << strategy << " budget " << b << ": "
+                                               << m.reward << " vs dp " << dp.reward;
+        EXPECT_TRUE(near(m.mission_time, dp.mission_time))
+            << "trial " << trial << " " << strategy << " budget " << b << ": " << m.mission_time << " vs dp "
+            << dp.mission_time;
+        EXPECT_FALSE(m.iterations.empty() && !m.plan.steps.empty());
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 1400);
+}
+
+TEST(DmdpMilpProperty, MinRewardQueryEqualsTheDp) {
+  std::mt19937 rng(99);
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomSpec spec;
+    spec.max_objects = 4;
+    const SearchProblem p = randomProblem(rng, spec);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double budget = u(rng) * generousBudget(p) * 0.5;
+    const double min_reward = (0.1 + u(rng)) * p.maxReward();
+    const SolveResult dp = solveWith(DpSolver(), p, budget, min_reward);
+    const SolveResult m = solveWith(DmdpMilpSolver(), p, budget, min_reward);
+    ASSERT_EQ(m.status, dp.status) << "trial " << trial;
+    ASSERT_EQ(m.iterations.size(), 1u);
+    if (dp.status == SolveStatus::Optimal) EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial;
+  }
+}
+
+TEST(DmdpMilp, MinRewardAboveTheTotalIsInfeasible) {
+  const SearchProblem p = uniformProblem(3, 2, 8);
+  const SolveResult r = solveWith(DmdpMilpSolver(), p, 1000.0, 3.5);
+  EXPECT_EQ(r.status, SolveStatus::Infeasible);
+  EXPECT_TRUE(r.plan.steps.empty());
+  EXPECT_FALSE(r.message.empty());
+}
+
+TEST(DmdpMilp, UnknownStrategyIsAnInputError) {
+  const SearchProblem p = uniformProblem(2, 1, 3);
+  EXPECT_THROW(solveWith(DmdpMilpSolver(), p, 10.0, 0.0, "sideways"), InputError);
+}
+
+TEST(DmdpMilp, RewardLevelsAreDistinctSums) {
+  SearchProblem p;
+  p.start = {0, 0, 0};
+  p.objects = {{"a", 1.0, {{{1, 0, 0}, 0, 1.0}, {{2, 0, 0}, 0, 0.5}}}, {"b", 2.0, {{{3, 0, 0}, 0, 0.25}}}};
+  p.finalize(1.0);
+  // {0, 0.5, 1} + {0, 0.5} -> {0, 0.5, 1, 1.5}
+  EXPECT_EQ(achievableRewardLevels(p), (std::vector<double>{0.0, 0.5, 1.0, 1.5}));
+  EXPECT_THROW(achievableRewardLevels(p, 2), ProblemTooLarge);
+}
+
+// Adding Eq. 4 to LP.2 makes the optimal policy stochastic, which is why MILP.7 needs binaries:
+// object a (reward 1, round trip 2 s) or b (reward 2, round trip 3 s) with R_min = 1.5. The
+// best deterministic plan visits b (3 s); the LP goes to b with probability 0.75 and stops at
+// once otherwise (expected reward 1.5, expected time 2.25 s).
+TEST(DmdpLp, RelaxationOfEq4IsAStochasticPolicy) {
+  SearchProblem p;
+  p.start = {0, 0, 0};
+  p.objects = {{"a", 1.0, {{{1, 0, 0}, 0, 1.0}}}, {"b", 2.0, {{{1.5, 0, 0}, 0, 1.0}}}};
+  p.travelMatrix() = {0, 1, 1.5, 1, 0, 9, 1.5, 9, 0};
+  p.finalize();
+  DmdpMilp milp(p, 1000);
+  milp.setMinReward(1.5);
+  const DmdpMilp::Relaxation rel = milp.solveRelaxation();
+  ASSERT_TRUE(rel.feasible);
+  EXPECT_NEAR(rel.objective, 2.25, 1e-7);
+  EXPECT_GE(rel.fractional_states, 1);
+  const auto& s0 = milp.dmdp().states()[0];
+  int fractional = 0;
+  for (int a = s0.first_action; a < s0.first_action + s0.num_actions; ++a)
+    fractional += rel.x[a] > 1e-6 && rel.x[a] < 1 - 1e-6;
+  EXPECT_EQ(fractional, 2);  // go to b, stop
+  const DmdpMilp::Solution exact = milp.solve(10.0, nullptr, false);
+  ASSERT_EQ(exact.status, CbcOutcome::Status::Optimal);
+  EXPECT_NEAR(exact.objective, 3.0, 1e-9);
+  const SolveResult dp = solveWith(DpSolver(), p, 100.0, 1.5);
+  EXPECT_NEAR(dp.mission_time, 3.0, 1e-9);
+  const SolveResult lp = solveWith(DmdpLpSolver(), p, 100.0, 1.5);
+  EXPECT_EQ(lp.stats.at("fractional_states"), rel.fractional_states);
+  EXPECT_NEAR(lp.stats.at("lp_mission_time"), 2.25, 1e-7);
+}
+
+TEST(DmdpMilp, WarmStartFromTheDpPlanIsAccepted) {
+  const SearchProblem p = uniformProblem(4, 3, 5);
+  const SolveResult dp = solveWith(DpSolver(), p, 25.0);
+  DmdpMilp milp(p, 100'000);
+  milp.setMinReward(dp.reward);
+  const std::vector<int> start = nodesOfPlan(p, dp.plan);
+  const DmdpMilp::Solution s = milp.solve(10.0, &start, false);
+  ASSERT_EQ(s.status, CbcOutcome::Status::Optimal);
+  EXPECT_NEAR(evaluatePlan(p, s.plan).mission_time, dp.mission_time, 1e-7);
+}
