@@ -60,6 +60,8 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/cbc_milp.cpp
   src/core/solvers/dmdp_milp.cpp
   src/core/solvers/insertion.cpp
+  src/core/solvers/heuristic.cpp
+  src/core/random_problem.cpp
   src/io/problem_yaml.cpp
   src/io/sop_format.cpp
   src/io/plan_json.cpp
@@ -124,6 +126,8 @@ if(OSP_BENCH)
   add_executable(bench_sop bench/bench_sop.cpp)
   target_link_libraries(bench_sop ${PROJECT_NAME}_core)
   target_compile_definitions(bench_sop PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")
+  add_executable(bench_paper bench/bench_paper.cpp)
+  target_link_libraries(bench_paper ${PROJECT_NAME}_core)
 endif()
 
 if(NOT OSP_CORE_ONLY)

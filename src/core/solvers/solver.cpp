@@ -5,6 +5,7 @@
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/core/solvers/heuristic.h"
 
 namespace osp {
 
@@ -32,13 +33,14 @@ class AutoSolver : public Solver {
 
 }  // namespace
 
-std::vector<std::string> solverNames() { return {"auto", "dp", "dmdp-milp", "dmdp-lp"}; }
+std::vector<std::string> solverNames() { return {"auto", "dp", "dmdp-milp", "dmdp-lp", "heuristic"}; }
 
 std::unique_ptr<Solver> makeSolver(const std::string& name) {
   if (name == "auto") return std::make_unique<AutoSolver>();
   if (name == "dp") return std::make_unique<DpSolver>();
   if (name == "dmdp-milp") return std::make_unique<DmdpMilpSolver>();
   if (name == "dmdp-lp") return std::make_unique<DmdpLpSolver>();
+  if (name == "heuristic") return std::make_unique<HeuristicSolver>();
   std::string known;
   for (const auto& n : solverNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("solver: unknown solver '" + name + "' (known: " + known + ")");

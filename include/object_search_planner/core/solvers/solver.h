@@ -24,6 +24,7 @@ struct SolveOptions {
   /// Size cap, above which solvers throw ProblemTooLarge: DP labels, DMDP states (0 = defaults).
   std::size_t max_states = 0;
   bool verbose = false;
+  std::optional<Plan> initial_plan;  ///< a known plan within the budget (incumbent / MIP start)
 };
 
 /// One MILP (or DP pass) solved inside Alg. 1.

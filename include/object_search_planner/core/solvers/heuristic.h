@@ -1,0 +1,22 @@
+// Anytime local search for the deterministic problem (the Set Orienteering Problem): greedy
+// insertion by reward per added time, then variable neighbourhood search (2-opt, or-opt,
+// insert, swap an object in/out, random removals as shaking) with exact viewpoint re-selection
+// (given the object order, the best viewpoint of each object is a shortest path through the
+// sequence of viewpoint sets). Deterministic for a given seed; stops at the time limit.
+#pragma once
+
+#include "object_search_planner/core/solvers/solver.h"
+
+namespace osp {
+
+class HeuristicSolver : public Solver {
+ public:
+  std::string name() const override { return "heuristic"; }
+  SolveResult solve(const SearchProblem& problem, const SolveOptions& options) override;
+};
+
+/// Exact viewpoint re-selection: the fastest choice of one viewpoint per object for the given
+/// object order (start and end at the start node). Returns the node sequence.
+std::vector<int> bestViewpointsForOrder(const SearchProblem& problem, const std::vector<int>& object_order);
+
+}  // namespace osp

@@ -1,0 +1,370 @@
+#include "object_search_planner/core/solvers/heuristic.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <random>
+
+#include "object_search_planner/core/solvers/insertion.h"
+
+namespace osp {
+
+std::vector<int> bestViewpointsForOrder(const SearchProblem& p, const std::vector<int>& order) {
+  if (order.empty()) return {};
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> dist(order.size());
+  std::vector<std::vector<int>> from(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const auto& vps = p.objects[order[k]].viewpoints;
+    dist[k].assign(vps.size(), inf);
+    from[k].assign(vps.size(), -1);
+    for (std::size_t v = 0; v < vps.size(); ++v) {
+      const int w = p.node(order[k], static_cast<int>(v));
+      if (k == 0) {
+        dist[k][v] = p.travel(0, w) + vps[v].observe_time;
+        continue;
+      }
+      const auto& prev = p.objects[order[k - 1]].viewpoints;
+      for (std::size_t u = 0; u < prev.size(); ++u) {
+        const double d = dist[k - 1][u] + p.travel(p.node(order[k - 1], static_cast<int>(u)), w) + vps[v].observe_time;
+        if (d < dist[k][v]) dist[k][v] = d, from[k][v] = static_cast<int>(u);
+      }
+    }
+  }
+  const std::size_t last = order.size() - 1;
+  int best = 0;
+  double best_t = inf;
+  for (std::size_t v = 0; v < dist[last].size(); ++v) {
+    const double t = dist[last][v] + p.travel(p.node(order[last], static_cast<int>(v)), 0);
+    if (t < best_t) best_t = t, best = static_cast<int>(v);
+  }
+  std::vector<int> nodes(order.size());
+  for (std::size_t k = order.size(); k-- > 0;) {
+    nodes[k] = p.node(order[k], best);
+    best = from[k][best];
+  }
+  return nodes;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Tour {
+  std::vector<int> nodes;
+  double time = 0.0;
+  double reward = 0.0;
+};
+
+class Vns {
+ public:
+  Vns(const SearchProblem& p, const SolveOptions& o)
+      : p_(p), o_(o), rng_(o.seed),
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
+
+  Tour run(std::size_t& iterations) {
+    Tour current = make(greedyInsertion(p_, o_.budget));
+    if (o_.initial_plan) {
+      Tour given = make(nodesOfPlan(p_, *o_.initial_plan));
+      if (fitsBudget(given.time, o_.budget) && better(given, current)) current = given;
+    }
+    improve(current);
+    Tour best = current;
+    const int kmax = std::max(1, std::min<int>(static_cast<int>(p_.numObjects()) / 2, 30));
+    int k = 1;
+    while (!timeUp()) {
+      ++iterations;
+      Tour cand = current;
+      shake(cand, k);
+      improve(cand, 0.3);
+      if (better(cand, best)) best = cand;
+      if (better(cand, current)) {
+        current = cand;
+        k = 1;
+      } else {
+        k = k % kmax + 1;
+        // Occasionally restart from the best tour to intensify around it.
+        if (k == 1) current = best;
+      }
+      if (best.reward >= max_reward_ - toleranceFor(max_reward_) && iterations > 200) break;
+    }
+    return best;
+  }
+
+ private:
+  bool timeUp() const { return Clock::now() > deadline_; }
+
+  Tour make(std::vector<int> nodes) const {
+    Tour t;
+    t.nodes = std::move(nodes);
+    t.time = tourTime(p_, t.nodes);
+    t.reward = tourReward(p_, t.nodes);
+    return t;
+  }
+
+  static bool better(const Tour& a, const Tour& b) { return lexBetter(a.reward, a.time, b.reward, b.time); }
+
+  // Lexicographic local search: shorten the tour, then add objects, then swap objects.
+  void improve(Tour& t, double noise = 0.0) {
+    for (int round = 0; round < 50 && !timeUp(); ++round) {
+      shorten(t);
+      const bool added = insertAll(t, round == 0 ? noise : 0.0);
+      const bool swapped = swapIn(t);
+      if (!added && !swapped) break;
+    }
+  }
+
+  // 2-opt and or-opt with fixed viewpoints, then exact viewpoint re-selection; until no gain.
+  void shorten(Tour& t) {
+    for (bool gain = true; gain && !timeUp();) {
+      gain = twoOpt(t) | orOpt(t);
+      std::vector<int> order;
+      for (int w : t.nodes) order.push_back(p_.objectOf(w));
+      std::vector<int> reselected = bestViewpointsForOrder(p_, order);
+      const double time = tourTime(p_, reselected);
+      if (time < t.time - toleranceFor(t.time)) {
+        t = make(std::move(reselected));
+        gain = true;
+      }
+    }
+  }
+
+  int at(const Tour& t, std::ptrdiff_t i) const {
+    return i < 0 || i >= static_cast<std::ptrdiff_t>(t.nodes.size()) ? 0 : t.nodes[i];
+  }
+
+  bool twoOpt(Tour& t) {
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(t.nodes.size());
+    bool any = false;
+    const bool sym = symmetric_;
+    for (std::ptrdiff_t i = 0; i < n - 1 && !timeUp(); ++i)
+      for (std::ptrdiff_t j = i + 1; j < n; ++j) {
+        // Reverse nodes[i..j].
+        const int a = at(t, i - 1), b = t.nodes[i], c = t.nodes[j], d = at(t, j + 1);
+        double delta = p_.travel(a, c) + p_.travel(b, d) - p_.travel(a, b) - p_.travel(c, d);
+        if (!sym)
+          for (std::ptrdiff_t k = i; k < j; ++k)
+            delta += p_.travel(t.nodes[k + 1], t.nodes[k]) - p_.travel(t.nodes[k], t.nodes[k + 1]);
+        if (delta < -1e-9) {
+          std::reverse(t.nodes.begin() + i, t.nodes.begin() + j + 1);
+          t.time = tourTime(p_, t.nodes);
+          any = true;
+        }
+      }
+    return any;
+  }
+
+  bool orOpt(Tour& t) {
+    bool any = false;
+    for (std::size_t len = 1; len <= 3; ++len)
+      for (std::size_t i = 0; i + len <= t.nodes.size() && !timeUp(); ++i) {
+        const int a = at(t, static_cast<std::ptrdiff_t>(i) - 1), first = t.nodes[i], last = t.nodes[i + len - 1],
+                  b = at(t, static_cast<std::ptrdiff_t>(i + len));
+        const double removed = p_.travel(a, first) + p_.travel(last, b) - p_.travel(a, b);
+        std::vector<int> rest(t.nodes.begin(), t.nodes.begin() + i);
+        rest.insert(rest.end(), t.nodes.begin() + i + len, t.nodes.end());
+        double best_delta = -1e-9;
+        std::size_t best_pos = 0;
+        for (std::size_t pos = 0; pos <= rest.size(); ++pos) {
+          if (pos == i) continue;
+          const int u = pos == 0 ? 0 : rest[pos - 1], v = pos == rest.size() ? 0 : rest[pos];
+          const double delta = p_.travel(u, first) + p_.travel(last, v) - p_.travel(u, v) - removed;
+          if (delta < best_delta) best_delta = delta, best_pos = pos;
+        }
+        if (best_delta < -1e-9) {
+          std::vector<int> seg(t.nodes.begin() + i, t.nodes.begin() + i + len);
+          rest.insert(rest.begin() + best_pos, seg.begin(), seg.end());
+          const double time = tourTime(p_, rest);
+          if (time < t.time - 1e-9) {
+            t.nodes = std::move(rest);
+            t.time = time;
+            any = true;
+          }
+        }
+      }
+    return any;
+  }
+
+  // Added time of inserting w before position pos (between at(pos-1) and at(pos)).
+  double addedTime(const Tour& t, int w, std::size_t pos) const {
+    const int a = pos == 0 ? 0 : t.nodes[pos - 1], b = pos == t.nodes.size() ? 0 : t.nodes[pos];
+    return p_.travel(a, w) + p_.observeTime(w) + p_.travel(w, b) - (t.nodes.empty() ? 0.0 : p_.travel(a, b));
+  }
+
+  struct Slot {
+    double added = std::numeric_limits<double>::infinity();
+    std::size_t pos = 0;
+  };
+
+  Slot cheapestSlot(const Tour& t, int w) const {
+    Slot s;
+    for (std::size_t pos = 0; pos <= t.nodes.size(); ++pos) {
+      const double d = addedTime(t, w, pos);
+      if (d < s.added) s = {d, pos};
+    }
+    return s;
+  }
+
+  // Cheapest insertions of unvisited objects while the budget allows, best reward per added
+  // second first (scores perturbed by `noise` after a shake). Each candidate's cheapest slot is
+  // kept up to date in O(1) per insertion, except when its slot was the edge just split.
+  bool insertAll(Tour& t, double noise = 0.0) {
+    std::vector<char> used(p_.numObjects(), 0);
+    for (int w : t.nodes) used[p_.objectOf(w)] = 1;
+    std::vector<int> cand;
+    std::vector<Slot> slot;
+    std::vector<double> jitter;
+    std::uniform_real_distribution<double> u(0.0, noise);
+    for (int w = 1; w < static_cast<int>(p_.numNodes()); ++w)
+      if (!used[p_.objectOf(w)]) {
+        cand.push_back(w);
+        slot.push_back(cheapestSlot(t, w));
+        jitter.push_back(noise > 0 ? 1.0 + u(rng_) : 1.0);
+      }
+    bool any = false;
+    while (!timeUp()) {
+      int pick = -1;
+      double best_score = -1.0;
+      for (std::size_t c = 0; c < cand.size(); ++c) {
+        if (cand[c] < 0 || !fitsBudget(t.time + slot[c].added, o_.budget)) continue;
+        const double score = jitter[c] * p_.nodeReward(cand[c]) / std::max(slot[c].added, 1e-12);
+        if (score > best_score) best_score = score, pick = static_cast<int>(c);
+      }
+      if (pick < 0) break;
+      const int w = cand[pick];
+      const std::size_t pos = slot[pick].pos;
+      std::vector<int> nodes = t.nodes;
+      nodes.insert(nodes.begin() + static_cast<std::ptrdiff_t>(pos), w);
+      Tour next = make(std::move(nodes));
+      if (!fitsBudget(next.time, o_.budget)) {  // deltas drift on non-metric matrices: recheck
+        slot[pick].added = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      t = std::move(next);
+      any = true;
+      const int obj = p_.objectOf(w);
+      for (std::size_t c = 0; c < cand.size(); ++c) {
+        if (cand[c] < 0) continue;
+        if (p_.objectOf(cand[c]) == obj) {
+          cand[c] = -1;
+          continue;
+        }
+        if (slot[c].pos == pos) {
+          slot[c] = cheapestSlot(t, cand[c]);
+          continue;
+        }
+        if (slot[c].pos > pos) ++slot[c].pos;
+        for (std::size_t q : {pos, pos + 1}) {
+          const double d = addedTime(t, cand[c], q);
+          if (d < slot[c].added) slot[c] = {d, q};
+        }
+      }
+    }
+    return any;
+  }
+
+  // Replaces one visited object by an unvisited one: more reward within the budget, or the same
+  // reward faster. Candidate times come from removal savings and cached cheapest slots (O(k N)),
+  // and the chosen swap is checked exactly.
+  bool swapIn(Tour& t) {
+    if (t.nodes.empty()) return false;
+    std::vector<char> used(p_.numObjects(), 0);
+    for (int w : t.nodes) used[p_.objectOf(w)] = 1;
+    const std::size_t k = t.nodes.size();
+    std::vector<double> saving(k);
+    for (std::size_t i = 0; i < k; ++i) {
+      const int a = i == 0 ? 0 : t.nodes[i - 1], b = i + 1 == k ? 0 : t.nodes[i + 1];
+      saving[i] = p_.travel(a, t.nodes[i]) + p_.observeTime(t.nodes[i]) + p_.travel(t.nodes[i], b) - p_.travel(a, b);
+    }
+    double best_r = t.reward, best_t = t.time;
+    int best_i = -1, best_w = -1;
+    std::size_t best_pos = 0;
+    for (int w = 1; w < static_cast<int>(p_.numNodes()) && !timeUp(); ++w) {
+      if (used[p_.objectOf(w)]) continue;
+      const Slot s = cheapestSlot(t, w);
+      const double rw = p_.nodeReward(w);
+      for (std::size_t i = 0; i < k; ++i) {
+        const double reward = t.reward - p_.nodeReward(t.nodes[i]) + rw;
+        if (reward < best_r - toleranceFor(best_r)) continue;
+        double time;
+        std::size_t pos = s.pos;
+        if (s.pos == i || s.pos == i + 1) {  // the slot touches the removed node: use its gap
+          const int a = i == 0 ? 0 : t.nodes[i - 1], b = i + 1 == k ? 0 : t.nodes[i + 1];
+          time = t.time - saving[i] + p_.travel(a, w) + p_.observeTime(w) + p_.travel(w, b) - (k == 1 ? 0.0 : p_.travel(a, b));
+          pos = i;
+        } else {
+          time = t.time - saving[i] + s.added;
+          if (s.pos > i) --pos;
+        }
+        if (fitsBudget(time, o_.budget) && lexBetter(reward, time, best_r, best_t))
+          best_r = reward, best_t = time, best_i = static_cast<int>(i), best_w = w, best_pos = pos;
+      }
+    }
+    if (best_i < 0) return false;
+    std::vector<int> nodes = t.nodes;
+    nodes.erase(nodes.begin() + best_i);
+    nodes.insert(nodes.begin() + static_cast<std::ptrdiff_t>(best_pos), best_w);
+    Tour c = make(std::move(nodes));
+    if (!fitsBudget(c.time, o_.budget) || !better(c, t)) return false;
+    t = std::move(c);
+    return true;
+  }
+
+  // Removes k objects: a random contiguous segment half of the time, random ones otherwise.
+  void shake(Tour& t, int k) {
+    if (t.nodes.empty()) return;
+    k = std::min<int>(k, static_cast<int>(t.nodes.size()));
+    if (std::uniform_int_distribution<int>(0, 1)(rng_) == 0) {
+      const std::size_t start = std::uniform_int_distribution<std::size_t>(0, t.nodes.size() - k)(rng_);
+      t.nodes.erase(t.nodes.begin() + start, t.nodes.begin() + start + k);
+    } else {
+      for (int r = 0; r < k; ++r)
+        t.nodes.erase(t.nodes.begin() + std::uniform_int_distribution<std::size_t>(0, t.nodes.size() - 1)(rng_));
+    }
+    t = make(std::move(t.nodes));
+  }
+
+  const SearchProblem& p_;
+  const SolveOptions& o_;
+  std::mt19937 rng_;
+  const Clock::time_point deadline_;
+  const bool symmetric_ = p_.isSymmetric();
+  const double max_reward_ = p_.maxReward();
+};
+
+}  // namespace
+
+SolveResult HeuristicSolver::solve(const SearchProblem& problem, const SolveOptions& options) {
+  validateOptions(options);
+  const auto t0 = Clock::now();
+  SolveResult res;
+  res.solver = name();
+  if (options.min_reward > 0) {
+    // The CMDP query: reach min_reward as fast as possible, then trim by local search.
+    std::vector<int> nodes;
+    if (extendToReward(problem, nodes, options.min_reward)) {
+      std::vector<int> order;
+      for (int w : nodes) order.push_back(problem.objectOf(w));
+      nodes = bestViewpointsForOrder(problem, order);
+    }
+    const bool ok = rewardReaches(tourReward(problem, nodes), options.min_reward) &&
+                    fitsBudget(tourTime(problem, nodes), options.budget);
+    res.status = ok ? SolveStatus::Feasible : SolveStatus::Infeasible;
+    if (ok) res.plan = planFromNodes(problem, nodes);
+    res.message = ok ? "heuristic: not proven fastest" : "heuristic: found no plan reaching min_reward within the budget";
+  } else {
+    std::size_t iterations = 0;
+    const Tour best = Vns(problem, options).run(iterations);
+    res.plan = planFromNodes(problem, best.nodes);
+    res.stats["vns_iterations"] = static_cast<double>(iterations);
+    const bool all = best.reward >= problem.maxReward() - toleranceFor(problem.maxReward());
+    res.status = SolveStatus::Feasible;
+    res.message = all ? "heuristic: every object collected; the mission time is not proven minimal"
+                      : "heuristic: not proven optimal";
+  }
+  res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  finishResult(problem, options, res);
+  return res;
+}
+
+}  // namespace osp
