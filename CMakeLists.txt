@@ -61,6 +61,7 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/dmdp_milp.cpp
   src/core/solvers/insertion.cpp
   src/core/solvers/heuristic.cpp
+  src/core/solvers/compact_milp.cpp
   src/core/random_problem.cpp
   src/io/problem_yaml.cpp
   src/io/sop_format.cpp
@@ -108,6 +109,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_io test/unit/test_io.cpp)
   osp_unit_test(test_dp test/unit/test_dp.cpp)
   osp_unit_test(test_dmdp_milp test/unit/test_dmdp_milp.cpp)
+  osp_unit_test(test_scalable test/unit/test_scalable.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   add_dependencies(test_cli object_search_solve)
 endif()

@@ -101,6 +101,17 @@ class LabelSetting {
       best_time_ = 0.0;
       best_label_ = kNone;
     }
+    // A known plan (e.g. the heuristic's) is the incumbent from the start: it prunes every label
+    // whose completion bound cannot beat it.
+    if (o_.initial_plan) {
+      const PlanEvaluation ev = evaluatePlan(p_, *o_.initial_plan);
+      const bool fits = ev.valid && fitsBudget(ev.mission_time, o_.budget);
+      if (fits && (min_reward_mode ? rewardReaches(ev.reward, o_.min_reward) && (!have_best_ || ev.mission_time < best_time_)
+                                   : lexBetter(ev.reward, ev.mission_time, best_reward_, best_time_))) {
+        setBest(ev.reward, ev.mission_time, kNone);
+        initial_is_best_ = true;
+      }
+    }
     labels_.push_back({0.0, 0.0, 0, kNone, 0, kNone, false});
     std::size_t layer_begin = 0, layer_end = 1;
     bool timed_out = false;
@@ -118,7 +129,10 @@ class LabelSetting {
       layer_end = labels_.size();
     }
     res.stats["labels"] = static_cast<double>(labels_.size());
-    if (have_best_) {
+    if (have_best_ && initial_is_best_) {
+      res.plan = *o_.initial_plan;
+      res.status = timed_out ? SolveStatus::Feasible : SolveStatus::Optimal;
+    } else if (have_best_) {
       std::vector<int> nodes;
       for (std::uint32_t l = best_label_; l != kNone && l != 0; l = labels_[l].parent)
         nodes.push_back(static_cast<int>(labels_[l].node));
@@ -205,6 +219,7 @@ class LabelSetting {
   }
 
   void setBest(double r, double t, std::uint32_t id) {
+    initial_is_best_ = false;
     have_best_ = true;
     best_reward_ = r;
     best_time_ = t;
@@ -251,6 +266,7 @@ class LabelSetting {
   double best_reward_ = 0.0;
   double best_time_ = 0.0;
   std::uint32_t best_label_ = kNone;
+  bool initial_is_best_ = false;
 };
 
 }  // namespace

@@ -72,12 +72,18 @@ class Vns {
     Tour best = current;
     const int kmax = std::max(1, std::min<int>(static_cast<int>(p_.numObjects()) / 2, 30));
     int k = 1;
+    std::size_t last_gain = 0;
     while (!timeUp()) {
       ++iterations;
       Tour cand = current;
       shake(cand, k);
       improve(cand, 0.3);
-      if (better(cand, best)) best = cand;
+      if (better(cand, best)) {
+        best = cand;
+        last_gain = iterations;
+      }
+      // Stagnation: tiny instances are done long before the time limit.
+      if (iterations - last_gain > std::max<std::size_t>(2000, 200 * p_.numObjects())) break;
       if (better(cand, current)) {
         current = cand;
         k = 1;
@@ -310,11 +316,18 @@ class Vns {
     return true;
   }
 
-  // Removes k objects: a random contiguous segment half of the time, random ones otherwise.
+  // Shaking of size k: remove a random segment of k objects, or k random objects, or force k
+  // random unvisited objects in (cheapest slot) and repair the budget by dropping the objects
+  // that save the most time per reward lost.
   void shake(Tour& t, int k) {
+    const int kind = std::uniform_int_distribution<int>(0, 2)(rng_);
+    if (kind == 2) {
+      forceIn(t, k);
+      return;
+    }
     if (t.nodes.empty()) return;
     k = std::min<int>(k, static_cast<int>(t.nodes.size()));
-    if (std::uniform_int_distribution<int>(0, 1)(rng_) == 0) {
+    if (kind == 0) {
       const std::size_t start = std::uniform_int_distribution<std::size_t>(0, t.nodes.size() - k)(rng_);
       t.nodes.erase(t.nodes.begin() + start, t.nodes.begin() + start + k);
     } else {
@@ -322,6 +335,47 @@ class Vns {
         t.nodes.erase(t.nodes.begin() + std::uniform_int_distribution<std::size_t>(0, t.nodes.size() - 1)(rng_));
     }
     t = make(std::move(t.nodes));
+  }
+
+  void forceIn(Tour& t, int k) {
+    std::vector<char> used(p_.numObjects(), 0);
+    for (int w : t.nodes) used[p_.objectOf(w)] = 1;
+    std::vector<int> free;
+    for (int w = 1; w < static_cast<int>(p_.numNodes()); ++w)
+      if (!used[p_.objectOf(w)]) free.push_back(w);
+    std::vector<char> forced(p_.numNodes(), 0);
+    for (int r = 0; r < k && !free.empty(); ++r) {
+      const std::size_t pick = std::uniform_int_distribution<std::size_t>(0, free.size() - 1)(rng_);
+      const int w = free[pick];
+      const Slot s = cheapestSlot(t, w);
+      t.nodes.insert(t.nodes.begin() + static_cast<std::ptrdiff_t>(s.pos), w);
+      forced[w] = 1;
+      const int obj = p_.objectOf(w);
+      free.erase(std::remove_if(free.begin(), free.end(), [&](int v) { return p_.objectOf(v) == obj; }), free.end());
+    }
+    t = make(std::move(t.nodes));
+    while (!fitsBudget(t.time, o_.budget) && !t.nodes.empty()) {
+      std::size_t worst = 0;
+      double worst_score = std::numeric_limits<double>::infinity();
+      bool any = false;
+      for (std::size_t i = 0; i < t.nodes.size(); ++i) {
+        if (forced[t.nodes[i]] && t.nodes.size() > 1) continue;
+        const int a = i == 0 ? 0 : t.nodes[i - 1], b = i + 1 == t.nodes.size() ? 0 : t.nodes[i + 1];
+        const double saving = p_.travel(a, t.nodes[i]) + p_.observeTime(t.nodes[i]) + p_.travel(t.nodes[i], b) - p_.travel(a, b);
+        const double score = p_.nodeReward(t.nodes[i]) / std::max(saving, 1e-12);
+        if (score < worst_score) worst_score = score, worst = i, any = true;
+      }
+      if (!any) {  // only forced objects left: drop the last one forced
+        for (std::size_t i = t.nodes.size(); i-- > 0;)
+          if (forced[t.nodes[i]]) {
+            worst = i;
+            break;
+          }
+      }
+      forced[t.nodes[worst]] = 0;
+      t.nodes.erase(t.nodes.begin() + static_cast<std::ptrdiff_t>(worst));
+      t = make(std::move(t.nodes));
+    }
   }
 
   const SearchProblem& p_;

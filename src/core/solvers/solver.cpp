@@ -1,8 +1,10 @@
 #include "object_search_planner/core/solvers/solver.h"
 
+#include <chrono>
 #include <cmath>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/compact_milp.h"
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
@@ -20,20 +22,52 @@ std::string toString(SolveStatus s) {
 
 namespace {
 
-// Picks a solver by problem size and says why in SolveResult::auto_choice.
+// Picks by size: the heuristic first (an incumbent in a fraction of the time), then the exact DP
+// seeded with it while its state space fits, then the compact MILP while the arc model is
+// small, else the heuristic's plan. Says what it chose in SolveResult::auto_choice.
 class AutoSolver : public Solver {
  public:
   std::string name() const override { return "auto"; }
-  SolveResult solve(const SearchProblem& problem, const SolveOptions& options) override {
-    SolveResult r = DpSolver().solve(problem, options);
-    r.auto_choice = "dp: the only exact solver built so far (" + std::to_string(problem.numObjects()) + " objects)";
-    return r;
+  SolveResult solve(const SearchProblem& p, const SolveOptions& o) override {
+    validateOptions(o);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    SolveOptions ho = o;
+    ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
+    SolveResult h = HeuristicSolver().solve(p, ho);
+    std::string why = "heuristic incumbent " + std::to_string(h.reward) + " in " + std::to_string(h.solve_time_s) + " s";
+    SolveOptions eo = o;
+    if (h.status != SolveStatus::Infeasible) eo.initial_plan = h.plan;
+    auto finish = [&](SolveResult r, const std::string& choice) {
+      r.auto_choice = choice + " (" + why + ")";
+      r.solve_time_s = elapsed();
+      return r;
+    };
+    if (p.numObjects() <= 64) {
+      eo.time_limit_s = std::max(0.05, o.time_limit_s - elapsed());
+      try {
+        SolveResult r = DpSolver().solve(p, eo);
+        if (r.status != SolveStatus::Feasible) return finish(r, "dp");
+        why += "; dp hit the time limit";
+        if (lexBetter(r.reward, r.mission_time, h.reward, h.mission_time)) h = r;
+      } catch (const ProblemTooLarge& e) {
+        why += std::string("; dp refused: ") + e.what();
+      }
+    } else {
+      why += "; dp needs <= 64 objects";
+    }
+    if (p.numNodes() <= 400 && o.time_limit_s - elapsed() > 0.5) {
+      eo.time_limit_s = o.time_limit_s - elapsed();
+      SolveResult r = CompactMilpSolver().solve(p, eo);
+      return finish(r, "compact-milp");
+    }
+    return finish(h, "heuristic");
   }
 };
 
 }  // namespace
 
-std::vector<std::string> solverNames() { return {"auto", "dp", "dmdp-milp", "dmdp-lp", "heuristic"}; }
+std::vector<std::string> solverNames() { return {"auto", "dp", "compact-milp", "heuristic", "dmdp-milp", "dmdp-lp"}; }
 
 std::unique_ptr<Solver> makeSolver(const std::string& name) {
   if (name == "auto") return std::make_unique<AutoSolver>();
@@ -41,6 +75,7 @@ std::unique_ptr<Solver> makeSolver(const std::string& name) {
   if (name == "dmdp-milp") return std::make_unique<DmdpMilpSolver>();
   if (name == "dmdp-lp") return std::make_unique<DmdpLpSolver>();
   if (name == "heuristic") return std::make_unique<HeuristicSolver>();
+  if (name == "compact-milp") return std::make_unique<CompactMilpSolver>();
   std::string known;
   for (const auto& n : solverNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("solver: unknown solver '" + name + "' (known: " + known + ")");

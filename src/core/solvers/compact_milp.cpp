@@ -1,0 +1,431 @@
+#include "object_search_planner/core/solvers/compact_milp.h"
+
+#include <coin/CglCutGenerator.hpp>
+#include <coin/CoinPackedMatrix.hpp>
+#include <coin/OsiClpSolverInterface.hpp>
+#include <coin/OsiCuts.hpp>
+#include <coin/OsiRowCut.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/cbc_milp.h"
+#include "object_search_planner/core/solvers/heuristic.h"
+#include "object_search_planner/core/solvers/insertion.h"
+
+namespace osp {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using Clock = std::chrono::steady_clock;
+
+// Max-flow (Edmonds-Karp on the support graph) from s to t; returns the flow and the nodes on
+// t's side of a minimum cut (those that cannot be reached from s in the residual graph).
+double maxFlowMinCut(std::size_t n, const std::vector<double>& cap_in, int s, int t, std::vector<char>& sink_side) {
+  std::vector<double> cap = cap_in;
+  double flow = 0.0;
+  std::vector<int> parent(n);
+  for (;;) {
+    std::fill(parent.begin(), parent.end(), -1);
+    parent[s] = s;
+    std::queue<int> q;
+    q.push(s);
+    while (!q.empty() && parent[t] < 0) {
+      const int u = q.front();
+      q.pop();
+      for (std::size_t v = 0; v < n; ++v)
+        if (parent[v] < 0 && cap[u * n + v] > 1e-9) parent[v] = u, q.push(static_cast<int>(v));
+    }
+    if (parent[t] < 0) break;
+    double push = kInf;
+    for (int v = t; v != s; v = parent[v]) push = std::min(push, cap[parent[v] * n + v]);
+    for (int v = t; v != s; v = parent[v]) {
+      cap[parent[v] * n + v] -= push;
+      cap[v * n + parent[v]] += push;
+    }
+    flow += push;
+    if (flow > 1.0 + 1e-6) break;  // y_k <= 1: more flow cannot violate anything
+  }
+  sink_side.assign(n, 1);
+  for (std::size_t v = 0; v < n; ++v)
+    if (parent[v] >= 0) sink_side[v] = 0;
+  return flow;
+}
+
+}  // namespace
+
+std::vector<SubtourCut> separateSubtourCuts(std::size_t n, const std::vector<double>& y, const std::vector<double>& x,
+                                            double tol, std::size_t max_cuts) {
+  std::vector<SubtourCut> cuts;
+  auto inflow = [&](const std::vector<char>& in_s) {
+    double f = 0.0;
+    for (std::size_t u = 0; u < n; ++u)
+      if (!in_s[u])
+        for (std::size_t w = 0; w < n; ++w)
+          if (in_s[w]) f += x[u * n + w];
+    return f;
+  };
+  // 1. Connected components of the support graph that do not hold the start.
+  std::vector<int> comp(n, -1);
+  int ncomp = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    if (comp[r] >= 0) continue;
+    std::vector<int> stack{static_cast<int>(r)};
+    comp[r] = ncomp;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      for (std::size_t w = 0; w < n; ++w)
+        if (comp[w] < 0 && (x[u * n + w] > tol || x[w * n + u] > tol)) comp[w] = ncomp, stack.push_back(static_cast<int>(w));
+    }
+    ++ncomp;
+  }
+  for (int c = 0; c < ncomp && cuts.size() < max_cuts; ++c) {
+    if (c == comp[0]) continue;
+    std::vector<char> in_s(n, 0);
+    int k = -1;
+    for (std::size_t v = 1; v < n; ++v)
+      if (comp[v] == c) {
+        in_s[v] = 1;
+        if (k < 0 || y[v] > y[k]) k = static_cast<int>(v);
+      }
+    if (k < 0 || y[k] <= tol) continue;
+    const double viol = y[k] - inflow(in_s);
+    if (viol > tol) {
+      SubtourCut cut{{}, k, viol};
+      for (std::size_t v = 1; v < n; ++v)
+        if (in_s[v]) cut.set.push_back(static_cast<int>(v));
+      cuts.push_back(std::move(cut));
+    }
+  }
+  if (!cuts.empty()) return cuts;
+  // 2. Max-flow from the start to each visited node, most visited first.
+  std::vector<int> order;
+  for (std::size_t v = 1; v < n; ++v)
+    if (y[v] > tol) order.push_back(static_cast<int>(v));
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return y[a] > y[b]; });
+  std::vector<char> covered(n, 0);
+  for (int k : order) {
+    if (cuts.size() >= max_cuts) break;
+    if (covered[k]) continue;
+    std::vector<char> sink_side;
+    const double f = maxFlowMinCut(n, x, 0, k, sink_side);
+    if (f >= y[k] - tol) continue;
+    SubtourCut cut{{}, k, y[k] - f};
+    for (std::size_t v = 1; v < n; ++v)
+      if (sink_side[v]) cut.set.push_back(static_cast<int>(v)), covered[v] = 1;
+    cuts.push_back(std::move(cut));
+  }
+  return cuts;
+}
+
+double rewardGranularity(const SearchProblem& p) {
+  // Rewards as integers in units of 1e-6; their gcd is the granularity, when they are exact.
+  long long g = 0;
+  for (int w = 1; w < static_cast<int>(p.numNodes()); ++w) {
+    const double scaled = p.nodeReward(w) * 1e6;
+    const double rounded = std::round(scaled);
+    if (std::abs(scaled - rounded) > 1e-6 + 1e-12 * scaled || rounded > 1e15) return 0.0;
+    g = std::gcd(g, static_cast<long long>(rounded));
+  }
+  return g > 0 ? static_cast<double>(g) * 1e-6 : 0.0;
+}
+
+namespace {
+
+// Column layout of the compact model.
+struct Layout {
+  std::size_t n = 0;
+  std::vector<int> y_col;            // per node (-1 for the start)
+  std::vector<int> arc_col;          // dense n x n, -1 when the arc is not modelled
+  std::vector<std::pair<int, int>> arcs;  // per arc column index - first_arc
+  int first_arc = 0;
+  int cols = 0;
+};
+
+Layout makeLayout(const SearchProblem& p) {
+  Layout L;
+  L.n = p.numNodes();
+  L.y_col.assign(L.n, -1);
+  int c = 0;
+  for (std::size_t v = 1; v < L.n; ++v) L.y_col[v] = c++;
+  L.first_arc = c;
+  L.arc_col.assign(L.n * L.n, -1);
+  for (std::size_t u = 0; u < L.n; ++u)
+    for (std::size_t w = 0; w < L.n; ++w) {
+      if (u == w) continue;
+      if (u != 0 && w != 0 && p.objectOf(static_cast<int>(u)) == p.objectOf(static_cast<int>(w))) continue;
+      L.arc_col[u * L.n + w] = c++;
+      L.arcs.emplace_back(static_cast<int>(u), static_cast<int>(w));
+    }
+  L.cols = c;
+  return L;
+}
+
+OsiRowCut toRowCut(const Layout& L, const SubtourCut& cut) {
+  std::vector<char> in_s(L.n, 0);
+  for (int v : cut.set) in_s[v] = 1;
+  std::vector<int> idx;
+  std::vector<double> val;
+  for (std::size_t u = 0; u < L.n; ++u)
+    if (!in_s[u])
+      for (int w : cut.set)
+        if (L.arc_col[u * L.n + w] >= 0) idx.push_back(L.arc_col[u * L.n + w]), val.push_back(1.0);
+  idx.push_back(L.y_col[cut.k]);
+  val.push_back(-1.0);
+  OsiRowCut rc;
+  rc.setRow(static_cast<int>(idx.size()), idx.data(), val.data());
+  rc.setLb(0.0);
+  rc.setUb(kInf);
+  return rc;
+}
+
+void pointOf(const Layout& L, const double* sol, std::vector<double>& y, std::vector<double>& x) {
+  y.assign(L.n, 0.0);
+  x.assign(L.n * L.n, 0.0);
+  for (std::size_t v = 1; v < L.n; ++v) y[v] = sol[L.y_col[v]];
+  for (std::size_t a = 0; a < L.arcs.size(); ++a)
+    x[L.arcs[a].first * L.n + L.arcs[a].second] = std::max(0.0, sol[L.first_arc + static_cast<int>(a)]);
+}
+
+class SubtourCutGenerator : public CglCutGenerator {
+ public:
+  explicit SubtourCutGenerator(const Layout& layout) : L_(layout) {}
+  CglCutGenerator* clone() const override { return new SubtourCutGenerator(*this); }
+  bool needsOptimalBasis() const override { return false; }
+  void generateCuts(const OsiSolverInterface& si, OsiCuts& cs, const CglTreeInfo info = CglTreeInfo()) override {
+    // CBC's sub-MIP heuristics call clones on reduced models whose columns differ: skip those
+    // (their solutions are checked against the full model, and tourOf re-checks at the end).
+    if (si.getNumCols() != L_.cols) return;
+    std::vector<double> y, x;
+    pointOf(L_, si.getColSolution(), y, x);
+    for (const SubtourCut& c : separateSubtourCuts(L_.n, y, x)) {
+      OsiRowCut rc = toRowCut(L_, c);
+      rc.setGloballyValid(true);
+      cs.insert(rc);
+    }
+  }
+
+ private:
+  Layout L_;
+};
+
+std::vector<double> startVector(const SearchProblem& p, const Layout& L, const std::vector<int>& nodes) {
+  std::vector<double> s(L.cols, 0.0);
+  int here = 0;
+  for (int w : nodes) {
+    s[L.y_col[w]] = 1.0;
+    s[L.arc_col[here * L.n + w]] = 1.0;
+    here = w;
+  }
+  if (!nodes.empty()) s[L.arc_col[here * L.n]] = 1.0;
+  return s;
+}
+
+// Follows the arcs from the start; returns the visited nodes or, when the solution holds a
+// subtour, the cuts that remove it.
+std::vector<int> tourOf(const Layout& L, const std::vector<double>& sol, std::vector<SubtourCut>& cuts) {
+  std::vector<double> y, x;
+  pointOf(L, sol.data(), y, x);
+  for (double& v : x) v = v > 0.5 ? 1.0 : 0.0;
+  for (double& v : y) v = v > 0.5 ? 1.0 : 0.0;
+  cuts = separateSubtourCuts(L.n, y, x, 0.5);
+  std::vector<int> nodes;
+  if (!cuts.empty()) return nodes;
+  int here = 0;
+  for (std::size_t step = 0; step <= L.n; ++step) {
+    int next = -1;
+    for (std::size_t w = 0; w < L.n; ++w)
+      if (x[here * L.n + w] > 0.5) next = static_cast<int>(w);
+    if (next <= 0) break;
+    nodes.push_back(next);
+    here = next;
+  }
+  return nodes;
+}
+
+}  // namespace
+
+SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions& o) {
+  validateOptions(o);
+  const auto t0 = Clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s));
+  auto remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  if (p.numNodes() > 1500)
+    throw ProblemTooLarge("compact-milp: " + std::to_string(p.numNodes() - 1) +
+                          " viewpoints need too many arc variables; use the heuristic");
+  const Layout L = makeLayout(p);
+  const std::size_t n = L.n;
+
+  // Rows: out(v) - y_v = 0, in(v) - y_v = 0 (v >= 1); out(0) - in(0) = 0; out(0) <= 1;
+  // y_v - out(0) <= 0; objects; budget; reward (min_reward mode).
+  std::vector<std::vector<std::pair<int, double>>> rows;
+  std::vector<double> rlb, rub;
+  auto addRow = [&](std::vector<std::pair<int, double>> r, double lb, double ub) {
+    rows.push_back(std::move(r));
+    rlb.push_back(lb);
+    rub.push_back(ub);
+  };
+  for (std::size_t v = 1; v < n; ++v) {
+    std::vector<std::pair<int, double>> out{{L.y_col[v], -1.0}}, in{{L.y_col[v], -1.0}};
+    for (std::size_t w = 0; w < n; ++w) {
+      if (L.arc_col[v * n + w] >= 0) out.push_back({L.arc_col[v * n + w], 1.0});
+      if (L.arc_col[w * n + v] >= 0) in.push_back({L.arc_col[w * n + v], 1.0});
+    }
+    addRow(out, 0, 0);
+    addRow(in, 0, 0);
+  }
+  std::vector<std::pair<int, double>> balance, out0;
+  for (std::size_t w = 1; w < n; ++w) {
+    balance.push_back({L.arc_col[w], 1.0});
+    balance.push_back({L.arc_col[w * n], -1.0});
+    out0.push_back({L.arc_col[w], 1.0});
+  }
+  addRow(balance, 0, 0);
+  addRow(out0, 0, 1);
+  for (std::size_t v = 1; v < n; ++v) {
+    std::vector<std::pair<int, double>> r{{L.y_col[v], 1.0}};
+    for (std::size_t w = 1; w < n; ++w) r.push_back({L.arc_col[w], -1.0});
+    addRow(r, -kInf, 0);
+  }
+  for (std::size_t i = 0; i < p.numObjects(); ++i) {
+    std::vector<std::pair<int, double>> r;
+    for (std::size_t v = 0; v < p.objects[i].viewpoints.size(); ++v)
+      r.push_back({L.y_col[p.node(static_cast<int>(i), static_cast<int>(v))], 1.0});
+    if (r.size() > 1) addRow(r, -kInf, 1);
+  }
+  std::vector<std::pair<int, double>> budget, reward;
+  for (std::size_t v = 1; v < n; ++v) {
+    if (p.observeTime(static_cast<int>(v)) > 0) budget.push_back({L.y_col[v], p.observeTime(static_cast<int>(v))});
+    reward.push_back({L.y_col[v], p.nodeReward(static_cast<int>(v))});
+  }
+  for (std::size_t a = 0; a < L.arcs.size(); ++a)
+    budget.push_back({L.first_arc + static_cast<int>(a), p.travel(L.arcs[a].first, L.arcs[a].second)});
+  addRow(budget, -kInf, o.budget + toleranceFor(o.budget));
+  if (o.min_reward > 0) addRow(reward, o.min_reward - toleranceFor(o.min_reward), kInf);
+
+  // Objective: lexicographic by a weight that is exact for the reward granularity.
+  const double gran = rewardGranularity(p);
+  const bool min_reward_mode = o.min_reward > 0;
+  const double weight = min_reward_mode ? 0.0 : (gran > 0 ? (o.budget + 1.0) / gran : 0.0);
+  const bool weighted_ok = min_reward_mode || (gran > 0 && weight * p.maxReward() < 1e9);
+  std::vector<double> obj(L.cols, 0.0);
+  for (std::size_t v = 1; v < n; ++v) {
+    const double o_v = p.observeTime(static_cast<int>(v)), r_v = p.nodeReward(static_cast<int>(v));
+    obj[L.y_col[v]] = min_reward_mode ? o_v : (weighted_ok ? o_v - weight * r_v : -r_v);  // else: reward alone first
+  }
+  if (weighted_ok || min_reward_mode)
+    for (std::size_t a = 0; a < L.arcs.size(); ++a)
+      obj[L.first_arc + static_cast<int>(a)] = p.travel(L.arcs[a].first, L.arcs[a].second);
+
+  std::vector<CoinBigIndex> starts{0};
+  std::vector<int> idx;
+  std::vector<double> val;
+  for (const auto& r : rows) {
+    for (const auto& [c, v] : r) idx.push_back(c), val.push_back(v);
+    starts.push_back(static_cast<CoinBigIndex>(idx.size()));
+  }
+  CoinPackedMatrix matrix(false, L.cols, static_cast<int>(rows.size()), static_cast<CoinBigIndex>(idx.size()),
+                          val.data(), idx.data(), starts.data(), nullptr);
+  std::vector<double> clb(L.cols, 0.0), cub(L.cols, 1.0);
+  OsiClpSolverInterface model;
+  model.loadProblem(matrix, clb.data(), cub.data(), obj.data(), rlb.data(), rub.data());
+  for (int c = 0; c < L.cols; ++c) model.setInteger(c);
+  nameColumns(model);
+
+  SolveResult res;
+  res.solver = name();
+  // Warm start: the heuristic's plan (or the caller's), feasible for the budget.
+  std::vector<int> start_nodes;
+  if (o.initial_plan) {
+    start_nodes = nodesOfPlan(p, *o.initial_plan);
+  } else if (!min_reward_mode) {
+    SolveOptions ho = o;
+    ho.time_limit_s = std::min(std::max(0.05, 0.1 * o.time_limit_s), 2.0);
+    start_nodes = nodesOfPlan(p, HeuristicSolver().solve(p, ho).plan);
+  } else if (extendToReward(p, start_nodes, o.min_reward) && !fitsBudget(tourTime(p, start_nodes), o.budget)) {
+    start_nodes.clear();
+  }
+  const bool start_ok = fitsBudget(tourTime(p, start_nodes), o.budget) &&
+                        (!min_reward_mode || rewardReaches(tourReward(p, start_nodes), o.min_reward));
+
+  SubtourCutGenerator gsec(L);
+  int rounds = 0, added_rows = 0;
+  CbcOutcome out;
+  std::vector<int> tour;
+  for (;;) {
+    CbcSettings s;
+    s.time_limit_s = std::max(0.05, remaining());
+    s.verbose = o.verbose;
+    s.preprocess = false;  // the cut generator works on the original columns
+    s.cut_generators.push_back({&gsec, "GSEC", true});
+    if (start_ok) s.start = startVector(p, L, start_nodes);
+    out = solveWithCbc(model, s);
+    ++rounds;
+    if (out.status != CbcOutcome::Status::Optimal && out.status != CbcOutcome::Status::Feasible) break;
+    std::vector<SubtourCut> cuts;
+    tour = tourOf(L, out.x, cuts);
+    if (cuts.empty()) break;
+    // The lazy cuts did not reach this solution: add them as rows and solve again.
+    for (const SubtourCut& c : cuts) {
+      const OsiRowCut rc = toRowCut(L, c);
+      model.addRow(rc.row(), rc.lb(), rc.ub());
+      ++added_rows;
+    }
+    tour.clear();
+    if (remaining() <= 0) {
+      out.status = CbcOutcome::Status::NoSolution;
+      break;
+    }
+  }
+  res.stats["cbc_rounds"] = rounds;
+  res.stats["gsec_rows_added"] = added_rows;
+  res.stats["cbc_nodes"] = out.nodes;
+  res.stats["arcs"] = static_cast<double>(L.arcs.size());
+  const bool have = out.status == CbcOutcome::Status::Optimal || out.status == CbcOutcome::Status::Feasible;
+  if (!have) {
+    if (start_ok && !min_reward_mode) {
+      tour = start_nodes;
+      res.status = SolveStatus::Feasible;
+      res.message = "compact-milp: time limit reached before CBC improved the warm start; not proven optimal";
+    } else if (start_ok) {
+      tour = start_nodes;
+      res.status = SolveStatus::Feasible;
+      res.message = "compact-milp: time limit reached; not proven fastest";
+    } else {
+      res.status = SolveStatus::Infeasible;
+      res.message = out.status == CbcOutcome::Status::Infeasible ? "no plan reaches min_reward within the budget"
+                                                                 : "compact-milp: time limit reached before any plan was found";
+    }
+  } else {
+    res.status = out.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal : SolveStatus::Feasible;
+    if (!weighted_ok && !min_reward_mode && res.status == SolveStatus::Optimal && tourReward(p, tour) > 0) {
+      // Two solves: the reward is optimal; now the fastest tour collecting it.
+      SolveOptions second = o;
+      second.min_reward = tourReward(p, tour);
+      second.time_limit_s = std::max(0.05, remaining());
+      second.initial_plan = planFromNodes(p, tour);
+      const SolveResult fast = CompactMilpSolver().solve(p, second);
+      if (fast.status != SolveStatus::Infeasible) tour = nodesOfPlan(p, fast.plan);
+      if (fast.status != SolveStatus::Optimal) res.status = SolveStatus::Feasible;
+    }
+    if (res.status == SolveStatus::Feasible)
+      res.message = "compact-milp: time limit reached; the plan is the best found, not proven optimal";
+  }
+  res.plan = planFromNodes(p, tour);
+  if (!min_reward_mode && have) {
+    // CBC's bound on the weighted objective bounds the reward: time >= 0.
+    if (res.status == SolveStatus::Optimal) res.bound = tourReward(p, tour);
+    else if (weighted_ok && weight > 0) res.bound = std::max(tourReward(p, tour), -out.best_bound / weight);
+  }
+  res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  finishResult(p, o, res);
+  return res;
+}
+
+}  // namespace osp

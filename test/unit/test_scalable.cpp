@@ -1,0 +1,218 @@
+// compact-milp, heuristic and auto against the exact DP; GSEC separation; time limits.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <random>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/random_problem.h"
+#include "object_search_planner/core/solvers/compact_milp.h"
+#include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/core/solvers/heuristic.h"
+#include "object_search_planner/io/sop_format.h"
+#include "test_support.h"
+
+using namespace osp;
+using namespace osp::test;
+
+namespace {
+
+SolveResult run(const std::string& solver, const SearchProblem& p, double budget, double min_reward = 0.0,
+                double time_limit = 30.0) {
+  SolveOptions o;
+  o.budget = budget;
+  o.min_reward = min_reward;
+  o.time_limit_s = time_limit;
+  return makeSolver(solver)->solve(p, o);
+}
+
+}  // namespace
+
+TEST(CompactMilpProperty, EqualsTheDp) {
+  std::mt19937 rng(31337);
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomSpec spec;
+    spec.max_objects = 5;
+    spec.unit_rewards = trial % 2 == 0;
+    spec.symmetric = trial % 3 == 0;
+    const SearchProblem p = randomProblem(rng, spec);
+    const double full = generousBudget(p);
+    std::uniform_real_distribution<double> frac(0.05, 0.5);
+    for (double b : {0.0, frac(rng) * full, full}) {
+      const SolveResult dp = run("dp", p, b);
+      const SolveResult m = run("compact-milp", p, b);
+      ASSERT_EQ(m.status, SolveStatus::Optimal) << "trial " << trial << " " << m.message;
+      EXPECT_TRUE(near(m.reward, dp.reward)) << "trial " << trial << " budget " << b << ": " << m.reward << " vs " << dp.reward;
+      EXPECT_TRUE(near(m.mission_time, dp.mission_time))
+          << "trial " << trial << " budget " << b << ": " << m.mission_time << " vs " << dp.mission_time;
+      ASSERT_TRUE(m.bound.has_value());
+      EXPECT_TRUE(near(*m.bound, m.reward));
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 180);
+}
+
+TEST(CompactMilpProperty, MinRewardQueryEqualsTheDp) {
+  std::mt19937 rng(5150);
+  for (int trial = 0; trial < 30; ++trial) {
+    RandomSpec spec;
+    spec.max_objects = 4;
+    const SearchProblem p = randomProblem(rng, spec);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double budget = u(rng) * generousBudget(p) * 0.5, min_reward = (0.1 + u(rng)) * p.maxReward();
+    const SolveResult dp = run("dp", p, budget, min_reward);
+    const SolveResult m = run("compact-milp", p, budget, min_reward);
+    ASSERT_EQ(m.status, dp.status) << "trial " << trial << " " << m.message;
+    if (dp.status == SolveStatus::Optimal) EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial;
+  }
+}
+
+TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
+  std::mt19937 rng(8080);
+  int total = 0, equal = 0, equal_reward = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    RandomSpec spec;
+    spec.unit_rewards = trial % 2 == 0;
+    const SearchProblem p = randomProblem(rng, spec);
+    std::uniform_real_distribution<double> frac(0.05, 0.6);
+    const double b = frac(rng) * generousBudget(p);
+    const SolveResult dp = run("dp", p, b);
+    const SolveResult h = run("heuristic", p, b, 0.0, 5.0);
+    EXPECT_NE(h.status, SolveStatus::Optimal);  // it never claims a proof
+    EXPECT_TRUE(fitsBudget(h.mission_time, b));
+    // Never better than the exact optimum (that would be an evaluator bug).
+    EXPECT_FALSE(lexBetter(h.reward, h.mission_time, dp.reward, dp.mission_time)) << "trial " << trial;
+    ++total;
+    equal += near(h.reward, dp.reward) && near(h.mission_time, dp.mission_time);
+    equal_reward += near(h.reward, dp.reward);
+  }
+  RecordProperty("heuristic_equal_to_dp", std::to_string(equal) + "/" + std::to_string(total));
+  std::printf("heuristic equals the DP optimum on %d of %d instances (reward alone: %d)\n", equal, total, equal_reward);
+  EXPECT_GE(equal, total * 2 / 3);  // adversarial non-metric instances; 145/200 when written
+}
+
+TEST(AutoProperty, EqualsTheDpAndSaysWhatItChose) {
+  std::mt19937 rng(2718);
+  for (int trial = 0; trial < 40; ++trial) {
+    const SearchProblem p = randomProblem(rng);
+    const double b = 0.3 * generousBudget(p);
+    const SolveResult dp = run("dp", p, b);
+    const SolveResult a = run("auto", p, b);
+    EXPECT_EQ(a.status, SolveStatus::Optimal);
+    EXPECT_TRUE(near(a.reward, dp.reward) && near(a.mission_time, dp.mission_time)) << "trial " << trial;
+    EXPECT_NE(a.auto_choice.find("dp"), std::string::npos) << a.auto_choice;
+  }
+}
+
+TEST(ViewpointReselection, IsExactForTheOrder) {
+  std::mt19937 rng(77);
+  for (int trial = 0; trial < 100; ++trial) {
+    const SearchProblem p = randomProblem(rng);
+    std::vector<int> order(p.numObjects());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::shuffle(order.begin(), order.end(), rng);
+    const std::vector<int> nodes = bestViewpointsForOrder(p, order);
+    // Brute force over every viewpoint choice for this order.
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<int> pick(order.size(), 0);
+    std::function<void(std::size_t)> rec = [&](std::size_t k) {
+      if (k == order.size()) {
+        std::vector<int> seq;
+        for (std::size_t i = 0; i < order.size(); ++i) seq.push_back(p.node(order[i], pick[i]));
+        best = std::min(best, evaluatePlan(p, planFromNodes(p, seq)).mission_time);
+        return;
+      }
+      for (std::size_t v = 0; v < p.objects[order[k]].viewpoints.size(); ++v) pick[k] = static_cast<int>(v), rec(k + 1);
+    };
+    rec(0);
+    EXPECT_TRUE(near(evaluatePlan(p, planFromNodes(p, nodes)).mission_time, best)) << "trial " << trial;
+  }
+}
+
+// A fractional LP point with a subtour {3, 4} carrying half a unit, disconnected from the start:
+// the cut found must be violated by it and satisfied by every tour of the instance.
+TEST(SubtourSeparation, CutIsViolatedAndValid) {
+  const std::size_t n = 5;  // start + 4 viewpoints (one object each)
+  std::vector<double> y(n, 0.0), x(n * n, 0.0);
+  auto arc = [&](int u, int w, double v) { x[u * n + w] = v; };
+  y[1] = y[2] = 1.0;
+  arc(0, 1, 1), arc(1, 2, 1), arc(2, 0, 1);  // a real tour through 1, 2
+  y[3] = y[4] = 0.5;
+  arc(3, 4, 0.5), arc(4, 3, 0.5);            // a fractional subtour
+  const std::vector<SubtourCut> cuts = separateSubtourCuts(n, y, x);
+  ASSERT_FALSE(cuts.empty());
+  for (const SubtourCut& c : cuts) {
+    std::vector<char> in_s(n, 0);
+    for (int v : c.set) {
+      ASSERT_NE(v, 0);
+      in_s[v] = 1;
+    }
+    ASSERT_TRUE(in_s[c.k]);
+    auto lhs = [&](const std::vector<double>& xs) {
+      double f = 0;
+      for (std::size_t u = 0; u < n; ++u)
+        for (std::size_t w = 0; w < n; ++w)
+          if (!in_s[u] && in_s[w]) f += xs[u * n + w];
+      return f;
+    };
+    EXPECT_LT(lhs(x), y[c.k] - 1e-6);  // violated
+    EXPECT_NEAR(c.violation, y[c.k] - lhs(x), 1e-9);
+    // Valid for every tour: all orderings of every subset of {1..4}.
+    for (int mask = 0; mask < 16; ++mask) {
+      std::vector<int> nodes;
+      for (int v = 1; v <= 4; ++v)
+        if (mask >> (v - 1) & 1) nodes.push_back(v);
+      do {
+        std::vector<double> xt(n * n, 0.0), yt(n, 0.0);
+        int here = 0;
+        for (int v : nodes) xt[here * n + v] = 1, yt[v] = 1, here = v;
+        if (!nodes.empty()) xt[here * n] = 1;
+        EXPECT_GE(lhs(xt), yt[c.k] - 1e-12);
+      } while (std::next_permutation(nodes.begin(), nodes.end()));
+    }
+  }
+  // A point whose every visited node is reached from the start has no violated cut.
+  std::vector<double> y2(n, 0.0), x2(n * n, 0.0);
+  y2[1] = y2[2] = 1.0;
+  x2[0 * n + 1] = x2[1 * n + 2] = x2[2 * n + 0] = 1.0;
+  EXPECT_TRUE(separateSubtourCuts(n, y2, x2).empty());
+}
+
+TEST(RewardGranularity, FindsTheStepBetweenRewards) {
+  SearchProblem p;
+  p.start = {0, 0, 0};
+  p.objects = {{"a", 1.0, {{{1, 0, 0}, 0, 0.9}}}, {"b", 1.0, {{{2, 0, 0}, 0, 0.75}}}};
+  p.finalize(1.0);
+  EXPECT_NEAR(rewardGranularity(p), 0.15, 1e-12);
+  p.objects[0].viewpoints[0].p_success = 1.0 / 3.0;
+  EXPECT_EQ(rewardGranularity(p), 0.0);
+}
+
+TEST(TimeLimits, AreHonouredWithAValidPlan) {
+  RandomMissionSpec spec;
+  spec.objects = 150;
+  spec.viewpoints_per_object = 6;
+  spec.grid_like = true;
+  const SearchProblem p = makeRandomMission(spec);
+  for (const std::string& solver : {"heuristic", "auto", "dp"}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    SolveResult r;
+    try {
+      r = run(solver, p, 150.0, 0.0, 1.0);
+    } catch (const ProblemTooLarge&) {
+      EXPECT_EQ(solver, "dp");  // dp refuses 150 objects at once instead of running
+      continue;
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(secs, 3.0) << solver;
+    EXPECT_EQ(r.status, SolveStatus::Feasible) << solver;
+    EXPECT_FALSE(r.message.empty());
+    EXPECT_TRUE(evaluatePlan(p, r.plan).valid);
+    EXPECT_TRUE(fitsBudget(r.mission_time, 150.0));
+    EXPECT_GT(r.plan.steps.size(), 0u);
+  }
+}
