@@ -6,6 +6,8 @@
 #include <coin/OsiClpSolverInterface.hpp>
 
 #include <chrono>
+#include <cstdlib>
+#include <sstream>
 #include <cmath>
 #include <mutex>
 
@@ -40,6 +42,12 @@ CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s)
   std::vector<std::string> args = {"object_search_planner", "-log", s.verbose ? "1" : "0", "-timeMode", "elapsed",
                                    "-seconds", secs, "-ratioGap", "0", "-allowableGap", "1e-9"};
   if (!s.preprocess) args.insert(args.end(), {"-preprocess", "off"});
+  for (const auto& a : s.extra_args) args.push_back(a);
+  // Expert override for experiments, e.g. OSP_CBC_ARGS="-cuts off -heuristics off".
+  if (const char* env = std::getenv("OSP_CBC_ARGS")) {
+    std::istringstream in(env);
+    for (std::string a; in >> a;) args.push_back(a);
+  }
   args.insert(args.end(), {"-solve", "-quit"});
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());

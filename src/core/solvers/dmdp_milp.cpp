@@ -115,6 +115,9 @@ DmdpMilp::Solution DmdpMilp::solve(double time_limit_s, const std::vector<int>* 
   CbcSettings settings;
   settings.time_limit_s = time_limit_s;
   settings.verbose = verbose;
+  // CBC's preprocessing (probing thousands of flow binaries) took ~95% of the solve time on
+  // MILP.7 (6 objects x 4 viewpoints: 4.6 s with it, 0.22 s without); the LP is near-integral.
+  settings.preprocess = false;
   if (start_nodes) settings.start = occupationOf(*start_nodes);
   const CbcOutcome out = solveWithCbc(*model_, settings);
   Solution sol;

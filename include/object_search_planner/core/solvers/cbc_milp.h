@@ -23,6 +23,7 @@ struct CbcSettings {
   std::vector<double> start;  ///< full column vector of a feasible solution (MIP start), or empty
   std::vector<CbcCutGeneratorSpec> cut_generators;
   bool preprocess = true;     ///< CBC preprocessing; off when lazy cuts complete the model
+  std::vector<std::string> extra_args;  ///< more CbcMain1 arguments (before -solve)
 };
 
 struct CbcOutcome {
