@@ -63,10 +63,15 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/heuristic.cpp
   src/core/solvers/compact_milp.cpp
   src/core/random_problem.cpp
+  src/mapping/occupancy_grid.cpp
+  src/mapping/grid_paths.cpp
+  src/mapping/octomap_world.cpp
+  src/mapping/viewpoint_generator.cpp
   src/io/problem_yaml.cpp
   src/io/sop_format.cpp
   src/io/plan_json.cpp
-  src/io/problem_file.cpp)
+  src/io/problem_file.cpp
+  src/io/planner_params.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC
   PkgConfig::CBC ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
@@ -74,6 +79,8 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC
 # ---------------------------------------------------------------- command-line tools
 add_executable(object_search_solve src/tools/solve_main.cpp)
 target_link_libraries(object_search_solve ${PROJECT_NAME}_core)
+add_executable(object_search_make_problem src/tools/make_problem_main.cpp)
+target_link_libraries(object_search_make_problem ${PROJECT_NAME}_core)
 
 # ---------------------------------------------------------------- ROS library and nodes
 if(NOT OSP_CORE_ONLY)
@@ -88,7 +95,8 @@ set(OSP_TEST_DEFS
   OSP_TEST_DATA_DIR="${OSP_SOURCE_DIR}/test/data"
   OSP_CONFIG_DIR="${OSP_SOURCE_DIR}/config"
   OSP_SHARED_DIR="${OSP_SHARED_DIR}"
-  OSP_SOLVE_CLI="$<TARGET_FILE:object_search_solve>")
+  OSP_SOLVE_CLI="$<TARGET_FILE:object_search_solve>"
+  OSP_MAKE_PROBLEM_CLI="$<TARGET_FILE:object_search_make_problem>")
 
 function(osp_unit_test name)
   if(OSP_CORE_ONLY)
@@ -110,8 +118,9 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_dp test/unit/test_dp.cpp)
   osp_unit_test(test_dmdp_milp test/unit/test_dmdp_milp.cpp)
   osp_unit_test(test_scalable test/unit/test_scalable.cpp)
+  osp_unit_test(test_mapping test/unit/test_mapping.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
-  add_dependencies(test_cli object_search_solve)
+  add_dependencies(test_cli object_search_solve object_search_make_problem)
 endif()
 
 # ---------------------------------------------------------------- fuzzers and benchmarks
@@ -128,12 +137,14 @@ if(OSP_BENCH)
   add_executable(bench_sop bench/bench_sop.cpp)
   target_link_libraries(bench_sop ${PROJECT_NAME}_core)
   target_compile_definitions(bench_sop PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")
+  add_executable(bench_mapping bench/bench_mapping.cpp)
+  target_link_libraries(bench_mapping ${PROJECT_NAME}_core)
   add_executable(bench_paper bench/bench_paper.cpp)
   target_link_libraries(bench_paper ${PROJECT_NAME}_core)
 endif()
 
 if(NOT OSP_CORE_ONLY)
-  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve
+  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_make_problem
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -115,3 +115,28 @@ TEST(Cli, BadInputsExitTwoWithOneLine) {
   expectBadInput(writeTemp("n.sop", "NAME: x\nDIMENSION: 1\n"), "EDGE_WEIGHT_TYPE");
   expectBadInput(std::string(OSP_CONFIG_DIR) + "/examples/kitchen.yaml --max-states 3 --solver dp", "max_states");
 }
+
+TEST(MakeProblemCli, BuildsAProblemTheSolverTakesAndRejectsBadInput) {
+  const std::string map = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml";
+  const std::string cands = std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml";
+  const std::string out = writeTemp("office_problem.yaml", "");
+  const std::string cmd = std::string(OSP_MAKE_PROBLEM_CLI) + " --map " + map + " --candidates " + cands + " --params " +
+                          OSP_CONFIG_DIR + "/planner.yaml --out " + out + " 2>/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const CliRun r = runCli(out + " --budget 120");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "optimal");
+  auto bad = [&](const std::string& args, const std::string& needle) {
+    const std::string err = writeTemp("mp_err.txt", "");
+    const int status = std::system((std::string(OSP_MAKE_PROBLEM_CLI) + " " + args + " >/dev/null 2>" + err).c_str());
+    std::ifstream in(err);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(WEXITSTATUS(status), 2) << args << ": " << text;
+    EXPECT_NE(text.find(needle), std::string::npos) << text;
+  };
+  bad("--map /nonexistent.yaml --candidates " + cands, "cannot open");
+  bad("--map " + map + " --candidates " + writeTemp("c1.yaml", "start: {x: 100, y: 0}\ncandidates: []\n"), "start");
+  bad("--map " + map + " --candidates " + writeTemp("c2.yaml", "frame_id: odom\ncandidates: []\n"), "frame_id");
+  bad("--map " + map + " --candidates " + writeTemp("c3.yaml", "candidates: [{id: a, x: 1}]\n"), "x and y are required");
+  bad("--map " + map + " --candidates " + cands + " --params " + writeTemp("p.yaml", "speed: 0\n"), "speed");
+}

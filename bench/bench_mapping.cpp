@@ -1,0 +1,90 @@
+// Stage timings from a real SLAM map to a problem (grid load, inflation, OcTree build, viewpoint
+// sampling + ray casting, travel-time matrix) for 10, 50 and 200 candidates, and the travel-time
+// target: 300 viewpoints on a 2000 x 2000 grid.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "object_search_planner/io/planner_params.h"
+#include "object_search_planner/mapping/viewpoint_generator.h"
+
+using namespace osp;
+using Clock = std::chrono::steady_clock;
+static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+int main(int argc, char** argv) {
+  const std::string root = argc > 1 ? argv[1] : ".";
+  const std::string out = argc > 2 ? argv[2] : root + "/bench/results/mapping.csv";
+  std::ofstream csv(out);
+  csv << "map,candidates,load_s,inflation_s,octree_s,viewpoints_s,travel_times_s,viewpoints,total_s\n";
+  const std::string map = root + "/test/data/maps/willow_garage/willow-2010-02-18-0.10.yaml";
+  const ProblemBuildOptions opts = readBuildOptions(root + "/config/planner.yaml");
+  std::printf("| map | candidates | load s | inflation s | OcTree s | viewpoints s | travel times s | viewpoints | total s |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (int n : {10, 50, 200}) {
+    auto t0 = Clock::now();
+    const OccupancyGrid g = readMapServerYaml(map);
+    const double load = since(t0);
+    t0 = Clock::now();
+    const OctomapWorld world = OctomapWorld::fromGrid(g, opts.obstacle_height, opts.octomap_resolution);
+    const double octree = since(t0);
+    // Candidates on free cells reachable from a start in the main corridor (fixed seed).
+    const auto mask = traversableMask(g, opts.traversability);
+    const GridPlanner planner(g, mask, opts.paths);
+    const Pose2D start{20.65, 22.85, 0.0};
+    const auto reach = planner.reachableFrom({start.x, start.y});
+    std::mt19937 rng(n);
+    std::uniform_int_distribution<int> ux(0, g.width - 1), uy(0, g.height - 1);
+    std::vector<Candidate> cands;
+    while (static_cast<int>(cands.size()) < n) {
+      const int x = ux(rng), y = uy(rng);
+      double wx, wy;
+      g.cellCenter(x, y, wx, wy);
+      if (!mask[static_cast<std::size_t>(y) * g.width + x] || !planner.isReachable(reach, {wx, wy})) continue;
+      cands.push_back({"c" + std::to_string(cands.size()), "obj", wx, wy, 0.8, 0.9, 1.0});
+    }
+    ProblemBuildReport report;
+    t0 = Clock::now();
+    const SearchProblem p = buildSearchProblem(g, world, start, cands, opts, report);
+    const double total = since(t0) + load + octree;
+    std::printf("| willow 566x608 @0.10 | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %zu | %.3f |\n", n, load,
+                report.seconds["inflation"], octree, report.seconds["viewpoints"], report.seconds["travel_times"],
+                p.numViewpoints(), total);
+    csv << "willow," << n << "," << load << "," << report.seconds["inflation"] << "," << octree << ","
+        << report.seconds["viewpoints"] << "," << report.seconds["travel_times"] << "," << p.numViewpoints() << "," << total << "\n";
+  }
+  // 300 viewpoints on a 2000 x 2000 grid (0.05 m, 100 m x 100 m) with walls every 10 m, doors.
+  OccupancyGrid big;
+  big.width = big.height = 2000;
+  big.resolution = 0.05;
+  big.data.assign(2000u * 2000u, 0);
+  for (int k = 200; k < 2000; k += 200)
+    for (int i = 0; i < 2000; ++i) {
+      const bool door = (i % 200) > 90 && (i % 200) < 110;
+      if (!door) big.data[static_cast<std::size_t>(i) * 2000 + k] = big.data[static_cast<std::size_t>(k) * 2000 + i] = 100;
+    }
+  TraversabilityOptions t;
+  auto t0 = Clock::now();
+  const auto mask = traversableMask(big, t);
+  const double infl = since(t0);
+  for (double res : {0.0, 0.2, 0.1}) {
+    GridPathOptions o;
+    o.planning_resolution = res;
+    t0 = Clock::now();
+    const GridPlanner planner(big, mask, o);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(1.0, 99.0);
+    std::vector<Point2> pts;
+    while (pts.size() < 301) {
+      const Point2 p{u(rng), u(rng)};
+      if (planner.cellOf(p) >= 0) pts.push_back(p);
+    }
+    const auto d = planner.distanceMatrix(pts);
+    const double secs = since(t0);
+    std::printf("\n2000x2000 grid, 300 viewpoints + start, planning resolution %.2f m (factor %d): %.3f s (inflation %.3f s)\n",
+                planner.planningResolution(), planner.factor(), secs, infl);
+    csv << "grid2000_res" << planner.planningResolution() << ",300,0," << infl << ",0,0," << secs << ",300," << secs + infl << "\n";
+    (void)d;
+  }
+  return 0;
+}

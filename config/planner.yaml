@@ -1,0 +1,39 @@
+# object_search_planner parameters: the private namespace of object_search_planner_node, and the
+# --params file of object_search_make_problem. Units in brackets; defaults as written here.
+
+# --- frames and solving (node) ---
+map_frame: map                 # frame of the map, candidates are transformed into it
+base_frame: base_link          # robot frame; map -> base_frame from tf2 is the start
+start_from_tf: true            # false: use ~start (or the map origin)
+solver: auto                   # auto | dp | compact-milp | heuristic | dmdp-milp
+planning_timeout: 10.0         # [s] solver wall-clock limit per plan
+replan_on_result: true         # replan with the remaining budget on every ObservationResult
+
+# --- robot and map ---
+speed: 0.5                     # [m/s] travel time = grid path length / speed
+robot_radius: 0.2              # [m] inflation of obstacles (distance transform)
+allow_unknown: false           # unknown cells traversable?
+planning_resolution: 0.0       # [m] planning grid; 0 = map resolution up to max_planning_cells
+max_planning_cells: 150000     # automatic coarsening keeps the planning grid below this
+obstacle_height: 2.0           # [m] walls of the 2D map extruded into the OcTree
+octomap_resolution: 0.1        # [m] OcTree voxel size
+
+# --- viewpoints ---
+min_range: 0.6                 # [m] innermost ring around a candidate
+max_range: 2.0                 # [m] outermost ring
+range_step: 0.35               # [m] between rings
+angle_step: 15.0               # [deg] between poses on a ring
+sensor_height: 1.0             # [m] camera above the floor (ray-cast origin)
+object_radius: 0.15            # [m] voxels this close to the candidate are the object itself
+ignore_unknown: true           # unknown voxels do not block the line of sight
+# p_success = p_max * exp(-(d - optimal_range)^2 / (2 range_sigma^2)) * cos(elevation) [* score]
+optimal_range: 1.0             # [m]
+range_sigma: 0.6               # [m]
+max_elevation: 60.0            # [deg] steeper views are rejected
+p_max: 0.95
+min_p_success: 0.05            # viewpoints below are dropped
+use_detection_score: true      # multiply p by the detector's score
+observe_time: 3.0              # [s] per observation
+max_viewpoints_per_object: 6
+min_separation: 30.0           # [deg] bearing between two kept viewpoints of one candidate
+skip_candidates_in_obstacles: true

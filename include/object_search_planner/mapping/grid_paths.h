@@ -1,0 +1,64 @@
+// Shortest paths on the traversable grid: 8-connected Dijkstra with octile costs, one search per
+// source, each stopped once all its targets are settled, sources spread over the cores.
+//
+// Scale: searches run on a planning grid that may be coarser than the map. A planning cell is
+// traversable when the map cell at its centre is; `planning_resolution` 0 picks the map's own
+// resolution while the planning grid has at most `max_planning_cells` cells, and coarsens by an
+// integer factor beyond (2000 x 2000 at 0.05 m -> 334 x 334 at 0.30 m by default).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "object_search_planner/mapping/occupancy_grid.h"
+
+namespace osp {
+
+struct Point2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+struct GridPathOptions {
+  double planning_resolution = 0.0;       ///< m; 0 = automatic (see above)
+  std::size_t max_planning_cells = 150'000;
+  double snap_radius = 0.5;               ///< m: a point in a blocked planning cell snaps to the nearest free one within this
+  unsigned threads = 0;                   ///< 0 = hardware concurrency
+};
+
+class GridPlanner {
+ public:
+  /// `traversable` is the map-resolution mask of traversableMask().
+  GridPlanner(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable, const GridPathOptions& options = {});
+
+  double planningResolution() const { return res_; }
+  int factor() const { return factor_; }
+
+  /// Planning cell of a map point (snapped to a free cell within snap_radius), or -1.
+  int cellOf(const Point2& p) const;
+
+  /// Path lengths (m) between all points, row-major n x n; +inf where unreachable.
+  std::vector<double> distanceMatrix(const std::vector<Point2>& points) const;
+
+  /// Per planning cell: reachable from `from` (all false when `from` has no free cell).
+  std::vector<std::uint8_t> reachableFrom(const Point2& from) const;
+  bool isReachable(const std::vector<std::uint8_t>& reachable, const Point2& p) const {
+    const int c = cellOf(p);
+    return c >= 0 && reachable[c];
+  }
+
+  /// Cell-centre polyline of a shortest path (map frame), empty when unreachable.
+  std::vector<Point2> path(const Point2& from, const Point2& to) const;
+
+ private:
+  void dijkstra(int source, const std::vector<int>& targets, std::vector<double>& dist_out, std::vector<int>* parent) const;
+
+  OccupancyGrid coarse_;  // the planning grid (data: 0 traversable, 100 blocked)
+  std::vector<std::uint8_t> free_;
+  int factor_ = 1;
+  double res_ = 0.0;
+  double snap_radius_ = 0.5;
+  unsigned threads_ = 1;
+};
+
+}  // namespace osp

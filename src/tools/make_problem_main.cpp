@@ -1,0 +1,100 @@
+// object_search_make_problem: a map_server map + candidates -> problem YAML with viewpoints and
+// the full grid travel-time matrix (and optionally a PNG of it).
+#include <CLI/CLI.hpp>
+
+#include <fstream>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/io/planner_params.h"
+#include "object_search_planner/io/problem_yaml.h"
+
+namespace {
+
+cv::Scalar objectColour(int i) {
+  static const cv::Scalar palette[] = {{40, 40, 220}, {40, 160, 40}, {220, 120, 30}, {200, 40, 200}, {30, 200, 220},
+                                       {120, 60, 160}, {0, 140, 255}, {160, 160, 0}, {90, 90, 255}, {60, 200, 120}};
+  return palette[i % 10];
+}
+
+void drawProblem(const osp::OccupancyGrid& g, const osp::SearchProblem& p, const std::vector<osp::Candidate>& cands,
+                 const std::vector<osp::GeneratedViewpoint>& vps, const std::string& out) {
+  const int scale = g.width < 400 ? 2 : 1;
+  cv::Mat img(g.height * scale, g.width * scale, CV_8UC3);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const int v = g.at(x, y);
+      const cv::Vec3b c = v < 0 ? cv::Vec3b(200, 200, 200) : v >= 65 ? cv::Vec3b(30, 30, 30) : cv::Vec3b(255, 255, 255);
+      cv::rectangle(img, cv::Rect(x * scale, (g.height - 1 - y) * scale, scale, scale), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+    }
+  auto px = [&](double wx, double wy) {
+    osp::Cell c;
+    g.worldToCell(wx, wy, c);
+    return cv::Point(c.x * scale + scale / 2, (g.height - 1 - c.y) * scale + scale / 2);
+  };
+  for (const auto& v : vps) {
+    const cv::Scalar col = objectColour(v.object);
+    cv::line(img, px(v.eye.x, v.eye.y), px(v.target.x, v.target.y), col * 0.5 + cv::Scalar(127, 127, 127), 1, cv::LINE_AA);
+    cv::circle(img, px(v.viewpoint.pose.x, v.viewpoint.pose.y), 3 * scale, col, 2, cv::LINE_AA);
+  }
+  for (std::size_t i = 0; i < cands.size(); ++i) cv::drawMarker(img, px(cands[i].x, cands[i].y), objectColour(static_cast<int>(i)), cv::MARKER_CROSS, 8 * scale, 2);
+  cv::drawMarker(img, px(p.start.x, p.start.y), cv::Scalar(0, 0, 0), cv::MARKER_SQUARE, 10 * scale, 2);
+  if (!cv::imwrite(out, img)) throw osp::InputError(out + ": cannot write image");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Turns a SLAM map and candidate objects into a planning problem (viewpoints + travel times)."};
+  std::string map_path, cands_path, params_path, octomap_path, out_path, image_path;
+  app.add_option("--map", map_path, "map_server YAML")->required();
+  app.add_option("--candidates", cands_path, "candidates YAML")->required();
+  app.add_option("--params", params_path, "planner parameters (config/planner.yaml)");
+  app.add_option("--octomap", octomap_path, "OcTree (.bt/.ot) for line of sight instead of the extruded map");
+  app.add_option("--out", out_path, "problem YAML (default: stdout)");
+  app.add_option("--image", image_path, "PNG of the map, candidates, viewpoints and rays");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "object_search_make_problem: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    std::vector<std::string> warnings;
+    const osp::OccupancyGrid grid = osp::readMapServerYaml(map_path, &warnings);
+    const osp::ProblemBuildOptions opts = params_path.empty() ? osp::ProblemBuildOptions{} : osp::readBuildOptions(params_path);
+    const osp::CandidatesFile cands = osp::readCandidatesFile(cands_path);
+    if (cands.frame_id != "map")
+      throw osp::InputError(cands_path + ": frame_id: '" + cands.frame_id + "' (the CLI works in the map frame only; the node transforms with tf2)");
+    const osp::OctomapWorld world = octomap_path.empty()
+                                        ? osp::OctomapWorld::fromGrid(grid, opts.obstacle_height, opts.octomap_resolution)
+                                        : osp::OctomapWorld::fromFile(octomap_path);
+    osp::ProblemBuildReport report;
+    std::vector<osp::GeneratedViewpoint> vps;
+    osp::SearchProblem p = osp::buildSearchProblem(grid, world, cands.start, cands.candidates, opts, report, &vps);
+    p.name = cands_path.substr(cands_path.find_last_of('/') + 1);
+    p.name = p.name.substr(0, p.name.find_last_of('.'));
+    for (const auto& w : warnings) std::cerr << "object_search_make_problem: warning: " << w << "\n";
+    for (const auto& [id, why] : report.skipped) std::cerr << "object_search_make_problem: skipped candidate " << id << ": " << why << "\n";
+    std::cerr << "object_search_make_problem: " << p.numObjects() << " objects, " << p.numViewpoints() << " viewpoints ("
+              << report.poses_sampled << " poses sampled: " << report.poses_blocked << " not traversable, "
+              << report.poses_unreachable << " unreachable, " << report.poses_occluded << " occluded)\n";
+    if (out_path.empty()) {
+      osp::writeProblemYaml(p, std::cout);
+    } else {
+      osp::writeProblemYamlFile(p, out_path);
+    }
+    if (!image_path.empty()) drawProblem(grid, p, cands.candidates, vps, image_path);
+    return 0;
+  } catch (const osp::InputError& e) {
+    std::cerr << "object_search_make_problem: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "object_search_make_problem: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,301 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/io/planner_params.h"
+#include "object_search_planner/mapping/grid_paths.h"
+#include "object_search_planner/mapping/octomap_world.h"
+#include "object_search_planner/mapping/occupancy_grid.h"
+#include "object_search_planner/mapping/viewpoint_generator.h"
+
+using namespace osp;
+namespace fs = std::filesystem;
+
+namespace {
+
+OccupancyGrid emptyGrid(int w, int h, double res = 0.1) {
+  OccupancyGrid g;
+  g.width = w;
+  g.height = h;
+  g.resolution = res;
+  g.data.assign(static_cast<std::size_t>(w) * h, 0);
+  return g;
+}
+
+void setCell(OccupancyGrid& g, int x, int y, int v = 100) { g.data[static_cast<std::size_t>(y) * g.width + x] = static_cast<std::int8_t>(v); }
+
+// Two rooms split by a wall at x = 20 with a doorway at y in [9, 11].
+OccupancyGrid twoRooms(bool doorway) {
+  OccupancyGrid g = emptyGrid(40, 20);
+  for (int y = 0; y < 20; ++y)
+    if (!doorway || y < 8 || y > 12) setCell(g, 20, y);
+  return g;
+}
+
+fs::path tempDir() {
+  const fs::path d = fs::temp_directory_path() / ("osp_mapping_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(MapServer, ReadsTrinaryNegateScaleAndFlipsRows) {
+  const fs::path d = tempDir();
+  cv::Mat img(2, 3, CV_8U);
+  img.at<std::uint8_t>(0, 0) = 0;    // top-left: black = occupied
+  img.at<std::uint8_t>(0, 1) = 254;  // free
+  img.at<std::uint8_t>(0, 2) = 205;  // unknown grey
+  img.at<std::uint8_t>(1, 0) = 254;
+  img.at<std::uint8_t>(1, 1) = 254;
+  img.at<std::uint8_t>(1, 2) = 160;  // p = 0.37: unknown in trinary, scaled in scale mode
+  ASSERT_TRUE(cv::imwrite((d / "m.pgm").string(), img));
+  std::ofstream(d / "m.yaml") << "image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const OccupancyGrid g = readMapServerYaml((d / "m.yaml").string());
+  EXPECT_EQ(g.width, 3);
+  EXPECT_EQ(g.height, 2);
+  EXPECT_EQ(g.at(0, 1), 100);  // image row 0 is the top: grid row 1
+  EXPECT_EQ(g.at(1, 1), 0);
+  EXPECT_EQ(g.at(2, 1), -1);
+  EXPECT_EQ(g.at(2, 0), -1);
+  Cell c;
+  ASSERT_TRUE(g.worldToCell(1.6, 2.9, c));
+  EXPECT_EQ(c.x, 1);
+  EXPECT_EQ(c.y, 1);
+  EXPECT_FALSE(g.worldToCell(0.9, 2.1, c));
+
+  std::ofstream(d / "s.yaml") << "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nmode: scale\n";
+  const OccupancyGrid s = readMapServerYaml((d / "s.yaml").string());
+  EXPECT_GT(s.at(2, 0), 0);
+  EXPECT_LT(s.at(2, 0), 99);
+  std::ofstream(d / "n.yaml") << "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 1\n";
+  EXPECT_EQ(readMapServerYaml((d / "n.yaml").string()).at(0, 1), 0);  // black is free when negated
+}
+
+TEST(MapServer, AbsoluteImagePathFallsBackBesideTheYamlWithAWarning) {
+  const std::string yaml = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml";
+  std::vector<std::string> warnings;
+  const OccupancyGrid g = readMapServerYaml(yaml, &warnings);
+  EXPECT_EQ(g.width, 384);
+  EXPECT_EQ(g.height, 384);
+  EXPECT_DOUBLE_EQ(g.resolution, 0.05);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("does not exist"), std::string::npos);
+  const OccupancyGrid w = readMapServerYaml(std::string(OSP_TEST_DATA_DIR) + "/maps/willow_garage/willow-2010-02-18-0.10.yaml");
+  EXPECT_EQ(w.width, 566);
+  EXPECT_EQ(w.height, 608);
+  int free = 0, occ = 0, unknown = 0;
+  for (auto v : w.data) free += v == 0, occ += v == 100, unknown += v == -1;
+  EXPECT_EQ(free, 109207);  // counted from the PGM: (255 - v) / 255 < free_thresh
+  EXPECT_EQ(occ, 544);      // its walls are mostly grey: unknown in trinary mode
+  EXPECT_EQ(free + occ + unknown, 566 * 608);
+}
+
+TEST(MapServer, MalformedFilesNameTheField) {
+  const fs::path d = tempDir();
+  auto expectError = [&](const std::string& text, const std::string& needle) {
+    std::ofstream(d / "bad.yaml") << text;
+    try {
+      readMapServerYaml((d / "bad.yaml").string());
+      FAIL() << "expected an error for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  cv::imwrite((d / "ok.pgm").string(), cv::Mat(2, 2, CV_8U, cv::Scalar(254)));
+  expectError("resolution: 0.1\norigin: [0, 0, 0]\n", "image: missing");
+  expectError("image: ok.pgm\norigin: [0, 0, 0]\n", "resolution: missing");
+  expectError("image: ok.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "resolution: must be > 0");
+  expectError("image: ok.pgm\nresolution: 0.1\norigin: [0, 0]\n", "origin");
+  expectError("image: nope.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "cannot read");
+  expectError("image: /abs/nope.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "does not exist");
+  expectError("image: ok.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nmode: fuzzy\n", "mode");
+  expectError("image: ok.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: 0.9\n", "free_thresh");
+  expectError("image: [ok.pgm\n", "malformed YAML");
+  EXPECT_THROW(readMapServerYaml("/nonexistent/map.yaml"), InputError);
+}
+
+TEST(Inflation, KeepsRobotRadiusFromObstaclesAndUnknown) {
+  OccupancyGrid g = emptyGrid(21, 21, 0.1);
+  setCell(g, 10, 10);
+  setCell(g, 0, 0, -1);
+  TraversabilityOptions o;
+  o.robot_radius = 0.25;  // 2.5 cells
+  const auto m = traversableMask(g, o);
+  auto at = [&](int x, int y) { return m[static_cast<std::size_t>(y) * g.width + x]; };
+  EXPECT_FALSE(at(10, 10));
+  EXPECT_FALSE(at(12, 10));  // 2 cells away
+  EXPECT_FALSE(at(12, 11));  // sqrt(5) = 2.24 cells
+  EXPECT_TRUE(at(13, 10));   // 3 cells
+  EXPECT_TRUE(at(12, 12));   // 2.83 cells
+  EXPECT_FALSE(at(0, 0));    // unknown
+  o.allow_unknown = true;
+  EXPECT_TRUE(traversableMask(g, o)[0]);
+}
+
+TEST(GridPaths, ExactOctileLengthsAndDetours) {
+  const OccupancyGrid g = emptyGrid(30, 30, 0.1);
+  TraversabilityOptions t;
+  t.robot_radius = 0.0;
+  const GridPlanner planner(g, traversableMask(g, t));
+  EXPECT_DOUBLE_EQ(planner.planningResolution(), 0.1);
+  const std::vector<Point2> pts{{0.55, 0.55}, {1.55, 0.55}, {1.05, 1.05}, {2.05, 0.85}};
+  const auto d = planner.distanceMatrix(pts);
+  EXPECT_NEAR(d[0 * 4 + 1], 1.0, 1e-9);                        // 10 straight steps
+  EXPECT_NEAR(d[0 * 4 + 2], 5 * std::sqrt(2.0) * 0.1, 1e-9);   // 5 diagonal steps
+  EXPECT_NEAR(d[0 * 4 + 3], 12 * 0.1 + 3 * std::sqrt(2.0) * 0.1, 1e-9);  // 15 x 3 cells: octile
+  EXPECT_DOUBLE_EQ(d[1 * 4 + 0], d[0 * 4 + 1]);
+  // Wall with a doorway: the path goes through the door, never shorter than the straight line.
+  const OccupancyGrid rooms = twoRooms(true);
+  const GridPlanner rp(rooms, traversableMask(rooms, t));
+  const auto dd = rp.distanceMatrix({{0.55, 0.25}, {3.95, 0.25}});
+  EXPECT_GT(dd[1], 3.4);
+  EXPECT_TRUE(std::isfinite(dd[1]));
+  // From (5,2) to door cell (20,8): 6 diagonal + 9 straight; door to (39,2): 6 diagonal + 13 straight... 
+  const double expected = (6 * std::sqrt(2.0) + 9) * 0.1 + 0.1 + (6 * std::sqrt(2.0) + 12) * 0.1;
+  EXPECT_NEAR(dd[1], expected, 1e-9);
+  const auto path = rp.path({0.55, 0.25}, {3.95, 0.25});
+  ASSERT_GE(path.size(), 2u);
+  double len = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) len += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+  EXPECT_NEAR(len, dd[1], 1e-6);
+}
+
+TEST(GridPaths, UnreachableAcrossAFullWallAndCoarsening) {
+  TraversabilityOptions t;
+  t.robot_radius = 0.0;
+  const OccupancyGrid rooms = twoRooms(false);
+  const GridPlanner rp(rooms, traversableMask(rooms, t));
+  const auto d = rp.distanceMatrix({{0.55, 0.55}, {3.55, 0.55}});
+  EXPECT_FALSE(std::isfinite(d[1]));
+  const auto reach = rp.reachableFrom({0.55, 0.55});
+  EXPECT_TRUE(rp.isReachable(reach, {1.0, 1.0}));
+  EXPECT_FALSE(rp.isReachable(reach, {3.0, 1.0}));
+  // Automatic coarsening keeps the planning grid under max_planning_cells.
+  const OccupancyGrid big = emptyGrid(2000, 2000, 0.05);
+  GridPathOptions o;
+  const GridPlanner bp(big, traversableMask(big, t), o);
+  EXPECT_EQ(bp.factor(), 6);  // ceil(sqrt(4e6 / 150e3))
+  EXPECT_NEAR(bp.planningResolution(), 0.3, 1e-12);
+}
+
+TEST(Octomap, LineOfSightThroughADoorwayButNotThroughAWall) {
+  const OccupancyGrid rooms = twoRooms(true);
+  const OctomapWorld world = OctomapWorld::fromGrid(rooms, 2.0, 0.05);
+  const Point3 eye{1.0, 1.05, 1.0}, through_door{3.0, 1.05, 1.0}, behind_wall{3.0, 0.3, 1.0};
+  EXPECT_TRUE(world.lineOfSight(eye, through_door, 0.1, true));
+  EXPECT_FALSE(world.lineOfSight(eye, behind_wall, 0.1, true));
+  // Above the extruded walls the view is clear.
+  EXPECT_TRUE(world.lineOfSight({1.0, 0.3, 2.5}, {3.0, 0.3, 2.5}, 0.1, true));
+  // An object standing against the wall stays visible: voxels within object_radius are ignored.
+  EXPECT_TRUE(world.lineOfSight(eye, {1.95, 0.3, 1.0}, 0.15, true));
+  // Treating unknown space as blocking: the extruded map knows no free voxels.
+  EXPECT_FALSE(world.lineOfSight(eye, through_door, 0.1, false));
+  OctomapWorld cloud(0.05);
+  cloud.insertCloud({{3.0, 1.05, 1.0}}, eye);
+  EXPECT_TRUE(cloud.lineOfSight(eye, {2.9, 1.05, 1.0}, 0.05, false));  // the ray cleared it
+  EXPECT_THROW(OctomapWorld::fromFile("/nonexistent.bt"), InputError);
+}
+
+TEST(ProblemBuilder, ViewpointsAreFreeReachableVisibleAndTimesAreGridPaths) {
+  const OccupancyGrid rooms = twoRooms(true);
+  ProblemBuildOptions o;
+  o.traversability.robot_radius = 0.1;
+  o.speed = 0.5;
+  o.viewpoints.min_range = 0.4;
+  o.viewpoints.max_range = 1.0;
+  o.viewpoints.range_step = 0.3;
+  o.viewpoints.max_viewpoints_per_object = 4;
+  o.octomap_resolution = 0.05;
+  const OctomapWorld world = OctomapWorld::fromGrid(rooms, o.obstacle_height, o.octomap_resolution);
+  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.0, 0.8, 0.9, 1.0},
+                                     {"b", "box", 3.0, 0.5, 0.5, 1.0, 2.0},
+                                     {"nan", "x", std::nan(""), 1.0, 0.5, 1.0, 1.0},
+                                     {"outside", "x", 9.0, 1.0, 0.5, 1.0, 1.0},
+                                     {"wall", "x", 2.05, 0.35, 0.5, 1.0, 1.0}};
+  ProblemBuildReport report;
+  std::vector<GeneratedViewpoint> gen;
+  const SearchProblem p = buildSearchProblem(rooms, world, {0.5, 1.0, 0.0}, cands, o, report, &gen);
+  ASSERT_EQ(p.numObjects(), 2u);
+  EXPECT_EQ(p.objects[1].id, "b");
+  EXPECT_DOUBLE_EQ(p.objects[1].reward, 2.0);
+  ASSERT_EQ(report.skipped.size(), 3u);
+  EXPECT_EQ(report.skipped[0].first, "nan");
+  EXPECT_EQ(report.skipped[1].second, "outside the map");
+  EXPECT_NE(report.skipped[2].second.find("obstacle"), std::string::npos);
+  const auto mask = traversableMask(rooms, o.traversability);
+  const GridPlanner planner(rooms, mask, o.paths);
+  std::vector<Point2> pts{{0.5, 1.0}};
+  for (const auto& g : gen) {
+    Cell c;
+    ASSERT_TRUE(rooms.worldToCell(g.viewpoint.pose.x, g.viewpoint.pose.y, c));
+    EXPECT_TRUE(mask[static_cast<std::size_t>(c.y) * rooms.width + c.x]);
+    EXPECT_TRUE(world.lineOfSight(g.eye, g.target, o.viewpoints.object_radius, true));
+    EXPECT_GT(g.viewpoint.p_success, 0.0);
+    EXPECT_LE(g.viewpoint.p_success, 1.0);
+    EXPECT_NEAR(std::atan2(g.target.y - g.eye.y, g.target.x - g.eye.x), g.viewpoint.pose.yaw, 1e-9);  // faces it
+    pts.push_back({g.viewpoint.pose.x, g.viewpoint.pose.y});
+  }
+  const auto d = planner.distanceMatrix(pts);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (std::size_t j = 0; j < pts.size(); ++j) EXPECT_NEAR(p.travel(i, j), d[i * pts.size() + j] / o.speed, 1e-9);
+  for (const auto& vp : p.objects[0].viewpoints) EXPECT_DOUBLE_EQ(vp.observe_time, o.viewpoints.observe_time);
+  // The problem is solvable and its plan fits.
+  SolveOptions so;
+  so.budget = 60;
+  const SolveResult r = DpSolver().solve(p, so);
+  EXPECT_EQ(r.plan.steps.size(), 2u);
+}
+
+TEST(ProblemBuilder, BadStartIsAClearError) {
+  const OccupancyGrid rooms = twoRooms(true);
+  const OctomapWorld world = OctomapWorld::fromGrid(rooms, 2.0, 0.1);
+  ProblemBuildOptions o;
+  ProblemBuildReport r;
+  EXPECT_THROW(buildSearchProblem(rooms, world, {-5.0, 1.0, 0.0}, {}, o, r), InputError);
+  EXPECT_THROW(buildSearchProblem(rooms, world, {2.05, 0.3, 0.0}, {}, o, r), InputError);
+  EXPECT_THROW(buildSearchProblem(rooms, world, {std::nan(""), 1.0, 0.0}, {}, o, r), InputError);
+  o.speed = -1;
+  try {
+    buildSearchProblem(rooms, world, {0.5, 1.0, 0.0}, {}, o, r);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("speed"), std::string::npos);
+  }
+}
+
+TEST(PlannerParams, ReadsTheShippedConfigAndRejectsBadValues) {
+  const ProblemBuildOptions o = readBuildOptions(std::string(OSP_CONFIG_DIR) + "/planner.yaml");
+  EXPECT_DOUBLE_EQ(o.speed, 0.5);
+  EXPECT_DOUBLE_EQ(o.viewpoints.observe_time, 3.0);
+  EXPECT_EQ(o.viewpoints.max_viewpoints_per_object, 6);
+  const fs::path d = tempDir();
+  std::ofstream(d / "p.yaml") << "speed: -2\n";
+  EXPECT_THROW(readBuildOptions((d / "p.yaml").string()), InputError);
+  std::ofstream(d / "q.yaml") << "min_range: abc\n";
+  EXPECT_THROW(readBuildOptions((d / "q.yaml").string()), InputError);
+  const CandidatesFile c = readCandidatesFile(std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml");
+  EXPECT_EQ(c.candidates.size(), 6u);
+  std::ofstream(d / "c.yaml") << "candidates:\n  - {id: a, x: 1, y: 1}\n  - {id: a, x: 2, y: 2}\n";
+  EXPECT_THROW(readCandidatesFile((d / "c.yaml").string()), InputError);
+}
+
+TEST(ProblemBuilder, RealOfficeMapEndToEnd) {
+  std::vector<std::string> warnings;
+  const OccupancyGrid g = readMapServerYaml(std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml", &warnings);
+  const ProblemBuildOptions o = readBuildOptions(std::string(OSP_CONFIG_DIR) + "/planner.yaml");
+  const CandidatesFile c = readCandidatesFile(std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml");
+  const OctomapWorld world = OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution);
+  ProblemBuildReport r;
+  const SearchProblem p = buildSearchProblem(g, world, c.start, c.candidates, o, r);
+  EXPECT_EQ(p.numObjects(), 6u);
+  EXPECT_TRUE(r.skipped.empty());
+  for (std::size_t i = 1; i < p.numNodes(); ++i) {
+    EXPECT_GE(p.travel(0, i) * o.speed, std::hypot(p.poseOf(i).x - c.start.x, p.poseOf(i).y - c.start.y) - 0.1);
+  }
+}
