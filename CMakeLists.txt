@@ -84,10 +84,14 @@ target_link_libraries(object_search_make_problem ${PROJECT_NAME}_core)
 
 # ---------------------------------------------------------------- ROS library and nodes
 if(NOT OSP_CORE_ONLY)
-  add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp)
+  add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp src/ros/planner_node.cpp)
   target_include_directories(${PROJECT_NAME}_ros PUBLIC include ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+  add_executable(object_search_planner_node src/nodes/planner_main.cpp)
+  target_link_libraries(object_search_planner_node ${PROJECT_NAME}_ros)
+  add_executable(object_search_scenario_publisher src/nodes/scenario_publisher_main.cpp)
+  target_link_libraries(object_search_scenario_publisher ${PROJECT_NAME}_ros)
 endif()
 
 # ---------------------------------------------------------------- unit tests (core only)
@@ -123,6 +127,19 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   add_dependencies(test_cli object_search_solve object_search_make_problem)
 endif()
 
+# ---------------------------------------------------------------- rostests (nodes, topics, bags)
+if(NOT OSP_CORE_ONLY AND CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_executable(test_planner_node EXCLUDE_FROM_ALL test/ros/test_planner_node.cpp)
+  target_link_libraries(test_planner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(test_planner_node ${PROJECT_NAME}_generate_messages_cpp object_search_planner_node
+    object_search_scenario_publisher)
+  add_dependencies(tests test_planner_node)
+  target_include_directories(test_planner_node PRIVATE ${catkin_INCLUDE_DIRS})
+  add_rostest(test/ros/planner.test DEPENDENCIES test_planner_node)
+  add_rostest(test/ros/planner_bag.test DEPENDENCIES test_planner_node)
+endif()
+
 # ---------------------------------------------------------------- fuzzers and benchmarks
 if(OSP_FUZZ)
   foreach(target fuzz_problem_yaml fuzz_sop)
@@ -145,6 +162,7 @@ endif()
 
 if(NOT OSP_CORE_ONLY)
   install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_make_problem
+    object_search_planner_node object_search_scenario_publisher
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

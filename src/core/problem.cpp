@@ -127,6 +127,29 @@ PlanEvaluation evaluatePlan(const SearchProblem& p, const Plan& plan) {
   return ev;
 }
 
+SearchProblem withoutViewpoints(const SearchProblem& p, const std::function<bool(int, const Viewpoint&)>& drop) {
+  SearchProblem q;
+  q.name = p.name;
+  q.start = p.start;
+  q.budget = p.budget;
+  std::vector<int> keep{0};
+  for (std::size_t i = 0; i < p.numObjects(); ++i) {
+    SearchObject o{p.objects[i].id, p.objects[i].reward, {}};
+    for (std::size_t v = 0; v < p.objects[i].viewpoints.size(); ++v)
+      if (!drop(static_cast<int>(i), p.objects[i].viewpoints[v])) {
+        o.viewpoints.push_back(p.objects[i].viewpoints[v]);
+        keep.push_back(p.node(static_cast<int>(i), static_cast<int>(v)));
+      }
+    if (!o.viewpoints.empty()) q.objects.push_back(std::move(o));
+  }
+  const std::size_t n = keep.size();
+  q.travelMatrix().resize(n * n);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) q.travelMatrix()[a * n + b] = p.travel(keep[a], keep[b]);
+  q.finalize();
+  return q;
+}
+
 Plan planFromNodes(const SearchProblem& p, const std::vector<int>& nodes) {
   Plan plan;
   for (int n : nodes) plan.steps.push_back({p.objectOf(n), p.viewpointIndexOf(n)});

@@ -66,6 +66,12 @@ OctomapWorld OctomapWorld::fromFile(const std::string& path) {
   return w;
 }
 
+OctomapWorld OctomapWorld::clone() const {
+  OctomapWorld w(tree_->getResolution());
+  w.tree_ = std::make_shared<octomap::OcTree>(*tree_);
+  return w;
+}
+
 void OctomapWorld::insertCloud(const std::vector<Point3>& points, const Point3& o, double max_range) {
   octomap::Pointcloud cloud;
   for (const Point3& p : points)

@@ -46,4 +46,26 @@ object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& p, const Sol
   return msg;
 }
 
+OccupancyGrid fromGridMsg(const nav_msgs::OccupancyGrid& m) {
+  OccupancyGrid g;
+  g.width = static_cast<int>(m.info.width);
+  g.height = static_cast<int>(m.info.height);
+  g.resolution = m.info.resolution;
+  g.origin = fromPoseMsg(m.info.origin);
+  g.data.assign(m.data.begin(), m.data.end());
+  validateGrid(g);
+  return g;
+}
+
+nav_msgs::OccupancyGrid toGridMsg(const OccupancyGrid& g, const std::string& frame_id) {
+  nav_msgs::OccupancyGrid m;
+  m.header.frame_id = frame_id;
+  m.info.width = static_cast<std::uint32_t>(g.width);
+  m.info.height = static_cast<std::uint32_t>(g.height);
+  m.info.resolution = static_cast<float>(g.resolution);
+  m.info.origin = toPoseMsg(g.origin);
+  m.data.assign(g.data.begin(), g.data.end());
+  return m;
+}
+
 }  // namespace osp

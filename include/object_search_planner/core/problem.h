@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,6 +99,10 @@ struct PlanEvaluation {
 
 /// Mission time and reward of any plan, exactly as DESIGN.md section 3 defines them.
 PlanEvaluation evaluatePlan(const SearchProblem& problem, const Plan& plan);
+
+/// The problem without the viewpoints `drop` selects (and without objects left with none); the
+/// travel times between the remaining nodes are kept.
+SearchProblem withoutViewpoints(const SearchProblem& problem, const std::function<bool(int object, const Viewpoint&)>& drop);
 
 /// Plan from a node sequence (start excluded).
 Plan planFromNodes(const SearchProblem& problem, const std::vector<int>& nodes);

@@ -34,6 +34,9 @@ class OctomapWorld {
   /// voxel on the way blocks the view too.
   bool lineOfSight(const Point3& eye, const Point3& target, double ignore_radius, bool ignore_unknown) const;
 
+  /// A deep copy (copies of OctomapWorld share their tree).
+  OctomapWorld clone() const;
+
   const octomap::OcTree& tree() const { return *tree_; }
   octomap::OcTree& tree() { return *tree_; }
 

@@ -1,7 +1,10 @@
 // Conversions between the core library's types and the package's ROS messages.
 #pragma once
 
+#include <nav_msgs/OccupancyGrid.h>
 #include <object_search_planner/ViewpointPlan.h>
+
+#include "object_search_planner/mapping/occupancy_grid.h"
 
 #include "object_search_planner/core/problem.h"
 #include "object_search_planner/core/solvers/solver.h"
@@ -14,5 +17,9 @@ Pose2D fromPoseMsg(const geometry_msgs::Pose& pose);
 /// The solved plan as a ViewpointPlan message (header left to the caller).
 object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& problem, const SolveOptions& options,
                                                const SolveResult& result);
+
+/// nav_msgs/OccupancyGrid <-> the core grid (throws InputError naming the topic's fields).
+OccupancyGrid fromGridMsg(const nav_msgs::OccupancyGrid& msg);
+nav_msgs::OccupancyGrid toGridMsg(const OccupancyGrid& grid, const std::string& frame_id);
 
 }  // namespace osp

@@ -1,0 +1,437 @@
+#include "object_search_planner/ros/planner_node.h"
+
+#include <geometry_msgs/PointStamped.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/io/plan_json.h"
+#include "object_search_planner/io/problem_yaml.h"
+#include "object_search_planner/ros/conversions.h"
+
+namespace osp {
+
+namespace {
+
+std_msgs::ColorRGBA colour(int i, float alpha = 1.0f) {
+  static const float palette[][3] = {{0.86f, 0.16f, 0.16f}, {0.16f, 0.63f, 0.16f}, {0.12f, 0.47f, 0.86f}, {0.78f, 0.16f, 0.78f},
+                                     {0.86f, 0.78f, 0.12f}, {0.63f, 0.24f, 0.47f}, {1.0f, 0.55f, 0.0f}, {0.0f, 0.63f, 0.63f},
+                                     {0.55f, 0.35f, 0.2f}, {0.47f, 0.47f, 1.0f}};
+  std_msgs::ColorRGBA c;
+  c.r = palette[i % 10][0];
+  c.g = palette[i % 10][1];
+  c.b = palette[i % 10][2];
+  c.a = alpha;
+  return c;
+}
+
+template <typename T>
+T param(ros::NodeHandle& nh, const std::string& name, T fallback) {
+  T v;
+  nh.param(name, v, fallback);
+  return v;
+}
+
+}  // namespace
+
+PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
+  map_frame_ = param<std::string>(pnh_, "map_frame", "map");
+  base_frame_ = param<std::string>(pnh_, "base_frame", "base_link");
+  start_from_tf_ = param(pnh_, "start_from_tf", true);
+  solver_ = param<std::string>(pnh_, "solver", "auto");
+  planning_timeout_ = param(pnh_, "planning_timeout", 10.0);
+  replan_on_result_ = param(pnh_, "replan_on_result", true);
+  dump_dir_ = param<std::string>(pnh_, "dump_dir", "");
+  std::vector<double> start;
+  if (pnh_.getParam("start", start)) {
+    if (start.size() < 2) ROS_WARN("~start: expected [x, y] or [x, y, yaw]; ignored");
+    else start_param_ = {start[0], start[1], start.size() > 2 ? start[2] : 0.0}, have_start_param_ = true;
+  }
+  ProblemBuildOptions& b = build_;
+  b.speed = param(pnh_, "speed", b.speed);
+  b.traversability.robot_radius = param(pnh_, "robot_radius", b.traversability.robot_radius);
+  b.traversability.allow_unknown = param(pnh_, "allow_unknown", b.traversability.allow_unknown);
+  b.paths.planning_resolution = param(pnh_, "planning_resolution", b.paths.planning_resolution);
+  b.paths.max_planning_cells = static_cast<std::size_t>(param(pnh_, "max_planning_cells", static_cast<int>(b.paths.max_planning_cells)));
+  b.obstacle_height = param(pnh_, "obstacle_height", b.obstacle_height);
+  b.octomap_resolution = param(pnh_, "octomap_resolution", b.octomap_resolution);
+  ViewpointParams& v = b.viewpoints;
+  v.min_range = param(pnh_, "min_range", v.min_range);
+  v.max_range = param(pnh_, "max_range", v.max_range);
+  v.range_step = param(pnh_, "range_step", v.range_step);
+  v.angle_step_deg = param(pnh_, "angle_step", v.angle_step_deg);
+  v.sensor_height = param(pnh_, "sensor_height", v.sensor_height);
+  v.object_radius = param(pnh_, "object_radius", v.object_radius);
+  v.ignore_unknown = param(pnh_, "ignore_unknown", v.ignore_unknown);
+  v.optimal_range = param(pnh_, "optimal_range", v.optimal_range);
+  v.range_sigma = param(pnh_, "range_sigma", v.range_sigma);
+  v.max_elevation_deg = param(pnh_, "max_elevation", v.max_elevation_deg);
+  v.p_max = param(pnh_, "p_max", v.p_max);
+  v.min_p_success = param(pnh_, "min_p_success", v.min_p_success);
+  v.use_detection_score = param(pnh_, "use_detection_score", v.use_detection_score);
+  v.observe_time = param(pnh_, "observe_time", v.observe_time);
+  v.max_viewpoints_per_object = param(pnh_, "max_viewpoints_per_object", v.max_viewpoints_per_object);
+  v.min_separation_deg = param(pnh_, "min_separation", v.min_separation_deg);
+  v.skip_candidates_in_obstacles = param(pnh_, "skip_candidates_in_obstacles", v.skip_candidates_in_obstacles);
+  try {
+    validateBuildOptions(b);
+    makeSolver(solver_);
+  } catch (const InputError& e) {
+    ROS_FATAL("object_search_planner: bad parameter: %s", e.what());
+    throw;
+  }
+
+  plan_pub_ = pnh_.advertise<msgs::ViewpointPlan>("plan", 1, true);
+  path_pub_ = pnh_.advertise<nav_msgs::Path>("plan_path", 1, true);
+  marker_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
+  cand_sub_ = nh_.subscribe("candidates", 10, &PlannerNode::onCandidates, this);
+  obs_sub_ = nh_.subscribe("observation_results", 10, &PlannerNode::onObservation, this);
+  cloud_sub_ = nh_.subscribe("cloud", 1, &PlannerNode::onCloud, this);
+  plan_srv_ = pnh_.advertiseService("plan_search", &PlannerNode::onPlanSearch, this);
+  replan_thread_ = std::thread(&PlannerNode::replanLoop, this);
+  ROS_INFO("object_search_planner: ready (solver %s, map frame %s, base frame %s)", solver_.c_str(), map_frame_.c_str(),
+           base_frame_.c_str());
+}
+
+PlannerNode::~PlannerNode() {
+  {
+    std::lock_guard<std::mutex> l(replan_mutex_);
+    stopping_ = true;
+  }
+  replan_cv_.notify_all();
+  if (replan_thread_.joinable()) replan_thread_.join();
+}
+
+void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  try {
+    auto w = std::make_shared<World>();
+    w->grid = fromGridMsg(*msg);
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != map_frame_)
+      ROS_WARN_THROTTLE(10, "map: frame '%s' differs from map_frame '%s'", msg->header.frame_id.c_str(), map_frame_.c_str());
+    w->traversable = traversableMask(w->grid, build_.traversability);
+    w->planner = std::make_shared<GridPlanner>(w->grid, w->traversable, build_.paths);
+    w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(w->grid, build_.obstacle_height, build_.octomap_resolution));
+    std::lock_guard<std::mutex> l(data_mutex_);
+    w->version = ++map_versions_;
+    world_ = w;  // a solve in progress keeps its own snapshot
+    ROS_INFO("object_search_planner: map %dx%d at %.3f m received (planning grid %.3f m)", w->grid.width, w->grid.height,
+             w->grid.resolution, w->planner->planningResolution());
+  } catch (const std::exception& e) {
+    ROS_WARN_THROTTLE(5, "map: dropped: %s", e.what());
+  }
+}
+
+void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) {
+  std::vector<Candidate> out;
+  const std::string frame = msg->header.frame_id.empty() ? map_frame_ : msg->header.frame_id;
+  for (const auto& c : msg->candidates) {
+    geometry_msgs::PointStamped in, mapped;
+    in.header.frame_id = frame;
+    in.header.stamp = msg->header.stamp;
+    in.point = c.position;
+    try {
+      if (frame == map_frame_) {
+        mapped = in;
+      } else {
+        const auto tf = tf_buffer_.lookupTransform(map_frame_, frame, msg->header.stamp, ros::Duration(0.2));
+        tf2::doTransform(in, mapped, tf);
+      }
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(5, "candidates: dropped '%s': no transform %s -> %s: %s", c.id.c_str(), frame.c_str(),
+                        map_frame_.c_str(), e.what());
+      continue;
+    }
+    Candidate k;
+    k.id = c.id.empty() ? c.label + "_" + std::to_string(out.size()) : c.id;
+    k.label = c.label;
+    k.x = mapped.point.x;
+    k.y = mapped.point.y;
+    k.z = mapped.point.z;
+    k.score = std::isfinite(c.score) ? std::clamp(static_cast<double>(c.score), 0.0, 1.0) : 0.0;
+    k.reward = c.reward > 0 && std::isfinite(c.reward) ? c.reward : 1.0;
+    out.push_back(k);
+  }
+  std::lock_guard<std::mutex> l(data_mutex_);
+  candidates_ = std::move(out);
+}
+
+void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
+  {
+    std::lock_guard<std::mutex> l(data_mutex_);
+    if (msg->result == msgs::ObservationResult::IDENTIFIED || msg->result == msgs::ObservationResult::REJECTED) {
+      finished_objects_.insert(msg->object_id);
+    } else if (msg->result == msgs::ObservationResult::FAILED) {
+      // That view did not work: the viewpoint planned for this object is used up.
+      for (const auto& v : last_plan_)
+        if (v.object_id == msg->object_id) failed_views_.push_back({v.object_id, fromPoseMsg(v.pose)});
+    } else {
+      ROS_WARN_THROTTLE(5, "observation_results: unknown result %d for '%s' ignored", msg->result, msg->object_id.c_str());
+      return;
+    }
+  }
+  ROS_INFO("object_search_planner: %s %s", msg->object_id.c_str(),
+           msg->result == msgs::ObservationResult::IDENTIFIED ? "identified"
+           : msg->result == msgs::ObservationResult::REJECTED ? "rejected"
+                                                              : "observation failed");
+  if (replan_on_result_) {
+    std::lock_guard<std::mutex> l(replan_mutex_);
+    replan_pending_ = true;
+    replan_cv_.notify_one();
+  }
+}
+
+void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+  std::shared_ptr<const World> w;
+  {
+    std::lock_guard<std::mutex> l(data_mutex_);
+    w = world_;
+  }
+  if (!w) return;
+  try {
+    const auto tf = tf_buffer_.lookupTransform(map_frame_, msg->header.frame_id, msg->header.stamp, ros::Duration(0.2));
+    std::vector<Point3> pts;
+    sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z");
+    for (; x != x.end(); ++x, ++y, ++z) {
+      geometry_msgs::Point p, q;
+      p.x = *x, p.y = *y, p.z = *z;
+      tf2::doTransform(p, q, tf);
+      pts.push_back({q.x, q.y, q.z});
+    }
+    const auto& t = tf.transform.translation;
+    // The OcTree is shared with solves in progress only through const access; insertion replaces it.
+    auto copy = std::make_shared<World>(*w);
+    copy->octomap = std::make_shared<OctomapWorld>(w->octomap->clone());
+    copy->octomap->insertCloud(pts, {t.x, t.y, t.z}, build_.viewpoints.max_range * 3);
+    std::lock_guard<std::mutex> l(data_mutex_);
+    if (world_ == w) world_ = copy;
+  } catch (const std::exception& e) {
+    ROS_WARN_THROTTLE(5, "cloud: dropped: %s", e.what());
+  }
+}
+
+bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& error) {
+  if (start_from_tf_) {
+    try {
+      const auto tf = tf_buffer_.lookupTransform(map_frame_, base_frame_, ros::Time(0), ros::Duration(0.5));
+      start = {tf.transform.translation.x, tf.transform.translation.y, tf2::getYaw(tf.transform.rotation)};
+      return true;
+    } catch (const tf2::TransformException& e) {
+      error = "cannot look up the robot pose " + map_frame_ + " -> " + base_frame_ + ": " + e.what();
+      return false;
+    }
+  }
+  start = have_start_param_ ? start_param_ : world.grid.origin;
+  return true;
+}
+
+bool PlannerNode::onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch::Response& res) {
+  PlanRequest r{req.time_budget, req.min_reward, req.solver, req.planning_timeout};
+  const PlanOutcome out = plan(r);
+  res.success = out.success;
+  res.message = out.message;
+  res.plan = out.plan;
+  if (out.success) {
+    std::lock_guard<std::mutex> l(plan_mutex_);
+    last_request_ = r;
+    have_last_request_ = true;
+    last_call_ = ros::WallTime::now();
+  }
+  return true;
+}
+
+void PlannerNode::replanLoop() {
+  for (;;) {
+    std::unique_lock<std::mutex> l(replan_mutex_);
+    replan_cv_.wait(l, [&] { return replan_pending_ || stopping_; });
+    if (stopping_) return;
+    replan_pending_ = false;
+    l.unlock();
+    PlanRequest r;
+    {
+      std::lock_guard<std::mutex> pl(plan_mutex_);
+      if (!have_last_request_) continue;
+      r = last_request_;
+      r.budget = last_request_.budget - (ros::WallTime::now() - last_call_).toSec();
+    }
+    if (!(r.budget > 0)) {
+      ROS_INFO("object_search_planner: budget spent; no replan");
+      continue;
+    }
+    const PlanOutcome out = plan(r);
+    if (!out.success) ROS_WARN("object_search_planner: replan failed: %s", out.message.c_str());
+  }
+}
+
+PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
+  std::lock_guard<std::mutex> serial(plan_mutex_);
+  PlanOutcome out;
+  out.plan.status = "infeasible";
+  auto fail = [&](const std::string& why) {
+    out.success = false;
+    out.message = why;
+    ROS_WARN("object_search_planner: plan_search: %s", why.c_str());
+    return out;
+  };
+  if (!std::isfinite(req.budget) || !(req.budget > 0)) return fail("time_budget must be a finite number > 0 (got " + std::to_string(req.budget) + ")");
+  if (!std::isfinite(req.min_reward) || req.min_reward < 0) return fail("min_reward must be a finite number >= 0");
+  if (!std::isfinite(req.timeout) || req.timeout < 0) return fail("planning_timeout must be a finite number >= 0");
+  const std::string solver_name = req.solver.empty() ? solver_ : req.solver;
+  std::unique_ptr<Solver> solver;
+  try {
+    solver = makeSolver(solver_name);
+  } catch (const InputError& e) {
+    return fail(e.what());
+  }
+  std::shared_ptr<const World> world;
+  std::vector<Candidate> candidates;
+  std::set<std::string> finished;
+  std::vector<std::pair<std::string, Pose2D>> failed;
+  {
+    std::lock_guard<std::mutex> l(data_mutex_);
+    world = world_;
+    candidates = candidates_;
+    finished = finished_objects_;
+    failed = failed_views_;
+  }
+  if (!world) return fail("no map received yet on " + map_sub_.getTopic());
+  std::vector<Candidate> open;
+  for (const auto& c : candidates)
+    if (!finished.count(c.id)) open.push_back(c);
+  if (candidates.empty()) return fail("no candidates received yet on " + cand_sub_.getTopic());
+  Pose2D start;
+  std::string error;
+  if (!startPose(*world, start, error)) return fail(error);
+
+  SearchProblem problem;
+  ProblemBuildReport report;
+  try {
+    problem = buildSearchProblem(world->grid, *world->octomap, start, open, build_, report);
+  } catch (const std::exception& e) {
+    return fail(std::string("cannot build the problem: ") + e.what());
+  }
+  // Viewpoints whose observation failed are used up.
+  if (!failed.empty())
+    problem = withoutViewpoints(problem, [&](int obj, const Viewpoint& v) {
+      for (const auto& [id, pose] : failed)
+        if (id == problem.objects[obj].id && std::hypot(pose.x - v.pose.x, pose.y - v.pose.y) < 0.05) return true;
+      return false;
+    });
+  std::string skipped;
+  for (const auto& [id, why] : report.skipped) skipped += (skipped.empty() ? "" : "; ") + id + ": " + why;
+  if (!skipped.empty()) ROS_WARN_THROTTLE(5, "candidates skipped: %s", skipped.c_str());
+  if (problem.numObjects() == 0) {
+    return fail(open.empty() ? "every candidate is already identified or rejected"
+                             : "no candidate has a valid viewpoint (" + skipped + ")");
+  }
+  problem.name = "plan_search";
+  problem.budget = req.budget;
+
+  SolveOptions so;
+  so.budget = req.budget;
+  so.min_reward = req.min_reward;
+  so.time_limit_s = req.timeout > 0 ? req.timeout : planning_timeout_;
+  SolveResult result;
+  try {
+    result = solver->solve(problem, so);
+  } catch (const std::exception& e) {
+    return fail(std::string("solver ") + solver_name + ": " + e.what());
+  }
+  const ros::Time stamp = ros::Time::now();
+  out.plan = toPlanMsg(problem, so, result);
+  out.plan.header.frame_id = map_frame_;
+  out.plan.header.stamp = stamp;
+  out.success = result.status != SolveStatus::Infeasible;
+  out.message = result.status == SolveStatus::Optimal ? "optimal" : result.message;
+  if (!skipped.empty()) out.message += " (skipped: " + skipped + ")";
+  last_plan_ = out.plan.viewpoints;
+  publish(*world, problem, so, result, stamp);
+  if (!dump_dir_.empty()) dump(problem, so, result);
+  ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, solved in %.3f s, %s", result.plan.steps.size(),
+           problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), result.solve_time_s,
+           result.status == SolveStatus::Optimal ? "proven optimal" : ("not proven optimal: " + result.message).c_str());
+  return out;
+}
+
+void PlannerNode::publish(const World& world, const SearchProblem& p, const SolveOptions& so, const SolveResult& r,
+                          const ros::Time& stamp) {
+  // The plan.
+  msgs::ViewpointPlan plan = toPlanMsg(p, so, r);
+  plan.header.frame_id = map_frame_;
+  plan.header.stamp = stamp;
+  plan_pub_.publish(plan);
+  // The path through the grid, start -> viewpoints -> start.
+  nav_msgs::Path path;
+  path.header = plan.header;
+  std::vector<Point2> stops{{p.start.x, p.start.y}};
+  for (const auto& s : r.plan.steps) {
+    const Pose2D& v = p.objects[s.object].viewpoints[s.viewpoint].pose;
+    stops.push_back({v.x, v.y});
+  }
+  if (stops.size() > 1) stops.push_back({p.start.x, p.start.y});
+  for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
+    const auto leg = world.planner->path(stops[i], stops[i + 1]);
+    for (std::size_t k = i == 0 ? 0 : 1; k < leg.size(); ++k) {
+      geometry_msgs::PoseStamped ps;
+      ps.header = path.header;
+      ps.pose = toPoseMsg({leg[k].x, leg[k].y, 0.0});
+      path.poses.push_back(ps);
+    }
+  }
+  path_pub_.publish(path);
+  // Markers: every viewpoint coloured per object, chosen ones larger with their order.
+  visualization_msgs::MarkerArray markers;
+  visualization_msgs::Marker clear;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  markers.markers.push_back(clear);
+  int id = 0;
+  std::map<std::pair<int, int>, int> order;
+  for (std::size_t k = 0; k < r.plan.steps.size(); ++k) order[{r.plan.steps[k].object, r.plan.steps[k].viewpoint}] = static_cast<int>(k) + 1;
+  for (std::size_t i = 0; i < p.numObjects(); ++i)
+    for (std::size_t v = 0; v < p.objects[i].viewpoints.size(); ++v) {
+      const auto it = order.find({static_cast<int>(i), static_cast<int>(v)});
+      const bool chosen = it != order.end();
+      visualization_msgs::Marker m;
+      m.header = plan.header;
+      m.ns = chosen ? "chosen_viewpoints" : "viewpoints";
+      m.id = id++;
+      m.type = visualization_msgs::Marker::ARROW;
+      m.pose = toPoseMsg(p.objects[i].viewpoints[v].pose, 0.05);
+      m.scale.x = chosen ? 0.5 : 0.25;
+      m.scale.y = m.scale.z = chosen ? 0.1 : 0.05;
+      m.color = colour(static_cast<int>(i), chosen ? 1.0f : 0.5f);
+      markers.markers.push_back(m);
+      if (chosen) {
+        visualization_msgs::Marker t = m;
+        t.ns = "order";
+        t.id = id++;
+        t.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+        t.text = std::to_string(it->second) + ": " + p.objects[i].id;
+        t.pose.position.z = 0.6;
+        t.scale.x = t.scale.y = 0;
+        t.scale.z = 0.3;
+        markers.markers.push_back(t);
+      }
+    }
+  marker_pub_.publish(markers);
+}
+
+void PlannerNode::dump(const SearchProblem& p, const SolveOptions& so, const SolveResult& r) {
+  try {
+    std::filesystem::create_directories(dump_dir_);
+    const auto stamp = std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                          std::chrono::system_clock::now().time_since_epoch()).count());
+    writeProblemYamlFile(p, dump_dir_ + "/problem_" + stamp + ".yaml");
+    std::ofstream(dump_dir_ + "/plan_" + stamp + ".json") << planToJson(p, so, r).dump(2) << "\n";
+  } catch (const std::exception& e) {
+    ROS_WARN_THROTTLE(10, "dump_dir: %s", e.what());
+  }
+}
+
+}  // namespace osp

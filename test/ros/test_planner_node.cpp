@@ -1,0 +1,262 @@
+// rostest: drives object_search_planner_node through its topics and service (planner.test and
+// planner_bag.test) and checks the plan against an offline evaluation of the dumped problem.
+#include <gtest/gtest.h>
+#include <nav_msgs/Path.h>
+#include <object_search_planner/CandidateObjectArray.h>
+#include <object_search_planner/ObservationResult.h>
+#include <object_search_planner/PlanSearch.h>
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/io/planner_params.h"
+#include "object_search_planner/io/problem_yaml.h"
+
+namespace fs = std::filesystem;
+using object_search_planner::PlanSearch;
+
+namespace {
+
+std::string g_dump_dir;
+std::string g_planner = "/object_search_planner";
+
+PlanSearch::Response call(const std::string& node, double budget, const std::string& solver = "", double min_reward = 0) {
+  ros::NodeHandle nh;
+  ros::ServiceClient c = nh.serviceClient<PlanSearch>(node + "/plan_search");
+  EXPECT_TRUE(c.waitForExistence(ros::Duration(30.0))) << node;
+  PlanSearch srv;
+  srv.request.time_budget = budget;
+  srv.request.solver = solver;
+  srv.request.min_reward = min_reward;
+  EXPECT_TRUE(c.call(srv)) << node;
+  return srv.response;
+}
+
+// The nodes start in any order: wait until a planner has its map (and candidates when asked).
+void waitUntilReady(const std::string& node, bool need_candidates) {
+  for (int i = 0; i < 120; ++i) {
+    const PlanSearch::Response r = call(node, 1.0);
+    const bool no_map = r.message.find("no map") != std::string::npos;
+    const bool no_cands = r.message.find("no candidates") != std::string::npos;
+    if (!no_map && (!need_candidates || !no_cands)) return;
+    ros::Duration(0.25).sleep();
+  }
+  ADD_FAILURE() << node << " never received its map/candidates";
+}
+
+// The newest problem dump and its plan.
+std::string newestDump(const std::string& prefix) {
+  std::string best;
+  for (const auto& e : fs::directory_iterator(g_dump_dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && (best.empty() || name > fs::path(best).filename().string())) best = e.path().string();
+  }
+  return best;
+}
+
+osp::Plan planFromMsg(const osp::SearchProblem& p, const object_search_planner::ViewpointPlan& msg) {
+  osp::Plan plan;
+  for (const auto& v : msg.viewpoints) {
+    int obj = -1, vp = -1;
+    for (std::size_t i = 0; i < p.numObjects(); ++i)
+      if (p.objects[i].id == v.object_id) obj = static_cast<int>(i);
+    EXPECT_GE(obj, 0) << v.object_id;
+    if (obj < 0) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < p.objects[obj].viewpoints.size(); ++k) {
+      const auto& pose = p.objects[obj].viewpoints[k].pose;
+      const double d = std::hypot(pose.x - v.pose.position.x, pose.y - v.pose.position.y);
+      if (d < best) best = d, vp = static_cast<int>(k);
+    }
+    EXPECT_LT(best, 1e-6) << "plan viewpoint not in the dumped problem";
+    plan.steps.push_back({obj, vp});
+  }
+  return plan;
+}
+
+template <typename M>
+boost::shared_ptr<const M> waitFor(const std::string& topic, double timeout = 10.0) {
+  return ros::topic::waitForMessage<M>(topic, ros::Duration(timeout));
+}
+
+}  // namespace
+
+TEST(PlannerNode, PlansWithinTheBudgetAndMatchesTheOfflineOptimum) {
+  const PlanSearch::Response r = call(g_planner, 120.0);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.plan.status, "optimal");
+  EXPECT_LE(r.plan.mission_time, 120.0 + 1e-9);
+  EXPECT_GT(r.plan.objects, 0u);
+  EXPECT_EQ(r.plan.objects, r.plan.viewpoints.size());
+  EXPECT_EQ(r.plan.header.frame_id, "map");
+  const std::string dump = newestDump("problem_");
+  ASSERT_FALSE(dump.empty()) << "no problem dumped in " << g_dump_dir;
+  const osp::SearchProblem p = osp::readProblemYaml(dump);
+  const osp::PlanEvaluation ev = osp::evaluatePlan(p, planFromMsg(p, r.plan));
+  ASSERT_TRUE(ev.valid) << ev.error;
+  EXPECT_NEAR(ev.mission_time, r.plan.mission_time, 1e-6);
+  EXPECT_NEAR(ev.reward, r.plan.expected_reward, 1e-6);
+  osp::SolveOptions o;
+  o.budget = 120.0;
+  const osp::SolveResult dp = osp::DpSolver().solve(p, o);
+  EXPECT_EQ(dp.plan.steps.size(), r.plan.objects);
+  EXPECT_NEAR(dp.reward, r.plan.expected_reward, 1e-6);
+  EXPECT_NEAR(dp.mission_time, r.plan.mission_time, 1e-6);
+  // The latched outputs.
+  const auto plan = waitFor<object_search_planner::ViewpointPlan>(g_planner + "/plan");
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->viewpoints.size(), r.plan.viewpoints.size());
+  const auto path = waitFor<nav_msgs::Path>(g_planner + "/plan_path");
+  ASSERT_TRUE(path);
+  EXPECT_GT(path->poses.size(), r.plan.viewpoints.size() + 2);  // through the grid, not straight lines
+  double length = 0;
+  for (std::size_t i = 1; i < path->poses.size(); ++i)
+    length += std::hypot(path->poses[i].pose.position.x - path->poses[i - 1].pose.position.x,
+                         path->poses[i].pose.position.y - path->poses[i - 1].pose.position.y);
+  double travel = r.plan.mission_time;
+  for (const auto& v : r.plan.viewpoints) travel -= v.observe_time;
+  EXPECT_NEAR(length / 0.5, travel, 0.1 * travel + 1.0);  // speed 0.5 m/s; path = grid cells
+  const auto markers = waitFor<visualization_msgs::MarkerArray>(g_planner + "/markers");
+  ASSERT_TRUE(markers);
+  int chosen = 0;
+  for (const auto& m : markers->markers) chosen += m.ns == "chosen_viewpoints";
+  EXPECT_EQ(chosen, static_cast<int>(r.plan.viewpoints.size()));
+}
+
+TEST(PlannerNode, BadRequestsFailWithAMessageAndTheNodeStaysAlive) {
+  for (double b : {0.0, -5.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    const PlanSearch::Response r = call(g_planner, b);
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.message.find("time_budget"), std::string::npos) << r.message;
+  }
+  const PlanSearch::Response s = call(g_planner, 60.0, "magic");
+  EXPECT_FALSE(s.success);
+  EXPECT_NE(s.message.find("unknown solver"), std::string::npos) << s.message;
+  const PlanSearch::Response m = call(g_planner, 60.0, "", -1.0);
+  EXPECT_FALSE(m.success);
+  EXPECT_NE(m.message.find("min_reward"), std::string::npos);
+  const PlanSearch::Response tiny = call(g_planner, 0.5);  // too small for any viewpoint: empty plan
+  EXPECT_TRUE(tiny.success) << tiny.message;
+  EXPECT_EQ(tiny.plan.objects, 0u);
+  const PlanSearch::Response ok = call(g_planner, 60.0, "heuristic");
+  EXPECT_TRUE(ok.success) << ok.message;
+  EXPECT_EQ(ok.plan.solver, "heuristic");
+}
+
+TEST(PlannerNode, NoMapNoCandidatesOutsideAndUnknownFrames) {
+  const PlanSearch::Response nomap = call("/planner_nomap", 60.0);
+  EXPECT_FALSE(nomap.success);
+  EXPECT_NE(nomap.message.find("no map"), std::string::npos) << nomap.message;
+  waitUntilReady("/planner_isolated", false);
+  const PlanSearch::Response nocand = call("/planner_isolated", 60.0);
+  EXPECT_FALSE(nocand.success);
+  EXPECT_NE(nocand.message.find("no candidates"), std::string::npos) << nocand.message;
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<object_search_planner::CandidateObjectArray>("/test_candidates", 1, true);
+  object_search_planner::CandidateObjectArray outside;
+  outside.header.frame_id = "map";
+  object_search_planner::CandidateObject c;
+  c.id = "far_away";
+  c.position.x = 500;
+  c.position.y = 500;
+  outside.candidates.push_back(c);
+  pub.publish(outside);
+  ros::Duration(1.0).sleep();
+  const PlanSearch::Response out = call("/planner_isolated", 60.0);
+  EXPECT_FALSE(out.success);
+  EXPECT_NE(out.message.find("outside the map"), std::string::npos) << out.message;
+  outside.header.frame_id = "no_such_frame";
+  pub.publish(outside);
+  ros::Duration(1.5).sleep();
+  const PlanSearch::Response frame = call("/planner_isolated", 60.0);
+  EXPECT_FALSE(frame.success);
+  EXPECT_NE(frame.message.find("no candidates"), std::string::npos) << frame.message;
+  // Still alive: a valid candidate set plans.
+  object_search_planner::CandidateObjectArray good;
+  good.header.frame_id = "map";
+  c.id = "mug";
+  c.position.x = 0.62;
+  c.position.y = 2.03;
+  c.position.z = 0.75;
+  c.score = 0.8;
+  good.candidates.push_back(c);
+  pub.publish(good);
+  ros::Duration(1.0).sleep();
+  const PlanSearch::Response fine = call("/planner_isolated", 60.0);
+  EXPECT_TRUE(fine.success) << fine.message;
+  EXPECT_EQ(fine.plan.objects, 1u);
+}
+
+TEST(PlannerNode, AnIdentifiedObjectLeavesAndTheReplanUsesTheRemainingBudget) {
+  const PlanSearch::Response r = call(g_planner, 150.0);
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_FALSE(r.plan.viewpoints.empty());
+  const std::string first = r.plan.viewpoints.front().object_id;
+  ros::NodeHandle nh;
+  boost::shared_ptr<const object_search_planner::ViewpointPlan> replanned;
+  ros::Subscriber sub = nh.subscribe<object_search_planner::ViewpointPlan>(
+      g_planner + "/plan", 5, [&](const object_search_planner::ViewpointPlan::ConstPtr& m) {
+        if (m->time_budget < 150.0) replanned = m;
+      });
+  ros::Publisher pub = nh.advertise<object_search_planner::ObservationResult>("/observation_results", 1);
+  for (int i = 0; i < 50 && pub.getNumSubscribers() == 0; ++i) ros::Duration(0.1).sleep();
+  object_search_planner::ObservationResult res;
+  res.object_id = first;
+  res.result = object_search_planner::ObservationResult::IDENTIFIED;
+  pub.publish(res);
+  for (int i = 0; i < 200 && !replanned; ++i) {
+    ros::spinOnce();
+    ros::Duration(0.05).sleep();
+  }
+  ASSERT_TRUE(replanned) << "no replanned plan published";
+  EXPECT_LT(replanned->time_budget, 150.0);
+  EXPECT_GT(replanned->time_budget, 100.0);
+  EXPECT_LE(replanned->mission_time, replanned->time_budget + 1e-9);
+  for (const auto& v : replanned->viewpoints) EXPECT_NE(v.object_id, first);
+}
+
+// The node, fed from the bag, answers the plan of the offline pipeline on the files the bag was
+// recorded from (same map, candidates, parameters).
+TEST(PlannerNode, MatchesTheOfflinePipeline) {
+  ros::NodeHandle pnh("~");
+  std::string map_yaml, cands_file, config;
+  if (!pnh.getParam("map_yaml", map_yaml) || !pnh.getParam("candidates_file", cands_file) || !pnh.getParam("config", config))
+    GTEST_SKIP() << "no map_yaml/candidates_file/config parameters";
+  const PlanSearch::Response r = call(g_planner, 120.0);
+  ASSERT_TRUE(r.success) << r.message;
+  const osp::OccupancyGrid grid = osp::readMapServerYaml(map_yaml);
+  const osp::ProblemBuildOptions opts = osp::readBuildOptions(config);
+  const osp::CandidatesFile cands = osp::readCandidatesFile(cands_file);
+  const osp::OctomapWorld world = osp::OctomapWorld::fromGrid(grid, opts.obstacle_height, opts.octomap_resolution);
+  osp::ProblemBuildReport report;
+  const osp::SearchProblem p = osp::buildSearchProblem(grid, world, cands.start, cands.candidates, opts, report);
+  osp::SolveOptions o;
+  o.budget = 120.0;
+  const osp::SolveResult offline = osp::DpSolver().solve(p, o);
+  // Same value, and the node's plan is a plan of the offline problem with that value (the order
+  // may differ between equally fast tours, e.g. a tour and its reverse on a symmetric grid).
+  ASSERT_EQ(offline.plan.steps.size(), r.plan.viewpoints.size());
+  EXPECT_NEAR(offline.reward, r.plan.expected_reward, 1e-6);
+  const osp::PlanEvaluation ev = osp::evaluatePlan(p, planFromMsg(p, r.plan));
+  ASSERT_TRUE(ev.valid) << ev.error;
+  EXPECT_NEAR(ev.mission_time, r.plan.mission_time, 1e-6);
+  EXPECT_NEAR(offline.mission_time, r.plan.mission_time, 1e-6);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_planner_node");
+  ros::NodeHandle pnh("~");
+  pnh.param<std::string>("dump_dir", g_dump_dir, "/tmp/object_search_planner_rostest");
+  std::string only;
+  pnh.param<std::string>("only", only, "");
+  if (!only.empty()) ::testing::GTEST_FLAG(filter) = only;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  waitUntilReady(g_planner, true);
+  return RUN_ALL_TESTS();
+}
