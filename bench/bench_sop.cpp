@@ -15,6 +15,7 @@
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/sop_format.h"
 
 namespace fs = std::filesystem;
@@ -32,6 +33,8 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit);
   app.add_option("--csv", csv_path);
   app.add_option("--shared", shared);
+  std::string plans_dir;
+  app.add_option("--plans", plans_dir, "write each plan JSON here (for bench/verify_sop_plan.py)");
   CLI11_PARSE(app, argc, argv);
 
   const std::string dir = shared + "/benchmarks/sop";
@@ -94,6 +97,10 @@ int main(int argc, char** argv) {
       message = e.what();
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!plans_dir.empty() && status != "error") {
+      fs::create_directories(plans_dir);
+      std::ofstream(plans_dir + "/" + f.name + ".json") << osp::planToJson(p, o, r).dump(1) << "\n";
+    }
     const double bk = best.count(f.name) ? best[f.name].first : 0.0;
     const double gap = bk > 0 ? 100.0 * (bk - r.reward) / bk : 0.0;
     const bool proven = status == "optimal";

@@ -20,8 +20,9 @@ using namespace osp::test;
 namespace {
 
 SolveResult run(const std::string& solver, const SearchProblem& p, double budget, double min_reward = 0.0,
-                double time_limit = 30.0) {
+                double time_limit = 30.0, bool stop_on_stagnation = true) {
   SolveOptions o;
+  o.stop_on_stagnation = stop_on_stagnation;
   o.budget = budget;
   o.min_reward = min_reward;
   o.time_limit_s = time_limit;
@@ -202,7 +203,7 @@ TEST(TimeLimits, AreHonouredWithAValidPlan) {
     const auto t0 = std::chrono::steady_clock::now();
     SolveResult r;
     try {
-      r = run(solver, p, 150.0, 0.0, 1.0);
+      r = run(solver, p, 150.0, 0.0, 1.0, false);
     } catch (const ProblemTooLarge&) {
       EXPECT_EQ(solver, "dp");  // dp refuses 150 objects at once instead of running
       continue;

@@ -347,6 +347,7 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   } else if (!min_reward_mode) {
     SolveOptions ho = o;
     ho.time_limit_s = std::min(std::max(0.05, 0.1 * o.time_limit_s), 2.0);
+    ho.stop_on_stagnation = true;
     start_nodes = nodesOfPlan(p, HeuristicSolver().solve(p, ho).plan);
   } else if (extendToReward(p, start_nodes, o.min_reward) && !fitsBudget(tourTime(p, start_nodes), o.budget)) {
     start_nodes.clear();

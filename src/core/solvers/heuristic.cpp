@@ -82,8 +82,16 @@ class Vns {
         best = cand;
         last_gain = iterations;
       }
-      // Stagnation: tiny instances are done long before the time limit.
-      if (iterations - last_gain > std::max<std::size_t>(2000, 200 * p_.numObjects())) break;
+      // Stagnation: stop (when asked: auto and warm starts want a quick incumbent) or restart
+      // from a noisy greedy tour, keeping the best.
+      if (iterations - last_gain > std::max<std::size_t>(2000, 200 * p_.numObjects())) {
+        if (o_.stop_on_stagnation) break;
+        current = Tour{};
+        insertAll(current, 1.0);
+        improve(current, 0.5);
+        last_gain = iterations;
+        k = 1;
+      }
       if (better(cand, current)) {
         current = cand;
         k = 1;

@@ -34,6 +34,7 @@ class AutoSolver : public Solver {
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     SolveOptions ho = o;
     ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
+    ho.stop_on_stagnation = true;
     SolveResult h = HeuristicSolver().solve(p, ho);
     std::string why = "heuristic incumbent " + std::to_string(h.reward) + " in " + std::to_string(h.solve_time_s) + " s";
     SolveOptions eo = o;

@@ -25,6 +25,7 @@ struct SolveOptions {
   std::size_t max_states = 0;
   bool verbose = false;
   std::optional<Plan> initial_plan;  ///< a known plan within the budget (incumbent / MIP start)
+  bool stop_on_stagnation = false;   ///< heuristic: stop when it stops improving, not at the time limit
 };
 
 /// One MILP (or DP pass) solved inside Alg. 1.
