@@ -67,6 +67,8 @@ add_library(${PROJECT_NAME}_core
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp
   src/mapping/viewpoint_generator.cpp
+  src/perception/colour_histogram.cpp
+  src/perception/sift_identifier.cpp
   src/io/problem_yaml.cpp
   src/io/sop_format.cpp
   src/io/plan_json.cpp
@@ -79,6 +81,10 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC
 # ---------------------------------------------------------------- command-line tools
 add_executable(object_search_solve src/tools/solve_main.cpp)
 target_link_libraries(object_search_solve ${PROJECT_NAME}_core)
+add_executable(object_search_detect src/tools/detect_main.cpp)
+target_link_libraries(object_search_detect ${PROJECT_NAME}_core)
+add_executable(object_search_identify src/tools/identify_main.cpp)
+target_link_libraries(object_search_identify ${PROJECT_NAME}_core)
 add_executable(object_search_make_problem src/tools/make_problem_main.cpp)
 target_link_libraries(object_search_make_problem ${PROJECT_NAME}_core)
 
@@ -123,6 +129,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_dmdp_milp test/unit/test_dmdp_milp.cpp)
   osp_unit_test(test_scalable test/unit/test_scalable.cpp)
   osp_unit_test(test_mapping test/unit/test_mapping.cpp)
+  osp_unit_test(test_perception test/unit/test_perception.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   add_dependencies(test_cli object_search_solve object_search_make_problem)
 endif()
@@ -162,7 +169,7 @@ endif()
 
 if(NOT OSP_CORE_ONLY)
   install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_make_problem
-    object_search_planner_node object_search_scenario_publisher
+    object_search_planner_node object_search_scenario_publisher object_search_detect object_search_identify
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

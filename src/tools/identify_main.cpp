@@ -1,0 +1,54 @@
+// object_search_identify: SIFT identification of a model in a scene, as JSON.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/perception/sift_identifier.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Identifies a model object in a scene image with SIFT matching and a RANSAC homography."};
+  std::string model, scene, out_image;
+  int min_inliers = 12;
+  app.add_option("--model", model, "model image")->required();
+  app.add_option("--scene", scene, "scene image")->required();
+  app.add_option("--min-inliers", min_inliers)->capture_default_str();
+  app.add_option("--image", out_image, "write the scene with the projected outline here");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "object_search_identify: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    const cv::Mat m = cv::imread(model, cv::IMREAD_COLOR), s = cv::imread(scene, cv::IMREAD_COLOR);
+    if (m.empty()) throw osp::InputError(model + ": cannot read image");
+    if (s.empty()) throw osp::InputError(scene + ": cannot read image");
+    osp::SiftParams p;
+    p.min_inliers = min_inliers;
+    const osp::Identification id = osp::SiftIdentifier(std::vector<cv::Mat>{m}, p).identify(s);
+    nlohmann::json j{{"identified", id.identified}, {"inliers", id.inliers}, {"matches", id.matches}};
+    j["outline"] = nlohmann::json::array();
+    for (const auto& c : id.outline) j["outline"].push_back({c.x, c.y});
+    if (!out_image.empty()) {
+      cv::Mat vis = s.clone();
+      std::vector<cv::Point> poly;
+      for (const auto& c : id.outline) poly.emplace_back(cvRound(c.x), cvRound(c.y));
+      if (!poly.empty()) cv::polylines(vis, poly, true, id.identified ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2);
+      if (!cv::imwrite(out_image, vis)) throw osp::InputError(out_image + ": cannot write");
+    }
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  } catch (const osp::InputError& e) {
+    std::cerr << "object_search_identify: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "object_search_identify: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}
