@@ -32,14 +32,14 @@ get_filename_component(OSP_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}" REALPATH)
 get_filename_component(OSP_SHARED_DIR "${OSP_SOURCE_DIR}/../shared" ABSOLUTE)
 
 set(ROS_COMPONENTS
-  roscpp rosbag std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
+  roscpp roslib rosbag std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
   tf2 tf2_ros tf2_geometry_msgs message_filters actionlib move_base_msgs cv_bridge)
 
 if(NOT OSP_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS} message_generation rostest)
   add_message_files(FILES
     CandidateObject.msg CandidateObjectArray.msg Viewpoint.msg ViewpointPlan.msg ObservationResult.msg)
-  add_service_files(FILES PlanSearch.srv)
+  add_service_files(FILES PlanSearch.srv Identify.srv)
   generate_messages(DEPENDENCIES std_msgs geometry_msgs)
   catkin_package(
     INCLUDE_DIRS include
@@ -69,6 +69,7 @@ add_library(${PROJECT_NAME}_core
   src/mapping/viewpoint_generator.cpp
   src/perception/colour_histogram.cpp
   src/perception/sift_identifier.cpp
+  src/perception/candidate_fusion.cpp
   src/io/problem_yaml.cpp
   src/io/sop_format.cpp
   src/io/plan_json.cpp
@@ -96,6 +97,12 @@ if(NOT OSP_CORE_ONLY)
   add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
   add_executable(object_search_planner_node src/nodes/planner_main.cpp)
   target_link_libraries(object_search_planner_node ${PROJECT_NAME}_ros)
+  add_executable(object_search_detector_node src/nodes/detector_main.cpp)
+  target_link_libraries(object_search_detector_node ${PROJECT_NAME}_ros)
+  add_dependencies(object_search_detector_node ${PROJECT_NAME}_generate_messages_cpp)
+  add_executable(object_search_identifier_node src/nodes/identifier_main.cpp)
+  target_link_libraries(object_search_identifier_node ${PROJECT_NAME}_ros)
+  add_dependencies(object_search_identifier_node ${PROJECT_NAME}_generate_messages_cpp)
   add_executable(object_search_scenario_publisher src/nodes/scenario_publisher_main.cpp)
   target_link_libraries(object_search_scenario_publisher ${PROJECT_NAME}_ros)
 endif()
@@ -143,6 +150,12 @@ if(NOT OSP_CORE_ONLY AND CATKIN_ENABLE_TESTING)
     object_search_scenario_publisher)
   add_dependencies(tests test_planner_node)
   target_include_directories(test_planner_node PRIVATE ${catkin_INCLUDE_DIRS})
+  add_executable(test_detector_node EXCLUDE_FROM_ALL test/ros/test_detector_node.cpp)
+  target_link_libraries(test_detector_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(test_detector_node PRIVATE ${catkin_INCLUDE_DIRS})
+  add_dependencies(test_detector_node object_search_detector_node ${PROJECT_NAME}_generate_messages_cpp)
+  add_dependencies(tests test_detector_node)
+  add_rostest(test/ros/detector.test DEPENDENCIES test_detector_node)
   add_rostest(test/ros/planner.test DEPENDENCIES test_planner_node)
   add_rostest(test/ros/planner_bag.test DEPENDENCIES test_planner_node)
 endif()
@@ -170,6 +183,7 @@ endif()
 if(NOT OSP_CORE_ONLY)
   install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_make_problem
     object_search_planner_node object_search_scenario_publisher object_search_detect object_search_identify
+    object_search_detector_node object_search_identifier_node
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

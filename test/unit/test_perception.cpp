@@ -138,3 +138,21 @@ TEST(SiftIdentifier, FindsTheBoxInClutterAndRejectsOtherScenes) {
   EXPECT_THROW(SiftIdentifier(std::vector<cv::Mat>{cv::Mat()}), InputError);
   EXPECT_THROW(SiftIdentifier(std::vector<cv::Mat>{cv::Mat(50, 50, CV_8UC1, cv::Scalar(0))}), InputError);  // no features
 }
+
+#include "object_search_planner/perception/candidate_fusion.h"
+
+TEST(CandidateFusion, MergesNearbySameLabelDetectionsWithStableIds) {
+  CandidateFusion f(0.3);
+  EXPECT_EQ(f.add("mug", {1.0, 1.0, 0.8}, 0.6), "mug_1");
+  EXPECT_EQ(f.add("mug", {1.1, 1.0, 0.8}, 0.8), "mug_1");
+  EXPECT_EQ(f.add("mug", {3.0, 1.0, 0.8}, 0.5), "mug_2");
+  EXPECT_EQ(f.add("box", {1.05, 1.0, 0.8}, 0.9), "box_1");  // other label: its own candidate
+  EXPECT_EQ(f.add("mug", {1.2, 1.0, 0.8}, 0.7), "mug_1");
+  const auto s = f.stable(3);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].id, "mug_1");
+  EXPECT_NEAR(s[0].position.x, 1.1, 1e-12);
+  EXPECT_NEAR(s[0].score, 0.7, 1e-12);
+  EXPECT_EQ(s[0].hits, 3);
+  EXPECT_EQ(f.stable(1).size(), 3u);
+}

@@ -1,0 +1,174 @@
+// object_search_identifier_node: SIFT identification of candidates, on request (~identify) or
+// when the robot reaches a planned viewpoint (within arrival_tolerance, from tf and ~plan);
+// publishes an ObservationResult: IDENTIFIED, REJECTED (good view, no match), FAILED (no image).
+#include <cv_bridge/cv_bridge.h>
+#include <object_search_planner/Identify.h>
+#include <object_search_planner/ObservationResult.h>
+#include <object_search_planner/ViewpointPlan.h>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <tf2/utils.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <mutex>
+#include <set>
+
+#include "object_search_planner/perception/colour_histogram.h"
+#include "object_search_planner/perception/sift_identifier.h"
+
+namespace {
+
+using object_search_planner::ObservationResult;
+
+class IdentifierNode {
+ public:
+  IdentifierNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), tf_listener_(tf_) {
+    const std::string base = ros::package::getPath("object_search_planner");
+    std::vector<std::string> files;
+    if (!pnh.getParam("object_files", files)) files = {base + "/config/objects/red_cup.yaml", base + "/config/objects/box.yaml"};
+    pnh.param<std::string>("map_frame", map_frame_, "map");
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    pnh.param("arrival_tolerance", arrival_tolerance_, 0.3);
+    pnh.param("image_timeout", image_timeout_, 2.0);
+    int min_inliers = 12;
+    pnh.param("min_inliers", min_inliers, 12);
+    osp::SiftParams sp;
+    sp.min_inliers = min_inliers;
+    for (const auto& f : files)
+      for (const auto& m : osp::readColourModels(f, base)) {
+        std::vector<cv::Mat> imgs;
+        for (const auto& path : m.identifier_images) imgs.push_back(cv::imread(path, cv::IMREAD_GRAYSCALE));
+        if (imgs.empty()) imgs = m.images;
+        identifiers_.emplace(m.label, std::make_unique<osp::SiftIdentifier>(imgs, sp));
+      }
+    result_pub_ = nh_.advertise<ObservationResult>("observation_results", 10);
+    image_sub_ = nh_.subscribe("image", 1, &IdentifierNode::onImage, this);
+    plan_sub_ = nh_.subscribe("plan", 1, &IdentifierNode::onPlan, this);
+    srv_ = pnh.advertiseService("identify", &IdentifierNode::onIdentify, this);
+    timer_ = nh_.createTimer(ros::Duration(0.2), &IdentifierNode::onTimer, this);
+    ROS_INFO("object_search_identifier: %zu object models", identifiers_.size());
+  }
+
+ private:
+  void onImage(const sensor_msgs::Image::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    last_image_ = m;
+  }
+
+  void onPlan(const object_search_planner::ViewpointPlan::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    plan_ = m;
+  }
+
+  // Labels come from the candidate ids of the detector (label_N) unless given.
+  std::string labelOf(const std::string& object_id, const std::string& label) const {
+    if (!label.empty()) return label;
+    const auto us = object_id.find_last_of('_');
+    return us == std::string::npos ? object_id : object_id.substr(0, us);
+  }
+
+  ObservationResult identify(const std::string& object_id, const std::string& label_in, int& inliers, std::string& message) {
+    ObservationResult r;
+    r.header.stamp = ros::Time::now();
+    r.object_id = object_id;
+    const std::string label = labelOf(object_id, label_in);
+    sensor_msgs::Image::ConstPtr img;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      img = last_image_;
+    }
+    auto it = identifiers_.find(label);
+    if (it == identifiers_.end()) {
+      r.result = ObservationResult::FAILED;
+      message = "no identifier model for label '" + label + "'";
+    } else if (!img || (ros::Time::now() - img->header.stamp).toSec() > image_timeout_ || img->width == 0) {
+      r.result = ObservationResult::FAILED;
+      message = "no recent image";
+    } else {
+      try {
+        const cv::Mat scene = cv_bridge::toCvShare(img, "bgr8")->image;
+        const osp::Identification id = it->second->identify(scene);
+        inliers = id.inliers;
+        r.result = id.identified ? ObservationResult::IDENTIFIED : ObservationResult::REJECTED;
+        message = std::to_string(id.inliers) + " inliers of " + std::to_string(id.matches) + " matches";
+      } catch (const std::exception& e) {
+        r.result = ObservationResult::FAILED;
+        message = std::string("unusable image: ") + e.what();
+      }
+    }
+    result_pub_.publish(r);
+    ROS_INFO("object_search_identifier: %s: %s (%s)", object_id.c_str(),
+             r.result == ObservationResult::IDENTIFIED ? "identified" : r.result == ObservationResult::REJECTED ? "rejected" : "failed",
+             message.c_str());
+    return r;
+  }
+
+  bool onIdentify(object_search_planner::Identify::Request& req, object_search_planner::Identify::Response& res) {
+    int inliers = 0;
+    const ObservationResult r = identify(req.object_id, req.label, inliers, res.message);
+    res.result = r.result;
+    res.inliers = inliers;
+    return true;
+  }
+
+  // At a planned viewpoint: identify its object once.
+  void onTimer(const ros::TimerEvent&) {
+    object_search_planner::ViewpointPlan::ConstPtr plan;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      plan = plan_;
+    }
+    if (!plan || plan->viewpoints.empty()) return;
+    geometry_msgs::TransformStamped tf;
+    try {
+      tf = tf_.lookupTransform(map_frame_, base_frame_, ros::Time(0));
+    } catch (const tf2::TransformException&) {
+      return;
+    }
+    for (const auto& v : plan->viewpoints) {
+      if (done_.count(v.object_id)) continue;
+      const double d = std::hypot(v.pose.position.x - tf.transform.translation.x, v.pose.position.y - tf.transform.translation.y);
+      if (d > arrival_tolerance_) continue;
+      done_.insert(v.object_id);
+      int inliers = 0;
+      std::string message;
+      identify(v.object_id, "", inliers, message);
+      break;
+    }
+  }
+
+  ros::NodeHandle nh_;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Publisher result_pub_;
+  ros::Subscriber image_sub_, plan_sub_;
+  ros::ServiceServer srv_;
+  ros::Timer timer_;
+  std::map<std::string, std::unique_ptr<osp::SiftIdentifier>> identifiers_;
+  std::mutex mutex_;
+  sensor_msgs::Image::ConstPtr last_image_;
+  object_search_planner::ViewpointPlan::ConstPtr plan_;
+  std::set<std::string> done_;
+  std::string map_frame_, base_frame_;
+  double arrival_tolerance_ = 0.3, image_timeout_ = 2.0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "object_search_identifier");
+  try {
+    IdentifierNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::AsyncSpinner spinner(2);
+    spinner.start();
+    ros::waitForShutdown();
+  } catch (const std::exception& e) {
+    ROS_FATAL("object_search_identifier: %s", e.what());
+    return 1;
+  }
+  return 0;
+}
