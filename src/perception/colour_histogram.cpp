@@ -53,9 +53,14 @@ ColourHistogramDetector::ColourHistogramDetector(std::vector<ColourModel> models
 }
 
 cv::Mat ColourHistogramDetector::backProject(const cv::Mat& bgr, std::size_t k) const {
-  const ColourModel& m = models_[k];
-  cv::Mat hsv, bp;
+  cv::Mat hsv;
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  return backProjectHsv(hsv, k);
+}
+
+cv::Mat ColourHistogramDetector::backProjectHsv(const cv::Mat& hsv, std::size_t k) const {
+  const ColourModel& m = models_[k];
+  cv::Mat bp;
   const int channels[] = {0, 1};
   const float h_range[] = {0, 180}, s_range[] = {0, 256};
   const float* ranges[] = {h_range, s_range};
@@ -76,9 +81,11 @@ std::vector<ColourDetection> ColourHistogramDetector::detect(const cv::Mat& bgr,
     if (!K || !(K->fx > 0) || !(K->fy > 0)) throw InputError("intrinsics: fx and fy must be > 0 with a depth image");
   }
   std::vector<ColourDetection> out;
+  cv::Mat hsv;  // converted once for all models
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
   for (std::size_t k = 0; k < models_.size(); ++k) {
     const ColourModelParams& p = models_[k].params;
-    cv::Mat bp = backProject(bgr, k);
+    cv::Mat bp = backProjectHsv(hsv, k);
     if (p.smooth_kernel > 1) cv::GaussianBlur(bp, bp, cv::Size(p.smooth_kernel | 1, p.smooth_kernel | 1), 0);
     cv::Mat bin;
     cv::threshold(bp, bin, p.threshold * 255.0, 255, cv::THRESH_BINARY);

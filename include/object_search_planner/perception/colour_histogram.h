@@ -63,6 +63,8 @@ class ColourHistogramDetector {
   const std::vector<ColourModel>& models() const { return models_; }
 
  private:
+  cv::Mat backProjectHsv(const cv::Mat& hsv, std::size_t model) const;
+
   std::vector<ColourModel> models_;
   std::vector<cv::Mat> histograms_;
 };
