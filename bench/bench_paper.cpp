@@ -24,13 +24,21 @@ int main(int argc, char** argv) {
   app.add_option("--max-viewpoints", max_vps);
   app.add_option("--time-limit", time_limit, "per MILP");
   app.add_option("--budget-fraction", budget_fraction, "budget for the strategy runs, as a fraction of the all-objects tour");
+  std::vector<int> object_counts{6, 7};
+  bool append = false;
+  app.add_option("--objects", object_counts, "candidate object counts to run");
+  app.add_flag("--append", append, "append to the CSV files instead of starting them anew");
   CLI11_PARSE(app, argc, argv);
 
-  std::ofstream fig2(out_dir + "/fig2_milp_time.csv"), strat(out_dir + "/fig2_strategies.csv"),
-      fig3(out_dir + "/fig3_plans.csv");
-  fig2 << "objects,viewpoints,seed,states,state_actions,min_reward,status,mission_time,solve_time_s\n";
-  strat << "objects,viewpoints,seed,budget,solver,strategy,status,reward,mission_time,milps,total_time_s\n";
-  for (int n : {6, 7})
+  const auto mode = append ? std::ios::app : std::ios::trunc;
+  std::ofstream fig2(out_dir + "/fig2_milp_time.csv", mode), strat(out_dir + "/fig2_strategies.csv", mode);
+  std::ofstream fig3;
+  if (!append) fig3.open(out_dir + "/fig3_plans.csv");
+  if (!append) {
+    fig2 << "objects,viewpoints,seed,states,state_actions,min_reward,status,mission_time,solve_time_s\n";
+    strat << "objects,viewpoints,seed,budget,solver,strategy,status,reward,mission_time,milps,total_time_s\n";
+  }
+  for (int n : object_counts)
     for (int m = 1; m <= max_vps; ++m)
       for (int seed = 1; seed <= seeds; ++seed) {
         RandomMissionSpec spec;

@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
       fs::create_directories(plans_dir);
       std::ofstream(plans_dir + "/" + f.name + ".json") << osp::planToJson(p, o, r).dump(1) << "\n";
     }
-    const double bk = best.count(f.name) ? best[f.name].first : 0.0;
+    const double bk = best.count(f.name) ? best[f.name].first : 0.0;  // 0: none (T100 files)
     const double gap = bk > 0 ? 100.0 * (bk - r.reward) / bk : 0.0;
     const bool proven = status == "optimal";
     proven_count += proven;

@@ -7,7 +7,7 @@ R = sys.argv[1] if len(sys.argv) > 1 else 'bench/results'
 
 def rows(name):
     p = os.path.join(R, name)
-    return list(csv.DictReader(open(p))) if os.path.exists(p) else []
+    return [r for r in csv.DictReader(open(p)) if None not in r.values()] if os.path.exists(p) else []  # skip a line being written
 
 def sop_summary(name, title):
     rs = rows(name)
@@ -29,25 +29,47 @@ def sop_summary(name, title):
     print(f"| all | {len(rs)} | {sum(r['proven'] == '1' for r in rs)} | "
           f"{sum(float(r['reward']) >= float(r['best_known']) - 1e-9 for r in rs)} | {max(times):.2f} | {st.median(times):.2f} |")
 
+def total_profit(sop_file):
+    """Sum of all set profits of a SOP file (the reward of visiting every object)."""
+    total, in_sets = 0.0, False
+    for line in open(sop_file):
+        if line.startswith('GTSP_SET_SECTION'):
+            in_sets = True
+            continue
+        f = line.split()
+        if in_sets and len(f) >= 3:
+            total += float(f[1])
+    return total
+
 def heuristic_summary():
     rs = rows('heuristic_sop.csv')
     if not rs:
         return
-    print('\n### heuristic, 10 s per file, all 408 Set1 files\n')
+    known = [r for r in rs if float(r['best_known']) > 0]
+    print(f'\n### heuristic, 10 s per file: the {len(known)} Set1 files with a best known value (T40, T60, T80)\n')
     print('| nodes | files | within 1% of best known | above best known | mean gap % | max gap % |')
     print('|---|---|---|---|---|---|')
     bins = [(0, 100), (101, 200), (201, 500), (501, 1100)]
     for lo, hi in bins:
-        v = [r for r in rs if lo <= int(r['nodes']) <= hi]
+        v = [r for r in known if lo <= int(r['nodes']) <= hi]
         if not v:
             continue
         gaps = [float(r['gap_pct']) for r in v]
         print(f"| {lo}-{hi} | {len(v)} | {sum(g <= 1 + 1e-9 for g in gaps)} | {sum(g < -1e-9 for g in gaps)} | "
               f"{st.mean(gaps):.2f} | {max(gaps):.2f} |")
-    gaps = [float(r['gap_pct']) for r in rs]
-    print(f"| all | {len(rs)} | {sum(g <= 1 + 1e-9 for g in gaps)} | {sum(g < -1e-9 for g in gaps)} | {st.mean(gaps):.2f} | {max(gaps):.2f} |")
-    worst = sorted(rs, key=lambda r: -float(r['gap_pct']))[:10]
+    gaps = [float(r['gap_pct']) for r in known]
+    print(f"| all | {len(known)} | {sum(g <= 1 + 1e-9 for g in gaps)} | {sum(g < -1e-9 for g in gaps)} | {st.mean(gaps):.2f} | {max(gaps):.2f} |")
+    worst = sorted(known, key=lambda r: -float(r['gap_pct']))[:10]
     print('\nLargest gaps: ' + ', '.join(f"{r['file']} {float(r['gap_pct']):.2f}%" for r in worst))
+    t100 = [r for r in rs if float(r['best_known']) == 0]
+    inst = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'shared', 'benchmarks', 'sop', 'instances')
+    if t100 and os.path.isdir(inst):
+        shares = []
+        for r in t100:
+            shares.append(float(r['reward']) / total_profit(os.path.join(inst, r['file'])))
+        print(f'\nT100 files (no best known; budget = the best GTSP tour): {len(t100)} files, reward / total profit: '
+              f'mean {100 * st.mean(shares):.2f}%, min {100 * min(shares):.2f}%, '
+              f'{sum(x >= 1 - 1e-12 for x in shares)} collect everything.')
 
 def fig2():
     rs = rows('fig2_milp_time.csv')
@@ -89,7 +111,7 @@ def strategies():
             return st.mean(x) if x else float('nan')
         dp, _ = t('dp')
         cells = [f'{t(s)[0]:.2f} ({milps(s):.1f})' for s in ('ascending', 'descending', 'bisect')]
-        print(f"| {n} x {m} | {len(seeds)} | {dp:.4f} | " + ' | '.join(cells) + f" | {t('direct')[0]:.2f} | "
+        print(f"| {n} x {m} | {len(seeds)} | {dp:.1e} | " + ' | '.join(cells) + f" | {t('direct')[0]:.2f} | "
               f"{t('ascending')[0] / dp:.0f} | {t('direct')[0] / dp:.0f} |")
         for s in seeds:
             d = [r for r in v if r['seed'] == s and r['solver'] == 'dp'][0]

@@ -37,7 +37,10 @@ CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s)
     for (std::size_t i = 0; i < s.start.size(); ++i) start.emplace_back(solver.getColName(static_cast<int>(i)), s.start[i]);
     model.setMIPStart(start);
   }
-  CbcMain0(model);
+  // The CbcSolverUsefulData variant keeps the driver's state per call instead of in statics
+  // (the static variant crashed in CLP on a later solve after a time-limit abort).
+  CbcSolverUsefulData data;
+  CbcMain0(model, data);
   const std::string secs = std::to_string(std::max(0.01, s.time_limit_s));
   std::vector<std::string> args = {"object_search_planner", "-log", s.verbose ? "1" : "0", "-timeMode", "elapsed",
                                    "-seconds", secs, "-ratioGap", "0", "-allowableGap", "1e-9"};
@@ -51,7 +54,7 @@ CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s)
   args.insert(args.end(), {"-solve", "-quit"});
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
-  CbcMain1(static_cast<int>(argv.size()), argv.data(), model);
+  CbcMain1(static_cast<int>(argv.size()), argv.data(), model, [](CbcModel*, int) { return 0; }, data);
 
   CbcOutcome out;
   out.nodes = model.getNodeCount();
