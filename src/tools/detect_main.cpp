@@ -1,5 +1,5 @@
 // object_search_detect: colour-histogram candidates in an image, as JSON.
-#include <CLI/CLI.hpp>
+#include "cli_main.h"
 
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -24,15 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--cx", cx);
   app.add_option("--cy", cy);
   app.add_option("--image", out_image, "write the frame with boxes and labels here");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "object_search_detect: " << e.what() << "\n";
-    return 2;
-  }
-  try {
+  return osp::runCli("object_search_detect", app, argc, argv, [&]() -> int {
     std::vector<osp::ColourModel> models;
     if (!objects.empty()) {
       const std::string base = objects.substr(0, objects.find_last_of('/') + 1) + "../..";
@@ -72,11 +64,5 @@ int main(int argc, char** argv) {
     if (!out_image.empty() && !cv::imwrite(out_image, vis)) throw osp::InputError(out_image + ": cannot write");
     std::cout << j.dump(2) << "\n";
     return 0;
-  } catch (const osp::InputError& e) {
-    std::cerr << "object_search_detect: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "object_search_detect: internal error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

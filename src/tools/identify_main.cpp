@@ -1,5 +1,5 @@
 // object_search_identify: SIFT identification of a model in a scene, as JSON.
-#include <CLI/CLI.hpp>
+#include "cli_main.h"
 
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -17,15 +17,7 @@ int main(int argc, char** argv) {
   app.add_option("--scene", scene, "scene image")->required();
   app.add_option("--min-inliers", min_inliers)->capture_default_str();
   app.add_option("--image", out_image, "write the scene with the projected outline here");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "object_search_identify: " << e.what() << "\n";
-    return 2;
-  }
-  try {
+  return osp::runCli("object_search_identify", app, argc, argv, [&]() -> int {
     const cv::Mat m = cv::imread(model, cv::IMREAD_COLOR), s = cv::imread(scene, cv::IMREAD_COLOR);
     if (m.empty()) throw osp::InputError(model + ": cannot read image");
     if (s.empty()) throw osp::InputError(scene + ": cannot read image");
@@ -44,11 +36,5 @@ int main(int argc, char** argv) {
     }
     std::cout << j.dump(2) << "\n";
     return 0;
-  } catch (const osp::InputError& e) {
-    std::cerr << "object_search_identify: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "object_search_identify: internal error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -1,6 +1,6 @@
 // object_search_make_problem: a map_server map + candidates -> problem YAML with viewpoints and
 // the full grid travel-time matrix (and optionally a PNG of it).
-#include <CLI/CLI.hpp>
+#include "cli_main.h"
 
 #include <fstream>
 #include <iostream>
@@ -55,15 +55,7 @@ int main(int argc, char** argv) {
   app.add_option("--octomap", octomap_path, "OcTree (.bt/.ot) for line of sight instead of the extruded map");
   app.add_option("--out", out_path, "problem YAML (default: stdout)");
   app.add_option("--image", image_path, "PNG of the map, candidates, viewpoints and rays");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "object_search_make_problem: " << e.what() << "\n";
-    return 2;
-  }
-  try {
+  return osp::runCli("object_search_make_problem", app, argc, argv, [&]() -> int {
     std::vector<std::string> warnings;
     const osp::OccupancyGrid grid = osp::readMapServerYaml(map_path, &warnings);
     const osp::ProblemBuildOptions opts = params_path.empty() ? osp::ProblemBuildOptions{} : osp::readBuildOptions(params_path);
@@ -90,11 +82,5 @@ int main(int argc, char** argv) {
     }
     if (!image_path.empty()) drawProblem(grid, p, cands.candidates, vps, image_path);
     return 0;
-  } catch (const osp::InputError& e) {
-    std::cerr << "object_search_make_problem: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "object_search_make_problem: internal error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

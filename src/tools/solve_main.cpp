@@ -1,6 +1,6 @@
 // object_search_solve: solves a problem file and prints the plan JSON (DESIGN.md section 4).
 // Exit codes: 0 solved (including an infeasible min-reward query), 2 bad input, 1 internal error.
-#include <CLI/CLI.hpp>
+#include "cli_main.h"
 
 #include <cmath>
 #include <fstream>
@@ -10,15 +10,6 @@
 #include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/problem_file.h"
-
-namespace {
-
-int fail(int code, const std::string& msg) {
-  std::cerr << "object_search_solve: " << msg << "\n";
-  return code;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Plans the viewpoint order that identifies the most objects within a time budget."};
@@ -38,13 +29,6 @@ int main(int argc, char** argv) {
   app.add_option("--format", format, "output: json or table")->check(CLI::IsMember({"json", "table"}))->capture_default_str();
   app.add_option("--out", out_path, "write the output here instead of stdout");
   app.add_flag("--verbose", opts.verbose, "solver log on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return fail(2, e.what());
-  }
 
   // Numbers are parsed here, not by CLI11, so that 'nan', 'inf' and garbage get one clear message.
   auto number = [](const std::string& text, const char* flag) {
@@ -60,7 +44,7 @@ int main(int argc, char** argv) {
     return v;
   };
 
-  try {
+  return osp::runCli("object_search_solve", app, argc, argv, [&]() -> int {
     osp::SearchProblem problem = osp::readProblemFile(path);
     if (!budget_text.empty()) {
       opts.budget = number(budget_text, "--budget");
@@ -92,13 +76,5 @@ int main(int argc, char** argv) {
       out << osp::planToJson(problem, opts, result).dump(2) << "\n";
     if (!result.message.empty() && format == "json") std::cerr << "object_search_solve: " << result.message << "\n";
     return 0;
-  } catch (const osp::InputError& e) {
-    return fail(2, e.what());
-  } catch (const osp::ProblemTooLarge& e) {
-    return fail(2, e.what());
-  } catch (const std::bad_alloc&) {
-    return fail(2, "out of memory: the problem is too large for this solver");
-  } catch (const std::exception& e) {
-    return fail(1, std::string("internal error: ") + e.what());
-  }
+  });
 }
