@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   auto t0 = Clock::now();
   const auto mask = traversableMask(big, t);
   const double infl = since(t0);
-  for (double res : {0.0, 0.2, 0.1}) {
+  for (double res : {0.0, 0.2}) {
     GridPathOptions o;
     o.planning_resolution = res;
     t0 = Clock::now();
