@@ -7,4 +7,4 @@ min_area: 150           # px
 max_area: 10000000      # px
 size: 0.25              # m, largest extent (cup on its saucer)
 size_tolerance: 0.5
-identifier_images: [test/data/images/red_cup_crop.png]
+identifier_images: [test/data/images/red_cup_model.png]   # the whole cup: textured enough for SIFT

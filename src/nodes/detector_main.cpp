@@ -14,6 +14,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <iostream>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL("object_search_detector: %s", e.what());
+    std::cerr << "object_search_detector: " << e.what() << "\n";
     return 1;
   }
   return 0;

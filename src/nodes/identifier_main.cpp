@@ -12,6 +12,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <iostream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <mutex>
@@ -168,6 +169,7 @@ int main(int argc, char** argv) {
     ros::waitForShutdown();
   } catch (const std::exception& e) {
     ROS_FATAL("object_search_identifier: %s", e.what());
+    std::cerr << "object_search_identifier: " << e.what() << "\n";
     return 1;
   }
   return 0;
