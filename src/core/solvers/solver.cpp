@@ -25,6 +25,8 @@ namespace {
 // Picks by size: the heuristic first (an incumbent in a fraction of the time), then the exact DP
 // seeded with it while its state space fits, then the compact MILP while the arc model is
 // small, else the heuristic's plan. Says what it chose in SolveResult::auto_choice.
+constexpr std::size_t kAutoMaxMilpNodes = 400;  // arc model: ~N^2 binaries
+
 class AutoSolver : public Solver {
  public:
   std::string name() const override { return "auto"; }
@@ -32,10 +34,18 @@ class AutoSolver : public Solver {
     validateOptions(o);
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    const bool exact_possible = p.numObjects() <= 64 || p.numNodes() <= kAutoMaxMilpNodes;
     SolveOptions ho = o;
-    ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
-    ho.stop_on_stagnation = true;
+    if (exact_possible) {
+      ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
+      ho.stop_on_stagnation = true;
+    }
     SolveResult h = HeuristicSolver().solve(p, ho);
+    if (!exact_possible) {
+      h.auto_choice = "heuristic for the whole time limit (" + std::to_string(p.numObjects()) + " objects, " +
+                      std::to_string(p.numViewpoints()) + " viewpoints: beyond dp and compact-milp)";
+      return h;
+    }
     std::string why = "heuristic incumbent " + std::to_string(h.reward) + " in " + std::to_string(h.solve_time_s) + " s";
     SolveOptions eo = o;
     if (h.status != SolveStatus::Infeasible) eo.initial_plan = h.plan;
@@ -57,10 +67,18 @@ class AutoSolver : public Solver {
     } else {
       why += "; dp needs <= 64 objects";
     }
-    if (p.numNodes() <= 400 && o.time_limit_s - elapsed() > 0.5) {
+    if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5) {
       eo.time_limit_s = o.time_limit_s - elapsed();
       SolveResult r = CompactMilpSolver().solve(p, eo);
       return finish(r, "compact-milp");
+    }
+    // No exact method fits: the rest of the time goes to the heuristic, from its incumbent.
+    if (o.time_limit_s - elapsed() > 0.2) {
+      SolveOptions rest = eo;
+      rest.time_limit_s = o.time_limit_s - elapsed();
+      rest.stop_on_stagnation = false;
+      SolveResult r = HeuristicSolver().solve(p, rest);
+      if (!lexBetter(h.reward, h.mission_time, r.reward, r.mission_time)) h = r;
     }
     return finish(h, "heuristic");
   }
