@@ -45,6 +45,10 @@ CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s)
   std::vector<std::string> args = {"object_search_planner", "-log", s.verbose ? "1" : "0", "-timeMode", "elapsed",
                                    "-seconds", secs, "-ratioGap", "0", "-allowableGap", "1e-9"};
   if (!s.preprocess) args.insert(args.end(), {"-preprocess", "off"});
+  // CLP's presolve inside CbcMain1 crashed (SIGSEGV in libClp) on a MILP.7 instance (7 objects x
+  // 6 viewpoints, seed 7062, R_min 5) and leaks; without it that solve takes 1.6 s and others are
+  // as fast or faster (measured). Off for every model.
+  args.insert(args.end(), {"-presolve", "off"});
   for (const auto& a : s.extra_args) args.push_back(a);
   // Expert override for experiments, e.g. OSP_CBC_ARGS="-cuts off -heuristics off".
   if (const char* env = std::getenv("OSP_CBC_ARGS")) {
