@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Rebuilds bench/README.md from bench/README.head.md, bench/README.notes.md and the results.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+{
+  cat bench/README.head.md
+  echo
+  echo "## Summary tables (python3 bench/summarize.py)"
+  /usr/bin/python3 bench/summarize.py
+  echo
+  echo "## Random robot missions (bench_missions, auto with a 30 s limit)"
+  echo
+  cat bench/results/missions.md
+  echo
+  echo '![auto on random missions](results/missions.png)'
+  echo
+  echo "## Map to problem (bench_mapping)"
+  echo
+  cat bench/results/mapping.md
+  echo
+  echo "## Perception (bench_perception)"
+  echo
+  cat bench/results/perception.md
+  echo
+  cat bench/README.notes.md
+} > bench/README.md
