@@ -351,7 +351,7 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
   out.message = result.status == SolveStatus::Optimal ? "optimal" : result.message;
   if (!skipped.empty()) out.message += " (skipped: " + skipped + ")";
   last_plan_ = out.plan.viewpoints;
-  publish(*world, problem, so, result, stamp);
+  publish(*world, problem, result, out.plan);
   if (!dump_dir_.empty()) dump(problem, so, result);
   ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, solved in %.3f s, %s", result.plan.steps.size(),
            problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), result.solve_time_s,
@@ -359,12 +359,7 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
   return out;
 }
 
-void PlannerNode::publish(const World& world, const SearchProblem& p, const SolveOptions& so, const SolveResult& r,
-                          const ros::Time& stamp) {
-  // The plan.
-  msgs::ViewpointPlan plan = toPlanMsg(p, so, r);
-  plan.header.frame_id = map_frame_;
-  plan.header.stamp = stamp;
+void PlannerNode::publish(const World& world, const SearchProblem& p, const SolveResult& r, const msgs::ViewpointPlan& plan) {
   plan_pub_.publish(plan);
   // The path through the grid, start -> viewpoints -> start.
   nav_msgs::Path path;

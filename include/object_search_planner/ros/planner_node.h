@@ -65,8 +65,7 @@ class PlannerNode {
   /// Builds the problem from the current snapshot and solves it; publishes on success.
   PlanOutcome plan(const PlanRequest& request);
   bool startPose(const World& world, Pose2D& start, std::string& error);
-  void publish(const World& world, const SearchProblem& problem, const SolveOptions& options, const SolveResult& result,
-               const ros::Time& stamp);
+  void publish(const World& world, const SearchProblem& problem, const SolveResult& result, const msgs::ViewpointPlan& plan);
   void dump(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
 
   ros::NodeHandle nh_, pnh_;

@@ -19,7 +19,7 @@ void nameColumns(OsiClpSolverInterface& model) {
 }
 
 CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s) {
-  // CbcMain1 keeps global state in this CBC version: one solve at a time per process.
+  // The stand-alone driver is not known to be re-entrant: one solve at a time per process.
   static std::mutex cbc_mutex;
   std::lock_guard<std::mutex> lock(cbc_mutex);
   const auto t0 = std::chrono::steady_clock::now();

@@ -199,11 +199,7 @@ class Vns {
     return any;
   }
 
-  // Added time of inserting w before position pos (between at(pos-1) and at(pos)).
-  double addedTime(const Tour& t, int w, std::size_t pos) const {
-    const int a = pos == 0 ? 0 : t.nodes[pos - 1], b = pos == t.nodes.size() ? 0 : t.nodes[pos];
-    return p_.travel(a, w) + p_.observeTime(w) + p_.travel(w, b) - (t.nodes.empty() ? 0.0 : p_.travel(a, b));
-  }
+  double addedTime(const Tour& t, int w, std::size_t pos) const { return insertionDelta(p_, t.nodes, w, pos); }
 
   struct Slot {
     double added = std::numeric_limits<double>::infinity();
@@ -286,10 +282,7 @@ class Vns {
     for (int w : t.nodes) used[p_.objectOf(w)] = 1;
     const std::size_t k = t.nodes.size();
     std::vector<double> saving(k);
-    for (std::size_t i = 0; i < k; ++i) {
-      const int a = i == 0 ? 0 : t.nodes[i - 1], b = i + 1 == k ? 0 : t.nodes[i + 1];
-      saving[i] = p_.travel(a, t.nodes[i]) + p_.observeTime(t.nodes[i]) + p_.travel(t.nodes[i], b) - p_.travel(a, b);
-    }
+    for (std::size_t i = 0; i < k; ++i) saving[i] = removalSaving(p_, t.nodes, i);
     double best_r = t.reward, best_t = t.time;
     int best_i = -1, best_w = -1;
     std::size_t best_pos = 0;
@@ -368,9 +361,7 @@ class Vns {
       bool any = false;
       for (std::size_t i = 0; i < t.nodes.size(); ++i) {
         if (forced[t.nodes[i]] && t.nodes.size() > 1) continue;
-        const int a = i == 0 ? 0 : t.nodes[i - 1], b = i + 1 == t.nodes.size() ? 0 : t.nodes[i + 1];
-        const double saving = p_.travel(a, t.nodes[i]) + p_.observeTime(t.nodes[i]) + p_.travel(t.nodes[i], b) - p_.travel(a, b);
-        const double score = p_.nodeReward(t.nodes[i]) / std::max(saving, 1e-12);
+        const double score = p_.nodeReward(t.nodes[i]) / std::max(removalSaving(p_, t.nodes, i), 1e-12);
         if (score < worst_score) worst_score = score, worst = i, any = true;
       }
       if (!any) {  // only forced objects left: drop the last one forced

@@ -22,6 +22,17 @@ double tourReward(const SearchProblem& p, const std::vector<int>& nodes) {
   return r;
 }
 
+double insertionDelta(const SearchProblem& p, const std::vector<int>& nodes, int w, std::size_t pos) {
+  const int a = pos == 0 ? 0 : nodes[pos - 1], b = pos == nodes.size() ? 0 : nodes[pos];
+  // An empty tour pays the whole round trip.
+  return p.travel(a, w) + p.observeTime(w) + p.travel(w, b) - (nodes.empty() ? 0.0 : p.travel(a, b));
+}
+
+double removalSaving(const SearchProblem& p, const std::vector<int>& nodes, std::size_t i) {
+  const int a = i == 0 ? 0 : nodes[i - 1], b = i + 1 == nodes.size() ? 0 : nodes[i + 1];
+  return p.travel(a, nodes[i]) + p.observeTime(nodes[i]) + p.travel(nodes[i], b) - p.travel(a, b);
+}
+
 namespace {
 
 struct Insertion {
@@ -41,10 +52,7 @@ Insertion bestInsertion(const SearchProblem& p, const std::vector<int>& nodes, d
   for (int w = 1; w < n; ++w) {
     if (used[p.objectOf(w)]) continue;
     for (std::size_t pos = 0; pos <= nodes.size(); ++pos) {
-      const int a = pos == 0 ? 0 : nodes[pos - 1];
-      const int b = pos == nodes.size() ? 0 : nodes[pos];
-      // An empty tour pays the whole round trip.
-      const double added = p.travel(a, w) + p.observeTime(w) + p.travel(w, b) - (nodes.empty() ? 0.0 : p.travel(a, b));
+      const double added = insertionDelta(p, nodes, w, pos);
       if (added > max_added + toleranceFor(max_added)) continue;
       const double r = p.nodeReward(w);
       const double score = r / std::max(added, 1e-12);  // free detours first

@@ -11,6 +11,11 @@ namespace osp {
 double tourTime(const SearchProblem& problem, const std::vector<int>& nodes);
 double tourReward(const SearchProblem& problem, const std::vector<int>& nodes);
 
+/// Added mission time of inserting node w before position pos (start at both ends of the tour).
+double insertionDelta(const SearchProblem& problem, const std::vector<int>& nodes, int w, std::size_t pos);
+/// Mission time saved by removing the node at position i.
+double removalSaving(const SearchProblem& problem, const std::vector<int>& nodes, std::size_t i);
+
 /// Greedy insertion: repeatedly inserts the unvisited object's viewpoint, at the position, with
 /// the best reward per added second, while the mission time stays within the budget.
 std::vector<int> greedyInsertion(const SearchProblem& problem, double budget, std::vector<int> nodes = {});
