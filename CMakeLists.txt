@@ -33,7 +33,7 @@ get_filename_component(OSP_SHARED_DIR "${OSP_SOURCE_DIR}/../shared" ABSOLUTE)
 
 set(ROS_COMPONENTS
   roscpp roslib rosbag std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
-  tf2 tf2_ros tf2_geometry_msgs message_filters actionlib move_base_msgs cv_bridge)
+  tf2 tf2_ros tf2_geometry_msgs message_filters actionlib move_base_msgs cv_bridge rosgraph_msgs)
 
 if(NOT OSP_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS} message_generation rostest)
@@ -74,7 +74,10 @@ add_library(${PROJECT_NAME}_core
   src/io/sop_format.cpp
   src/io/plan_json.cpp
   src/io/problem_file.cpp
-  src/io/planner_params.cpp)
+  src/io/planner_params.cpp
+  src/sim/sim_world.cpp
+  src/sim/scene_renderer.cpp
+  src/sim/mission_report.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC
   PkgConfig::CBC ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
@@ -87,6 +90,8 @@ target_link_libraries(object_search_detect ${PROJECT_NAME}_core)
 add_executable(object_search_identify src/tools/identify_main.cpp)
 target_link_libraries(object_search_identify ${PROJECT_NAME}_core)
 add_executable(object_search_make_problem src/tools/make_problem_main.cpp)
+add_executable(object_search_sim_view src/tools/sim_view_main.cpp)
+target_link_libraries(object_search_sim_view ${PROJECT_NAME}_core)
 target_link_libraries(object_search_make_problem ${PROJECT_NAME}_core)
 
 # ---------------------------------------------------------------- ROS library and nodes
@@ -105,6 +110,11 @@ if(NOT OSP_CORE_ONLY)
   add_dependencies(object_search_identifier_node ${PROJECT_NAME}_generate_messages_cpp)
   add_executable(object_search_scenario_publisher src/nodes/scenario_publisher_main.cpp)
   target_link_libraries(object_search_scenario_publisher ${PROJECT_NAME}_ros)
+  add_executable(object_search_sim_node src/nodes/sim_main.cpp)
+  target_link_libraries(object_search_sim_node ${PROJECT_NAME}_ros)
+  add_executable(object_search_executor_node src/nodes/executor_main.cpp)
+  target_link_libraries(object_search_executor_node ${PROJECT_NAME}_ros)
+  add_dependencies(object_search_executor_node ${PROJECT_NAME}_generate_messages_cpp)
 endif()
 
 # ---------------------------------------------------------------- unit tests (core only)
@@ -137,6 +147,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_scalable test/unit/test_scalable.cpp)
   osp_unit_test(test_mapping test/unit/test_mapping.cpp)
   osp_unit_test(test_perception test/unit/test_perception.cpp)
+  osp_unit_test(test_sim test/unit/test_sim.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   add_dependencies(test_cli object_search_solve object_search_make_problem)
 endif()
@@ -164,6 +175,15 @@ if(NOT OSP_CORE_ONLY AND CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/identifier.test DEPENDENCIES test_identifier_node)
   add_rostest(test/ros/planner.test DEPENDENCIES test_planner_node)
   add_rostest(test/ros/planner_bag.test DEPENDENCIES test_planner_node)
+  add_executable(test_mission_node EXCLUDE_FROM_ALL test/ros/test_mission_node.cpp)
+  target_link_libraries(test_mission_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(test_mission_node PRIVATE ${catkin_INCLUDE_DIRS})
+  add_dependencies(test_mission_node ${PROJECT_NAME}_generate_messages_cpp object_search_sim_node
+    object_search_executor_node object_search_detector_node object_search_identifier_node object_search_planner_node)
+  add_dependencies(tests test_mission_node)
+  add_rostest(test/ros/mission_bag.test DEPENDENCIES test_mission_node)
+  add_rostest(test/ros/mission.test DEPENDENCIES test_mission_node)
+  add_rostest(test/ros/mission_tiny_budget.test DEPENDENCIES test_mission_node)
 endif()
 
 # ---------------------------------------------------------------- fuzzers and benchmarks

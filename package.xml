@@ -20,6 +20,7 @@
   <depend>roslib</depend>
   <depend>rosbag</depend>
   <depend>std_msgs</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>sensor_msgs</depend>

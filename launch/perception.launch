@@ -20,6 +20,7 @@
     <param name="base_frame" value="$(arg base_frame)"/>
     <param name="arrival_tolerance" value="0.3"/>
     <remap from="image" to="$(arg image)"/>
+    <remap from="camera_info" to="$(arg camera_info)"/>
     <remap from="plan" to="/object_search_planner/plan"/>
   </node>
 </launch>

@@ -157,10 +157,24 @@ SearchProblem buildSearchProblem(const OccupancyGrid& grid, const OctomapWorld& 
     p.objects[object_of_candidate[g.object]].viewpoints.push_back(g.viewpoint);
     points.push_back({g.viewpoint.pose.x, g.viewpoint.pose.y});
   }
-  t0 = Clock::now();
-  const std::vector<double> dist = planner.distanceMatrix(points);
-  report.seconds["travel_times"] = seconds(t0);
   const std::size_t n = points.size();
+  if (o.home) {
+    if (!std::isfinite(o.home->x) || !std::isfinite(o.home->y)) throw InputError("home: must be finite");
+    if (planner.cellOf(*o.home) < 0 || !planner.isReachable(reachable, *o.home))
+      throw InputError("home: (" + std::to_string(o.home->x) + ", " + std::to_string(o.home->y) +
+                       ") is not reachable from the start");
+    points.push_back(*o.home);
+  }
+  t0 = Clock::now();
+  std::vector<double> dist = planner.distanceMatrix(points);
+  report.seconds["travel_times"] = seconds(t0);
+  if (o.home) {  // column 0 := to home; then drop home's row and column
+    const std::size_t m = n + 1;
+    std::vector<double> folded(n * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) folded[i * n + j] = dist[i * m + (j == 0 ? n : j)];
+    dist = std::move(folded);
+  }
   for (std::size_t i = 0; i < dist.size(); ++i)
     if (!std::isfinite(dist[i]))
       throw SolverError("grid paths: viewpoint " + std::to_string(i / n) + " cannot reach " + std::to_string(i % n) +

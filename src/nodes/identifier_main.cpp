@@ -1,8 +1,13 @@
 // object_search_identifier_node: SIFT identification of candidates, on request (~identify) or
 // when the robot reaches a planned viewpoint (within arrival_tolerance, from tf and ~plan);
-// publishes an ObservationResult: IDENTIFIED, REJECTED (good view, no match), FAILED (no image).
+// publishes an ObservationResult: IDENTIFIED, REJECTED (good view, no match, or a match away from
+// where the candidate projects into the image), FAILED (no image).
 #include <cv_bridge/cv_bridge.h>
+#include <geometry_msgs/PointStamped.h>
+#include <object_search_planner/CandidateObjectArray.h>
 #include <object_search_planner/Identify.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <object_search_planner/ObservationResult.h>
 #include <object_search_planner/ViewpointPlan.h>
 #include <ros/package.h>
@@ -15,7 +20,9 @@
 #include <iostream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include "object_search_planner/perception/colour_histogram.h"
@@ -35,6 +42,7 @@ class IdentifierNode {
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     pnh.param("arrival_tolerance", arrival_tolerance_, 0.3);
     pnh.param("image_timeout", image_timeout_, 2.0);
+    pnh.param("identify_on_arrival", identify_on_arrival_, true);
     int min_inliers = 12;
     pnh.param("min_inliers", min_inliers, 12);
     osp::SiftParams sp;
@@ -49,6 +57,9 @@ class IdentifierNode {
     result_pub_ = nh_.advertise<ObservationResult>("observation_results", 10);
     image_sub_ = nh_.subscribe("image", 1, &IdentifierNode::onImage, this);
     plan_sub_ = nh_.subscribe("plan", 1, &IdentifierNode::onPlan, this);
+    pnh.param("location_margin", location_margin_, 0.1);
+    cand_sub_ = nh_.subscribe("candidates", 1, &IdentifierNode::onCandidates, this);
+    info_sub_ = nh_.subscribe("camera_info", 1, &IdentifierNode::onInfo, this);
     srv_ = pnh.advertiseService("identify", &IdentifierNode::onIdentify, this);
     timer_ = nh_.createTimer(ros::Duration(0.2), &IdentifierNode::onTimer, this);
     ROS_INFO("object_search_identifier: %zu object models", identifiers_.size());
@@ -58,6 +69,45 @@ class IdentifierNode {
   void onImage(const sensor_msgs::Image::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
     last_image_ = m;
+  }
+
+  void onCandidates(const object_search_planner::CandidateObjectArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    candidates_ = m;
+  }
+
+  void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    info_ = m;
+  }
+
+  // Where the candidate should appear in the image; nothing when its position, the camera model
+  // or the transform is unknown (then any match in the image counts).
+  std::optional<cv::Point2f> project(const std::string& object_id, const sensor_msgs::Image& img) {
+    object_search_planner::CandidateObjectArray::ConstPtr cands;
+    sensor_msgs::CameraInfo::ConstPtr info;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      cands = candidates_;
+      info = info_;
+    }
+    if (!cands || !info || info->K[0] <= 0) return std::nullopt;
+    for (const auto& c : cands->candidates) {
+      if (c.id != object_id) continue;
+      try {
+        geometry_msgs::PointStamped in, out;
+        in.header.frame_id = cands->header.frame_id.empty() ? map_frame_ : cands->header.frame_id;
+        in.point = c.position;
+        const auto tf = tf_.lookupTransform(img.header.frame_id, in.header.frame_id, img.header.stamp, ros::Duration(0.2));
+        tf2::doTransform(in, out, tf);
+        if (out.point.z <= 0.05) return cv::Point2f(-1e6f, -1e6f);  // behind the camera
+        return cv::Point2f(static_cast<float>(info->K[0] * out.point.x / out.point.z + info->K[2]),
+                           static_cast<float>(info->K[4] * out.point.y / out.point.z + info->K[5]));
+      } catch (const tf2::TransformException&) {
+        return std::nullopt;
+      }
+    }
+    return std::nullopt;
   }
 
   void onPlan(const object_search_planner::ViewpointPlan::ConstPtr& m) {
@@ -96,6 +146,16 @@ class IdentifierNode {
         inliers = id.inliers;
         r.result = id.identified ? ObservationResult::IDENTIFIED : ObservationResult::REJECTED;
         message = std::to_string(id.inliers) + " inliers of " + std::to_string(id.matches) + " matches";
+        // A match must be the candidate, not another object of its kind elsewhere in view.
+        if (id.identified && id.outline.size() >= 3) {
+          if (const auto p = project(object_id, *img)) {
+            const double d = cv::pointPolygonTest(id.outline, *p, true);
+            if (d < -location_margin_ * img->width) {
+              r.result = ObservationResult::REJECTED;
+              message += ", but the match is not at the candidate (" + std::to_string(static_cast<int>(-d)) + " px away)";
+            }
+          }
+        }
       } catch (const std::exception& e) {
         r.result = ObservationResult::FAILED;
         message = std::string("unusable image: ") + e.what();
@@ -118,6 +178,7 @@ class IdentifierNode {
 
   // At a planned viewpoint: identify its object once.
   void onTimer(const ros::TimerEvent&) {
+    if (!identify_on_arrival_) return;  // an executor calls ~identify itself
     object_search_planner::ViewpointPlan::ConstPtr plan;
     {
       std::lock_guard<std::mutex> l(mutex_);
@@ -146,7 +207,10 @@ class IdentifierNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher result_pub_;
-  ros::Subscriber image_sub_, plan_sub_;
+  ros::Subscriber image_sub_, plan_sub_, cand_sub_, info_sub_;
+  object_search_planner::CandidateObjectArray::ConstPtr candidates_;
+  sensor_msgs::CameraInfo::ConstPtr info_;
+  double location_margin_ = 0.1;
   ros::ServiceServer srv_;
   ros::Timer timer_;
   std::map<std::string, std::unique_ptr<osp::SiftIdentifier>> identifiers_;
@@ -156,6 +220,7 @@ class IdentifierNode {
   std::set<std::string> done_;
   std::string map_frame_, base_frame_;
   double arrival_tolerance_ = 0.3, image_timeout_ = 2.0;
+  bool identify_on_arrival_ = true;
 };
 
 }  // namespace

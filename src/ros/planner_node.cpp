@@ -232,16 +232,26 @@ bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& erro
 }
 
 bool PlannerNode::onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch::Response& res) {
-  PlanRequest r{req.time_budget, req.min_reward, req.solver, req.planning_timeout};
-  const PlanOutcome out = plan(r);
+  PlanRequest r{req.time_budget, req.min_reward, req.solver, req.planning_timeout, {}, {}};
+  if (req.return_home) {
+    if (!std::isfinite(req.home.x) || !std::isfinite(req.home.y)) {
+      res.success = false;
+      res.message = "home must be finite";
+      return true;
+    }
+    r.home = Point2{req.home.x, req.home.y};
+  }
+  r.exclude.insert(req.exclude_objects.begin(), req.exclude_objects.end());
+  PlanOutcome out = plan(r);
   res.success = out.success;
   res.message = out.message;
   res.plan = out.plan;
   if (out.success) {
     std::lock_guard<std::mutex> l(plan_mutex_);
     last_request_ = r;
+    last_request_.home = out.home;
     have_last_request_ = true;
-    last_call_ = ros::WallTime::now();
+    last_call_ = ros::Time::now();
   }
   return true;
 }
@@ -258,7 +268,7 @@ void PlannerNode::replanLoop() {
       std::lock_guard<std::mutex> pl(plan_mutex_);
       if (!have_last_request_) continue;
       r = last_request_;
-      r.budget = last_request_.budget - (ros::WallTime::now() - last_call_).toSec();
+      r.budget = last_request_.budget - (ros::Time::now() - last_call_).toSec();
     }
     if (!(r.budget > 0)) {
       ROS_INFO("object_search_planner: budget spent; no replan");
@@ -303,7 +313,7 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
   if (!world) return fail("no map received yet on " + map_sub_.getTopic());
   std::vector<Candidate> open;
   for (const auto& c : candidates)
-    if (!finished.count(c.id)) open.push_back(c);
+    if (!finished.count(c.id) && !req.exclude.count(c.id)) open.push_back(c);
   if (candidates.empty()) return fail("no candidates received yet on " + cand_sub_.getTopic());
   Pose2D start;
   std::string error;
@@ -311,8 +321,12 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
 
   SearchProblem problem;
   ProblemBuildReport report;
+  ProblemBuildOptions build = build_;
+  // Replans keep the first call's destination, so the robot still ends the mission at home.
+  build.home = req.home ? req.home : std::optional<Point2>(Point2{start.x, start.y});
+  out.home = *build.home;
   try {
-    problem = buildSearchProblem(world->grid, *world->octomap, start, open, build_, report);
+    problem = buildSearchProblem(world->grid, *world->octomap, start, open, build, report);
   } catch (const std::exception& e) {
     return fail(std::string("cannot build the problem: ") + e.what());
   }
@@ -351,7 +365,7 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
   out.message = result.status == SolveStatus::Optimal ? "optimal" : result.message;
   if (!skipped.empty()) out.message += " (skipped: " + skipped + ")";
   last_plan_ = out.plan.viewpoints;
-  publish(*world, problem, result, out.plan);
+  publish(*world, problem, result, out.plan, out.home);
   if (!dump_dir_.empty()) dump(problem, so, result);
   ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, solved in %.3f s, %s", result.plan.steps.size(),
            problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), result.solve_time_s,
@@ -359,7 +373,8 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
   return out;
 }
 
-void PlannerNode::publish(const World& world, const SearchProblem& p, const SolveResult& r, const msgs::ViewpointPlan& plan) {
+void PlannerNode::publish(const World& world, const SearchProblem& p, const SolveResult& r, const msgs::ViewpointPlan& plan,
+                          const Point2& home) {
   plan_pub_.publish(plan);
   // The path through the grid, start -> viewpoints -> start.
   nav_msgs::Path path;
@@ -369,7 +384,7 @@ void PlannerNode::publish(const World& world, const SearchProblem& p, const Solv
     const Pose2D& v = p.objects[s.object].viewpoints[s.viewpoint].pose;
     stops.push_back({v.x, v.y});
   }
-  if (stops.size() > 1) stops.push_back({p.start.x, p.start.y});
+  if (stops.size() > 1) stops.push_back(home);
   for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
     const auto leg = world.planner->path(stops[i], stops[i + 1]);
     for (std::size_t k = i == 0 ? 0 : 1; k < leg.size(); ++k) {

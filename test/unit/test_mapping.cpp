@@ -250,6 +250,25 @@ TEST(ProblemBuilder, ViewpointsAreFreeReachableVisibleAndTimesAreGridPaths) {
   so.budget = 60;
   const SolveResult r = DpSolver().solve(p, so);
   EXPECT_EQ(r.plan.steps.size(), 2u);
+  // Mid-mission replanning: the robot elsewhere, home where it started. Row 0 is from the robot,
+  // column 0 to home; everything else as before.
+  ProblemBuildOptions oh = o;
+  oh.home = Point2{0.5, 1.0};
+  const Point2 robot{1.0, 0.4};
+  const SearchProblem q = buildSearchProblem(rooms, world, {robot.x, robot.y, 0.0}, cands, oh, report);
+  ASSERT_EQ(q.numNodes(), p.numNodes());
+  std::vector<Point2> qpts = pts;
+  qpts[0] = robot;
+  const auto dq = planner.distanceMatrix(qpts);
+  const std::size_t n = pts.size();
+  const double robot_to_home = planner.distanceMatrix({robot, pts[0]})[1];
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double expected = j > 0 ? dq[i * n + j] : i > 0 ? d[i * n] : robot_to_home;
+      EXPECT_NEAR(q.travel(i, j), expected / o.speed, 1e-9) << i << " -> " << j;
+    }
+  oh.home = Point2{9.0, 1.0};  // outside the map
+  EXPECT_THROW(buildSearchProblem(rooms, world, {robot.x, robot.y, 0.0}, cands, oh, report), InputError);
 }
 
 TEST(ProblemBuilder, BadStartIsAClearError) {

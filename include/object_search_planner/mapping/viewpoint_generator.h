@@ -15,6 +15,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,9 @@ struct ProblemBuildOptions {
   double speed = 0.5;               ///< m/s
   double obstacle_height = 2.0;     ///< m, walls extruded from the grid
   double octomap_resolution = 0.1;  ///< m
+  /// Where the plan ends; unset = back at the start. Replanning mid-mission sets the mission's
+  /// start here: node 0's row is then "from the robot", its column "to home".
+  std::optional<Point2> home;
 };
 
 struct ProblemBuildReport {

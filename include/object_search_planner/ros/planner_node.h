@@ -17,6 +17,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -47,12 +48,15 @@ class PlannerNode {
     double min_reward = 0.0;
     std::string solver;
     double timeout = 0.0;
+    std::optional<Point2> home;        ///< unset: back to the pose at the call
+    std::set<std::string> exclude;     ///< finished by the caller
   };
 
   struct PlanOutcome {
     bool success = false;
     std::string message;
     msgs::ViewpointPlan plan;
+    Point2 home;
   };
 
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
@@ -65,7 +69,8 @@ class PlannerNode {
   /// Builds the problem from the current snapshot and solves it; publishes on success.
   PlanOutcome plan(const PlanRequest& request);
   bool startPose(const World& world, Pose2D& start, std::string& error);
-  void publish(const World& world, const SearchProblem& problem, const SolveResult& result, const msgs::ViewpointPlan& plan);
+  void publish(const World& world, const SearchProblem& problem, const SolveResult& result, const msgs::ViewpointPlan& plan,
+               const Point2& home);
   void dump(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
 
   ros::NodeHandle nh_, pnh_;
@@ -91,7 +96,7 @@ class PlannerNode {
   unsigned map_versions_ = 0;
 
   std::mutex plan_mutex_;  // serialises solves
-  ros::WallTime last_call_;
+  ros::Time last_call_;  // ROS time: simulated time in simulation
   PlanRequest last_request_;
   bool have_last_request_ = false;
   std::vector<msgs::Viewpoint> last_plan_;

@@ -1,0 +1,369 @@
+// object_search_executor_node: runs a mission. Looks around (turns on the spot through
+// move_base), asks ~plan_search for a plan within the budget, drives to the first viewpoint
+// through a move_base_msgs/MoveBaseAction client, asks the identifier, replans with what is
+// left of the budget (excluding what it has finished, ending at home), and repeats until the
+// plan is empty or the budget is spent; then drives home, prints the mission report and writes
+// mission.json / mission.png. It owns the mission's state, so a planner that restarts mid-mission
+// loses nothing: the executor waits for plan_search to come back and goes on.
+#include <actionlib/client/simple_action_client.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <object_search_planner/CandidateObjectArray.h>
+#include <object_search_planner/Identify.h>
+#include <object_search_planner/ObservationResult.h>
+#include <object_search_planner/PlanSearch.h>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+#include <tf2/utils.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <set>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/ros/conversions.h"
+#include "object_search_planner/sim/mission_report.h"
+
+namespace {
+
+namespace msgs = ::object_search_planner;
+using MoveBaseClient = actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>;
+
+class Executor {
+ public:
+  Executor(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_), move_base_("move_base", true) {
+    pnh.param("budget", budget_, 300.0);
+    pnh.param("look_around", look_around_, true);
+    pnh.param("plan", plan_, true);  // false: look around and stop (for recording bags)
+    pnh.param("look_around_steps", look_around_steps_, 4);
+    pnh.param("settle_time", settle_time_, 1.0);
+    pnh.param("observe_settle_time", observe_settle_, 0.8);
+    pnh.param("planning_timeout", planning_timeout_, 5.0);
+    pnh.param("planner_wait", planner_wait_, 120.0);
+    pnh.param("max_failures_per_object", max_failures_, 2);
+    pnh.param<std::string>("plan_service", plan_service_, "/object_search_planner/plan_search");
+    pnh.param<std::string>("identify_service", identify_service_, "/object_search_identifier/identify");
+    pnh.param<std::string>("map_frame", map_frame_, "map");
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    pnh.param<std::string>("world_file", world_file_, "");
+    pnh.param<std::string>("output_dir", output_dir_, "");
+    pnh.param("shutdown_when_done", shutdown_when_done_, true);
+    if (!std::isfinite(budget_) || budget_ < 0) throw osp::InputError("~budget must be a finite number >= 0 (s)");
+    if (!world_file_.empty()) world_ = osp::readSimWorld(world_file_, ros::package::getPath("object_search_planner"));
+    report_pub_ = pnh.advertise<std_msgs::String>("report", 1, true);
+    cand_sub_ = nh_.subscribe("candidates", 1, &Executor::onCandidates, this);
+    map_sub_ = nh_.subscribe("map", 1, &Executor::onMap, this);
+    traj_timer_ = nh_.createTimer(ros::Duration(0.5), &Executor::onTrajectoryTimer, this);
+  }
+
+  void run() {
+    log_.world = world_ ? world_->name : "robot";
+    log_.budget = budget_;
+    ROS_INFO("executor: waiting for move_base and %s", plan_service_.c_str());
+    while (ros::ok() && !move_base_.waitForServer(ros::Duration(1.0))) {
+    }
+    if (!waitForPose(log_.start)) return;
+    home_ = log_.start;
+    recordPose(log_.start);
+    const ros::Time look_start = ros::Time::now();
+    if (look_around_ && budget_ > 0) {
+      ROS_INFO("executor: looking around (%d turns)", look_around_steps_);
+      for (int k = 1; k <= look_around_steps_ && ros::ok(); ++k)
+        drive({home_.x, home_.y, home_.yaw + 2 * M_PI * k / look_around_steps_}, 60.0);
+    }
+    ros::Duration(settle_time_).sleep();
+    log_.look_around_time = (ros::Time::now() - look_start).toSec();
+    mission_start_ = ros::Time::now();
+    if (!plan_) {
+      log_.end_reason = "look-around only (~plan false)";
+      finish();
+      return;
+    }
+    for (int round = 1;; ++round) {
+      runPlans();
+      ROS_INFO("executor: going home (%s)", log_.end_reason.c_str());
+      log_.returned_home = drive(home_, 300.0);
+      // Candidates first seen on the way (after the last plan) are worth another round.
+      if (!ros::ok() || log_.end_reason != "plan empty" || budgetLeft() <= 0 || !newCandidates()) break;
+      ROS_INFO("executor: new candidates since the last plan; round %d", round + 1);
+      log_.end_reason.clear();
+    }
+    log_.time_used = (ros::Time::now() - mission_start_).toSec();
+    osp::Pose2D last;
+    if (currentPose(last)) recordPose(last);
+    finish();
+  }
+
+ private:
+  bool newCandidates() {
+    std::lock_guard<std::mutex> l(mutex_);
+    for (const auto& c : log_.candidates)
+      if (!finished_.count(c.id) && !known_at_last_plan_.count(c.id)) return true;
+    return false;
+  }
+
+  void runPlans() {
+    std::optional<msgs::ViewpointPlan> plan = requestPlan();
+    while (ros::ok() && plan && !plan->viewpoints.empty()) {
+      const msgs::Viewpoint v = plan->viewpoints.front();
+      if (budgetLeft() <= 0) {
+        log_.end_reason = "budget spent";
+        break;
+      }
+      ROS_INFO("executor: -> %s at (%.2f, %.2f), %.1f s of budget left", v.object_id.c_str(), v.pose.position.x,
+               v.pose.position.y, budgetLeft());
+      const bool arrived = drive(osp::fromPoseMsg(v.pose), 5 * v.arrival_time + 60.0);
+      if (arrived) {
+        ros::Duration(observe_settle_).sleep();  // a frame from the final pose
+        observe(v.object_id);
+      } else {
+        ROS_WARN("executor: could not reach the viewpoint of %s; leaving it out", v.object_id.c_str());
+        ++failures_[v.object_id];
+        finished_.insert(v.object_id);
+      }
+      plan = requestPlan();
+    }
+    if (log_.end_reason.empty()) log_.end_reason = plan ? "plan empty" : "no plan";
+  }
+
+  double budgetLeft() const { return budget_ - (ros::Time::now() - mission_start_).toSec(); }
+
+  void onCandidates(const msgs::CandidateObjectArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    log_.candidates.clear();
+    for (const auto& c : m->candidates) log_.candidates.push_back({c.id, c.label, {c.position.x, c.position.y, c.position.z}});
+  }
+
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& m) {
+    try {
+      osp::OccupancyGrid g = osp::fromGridMsg(*m);
+      std::lock_guard<std::mutex> l(mutex_);
+      grid_ = std::move(g);
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(10, "executor: map dropped: %s", e.what());
+    }
+  }
+
+  bool currentPose(osp::Pose2D& p) {
+    try {
+      const auto t = tf_.lookupTransform(map_frame_, base_frame_, ros::Time(0), ros::Duration(0.5));
+      p = {t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
+      return true;
+    } catch (const tf2::TransformException&) {
+      return false;
+    }
+  }
+
+  bool waitForPose(osp::Pose2D& p) {
+    while (ros::ok()) {
+      if (currentPose(p)) return true;
+      ROS_WARN_THROTTLE(5, "executor: waiting for tf %s -> %s", map_frame_.c_str(), base_frame_.c_str());
+      ros::WallDuration(0.1).sleep();
+    }
+    return false;
+  }
+
+  void recordPose(const osp::Pose2D& p) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!log_.trajectory.empty()) log_.distance += std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y);
+    log_.trajectory.push_back(p);
+  }
+
+  void onTrajectoryTimer(const ros::TimerEvent&) {
+    osp::Pose2D p;
+    if (!started_ || !currentPose(p)) return;
+    std::lock_guard<std::mutex> l(mutex_);
+    if (!log_.trajectory.empty() && std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y) < 0.05) return;
+    if (!log_.trajectory.empty()) log_.distance += std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y);
+    log_.trajectory.push_back(p);
+  }
+
+  bool drive(const osp::Pose2D& target, double timeout) {
+    started_ = true;
+    move_base_msgs::MoveBaseGoal goal;
+    goal.target_pose.header.frame_id = map_frame_;
+    goal.target_pose.header.stamp = ros::Time::now();
+    goal.target_pose.pose = osp::toPoseMsg(target);
+    move_base_.sendGoal(goal);
+    if (!move_base_.waitForResult(ros::Duration(timeout))) {
+      move_base_.cancelGoal();
+      ROS_WARN("executor: move_base timed out after %.0f s", timeout);
+      return false;
+    }
+    const auto state = move_base_.getState();
+    if (state != actionlib::SimpleClientGoalState::SUCCEEDED) {
+      ROS_WARN("executor: move_base: %s (%s)", state.toString().c_str(), state.getText().c_str());
+      return false;
+    }
+    return true;
+  }
+
+  void observe(const std::string& object_id) {
+    msgs::Identify srv;
+    srv.request.object_id = object_id;
+    std::string result = "failed";
+    if (ros::service::waitForService(identify_service_, ros::Duration(10.0)) && ros::service::call(identify_service_, srv)) {
+      result = srv.response.result == msgs::ObservationResult::IDENTIFIED ? "identified"
+               : srv.response.result == msgs::ObservationResult::REJECTED ? "rejected"
+                                                                             : "failed";
+      ROS_INFO("executor: %s %s (%s)", object_id.c_str(), result.c_str(), srv.response.message.c_str());
+    } else {
+      ROS_WARN("executor: %s: identifier %s unavailable", object_id.c_str(), identify_service_.c_str());
+    }
+    osp::Pose2D where;
+    currentPose(where);
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      log_.observations.push_back({object_id, result, (ros::Time::now() - mission_start_).toSec(), where});
+    }
+    if (result != "failed" || ++failures_[object_id] >= max_failures_) finished_.insert(object_id);
+  }
+
+  // The plan for what is left; waits (counted in the report) while plan_search is away.
+  std::optional<msgs::ViewpointPlan> requestPlan() {
+    const double left = budgetLeft();
+    if (left <= 0) {
+      log_.end_reason = "budget spent";
+      return std::nullopt;
+    }
+    msgs::PlanSearch srv;
+    srv.request.time_budget = left;
+    srv.request.planning_timeout = planning_timeout_;
+    srv.request.return_home = true;
+    srv.request.home.x = home_.x;
+    srv.request.home.y = home_.y;
+    srv.request.exclude_objects.assign(finished_.begin(), finished_.end());
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      known_at_last_plan_.clear();
+      for (const auto& c : log_.candidates) known_at_last_plan_.insert(c.id);
+    }
+    const ros::WallTime wait_start = ros::WallTime::now();
+    bool waited = false;
+    for (;;) {
+      if (!ros::ok()) return std::nullopt;
+      if (ros::service::exists(plan_service_, false)) {
+        const ros::WallTime t0 = ros::WallTime::now();
+        if (ros::service::call(plan_service_, srv)) {
+          record(srv, (ros::WallTime::now() - t0).toSec(), left);
+          if (!srv.response.success) {
+            ROS_INFO("executor: no plan: %s", srv.response.message.c_str());
+            return msgs::ViewpointPlan();
+          }
+          return srv.response.plan;
+        }
+      }
+      if (!waited) {
+        waited = true;
+        ++log_.planner_restarts_waited;
+        ROS_WARN("executor: %s is not answering; waiting up to %.0f s", plan_service_.c_str(), planner_wait_);
+      }
+      if ((ros::WallTime::now() - wait_start).toSec() > planner_wait_) {
+        log_.end_reason = "planner unavailable";
+        return std::nullopt;
+      }
+      ros::WallDuration(0.5).sleep();
+    }
+  }
+
+  void record(const msgs::PlanSearch& srv, double seconds, double left) {
+    osp::MissionLog::PlanRecord r;
+    r.time = (ros::Time::now() - mission_start_).toSec();
+    r.budget_left = left;
+    r.viewpoints = static_cast<int>(srv.response.plan.viewpoints.size());
+    r.mission_time = srv.response.plan.mission_time;
+    r.expected_reward = srv.response.plan.expected_reward;
+    r.call_seconds = seconds;
+    r.status = srv.response.success ? srv.response.plan.status : "no plan";
+    r.solver = srv.response.plan.solver;
+    r.message = srv.response.message;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      r.candidates_open = 0;
+      for (const auto& c : log_.candidates) r.candidates_open += !finished_.count(c.id);
+      log_.plans.push_back(r);
+    }
+    ROS_INFO("executor: plan %zu: %d viewpoints, %.1f of %.1f s, %s, %.3f s", log_.plans.size(), r.viewpoints, r.mission_time, left,
+             r.status.c_str(), seconds);
+  }
+
+  void finish() {
+    std::lock_guard<std::mutex> l(mutex_);
+    const osp::SimWorld* w = world_ ? &*world_ : nullptr;
+    const std::string text = osp::formatMissionReport(log_, w);
+    std::cout << "\n" << text << std::flush;
+    const nlohmann::json j = osp::missionToJson(log_, w);
+    if (!output_dir_.empty()) {
+      try {
+        std::filesystem::create_directories(output_dir_);
+        std::ofstream(output_dir_ + "/mission.json") << j.dump(2) << "\n";
+        std::ofstream(output_dir_ + "/mission_report.txt") << text;
+        if (grid_.width > 0) cv::imwrite(output_dir_ + "/mission.png", osp::drawMission(grid_, log_, w));
+        else ROS_WARN("executor: no map received; mission.png not written");
+        ROS_INFO("executor: wrote %s/mission.json, mission.png, mission_report.txt", output_dir_.c_str());
+      } catch (const std::exception& e) {
+        ROS_ERROR("executor: output_dir %s: %s", output_dir_.c_str(), e.what());
+      }
+    }
+    std_msgs::String s;
+    s.data = j.dump();
+    report_pub_.publish(s);
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener tf_listener_;
+  MoveBaseClient move_base_;
+  ros::Publisher report_pub_;
+  ros::Subscriber cand_sub_, map_sub_;
+  ros::Timer traj_timer_;
+  double budget_ = 300, settle_time_ = 1, observe_settle_ = 0.8, planning_timeout_ = 5, planner_wait_ = 120;
+  bool look_around_ = true, shutdown_when_done_ = true, plan_ = true;
+  int look_around_steps_ = 4, max_failures_ = 2;
+  std::string plan_service_, identify_service_, map_frame_, base_frame_, world_file_, output_dir_;
+  std::optional<osp::SimWorld> world_;
+
+ public:
+  bool shutdownWhenDone() const { return shutdown_when_done_; }
+
+ private:
+  std::mutex mutex_;  // log_, grid_
+  osp::MissionLog log_;
+  osp::OccupancyGrid grid_;
+  osp::Pose2D home_;
+  ros::Time mission_start_;
+  std::set<std::string> finished_, known_at_last_plan_;
+  std::map<std::string, int> failures_;
+  bool started_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "object_search_executor");
+  try {
+    Executor ex(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::AsyncSpinner spinner(2);
+    spinner.start();
+    ex.run();
+    if (ex.shutdownWhenDone()) {
+      ros::Duration(0.5).sleep();  // let the latched report go out
+      ros::shutdown();
+    } else {
+      ros::waitForShutdown();
+    }
+  } catch (const std::exception& e) {
+    ROS_FATAL("object_search_executor: %s", e.what());
+    std::cerr << "object_search_executor: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,166 @@
+// rostests of the whole mission (simulated time; every wait here is on the wall clock). Each
+// .test file picks its case with --gtest_filter:
+//   BagDriven...     the recorded camera bag into detector + planner: candidates near the world's
+//                    true objects, a plan within the budget whose viewpoints see them
+//   WholeMission...  the whole simulated mission, with the planner killed and respawned after the
+//                    first observation: every target identified, no decoy identified
+//   TinyBudget...    a budget too small for any viewpoint: an empty plan, the robot stays home
+#include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <object_search_planner/CandidateObjectArray.h>
+#include <object_search_planner/ObservationResult.h>
+#include <object_search_planner/PlanSearch.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "object_search_planner/mapping/octomap_world.h"
+#include "object_search_planner/sim/sim_world.h"
+
+namespace {
+
+namespace msgs = ::object_search_planner;
+
+std::string g_world, g_package;
+double g_budget = 0, g_timeout = 180, g_sensor_height = 0.3;
+
+template <typename Pred>
+bool waitFor(Pred pred, double seconds) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    if (pred()) return true;
+    ros::WallDuration(0.05).sleep();
+  }
+  return pred();
+}
+
+nlohmann::json waitForReport() {
+  ros::NodeHandle nh;
+  std::mutex m;
+  std::string report;
+  auto cb = boost::function<void(const std_msgs::String::ConstPtr&)>([&](const std_msgs::String::ConstPtr& s) {
+    std::lock_guard<std::mutex> l(m);
+    report = s->data;
+  });
+  ros::Subscriber sub = nh.subscribe<std_msgs::String>("/object_search_executor/report", 1, cb);
+  const bool got = waitFor([&] {
+    std::lock_guard<std::mutex> l(m);
+    return !report.empty();
+  }, g_timeout);
+  if (!got) return {};
+  std::lock_guard<std::mutex> l(m);
+  return nlohmann::json::parse(report);
+}
+
+const osp::SimObject* nearest(const osp::SimWorld& w, const std::string& label, double x, double y, double& d) {
+  const osp::SimObject* best = nullptr;
+  d = 1e9;
+  for (const auto& o : w.objects)
+    if (o.label == label && std::hypot(o.position.x - x, o.position.y - y) < d) d = std::hypot(o.position.x - x, o.position.y - y), best = &o;
+  return best;
+}
+
+TEST(Mission, BagDrivenCandidatesAndPlan) {
+  const osp::SimWorld world = osp::readSimWorld(g_world, g_package);
+  ros::NodeHandle nh;
+  std::mutex m;
+  msgs::CandidateObjectArray last;
+  auto cb = boost::function<void(const msgs::CandidateObjectArray::ConstPtr&)>([&](const msgs::CandidateObjectArray::ConstPtr& c) {
+    std::lock_guard<std::mutex> l(m);
+    last = *c;
+  });
+  ros::Subscriber sub = nh.subscribe<msgs::CandidateObjectArray>("/candidates", 1, cb);
+  // The whole bag plays in about 11 s; by then the look-around has shown every object in view.
+  waitFor([] { return false; }, 16.0);
+  msgs::CandidateObjectArray cands;
+  {
+    std::lock_guard<std::mutex> l(m);
+    cands = last;
+  }
+  ASSERT_GE(cands.candidates.size(), 4u) << "too few candidates from the bag";
+  std::map<std::string, const osp::SimObject*> truth_of;
+  for (const auto& c : cands.candidates) {
+    double d = 0;
+    const osp::SimObject* o = nearest(world, c.label, c.position.x, c.position.y, d);
+    ASSERT_NE(o, nullptr) << c.id;
+    EXPECT_LT(d, 0.5) << c.id << " is " << d << " m from the nearest true " << c.label;
+    truth_of[c.id] = o;
+  }
+  ASSERT_TRUE(ros::service::waitForService("/object_search_planner/plan_search", ros::Duration(30)));
+  msgs::PlanSearch srv;
+  srv.request.time_budget = g_budget;
+  ASSERT_TRUE(ros::service::call("/object_search_planner/plan_search", srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
+  const auto& plan = srv.response.plan;
+  ASSERT_FALSE(plan.viewpoints.empty());
+  EXPECT_LE(plan.mission_time, g_budget + 1e-6);
+  const osp::OctomapWorld octo = osp::OctomapWorld::fromGrid(world.grid, world.wall_height, 0.1);
+  for (const auto& v : plan.viewpoints) {
+    ASSERT_TRUE(truth_of.count(v.object_id)) << v.object_id << " is not a candidate";
+    const osp::Point3 c = truth_of[v.object_id]->centre();
+    EXPECT_TRUE(octo.lineOfSight({v.pose.position.x, v.pose.position.y, g_sensor_height}, c, 0.3, true))
+        << v.object_id << ": no line of sight from its viewpoint to the true " << truth_of[v.object_id]->id;
+    EXPECT_LT(std::hypot(v.pose.position.x - c.x, v.pose.position.y - c.y), 2.0);
+  }
+}
+
+TEST(Mission, WholeMissionSurvivesAPlannerRestart) {
+  const osp::SimWorld world = osp::readSimWorld(g_world, g_package);
+  ros::NodeHandle nh;
+  std::mutex m;
+  int observations = 0;
+  auto cb = boost::function<void(const msgs::ObservationResult::ConstPtr&)>([&](const msgs::ObservationResult::ConstPtr&) {
+    std::lock_guard<std::mutex> l(m);
+    ++observations;
+  });
+  ros::Subscriber sub = nh.subscribe<msgs::ObservationResult>("/observation_results", 10, cb);
+  ASSERT_TRUE(waitFor([&] {
+    std::lock_guard<std::mutex> l(m);
+    return observations > 0;
+  }, g_timeout)) << "no observation";
+  ASSERT_EQ(std::system("rosnode kill /object_search_planner >/dev/null 2>&1"), 0);
+  ASSERT_TRUE(waitFor([] { return !ros::service::exists("/object_search_planner/plan_search", false); }, 10.0));
+  EXPECT_TRUE(waitFor([] { return ros::service::exists("/object_search_planner/plan_search", false); }, 30.0))
+      << "the planner did not come back";
+  const nlohmann::json r = waitForReport();
+  ASSERT_FALSE(r.is_null()) << "no mission report";
+  EXPECT_TRUE(r["returned_home"].get<bool>());
+  // Every target is reachable within this budget: each must be identified, no decoy may be.
+  for (const auto& t : r["truth"]) {
+    if (t["role"] == "target") EXPECT_EQ(t["result"], "identified") << t.dump();
+    else EXPECT_NE(t["result"], "identified") << t.dump();
+  }
+  // The plans keep the budget (the final turn on the spot at home may run a little over).
+  EXPECT_LE(r["time_used"].get<double>(), g_budget + 5.0);
+  for (const auto& p : r["plans"]) EXPECT_LE(p["mission_time"].get<double>(), p["budget_left"].get<double>() + 1e-6);
+}
+
+TEST(Mission, TinyBudgetKeepsTheRobotHome) {
+  const nlohmann::json r = waitForReport();
+  ASSERT_FALSE(r.is_null()) << "no mission report";
+  ASSERT_FALSE(r["plans"].empty());
+  EXPECT_EQ(r["plans"][0]["viewpoints"], 0) << r["plans"][0].dump();
+  EXPECT_TRUE(r["observations"].empty());
+  EXPECT_LT(r["distance"].get<double>(), 0.05);
+  EXPECT_TRUE(r["returned_home"].get<bool>());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_mission");
+  ros::NodeHandle pnh("~");
+  pnh.param<std::string>("world", g_world, "");
+  pnh.param<std::string>("package", g_package, "");
+  pnh.param("budget", g_budget, 120.0);
+  pnh.param("timeout", g_timeout, 180.0);
+  pnh.param("sensor_height", g_sensor_height, 0.3);
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
