@@ -4,9 +4,9 @@ object_search_planner:
   sensor_height: 0.3           # [m] the simulated camera's mount height
   speed: 0.5                   # [m/s] the simulator drives at this speed
   min_range: 0.6               # [m] SIFT at 480x360 needs the object within ~1.5 m
-  max_range: 1.4
+  max_range: 1.3
   range_step: 0.2
-  optimal_range: 0.9
+  optimal_range: 0.85
   range_sigma: 0.5
   observe_time: 2.0            # [s] settle + identify
   planning_timeout: 5.0
@@ -22,7 +22,8 @@ object_search_detector:
   min_hits: 3
 object_search_identifier:
   identify_on_arrival: false   # the executor calls ~identify
-  min_inliers: 10              # decoys give 0-5 inliers here, targets 10-40
+  min_inliers: 10              # targets give 7-75 inliers here, decoys 0-6
+  inconclusive_inliers: 6      # 6-9 inliers: FAILED, so the planner looks again from elsewhere
 object_search_executor:
   look_around: true
   look_around_steps: 4

@@ -15,5 +15,5 @@ objects:
   - {id: tin_shelf, label: green_tin, role: target, shape: cylinder, x: -1.5, y: 3.0, size: [0.32, 0.32, 0.3], texture: test/data/images/box.png, tint: [0.35, 1.0, 0.45]}
   - {id: tin_hall, label: green_tin, role: target, shape: cylinder, x: -0.5, y: -3.5, size: [0.32, 0.32, 0.3], texture: test/data/images/box.png, tint: [0.35, 1.0, 0.45]}
   - {id: decoy_red_1, label: red_cup, role: decoy, shape: cylinder, x: 2.5, y: 2.0, size: [0.3, 0.3, 0.36], texture: test/data/images/red_cup_crop.png, texture_blur: 6}
-  - {id: decoy_red_2, label: red_cup, role: decoy, shape: box, x: 1.0, y: 4.0, yaw: 0.3, size: [0.3, 0.3, 0.36], texture: test/data/images/red_cup_crop.png, texture_blur: 6}
-  - {id: decoy_green, label: green_tin, role: decoy, shape: cylinder, x: 3.0, y: 3.25, size: [0.32, 0.32, 0.3], texture: test/data/images/box.png, tint: [0.35, 1.0, 0.45], texture_blur: 12}
+  - {id: decoy_red_2, label: red_cup, role: decoy, shape: box, x: 0.5, y: 4.0, yaw: 0.3, size: [0.3, 0.3, 0.36], texture: test/data/images/red_cup_crop.png, texture_blur: 6}
+  - {id: decoy_green, label: green_tin, role: decoy, shape: cylinder, x: 3.3, y: 3.0, size: [0.32, 0.32, 0.3], texture: test/data/images/box.png, tint: [0.35, 1.0, 0.45], texture_blur: 12}

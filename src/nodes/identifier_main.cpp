@@ -1,7 +1,7 @@
 // object_search_identifier_node: SIFT identification of candidates, on request (~identify) or
 // when the robot reaches a planned viewpoint (within arrival_tolerance, from tf and ~plan);
 // publishes an ObservationResult: IDENTIFIED, REJECTED (good view, no match, or a match away from
-// where the candidate projects into the image), FAILED (no image).
+// where the candidate projects into the image), FAILED (no image, or inconclusive evidence).
 #include <cv_bridge/cv_bridge.h>
 #include <geometry_msgs/PointStamped.h>
 #include <object_search_planner/CandidateObjectArray.h>
@@ -58,6 +58,7 @@ class IdentifierNode {
     image_sub_ = nh_.subscribe("image", 1, &IdentifierNode::onImage, this);
     plan_sub_ = nh_.subscribe("plan", 1, &IdentifierNode::onPlan, this);
     pnh.param("location_margin", location_margin_, 0.1);
+    pnh.param("inconclusive_inliers", inconclusive_inliers_, 0);
     cand_sub_ = nh_.subscribe("candidates", 1, &IdentifierNode::onCandidates, this);
     info_sub_ = nh_.subscribe("camera_info", 1, &IdentifierNode::onInfo, this);
     srv_ = pnh.advertiseService("identify", &IdentifierNode::onIdentify, this);
@@ -146,6 +147,11 @@ class IdentifierNode {
         inliers = id.inliers;
         r.result = id.identified ? ObservationResult::IDENTIFIED : ObservationResult::REJECTED;
         message = std::to_string(id.inliers) + " inliers of " + std::to_string(id.matches) + " matches";
+        // Some evidence but not enough: FAILED, so that the planner tries another viewpoint.
+        if (!id.identified && inconclusive_inliers_ > 0 && id.inliers >= inconclusive_inliers_) {
+          r.result = ObservationResult::FAILED;
+          message = "inconclusive: " + message;
+        }
         // A match must be the candidate, not another object of its kind elsewhere in view.
         if (id.identified && id.outline.size() >= 3) {
           if (const auto p = project(object_id, *img)) {
@@ -211,6 +217,7 @@ class IdentifierNode {
   object_search_planner::CandidateObjectArray::ConstPtr candidates_;
   sensor_msgs::CameraInfo::ConstPtr info_;
   double location_margin_ = 0.1;
+  int inconclusive_inliers_ = 0;
   ros::ServiceServer srv_;
   ros::Timer timer_;
   std::map<std::string, std::unique_ptr<osp::SiftIdentifier>> identifiers_;

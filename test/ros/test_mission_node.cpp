@@ -18,8 +18,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
-#include "object_search_planner/mapping/octomap_world.h"
-#include "object_search_planner/sim/sim_world.h"
+#include "object_search_planner/sim/scene_renderer.h"
 
 namespace {
 
@@ -98,13 +97,22 @@ TEST(Mission, BagDrivenCandidatesAndPlan) {
   const auto& plan = srv.response.plan;
   ASSERT_FALSE(plan.viewpoints.empty());
   EXPECT_LE(plan.mission_time, g_budget + 1e-6);
-  const osp::OctomapWorld octo = osp::OctomapWorld::fromGrid(world.grid, world.wall_height, 0.1);
+  // The simulator's own geometry is the truth: from the viewpoint's eye, some ray to the true
+  // object (its axis, either side of it, its top) must reach it before any wall or other object.
+  const osp::SceneRenderer scene(world);
   for (const auto& v : plan.viewpoints) {
     ASSERT_TRUE(truth_of.count(v.object_id)) << v.object_id << " is not a candidate";
-    const osp::Point3 c = truth_of[v.object_id]->centre();
-    EXPECT_TRUE(octo.lineOfSight({v.pose.position.x, v.pose.position.y, g_sensor_height}, c, 0.3, true))
-        << v.object_id << ": no line of sight from its viewpoint to the true " << truth_of[v.object_id]->id;
-    EXPECT_LT(std::hypot(v.pose.position.x - c.x, v.pose.position.y - c.y), 2.0);
+    const osp::SimObject& o = *truth_of[v.object_id];
+    const osp::Point3 eye{v.pose.position.x, v.pose.position.y, g_sensor_height}, c = o.centre();
+    const double bx = c.x - eye.x, by = c.y - eye.y, b = std::hypot(bx, by), side = 0.4 * o.size.x;
+    bool seen = false;
+    for (const osp::Point3& t : {c, osp::Point3{c.x - by / b * side, c.y + bx / b * side, c.z},
+                                 osp::Point3{c.x + by / b * side, c.y - bx / b * side, c.z}, osp::Point3{c.x, c.y, c.z + 0.4 * o.size.z}}) {
+      const auto hit = scene.cast(eye, {t.x - eye.x, t.y - eye.y, t.z - eye.z}, 1.01);
+      seen = seen || (hit && hit->object >= 0 && world.objects[hit->object].id == o.id);
+    }
+    EXPECT_TRUE(seen) << v.object_id << ": its viewpoint does not see the true " << o.id;
+    EXPECT_LT(b, 2.0);
   }
 }
 

@@ -50,6 +50,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Accept tours within this fraction of the best reward as the next current tour (measured on
+// the 13 Set1 files the strict-descent VNS missed by > 1%: 0.01 -> 6 within 1%, 0.03 -> 12,
+// 0.06 -> 10).
+constexpr double kRecordDeviation = 0.03;
+
 struct Tour {
   std::vector<int> nodes;
   double time = 0.0;
@@ -95,6 +100,11 @@ class Vns {
       if (better(cand, current)) {
         current = cand;
         k = 1;
+      } else if (cand.reward >= best.reward * (1 - kRecordDeviation)) {
+        // Record-to-record travel: moving on from a slightly worse tour escapes the deep local
+        // optima that strict descent sat in for 100,000+ iterations on files like 20rat99_T80_p1.
+        current = cand;
+        k = k % kmax + 1;
       } else {
         k = k % kmax + 1;
         // Occasionally restart from the best tour to intensify around it.
