@@ -62,6 +62,7 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/insertion.cpp
   src/core/solvers/heuristic.cpp
   src/core/solvers/compact_milp.cpp
+  src/core/solvers/bounds.cpp
   src/core/random_problem.cpp
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp

@@ -12,6 +12,7 @@
   <arg name="output" default="log"/>
   <arg name="planner_respawn" default="false"/>
   <arg name="executor_required" default="true"/>
+  <arg name="rviz" default="false"/>
   <arg name="demo_config" default="$(find object_search_planner)/config/demo.yaml"/>
   <param name="/use_sim_time" value="true"/>
   <arg name="models" default="[$(find object_search_planner)/config/objects/red_cup.yaml, $(find object_search_planner)/config/objects/green_tin.yaml]"/>
@@ -47,6 +48,8 @@
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="look_around" value="$(arg look_around)"/>
   </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find object_search_planner)/rviz/planner.rviz"/>
+
   <!-- Last, so that these override the nodes' own parameter files. -->
   <rosparam command="load" file="$(arg demo_config)"/>
   <param name="object_search_sim/time_factor" value="$(arg time_factor)"/>

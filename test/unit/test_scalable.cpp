@@ -8,6 +8,7 @@
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/random_problem.h"
+#include "object_search_planner/core/solvers/bounds.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
@@ -94,6 +95,36 @@ TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
   RecordProperty("heuristic_equal_to_dp", std::to_string(equal) + "/" + std::to_string(total));
   std::printf("heuristic equals the DP optimum on %d of %d instances (reward alone: %d)\n", equal, total, equal_reward);
   EXPECT_GE(equal, total * 2 / 3);  // adversarial non-metric instances; 145/200 when written
+}
+
+TEST(KnapsackBound, IsAtLeastTheOptimumAndReportedByTheHeuristic) {
+  std::mt19937 rng(4242);
+  int tighter = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    RandomSpec spec;
+    spec.unit_rewards = trial % 3 == 0;
+    spec.max_objects = 7;
+    const SearchProblem p = randomProblem(rng, spec);
+    std::uniform_real_distribution<double> frac(0.0, 0.8);
+    const double b = frac(rng) * generousBudget(p);
+    const SolveResult dp = run("dp", p, b);
+    const double kb = knapsackRewardBound(p, b);
+    EXPECT_GE(kb, dp.reward - 1e-9) << "trial " << trial << " budget " << b;
+    EXPECT_LE(kb, p.maxReward() + 1e-9);
+    tighter += kb < p.maxReward() - 1e-9;
+    const SolveResult h = run("heuristic", p, b, 0.0, 2.0);
+    ASSERT_TRUE(h.bound.has_value());
+    EXPECT_GE(*h.bound, dp.reward - 1e-9);
+    EXPECT_GE(*h.bound, h.reward - 1e-9);
+  }
+  EXPECT_GE(tighter, 20);  // below the sum of rewards (34 of 300 when written: tiny, generous instances)
+  // The paper's deterministic case on a line: 0 --1-- a --1-- b, observe 0, budget 2: only a.
+  SearchProblem line;
+  line.objects = {{"a", 1.0, {{{1, 0, 0}, 0.0, 1.0}}}, {"b", 1.0, {{{2, 0, 0}, 0.0, 1.0}}}};
+  line.travelMatrix() = {0, 1, 2, 1, 0, 1, 2, 1, 0};
+  line.finalize();
+  EXPECT_NEAR(knapsackRewardBound(line, 2.0), 1.0, 1e-6);  // a weighs (1 + 1) / 2, start 1
+  EXPECT_EQ(knapsackRewardBound(line, 0.5), 0.0);
 }
 
 TEST(AutoProperty, EqualsTheDpAndSaysWhatItChose) {

@@ -1,4 +1,5 @@
 #include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/core/solvers/bounds.h"
 
 #include <chrono>
 #include <cmath>
@@ -116,6 +117,11 @@ void finishResult(const SearchProblem& p, const SolveOptions& o, SolveResult& r)
     throw SolverError(r.solver + " returned a plan over the budget");
   if (o.min_reward > 0 && !rewardReaches(ev.reward, o.min_reward))
     throw SolverError(r.solver + " returned a plan below min_reward");
+  // Every solver reports at least the knapsack bound (a heuristic would otherwise report none).
+  if (o.min_reward <= 0) {
+    const double knapsack = std::max(knapsackRewardBound(p, o.budget), r.reward);
+    r.bound = r.bound ? std::min(*r.bound, knapsack) : knapsack;
+  }
 }
 
 }  // namespace osp
