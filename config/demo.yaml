@@ -3,10 +3,10 @@
 object_search_planner:
   sensor_height: 0.3           # [m] the simulated camera's mount height
   speed: 0.5                   # [m/s] the simulator drives at this speed
-  min_range: 0.6               # [m] SIFT at 480x360 needs the object within ~1.5 m
-  max_range: 1.3
+  min_range: 0.9               # [m] closer, the 0.3 m-high camera cuts the cup's bottom off (SIFT: 6-7
+  max_range: 1.3               #     inliers at 0.6-0.7 m, 13-24 at 0.8-1.3 m; object_search_sim_view)
   range_step: 0.2
-  optimal_range: 0.85
+  optimal_range: 1.0
   range_sigma: 0.5
   observe_time: 2.0            # [s] settle + identify
   planning_timeout: 5.0
@@ -22,7 +22,7 @@ object_search_detector:
   min_hits: 3
 object_search_identifier:
   identify_on_arrival: false   # the executor calls ~identify
-  min_inliers: 10              # targets give 7-75 inliers here, decoys 0-6
+  min_inliers: 10              # targets give 13-77 inliers from 0.9-1.3 m, decoys 0-7
   inconclusive_inliers: 6      # 6-9 inliers: FAILED, so the planner looks again from elsewhere
 object_search_executor:
   look_around: true
