@@ -94,7 +94,7 @@ TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
   }
   RecordProperty("heuristic_equal_to_dp", std::to_string(equal) + "/" + std::to_string(total));
   std::printf("heuristic equals the DP optimum on %d of %d instances (reward alone: %d)\n", equal, total, equal_reward);
-  EXPECT_GE(equal, total * 2 / 3);  // adversarial non-metric instances; 145/200 when written
+  EXPECT_GE(equal, total * 2 / 3);  // adversarial non-metric instances; 145/200 when written, 147 with RRT
 }
 
 TEST(KnapsackBound, IsAtLeastTheOptimumAndReportedByTheHeuristic) {
