@@ -124,7 +124,8 @@ set(OSP_TEST_DEFS
   OSP_CONFIG_DIR="${OSP_SOURCE_DIR}/config"
   OSP_SHARED_DIR="${OSP_SHARED_DIR}"
   OSP_SOLVE_CLI="$<TARGET_FILE:object_search_solve>"
-  OSP_MAKE_PROBLEM_CLI="$<TARGET_FILE:object_search_make_problem>")
+  OSP_MAKE_PROBLEM_CLI="$<TARGET_FILE:object_search_make_problem>"
+  OSP_SIM_VIEW_CLI="$<TARGET_FILE:object_search_sim_view>")
 
 function(osp_unit_test name)
   if(OSP_CORE_ONLY)
@@ -150,7 +151,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_perception test/unit/test_perception.cpp)
   osp_unit_test(test_sim test/unit/test_sim.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
-  add_dependencies(test_cli object_search_solve object_search_make_problem)
+  add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view)
 endif()
 
 # ---------------------------------------------------------------- rostests (nodes, topics, bags)

@@ -19,6 +19,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -39,7 +40,7 @@ using MoveBaseClient = actionlib::SimpleActionClient<move_base_msgs::MoveBaseAct
 
 class Executor {
  public:
-  Executor(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_), move_base_("move_base", true) {
+  Executor(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), tf_listener_(tf_), move_base_("move_base", true) {
     pnh.param("budget", budget_, 300.0);
     pnh.param("look_around", look_around_, true);
     pnh.param("plan", plan_, true);  // false: look around and stop (for recording bags)
@@ -171,19 +172,18 @@ class Executor {
     return false;
   }
 
-  void recordPose(const osp::Pose2D& p) {
+  // Appends to the trajectory unless closer than min_step to its last pose.
+  void recordPose(const osp::Pose2D& p, double min_step = 0.0) {
     std::lock_guard<std::mutex> l(mutex_);
-    if (!log_.trajectory.empty()) log_.distance += std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y);
+    const double step = log_.trajectory.empty() ? 0.0 : std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y);
+    if (!log_.trajectory.empty() && step < min_step) return;
+    log_.distance += step;
     log_.trajectory.push_back(p);
   }
 
   void onTrajectoryTimer(const ros::TimerEvent&) {
     osp::Pose2D p;
-    if (!started_ || !currentPose(p)) return;
-    std::lock_guard<std::mutex> l(mutex_);
-    if (!log_.trajectory.empty() && std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y) < 0.05) return;
-    if (!log_.trajectory.empty()) log_.distance += std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y);
-    log_.trajectory.push_back(p);
+    if (started_ && currentPose(p)) recordPose(p, 0.05);
   }
 
   bool drive(const osp::Pose2D& target, double timeout) {
@@ -318,7 +318,7 @@ class Executor {
     report_pub_.publish(s);
   }
 
-  ros::NodeHandle nh_, pnh_;
+  ros::NodeHandle nh_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   MoveBaseClient move_base_;
@@ -342,7 +342,7 @@ class Executor {
   ros::Time mission_start_;
   std::set<std::string> finished_, known_at_last_plan_;
   std::map<std::string, int> failures_;
-  bool started_ = false;
+  std::atomic<bool> started_{false};  // set by the mission thread, read by the timer
 };
 
 }  // namespace

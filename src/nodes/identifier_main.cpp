@@ -62,7 +62,7 @@ class IdentifierNode {
     cand_sub_ = nh_.subscribe("candidates", 1, &IdentifierNode::onCandidates, this);
     info_sub_ = nh_.subscribe("camera_info", 1, &IdentifierNode::onInfo, this);
     srv_ = pnh.advertiseService("identify", &IdentifierNode::onIdentify, this);
-    timer_ = nh_.createTimer(ros::Duration(0.2), &IdentifierNode::onTimer, this);
+    if (identify_on_arrival_) timer_ = nh_.createTimer(ros::Duration(0.2), &IdentifierNode::onTimer, this);
     ROS_INFO("object_search_identifier: %zu object models", identifiers_.size());
   }
 
@@ -184,7 +184,6 @@ class IdentifierNode {
 
   // At a planned viewpoint: identify its object once.
   void onTimer(const ros::TimerEvent&) {
-    if (!identify_on_arrival_) return;  // an executor calls ~identify itself
     object_search_planner::ViewpointPlan::ConstPtr plan;
     {
       std::lock_guard<std::mutex> l(mutex_);

@@ -19,6 +19,7 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <mutex>
@@ -65,6 +66,7 @@ class SimNode {
     rng_.seed(static_cast<unsigned>(seed));
     if (!(time_factor_ > 0) || !(step_ > 0) || !(speed_ > 0) || !(angular_speed_ > 0) || !(camera_rate_ > 0))
       throw osp::InputError("time_factor, step, speed, angular_speed and camera_rate must be > 0");
+    camera_.validate();
     renderer_ = std::make_unique<osp::SceneRenderer>(world_);
     osp::TraversabilityOptions trav;
     trav.robot_radius = robot_radius_;
@@ -72,7 +74,13 @@ class SimNode {
     planner_ = std::make_unique<osp::GridPlanner>(world_.grid, traversable_);
     std::vector<double> start;
     pose_ = world_.start;
-    if (pnh.getParam("start", start) && start.size() >= 2) pose_ = {start[0], start[1], start.size() > 2 ? start[2] : 0.0};
+    if (pnh.getParam("start", start)) {
+      osp::Cell cell;
+      if (start.size() < 2 || start.size() > 3 || !std::all_of(start.begin(), start.end(), [](double v) { return std::isfinite(v); }) ||
+          !world_.grid.worldToCell(start[0], start[1], cell))
+        throw osp::InputError("~start: expected finite [x, y] or [x, y, yaw] inside the map");
+      pose_ = {start[0], start[1], start.size() > 2 ? start[2] : 0.0};
+    }
 
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);

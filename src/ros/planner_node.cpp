@@ -233,14 +233,7 @@ bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& erro
 
 bool PlannerNode::onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch::Response& res) {
   PlanRequest r{req.time_budget, req.min_reward, req.solver, req.planning_timeout, {}, {}};
-  if (req.return_home) {
-    if (!std::isfinite(req.home.x) || !std::isfinite(req.home.y)) {
-      res.success = false;
-      res.message = "home must be finite";
-      return true;
-    }
-    r.home = Point2{req.home.x, req.home.y};
-  }
+  if (req.return_home) r.home = Point2{req.home.x, req.home.y};  // checked by buildSearchProblem
   r.exclude.insert(req.exclude_objects.begin(), req.exclude_objects.end());
   PlanOutcome out = plan(r);
   res.success = out.success;

@@ -19,6 +19,11 @@ std::string lastResult(const MissionLog& log, const std::string& candidate) {
   return r;
 }
 
+int countResults(const MissionLog& log, const std::string& result) {
+  return static_cast<int>(std::count_if(log.observations.begin(), log.observations.end(),
+                                        [&](const MissionLog::Observation& o) { return o.result == result; }));
+}
+
 nlohmann::json poseJson(const Pose2D& p) { return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
 
 }  // namespace
@@ -68,17 +73,12 @@ nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
   j["returned_home"] = log.returned_home;
   j["end_reason"] = log.end_reason;
   j["planner_restarts_waited"] = log.planner_restarts_waited;
-  int identified = 0, rejected = 0, failed = 0;
-  for (const auto& o : log.observations) {
-    identified += o.result == "identified";
-    rejected += o.result == "rejected";
-    failed += o.result == "failed";
+  j["observations"] = nlohmann::json::array();
+  for (const auto& o : log.observations)
     j["observations"].push_back({{"object_id", o.object_id}, {"result", o.result}, {"time", o.time}, {"where", poseJson(o.where)}});
-  }
-  if (log.observations.empty()) j["observations"] = nlohmann::json::array();
-  j["identified"] = identified;
-  j["rejected"] = rejected;
-  j["failed"] = failed;
+  j["identified"] = countResults(log, "identified");
+  j["rejected"] = countResults(log, "rejected");
+  j["failed"] = countResults(log, "failed");
   j["candidates"] = nlohmann::json::array();
   for (const auto& c : log.candidates)
     j["candidates"].push_back({{"id", c.id}, {"label", c.label}, {"x", c.position.x}, {"y", c.position.y}, {"z", c.position.z}});
@@ -103,8 +103,8 @@ std::string formatMissionReport(const MissionLog& log, const SimWorld* world) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(1);
   s << "=== Mission report: " << log.world << " ===\n";
-  int identified = 0, rejected = 0, failed = 0;
-  for (const auto& o : log.observations) identified += o.result == "identified", rejected += o.result == "rejected", failed += o.result == "failed";
+  const int identified = countResults(log, "identified"), rejected = countResults(log, "rejected"),
+            failed = countResults(log, "failed");
   s << "time used      " << log.time_used << " s of a " << log.budget << " s budget (" << (log.budget > 0 ? 100 * log.time_used / log.budget : 0)
     << "%), plus " << log.look_around_time << " s looking around first\n";
   s << "driven         " << log.distance << " m, " << (log.returned_home ? "back home" : "NOT back home") << " (" << log.end_reason << ")\n";

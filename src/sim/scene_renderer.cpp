@@ -130,8 +130,7 @@ std::optional<RayHit> SceneRenderer::hitObject(std::size_t i, const Point3& o, c
   return hit;
 }
 
-RayHit SceneRenderer::shadeEnvironment(const Point3& o, const Point3& d, double t_wall, bool wall_found, bool x_face, double max_t,
-                                       bool& any) const {
+RayHit SceneRenderer::shadeEnvironment(const Point3& o, const Point3& d, double t_wall, bool wall_found, bool x_face) const {
   RayHit hit;
   double t_plane = kInf;
   cv::Vec3b plane_colour;
@@ -148,7 +147,13 @@ RayHit SceneRenderer::shadeEnvironment(const Point3& o, const Point3& d, double 
       if (std::abs(px - std::round(px)) < 0.02 || std::abs(py - std::round(py)) < 0.02) hit.colour = cv::Vec3b(135, 150, 165);
     }
   }
-  any = hit.t <= max_t;
+  return hit;
+}
+
+RayHit SceneRenderer::nearestHit(const Point3& o, const Point3& d, double t_wall, bool wall_found, bool x_face) const {
+  RayHit hit = shadeEnvironment(o, d, t_wall, wall_found, x_face);
+  for (std::size_t i = 0; i < world_.objects.size(); ++i)
+    if (auto h = hitObject(i, o, d); h && h->t < hit.t) hit = *h;
   return hit;
 }
 
@@ -156,20 +161,21 @@ std::optional<RayHit> SceneRenderer::cast(const Point3& o, const Point3& d, doub
   double tw = 0;
   bool xf = false;
   const bool found = firstWall(o.x, o.y, d.x, d.y, max_t, tw, xf);
-  bool any = false;
-  std::optional<RayHit> best;
-  const RayHit env = shadeEnvironment(o, d, tw, found, xf, max_t, any);
-  if (any) best = env;
-  for (std::size_t i = 0; i < world_.objects.size(); ++i)
-    if (auto h = hitObject(i, o, d); h && h->t <= max_t && (!best || h->t < best->t)) best = h;
-  return best;
+  const RayHit hit = nearestHit(o, d, tw, found, xf);
+  if (!(hit.t <= max_t)) return std::nullopt;
+  return hit;
+}
+
+void CameraModel::validate() const {
+  if (width <= 0 || height <= 0 || width > 4096 || height > 4096) throw InputError("camera: width and height must be in 1..4096");
+  if (!(hfov_deg > 1 && hfov_deg < 170)) throw InputError("camera: hfov must be in (1, 170) degrees");
+  if (!(max_range > 0)) throw InputError("camera: max_range must be > 0");
+  if (!std::isfinite(mount_x) || !std::isfinite(mount_height)) throw InputError("camera: mount_x and mount_height must be finite");
+  if (!(noise_sigma >= 0) || !(depth_noise >= 0)) throw InputError("camera: noise and depth_noise must be >= 0");
 }
 
 RgbdFrame SceneRenderer::render(const Pose2D& robot, const CameraModel& cam, std::mt19937* rng) const {
-  if (cam.width <= 0 || cam.height <= 0 || cam.width > 4096 || cam.height > 4096)
-    throw InputError("camera: width and height must be in 1..4096");
-  if (!(cam.hfov_deg > 1 && cam.hfov_deg < 170)) throw InputError("camera: hfov must be in (1, 170) degrees");
-  if (!(cam.max_range > 0)) throw InputError("camera: max_range must be > 0");
+  cam.validate();
   RgbdFrame f;
   f.bgr.create(cam.height, cam.width, CV_8UC3);
   f.depth.create(cam.height, cam.width, CV_32FC1);
@@ -195,10 +201,7 @@ RgbdFrame SceneRenderer::render(const Pose2D& robot, const CameraModel& cam, std
     for (int u = 0; u < cam.width; ++u) {
       const double a = (u + 0.5 - cx) / fx;
       const Point3 d{fwd_x + a * right_x, fwd_y + a * right_y, -b};
-      bool any = false;
-      RayHit hit = shadeEnvironment(o, d, t_wall[u], found[u], x_face[u], kInf, any);
-      for (std::size_t i = 0; i < world_.objects.size(); ++i)
-        if (auto h = hitObject(i, o, d); h && h->t < hit.t) hit = *h;
+      const RayHit hit = nearestHit(o, d, t_wall[u], found[u], x_face[u]);
       cv::Vec3b c = hit.colour;
       if (rng && cam.noise_sigma > 0)
         for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<unsigned char>(c[k] + cam.noise_sigma * noise(*rng));

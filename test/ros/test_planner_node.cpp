@@ -24,16 +24,22 @@ namespace {
 std::string g_dump_dir;
 std::string g_planner = "/object_search_planner";
 
-PlanSearch::Response call(const std::string& node, double budget, const std::string& solver = "", double min_reward = 0) {
+PlanSearch::Response call(const std::string& node, const PlanSearch::Request& request) {
   ros::NodeHandle nh;
   ros::ServiceClient c = nh.serviceClient<PlanSearch>(node + "/plan_search");
   EXPECT_TRUE(c.waitForExistence(ros::Duration(30.0))) << node;
   PlanSearch srv;
-  srv.request.time_budget = budget;
-  srv.request.solver = solver;
-  srv.request.min_reward = min_reward;
+  srv.request = request;
   EXPECT_TRUE(c.call(srv)) << node;
   return srv.response;
+}
+
+PlanSearch::Response call(const std::string& node, double budget, const std::string& solver = "", double min_reward = 0) {
+  PlanSearch::Request req;
+  req.time_budget = budget;
+  req.solver = solver;
+  req.min_reward = min_reward;
+  return call(node, req);
 }
 
 // The nodes start in any order: wait until a planner has its map (and candidates when asked).
@@ -145,6 +151,35 @@ TEST(PlannerNode, BadRequestsFailWithAMessageAndTheNodeStaysAlive) {
   const PlanSearch::Response ok = call(g_planner, 60.0, "heuristic");
   EXPECT_TRUE(ok.success) << ok.message;
   EXPECT_EQ(ok.plan.solver, "heuristic");
+}
+
+TEST(PlannerNode, HomeAndExcludedObjects) {
+  PlanSearch::Request req;
+  req.time_budget = 120.0;
+  const PlanSearch::Response base = call(g_planner, req);
+  ASSERT_TRUE(base.success) << base.message;
+  ASSERT_FALSE(base.plan.viewpoints.empty());
+  // A bad home is a clear error naming it.
+  req.return_home = true;
+  for (double x : {std::numeric_limits<double>::quiet_NaN(), 999.0}) {
+    req.home.x = x;
+    req.home.y = 0.0;
+    const PlanSearch::Response r = call(g_planner, req);
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.message.find("home"), std::string::npos) << r.message;
+  }
+  // Home at the first planned viewpoint: the tour ends there, within the budget.
+  req.home = base.plan.viewpoints.front().pose.position;
+  const PlanSearch::Response elsewhere = call(g_planner, req);
+  ASSERT_TRUE(elsewhere.success) << elsewhere.message;
+  EXPECT_LE(elsewhere.plan.mission_time, req.time_budget + 1e-6);
+  // An excluded object is not planned.
+  req.return_home = false;
+  const std::string excluded = base.plan.viewpoints.front().object_id;
+  req.exclude_objects = {excluded};
+  const PlanSearch::Response without = call(g_planner, req);
+  ASSERT_TRUE(without.success) << without.message;
+  for (const auto& v : without.plan.viewpoints) EXPECT_NE(v.object_id, excluded);
 }
 
 TEST(PlannerNode, NoMapNoCandidatesOutsideAndUnknownFrames) {

@@ -116,6 +116,16 @@ TEST(Cli, BadInputsExitTwoWithOneLine) {
   expectBadInput(std::string(OSP_CONFIG_DIR) + "/examples/kitchen.yaml --max-states 3 --solver dp", "max_states");
 }
 
+// A tool run that must exit 2 with a one-line error containing `needle`.
+void expectBadInput(const std::string& tool, const std::string& args, const std::string& needle) {
+  const std::string err = writeTemp("cli_err.txt", "");
+  const int status = std::system((tool + " " + args + " >/dev/null 2>" + err).c_str());
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(WEXITSTATUS(status), 2) << tool << " " << args << ": " << text;
+  EXPECT_NE(text.find(needle), std::string::npos) << text;
+}
+
 TEST(MakeProblemCli, BuildsAProblemTheSolverTakesAndRejectsBadInput) {
   const std::string map = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml";
   const std::string cands = std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml";
@@ -126,17 +136,25 @@ TEST(MakeProblemCli, BuildsAProblemTheSolverTakesAndRejectsBadInput) {
   const CliRun r = runCli(out + " --budget 120");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "optimal");
-  auto bad = [&](const std::string& args, const std::string& needle) {
-    const std::string err = writeTemp("mp_err.txt", "");
-    const int status = std::system((std::string(OSP_MAKE_PROBLEM_CLI) + " " + args + " >/dev/null 2>" + err).c_str());
-    std::ifstream in(err);
-    const std::string text((std::istreambuf_iterator<char>(in)), {});
-    EXPECT_EQ(WEXITSTATUS(status), 2) << args << ": " << text;
-    EXPECT_NE(text.find(needle), std::string::npos) << text;
-  };
+  auto bad = [](const std::string& args, const std::string& needle) { expectBadInput(OSP_MAKE_PROBLEM_CLI, args, needle); };
   bad("--map /nonexistent.yaml --candidates " + cands, "cannot open");
   bad("--map " + map + " --candidates " + writeTemp("c1.yaml", "start: {x: 100, y: 0}\ncandidates: []\n"), "start");
   bad("--map " + map + " --candidates " + writeTemp("c2.yaml", "frame_id: odom\ncandidates: []\n"), "frame_id");
   bad("--map " + map + " --candidates " + writeTemp("c3.yaml", "candidates: [{id: a, x: 1}]\n"), "x and y are required");
   bad("--map " + map + " --candidates " + cands + " --params " + writeTemp("p.yaml", "speed: 0\n"), "speed");
+}
+
+TEST(SimViewCli, RendersAWorldAndRejectsBadInput) {
+  const std::string world = std::string(OSP_CONFIG_DIR) + "/worlds/office.yaml", pkg = std::string(OSP_CONFIG_DIR) + "/..";
+  const std::string out = (fs::temp_directory_path() / "osp_view.png").string();
+  fs::remove(out);
+  const std::string cmd = std::string(OSP_SIM_VIEW_CLI) + " --world " + world + " --package-dir " + pkg +
+                          " --facing cup_desk --width 64 --height 48 --out " + out + " >/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_GT(fs::file_size(out), 0u);
+  const std::string base = "--world " + world + " --package-dir " + pkg;
+  expectBadInput(OSP_SIM_VIEW_CLI, base + " --facing no_such_object", "--facing");
+  expectBadInput(OSP_SIM_VIEW_CLI, base + " --width 0", "width");
+  expectBadInput(OSP_SIM_VIEW_CLI, "--world /nonexistent.yaml", "nonexistent");
+  expectBadInput(OSP_SIM_VIEW_CLI, base + " --out /nonexistent_dir/v.png", "--out");
 }

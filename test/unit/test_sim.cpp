@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -129,6 +130,24 @@ TEST(SceneRenderer, DepthMatchesTheGeometry) {
   EXPECT_EQ(r.render(robot, cam).depth.at<float>(v, u), 0.0f);
   cam.width = 0;
   EXPECT_THROW(r.render(robot, cam), InputError);
+  // Every out-of-range camera field is an InputError naming it.
+  const std::vector<std::pair<std::function<void(CameraModel&)>, std::string>> bad = {
+      {[](CameraModel& c) { c.height = 5000; }, "height"},
+      {[](CameraModel& c) { c.hfov_deg = 0.5; }, "hfov"},
+      {[](CameraModel& c) { c.max_range = std::nan(""); }, "max_range"},
+      {[](CameraModel& c) { c.mount_height = INFINITY; }, "mount_height"},
+      {[](CameraModel& c) { c.noise_sigma = -1; }, "noise"},
+  };
+  for (const auto& [spoil, field] : bad) {
+    CameraModel c;
+    spoil(c);
+    try {
+      c.validate();
+      ADD_FAILURE() << "accepted a bad " << field;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(SceneRenderer, CylindersAndYawedBoxes) {

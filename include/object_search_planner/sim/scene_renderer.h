@@ -24,6 +24,8 @@ struct CameraModel {
   double fx() const;
   double fy() const { return fx(); }
   double cx() const { return width / 2.0; }
+  /// Throws InputError naming the field when a value is out of range.
+  void validate() const;
   double cy() const { return height / 2.0; }
 };
 
@@ -57,7 +59,10 @@ class SceneRenderer {
   // First wall crossing of the horizontal ray o + t d (t in [0, max_t]); false if none.
   bool firstWall(double ox, double oy, double dx, double dy, double max_t, double& t, bool& x_face) const;
   std::optional<RayHit> hitObject(std::size_t i, const Point3& o, const Point3& d) const;
-  RayHit shadeEnvironment(const Point3& o, const Point3& d, double t_wall, bool wall_found, bool x_face, double max_t, bool& any) const;
+  // Wall (when found at t_wall), floor or ceiling; t is infinite for a level ray that meets nothing.
+  RayHit shadeEnvironment(const Point3& o, const Point3& d, double t_wall, bool wall_found, bool x_face) const;
+  // The nearest of that and the objects: shared by cast() and the per-column walls of render().
+  RayHit nearestHit(const Point3& o, const Point3& d, double t_wall, bool wall_found, bool x_face) const;
 
   const SimWorld& world_;
   int occupied_value_;

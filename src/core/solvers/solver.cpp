@@ -117,8 +117,9 @@ void finishResult(const SearchProblem& p, const SolveOptions& o, SolveResult& r)
     throw SolverError(r.solver + " returned a plan over the budget");
   if (o.min_reward > 0 && !rewardReaches(ev.reward, o.min_reward))
     throw SolverError(r.solver + " returned a plan below min_reward");
-  // Every solver reports at least the knapsack bound (a heuristic would otherwise report none).
-  if (o.min_reward <= 0) {
+  // Every solver reports at least the knapsack bound (a heuristic would otherwise report none);
+  // a proven optimum's bound is its reward already.
+  if (o.min_reward <= 0 && !(r.status == SolveStatus::Optimal && r.bound)) {
     const double knapsack = std::max(knapsackRewardBound(p, o.budget), r.reward);
     r.bound = r.bound ? std::min(*r.bound, knapsack) : knapsack;
   }
