@@ -97,6 +97,26 @@ TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
   EXPECT_GE(equal, total * 2 / 3);  // adversarial non-metric instances; 145/200 when written, 147 with RRT
 }
 
+// 28pr136_T40_p2's optimum drops two visited objects for one unvisited one; the VNS without
+// its 2-for-1 swap stalled 2.7% below it on every seed, for 175,000 iterations.
+TEST(HeuristicOnSop, FindsTheTwoForOneOptimumOf28pr136T40p2) {
+  const SearchProblem p = readSop(std::string(OSP_TEST_DATA_DIR) + "/sop/28pr136_T40_p2.sop");
+  ASSERT_TRUE(p.budget.has_value());
+  const double budget = *p.budget;
+  const SolveResult dp = run("dp", p, budget, 0.0, 120.0);
+  ASSERT_EQ(dp.status, SolveStatus::Optimal);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    SolveOptions o;
+    o.budget = budget;
+    o.seed = seed;
+    o.stop_on_stagnation = true;  // iteration-counted, so the outcome does not depend on CPU speed
+    o.time_limit_s = 120.0;
+    const SolveResult h = makeSolver("heuristic")->solve(p, o);
+    EXPECT_NEAR(h.reward, dp.reward, 1e-6) << "seed " << seed;
+    EXPECT_TRUE(fitsBudget(h.mission_time, budget));
+  }
+}
+
 TEST(KnapsackBound, IsAtLeastTheOptimumAndReportedByTheHeuristic) {
   std::mt19937 rng(4242);
   int tighter = 0;

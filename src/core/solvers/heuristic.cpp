@@ -55,6 +55,11 @@ using Clock = std::chrono::steady_clock;
 // 0.06 -> 10).
 constexpr double kRecordDeviation = 0.03;
 
+// A 2-for-1 swap over the budget at fixed order is re-routed when within this fraction of it;
+// at most this many such moves are tried per call.
+constexpr double kRerouteSlack = 0.10;
+constexpr std::size_t kRerouteTries = 4;
+
 struct Tour {
   std::vector<int> nodes;
   double time = 0.0;
@@ -74,6 +79,7 @@ class Vns {
       if (fitsBudget(given.time, o_.budget) && better(given, current)) current = given;
     }
     improve(current);
+    deepen(current);
     Tour best = current;
     const int kmax = std::max(1, std::min<int>(static_cast<int>(p_.numObjects()) / 2, 30));
     int k = 1;
@@ -84,6 +90,7 @@ class Vns {
       shake(cand, k);
       improve(cand, 0.3);
       if (better(cand, best)) {
+        deepen(cand);
         best = cand;
         last_gain = iterations;
       }
@@ -136,6 +143,12 @@ class Vns {
       const bool swapped = swapIn(t);
       if (!added && !swapped) break;
     }
+  }
+
+  // The costlier 2-for-1 swap, only on new best tours (on every local search it cost 3-4x the
+  // iterations on 1000-node files), each success followed by the ordinary local search.
+  void deepen(Tour& t) {
+    while (!timeUp() && swapTwoForOne(t)) improve(t);
   }
 
   // 2-opt and or-opt with fixed viewpoints, then exact viewpoint re-selection; until no gain.
@@ -325,6 +338,100 @@ class Vns {
     if (!fitsBudget(c.time, o_.budget) || !better(c, t)) return false;
     t = std::move(c);
     return true;
+  }
+
+  struct TwoForOne {
+    double reward = 0.0, time = 0.0;
+    std::size_t i = 0, j = 0, pos = 0;
+    int w = -1;
+  };
+
+  std::vector<int> applied(const Tour& t, const TwoForOne& m) const {
+    std::vector<int> nodes;
+    for (std::size_t q = 0; q < t.nodes.size(); ++q)
+      if (q != m.i && q != m.j) nodes.push_back(t.nodes[q]);
+    nodes.insert(nodes.begin() + static_cast<std::ptrdiff_t>(m.pos), m.w);
+    return nodes;
+  }
+
+  // Replaces two visited objects by one unvisited object worth at least as much: the move that
+  // 1-for-1 swaps and reward-per-time re-insertion cannot make (28pr136_T40_p2's optimum drops
+  // two cheap objects for one far one). Pairs are pruned by reward before any time is computed.
+  // Times at fixed order are exact; when no move fits the budget at fixed order, the few
+  // reward-gaining moves closest to it are re-routed (2-opt, or-opt, viewpoints) and checked.
+  bool swapTwoForOne(Tour& t) {
+    const std::size_t k = t.nodes.size();
+    if (k < 2) return false;
+    std::vector<char> used(p_.numObjects(), 0);
+    for (int w : t.nodes) used[p_.objectOf(w)] = 1;
+    std::vector<double> saving(k), reward(k);
+    for (std::size_t i = 0; i < k; ++i) saving[i] = removalSaving(p_, t.nodes, i), reward[i] = p_.nodeReward(t.nodes[i]);
+    const double reward_tol = toleranceFor(t.reward);
+    const double reroute_limit = o_.budget * (1.0 + kRerouteSlack);
+    TwoForOne fit{t.reward, t.time};
+    std::vector<TwoForOne> over;  // the kRerouteTries fastest over-budget gains, by time
+    std::vector<int> reduced;
+    for (int w = 1; w < static_cast<int>(p_.numNodes()) && !timeUp(); ++w) {
+      if (used[p_.objectOf(w)]) continue;
+      const double rw = p_.nodeReward(w);
+      Slot s;
+      bool have_slot = false;
+      for (std::size_t i = 0; i + 1 < k; ++i)
+        for (std::size_t j = i + 1; j < k; ++j) {
+          const double r = t.reward - reward[i] - reward[j] + rw;
+          if (r < fit.reward - reward_tol) continue;
+          double removed;
+          if (j == i + 1) {
+            const int a = i == 0 ? 0 : t.nodes[i - 1], b = j + 1 == k ? 0 : t.nodes[j + 1];
+            removed = p_.travel(a, t.nodes[i]) + p_.observeTime(t.nodes[i]) + p_.travel(t.nodes[i], t.nodes[j]) +
+                      p_.observeTime(t.nodes[j]) + p_.travel(t.nodes[j], b) - p_.travel(a, b);
+          } else {
+            removed = saving[i] + saving[j];
+          }
+          if (!have_slot) s = cheapestSlot(t, w), have_slot = true;
+          double added = s.added;
+          std::size_t pos = s.pos;
+          if (s.pos == i || s.pos == i + 1 || s.pos == j || s.pos == j + 1) {
+            // The cached slot borders a removed node: search the reduced tour.
+            reduced.clear();
+            for (std::size_t q = 0; q < k; ++q)
+              if (q != i && q != j) reduced.push_back(t.nodes[q]);
+            added = std::numeric_limits<double>::infinity();
+            for (std::size_t q = 0; q <= reduced.size(); ++q) {
+              const double d = insertionDelta(p_, reduced, w, q);
+              if (d < added) added = d, pos = q;
+            }
+          } else {
+            pos -= (s.pos > i) + (s.pos > j);
+          }
+          const TwoForOne m{r, t.time - removed + added, i, j, pos, w};
+          if (fitsBudget(m.time, o_.budget)) {
+            if (lexBetter(m.reward, m.time, fit.reward, fit.time)) fit = m;
+          } else if (fit.w < 0 && r > t.reward + reward_tol && m.time <= reroute_limit &&
+                     (over.size() < kRerouteTries || m.time < over.back().time)) {
+            over.insert(std::upper_bound(over.begin(), over.end(), m,
+                                         [](const TwoForOne& a, const TwoForOne& b) { return a.time < b.time; }),
+                        m);
+            if (over.size() > kRerouteTries) over.pop_back();
+          }
+        }
+    }
+    if (fit.w >= 0) {
+      Tour c = make(applied(t, fit));
+      if (fitsBudget(c.time, o_.budget) && better(c, t)) {
+        t = std::move(c);
+        return true;
+      }
+    }
+    for (const TwoForOne& m : over) {
+      Tour c = make(applied(t, m));
+      shorten(c);
+      if (fitsBudget(c.time, o_.budget) && better(c, t)) {
+        t = std::move(c);
+        return true;
+      }
+    }
+    return false;
   }
 
   // Shaking of size k: remove a random segment of k objects, or k random objects, or force k
