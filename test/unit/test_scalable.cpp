@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <random>
@@ -12,6 +13,7 @@
 #include "object_search_planner/core/solvers/compact_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
+#include "object_search_planner/core/solvers/insertion.h"
 #include "object_search_planner/io/sop_format.h"
 #include "test_support.h"
 
@@ -145,6 +147,70 @@ TEST(KnapsackBound, IsAtLeastTheOptimumAndReportedByTheHeuristic) {
   line.finalize();
   EXPECT_NEAR(knapsackRewardBound(line, 2.0), 1.0, 1e-6);  // a weighs (1 + 1) / 2, start 1
   EXPECT_EQ(knapsackRewardBound(line, 0.5), 0.0);
+}
+
+TEST(LpBound, IsAtLeastTheOptimum) {
+  std::mt19937 rng(5151);
+  for (int trial = 0; trial < 300; ++trial) {
+    RandomSpec spec;
+    spec.unit_rewards = trial % 3 == 0;
+    spec.max_objects = 7;
+    const SearchProblem p = randomProblem(rng, spec);  // non-metric, asymmetric among them
+    std::uniform_real_distribution<double> frac(0.0, 0.8);
+    const double b = frac(rng) * generousBudget(p);
+    const SolveResult dp = run("dp", p, b);
+    const std::optional<LpBound> lp = lpRewardBound(p, b, 30.0);
+    ASSERT_TRUE(lp.has_value());
+    EXPECT_TRUE(lp->converged) << "trial " << trial;
+    EXPECT_GE(lp->value, dp.reward - 1e-9) << "trial " << trial << " budget " << b;
+  }
+  // a 1 s from the start, b 11 s: a budget of 4 s reaches a and back, never b.
+  SearchProblem line;
+  line.objects = {{"a", 1.0, {{{1, 0, 0}, 0.0, 1.0}}}, {"b", 5.0, {{{11, 0, 0}, 0.0, 1.0}}}};
+  line.travelMatrix() = {0, 1, 11, 1, 0, 10, 11, 10, 0};
+  line.finalize();
+  EXPECT_NEAR(lpRewardBound(line, 4.0, 10.0)->value, 1.0, 1e-6);
+  EXPECT_NEAR(lpRewardBound(line, 0.5, 10.0)->value, 0.0, 1e-6);
+}
+
+// On robot-like missions (viewpoints clustered around their object) the tour's connectivity is
+// what limits the reward; the knapsack bound ignores it.
+TEST(LpBound, IsBelowTheKnapsackBoundOnMissions) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    RandomMissionSpec spec;
+    spec.objects = 12;
+    spec.viewpoints_per_object = 4;
+    spec.width_m = 10.0 * std::sqrt(12.0);
+    spec.grid_like = true;
+    spec.unit_rewards = false;
+    spec.seed = seed;
+    const SearchProblem p = makeRandomMission(spec);
+    const double b = 0.4 * tourTime(p, greedyInsertion(p, 1e18));
+    const SolveResult dp = run("dp", p, b);
+    const std::optional<LpBound> lp = lpRewardBound(p, b, 30.0);
+    ASSERT_TRUE(lp.has_value());
+    EXPECT_TRUE(lp->converged);
+    EXPECT_GE(lp->value, dp.reward - 1e-9) << "seed " << seed;
+    EXPECT_LT(lp->value, knapsackRewardBound(p, b) - 1e-6) << "seed " << seed;
+  }
+}
+
+TEST(AutoOnLargeMissions, ReportsTheLpBound) {
+  RandomMissionSpec spec;
+  spec.objects = 100;
+  spec.viewpoints_per_object = 5;  // beyond dp (64 objects) and compact-milp (400 nodes)
+  spec.width_m = 100.0;
+  spec.grid_like = true;
+  spec.unit_rewards = false;
+  const SearchProblem p = makeRandomMission(spec);
+  const double b = 0.4 * tourTime(p, greedyInsertion(p, 1e18));
+  const SolveResult r = run("auto", p, b, 0.0, 5.0, false);
+  EXPECT_EQ(r.status, SolveStatus::Feasible);
+  EXPECT_NE(r.auto_choice.find("LP bound"), std::string::npos) << r.auto_choice;
+  ASSERT_TRUE(r.bound.has_value());
+  ASSERT_EQ(r.stats.count("lp_bound"), 1u);
+  EXPECT_GE(*r.bound, r.reward - 1e-9);
+  EXPECT_LT(*r.bound, knapsackRewardBound(p, b) - 1e-6);
 }
 
 TEST(AutoProperty, EqualsTheDpAndSaysWhatItChose) {

@@ -27,6 +27,24 @@ namespace {
 // seeded with it while its state space fits, then the compact MILP while the arc model is
 // small, else the heuristic's plan. Says what it chose in SolveResult::auto_choice.
 constexpr std::size_t kAutoMaxMilpNodes = 400;  // arc model: ~N^2 binaries
+// Share of the time limit an unproven result spends on the object-level LP bound (it converged
+// in 0.1-6 s on 20-100-object missions, 22-60 s on 200; a round stopped early still bounds).
+constexpr double kAutoBoundShare = 0.2;
+
+std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds) {
+  if (o.min_reward > 0 || seconds < 0.05) return std::nullopt;
+  return lpRewardBound(p, o.budget, seconds);
+}
+
+// Tightens an unproven result's bound with an LP bound.
+void tightenWithLpBound(const std::optional<LpBound>& lp, SolveResult& r) {
+  if (r.status != SolveStatus::Feasible || !lp) return;
+  r.stats["lp_bound"] = lp->value;
+  r.stats["lp_bound_cuts"] = lp->cuts;
+  r.stats["lp_bound_converged"] = lp->converged;
+  const double value = std::max(lp->value, r.reward);
+  r.bound = r.bound ? std::min(*r.bound, value) : value;
+}
 
 class AutoSolver : public Solver {
  public:
@@ -40,11 +58,16 @@ class AutoSolver : public Solver {
     if (exact_possible) {
       ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
       ho.stop_on_stagnation = true;
+    } else {
+      ho.time_limit_s = (1.0 - kAutoBoundShare) * o.time_limit_s;
     }
     SolveResult h = HeuristicSolver().solve(p, ho);
     if (!exact_possible) {
-      h.auto_choice = "heuristic for the whole time limit (" + std::to_string(p.numObjects()) + " objects, " +
-                      std::to_string(p.numViewpoints()) + " viewpoints: beyond dp and compact-milp)";
+      tightenWithLpBound(lpBoundFor(p, o, o.time_limit_s - elapsed()), h);
+      h.auto_choice = "heuristic (" + std::to_string(p.numObjects()) + " objects, " +
+                      std::to_string(p.numViewpoints()) +
+                      " viewpoints: beyond dp and compact-milp), then the LP bound";
+      h.solve_time_s = elapsed();
       return h;
     }
     std::string why = "heuristic incumbent " + std::to_string(h.reward) + " in " + std::to_string(h.solve_time_s) + " s";
@@ -68,19 +91,25 @@ class AutoSolver : public Solver {
     } else {
       why += "; dp needs <= 64 objects";
     }
+    const double bound_time = kAutoBoundShare * o.time_limit_s;
     if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5) {
+      // The LP bound first (0.01-0.3 s up to 50 objects), in case CBC stops at the time limit.
+      const std::optional<LpBound> lp = lpBoundFor(p, o, std::min(bound_time, 0.5 * (o.time_limit_s - elapsed())));
       eo.time_limit_s = o.time_limit_s - elapsed();
       SolveResult r = CompactMilpSolver().solve(p, eo);
+      tightenWithLpBound(lp, r);
       return finish(r, "compact-milp");
     }
-    // No exact method fits: the rest of the time goes to the heuristic, from its incumbent.
-    if (o.time_limit_s - elapsed() > 0.2) {
+    // No exact method fits: the rest of the time goes to the heuristic, from its incumbent, and
+    // a share to the LP bound.
+    if (o.time_limit_s - elapsed() - bound_time > 0.2) {
       SolveOptions rest = eo;
-      rest.time_limit_s = o.time_limit_s - elapsed();
+      rest.time_limit_s = o.time_limit_s - elapsed() - bound_time;
       rest.stop_on_stagnation = false;
       SolveResult r = HeuristicSolver().solve(p, rest);
       if (!lexBetter(h.reward, h.mission_time, r.reward, r.mission_time)) h = r;
     }
+    tightenWithLpBound(lpBoundFor(p, o, o.time_limit_s - elapsed()), h);
     return finish(h, "heuristic");
   }
 };

@@ -1,6 +1,8 @@
 // Cheap upper bounds on the reward of any plan, for solvers that cannot prove optimality.
 #pragma once
 
+#include <optional>
+
 #include "object_search_planner/core/problem.h"
 
 namespace osp {
@@ -11,5 +13,20 @@ namespace osp {
 /// start), the start half of its cheapest arcs; j is worth at most r_j * max_v p_v. O(N^2);
 /// valid for asymmetric and non-metric matrices. Returns 0 when nothing fits.
 double knapsackRewardBound(const SearchProblem& problem, double budget);
+
+/// LP bound of an object-level relaxation: one node per object (arc i->j costs the cheapest
+/// travel between any of their viewpoints, observing costs the cheapest observation time, the
+/// reward the best viewpoint's), the compact arc model's linear relaxation with GSECs separated
+/// by max-flow and re-solved until none is violated or time runs out. Every tour maps to a
+/// cheaper object tour, so the LP value bounds every plan's reward; a real tour must connect its
+/// objects to the start, which the knapsack bound ignores. O(objects^2) columns, independent of
+/// the number of viewpoints. nullopt if not even the first LP finished in time_limit_s.
+struct LpBound {
+  double value = 0.0;
+  int cut_rounds = 0;      ///< LP solves after the first
+  int cuts = 0;            ///< GSECs added
+  bool converged = false;  ///< no violated GSEC left
+};
+std::optional<LpBound> lpRewardBound(const SearchProblem& problem, double budget, double time_limit_s);
 
 }  // namespace osp
