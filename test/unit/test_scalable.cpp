@@ -71,7 +71,9 @@ TEST(CompactMilpProperty, MinRewardQueryEqualsTheDp) {
     const SolveResult dp = run("dp", p, budget, min_reward);
     const SolveResult m = run("compact-milp", p, budget, min_reward);
     ASSERT_EQ(m.status, dp.status) << "trial " << trial << " " << m.message;
-    if (dp.status == SolveStatus::Optimal) EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial;
+    if (dp.status == SolveStatus::Optimal) {
+      EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial;
+    }
   }
 }
 
@@ -96,7 +98,9 @@ TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
   }
   RecordProperty("heuristic_equal_to_dp", std::to_string(equal) + "/" + std::to_string(total));
   std::printf("heuristic equals the DP optimum on %d of %d instances (reward alone: %d)\n", equal, total, equal_reward);
-  EXPECT_GE(equal, total * 2 / 3);  // adversarial non-metric instances; 145/200 when written, 147 with RRT
+  // Adversarial non-metric instances: 145/200 when written, 147 with record-to-record acceptance,
+  // 177 once viewpoint re-selection stopped trading reward for time.
+  EXPECT_GE(equal, total * 4 / 5);
 }
 
 // 28pr136_T40_p2's optimum drops two visited objects for one unvisited one; the VNS without
@@ -233,21 +237,37 @@ TEST(ViewpointReselection, IsExactForTheOrder) {
     std::vector<int> order(p.numObjects());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     std::shuffle(order.begin(), order.end(), rng);
+    // A random current tour in that order: the reward-keeping variant may only use viewpoints
+    // worth at least the current one's.
+    std::vector<int> current;
+    for (int obj : order)
+      current.push_back(p.node(obj, std::uniform_int_distribution<int>(0, p.objects[obj].viewpoints.size() - 1)(rng)));
     const std::vector<int> nodes = bestViewpointsForOrder(p, order);
+    const std::vector<int> kept = fasterViewpoints(p, current);
     // Brute force over every viewpoint choice for this order.
-    double best = std::numeric_limits<double>::infinity();
+    double best = std::numeric_limits<double>::infinity(), best_kept = best;
     std::vector<int> pick(order.size(), 0);
     std::function<void(std::size_t)> rec = [&](std::size_t k) {
       if (k == order.size()) {
         std::vector<int> seq;
-        for (std::size_t i = 0; i < order.size(); ++i) seq.push_back(p.node(order[i], pick[i]));
-        best = std::min(best, evaluatePlan(p, planFromNodes(p, seq)).mission_time);
+        bool keeps = true;
+        for (std::size_t i = 0; i < order.size(); ++i) {
+          seq.push_back(p.node(order[i], pick[i]));
+          keeps = keeps && p.nodeReward(seq.back()) >= p.nodeReward(current[i]) - 1e-12;
+        }
+        const double t = evaluatePlan(p, planFromNodes(p, seq)).mission_time;
+        best = std::min(best, t);
+        if (keeps) best_kept = std::min(best_kept, t);
         return;
       }
       for (std::size_t v = 0; v < p.objects[order[k]].viewpoints.size(); ++v) pick[k] = static_cast<int>(v), rec(k + 1);
     };
     rec(0);
     EXPECT_TRUE(near(evaluatePlan(p, planFromNodes(p, nodes)).mission_time, best)) << "trial " << trial;
+    ASSERT_EQ(kept.size(), current.size());
+    const PlanEvaluation ev = evaluatePlan(p, planFromNodes(p, kept));
+    EXPECT_TRUE(near(ev.mission_time, best_kept)) << "trial " << trial;
+    for (std::size_t i = 0; i < kept.size(); ++i) EXPECT_GE(p.nodeReward(kept[i]), p.nodeReward(current[i]) - 1e-12);
   }
 }
 
@@ -316,7 +336,7 @@ TEST(TimeLimits, AreHonouredWithAValidPlan) {
   spec.viewpoints_per_object = 6;
   spec.grid_like = true;
   const SearchProblem p = makeRandomMission(spec);
-  for (const std::string& solver : {"heuristic", "auto", "dp"}) {
+  for (const std::string solver : {"heuristic", "auto", "dp"}) {
     const auto t0 = std::chrono::steady_clock::now();
     SolveResult r;
     try {

@@ -4,13 +4,20 @@
 #include <chrono>
 #include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "object_search_planner/core/solvers/insertion.h"
 
 namespace osp {
 
-std::vector<int> bestViewpointsForOrder(const SearchProblem& p, const std::vector<int>& order) {
+std::vector<int> bestViewpointsForOrder(const SearchProblem& p, const std::vector<int>& order,
+                                       const std::vector<double>& min_reward) {
   if (order.empty()) return {};
+  if (!min_reward.empty() && min_reward.size() != order.size())
+    throw std::invalid_argument("bestViewpointsForOrder: one min_reward per object in the order");
+  auto allowed = [&](std::size_t k, int w) {
+    return min_reward.empty() || p.nodeReward(w) >= min_reward[k] - toleranceFor(min_reward[k]);
+  };
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> dist(order.size());
   std::vector<std::vector<int>> from(order.size());
@@ -20,6 +27,7 @@ std::vector<int> bestViewpointsForOrder(const SearchProblem& p, const std::vecto
     from[k].assign(vps.size(), -1);
     for (std::size_t v = 0; v < vps.size(); ++v) {
       const int w = p.node(order[k], static_cast<int>(v));
+      if (!allowed(k, w)) continue;
       if (k == 0) {
         dist[k][v] = p.travel(0, w) + vps[v].observe_time;
         continue;
@@ -38,12 +46,20 @@ std::vector<int> bestViewpointsForOrder(const SearchProblem& p, const std::vecto
     const double t = dist[last][v] + p.travel(p.node(order[last], static_cast<int>(v)), 0);
     if (t < best_t) best_t = t, best = static_cast<int>(v);
   }
+  if (!(best_t < inf)) return {};  // no allowed, reachable choice
   std::vector<int> nodes(order.size());
   for (std::size_t k = order.size(); k-- > 0;) {
     nodes[k] = p.node(order[k], best);
     best = from[k][best];
   }
   return nodes;
+}
+
+std::vector<int> fasterViewpoints(const SearchProblem& p, const std::vector<int>& nodes) {
+  std::vector<int> order;
+  std::vector<double> floor;
+  for (int w : nodes) order.push_back(p.objectOf(w)), floor.push_back(p.nodeReward(w));
+  return bestViewpointsForOrder(p, order, floor);
 }
 
 namespace {
@@ -148,19 +164,17 @@ class Vns {
   // The costlier 2-for-1 swap, only on new best tours (on every local search it cost 3-4x the
   // iterations on 1000-node files), each success followed by the ordinary local search.
   void deepen(Tour& t) {
-    while (!timeUp() && swapTwoForOne(t)) improve(t);
+    while (!timeUp() && swapTwoForOne(t)) improve(t);  // each step strictly better: terminates
   }
 
   // 2-opt and or-opt with fixed viewpoints, then exact viewpoint re-selection; until no gain.
   void shorten(Tour& t) {
     for (bool gain = true; gain && !timeUp();) {
       gain = twoOpt(t) | orOpt(t);
-      std::vector<int> order;
-      for (int w : t.nodes) order.push_back(p_.objectOf(w));
-      std::vector<int> reselected = bestViewpointsForOrder(p_, order);
-      const double time = tourTime(p_, reselected);
-      if (time < t.time - toleranceFor(t.time)) {
-        t = make(std::move(reselected));
+      Tour reselected = make(fasterViewpoints(p_, t.nodes));
+      if (reselected.nodes.size() == t.nodes.size() && reselected.time < t.time - toleranceFor(t.time) &&
+          better(reselected, t)) {
+        t = std::move(reselected);
         gain = true;
       }
     }
@@ -513,9 +527,8 @@ SolveResult HeuristicSolver::solve(const SearchProblem& problem, const SolveOpti
     // The CMDP query: reach min_reward as fast as possible, then trim by local search.
     std::vector<int> nodes;
     if (extendToReward(problem, nodes, options.min_reward)) {
-      std::vector<int> order;
-      for (int w : nodes) order.push_back(problem.objectOf(w));
-      nodes = bestViewpointsForOrder(problem, order);
+      std::vector<int> faster = fasterViewpoints(problem, nodes);
+      if (faster.size() == nodes.size()) nodes = std::move(faster);
     }
     const bool ok = rewardReaches(tourReward(problem, nodes), options.min_reward) &&
                     fitsBudget(tourTime(problem, nodes), options.budget);

@@ -54,22 +54,23 @@ class AutoSolver : public Solver {
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     const bool exact_possible = p.numObjects() <= 64 || p.numNodes() <= kAutoMaxMilpNodes;
-    SolveOptions ho = o;
-    if (exact_possible) {
-      ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
-      ho.stop_on_stagnation = true;
-    } else {
-      ho.time_limit_s = (1.0 - kAutoBoundShare) * o.time_limit_s;
-    }
-    SolveResult h = HeuristicSolver().solve(p, ho);
+    const double bound_time = kAutoBoundShare * o.time_limit_s;
     if (!exact_possible) {
-      tightenWithLpBound(lpBoundFor(p, o, o.time_limit_s - elapsed()), h);
+      // The LP bound first: it stops within its share, and the heuristic uses all that is left.
+      const std::optional<LpBound> lp = lpBoundFor(p, o, bound_time);
+      SolveOptions ho = o;
+      ho.time_limit_s = std::max(0.05, o.time_limit_s - elapsed());
+      SolveResult h = HeuristicSolver().solve(p, ho);
+      tightenWithLpBound(lp, h);
       h.auto_choice = "heuristic (" + std::to_string(p.numObjects()) + " objects, " +
-                      std::to_string(p.numViewpoints()) +
-                      " viewpoints: beyond dp and compact-milp), then the LP bound";
+                      std::to_string(p.numViewpoints()) + " viewpoints: beyond dp and compact-milp) and the LP bound";
       h.solve_time_s = elapsed();
       return h;
     }
+    SolveOptions ho = o;
+    ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
+    ho.stop_on_stagnation = true;
+    SolveResult h = HeuristicSolver().solve(p, ho);
     std::string why = "heuristic incumbent " + std::to_string(h.reward) + " in " + std::to_string(h.solve_time_s) + " s";
     SolveOptions eo = o;
     if (h.status != SolveStatus::Infeasible) eo.initial_plan = h.plan;
@@ -91,25 +92,24 @@ class AutoSolver : public Solver {
     } else {
       why += "; dp needs <= 64 objects";
     }
-    const double bound_time = kAutoBoundShare * o.time_limit_s;
+    // Nothing proven yet: the LP bound next (0.01-0.3 s up to 50 objects), within its share and
+    // half of what is left; compact-milp or the heuristic get the rest.
+    const std::optional<LpBound> lp = lpBoundFor(p, o, std::min(bound_time, 0.5 * (o.time_limit_s - elapsed())));
     if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5) {
-      // The LP bound first (0.01-0.3 s up to 50 objects), in case CBC stops at the time limit.
-      const std::optional<LpBound> lp = lpBoundFor(p, o, std::min(bound_time, 0.5 * (o.time_limit_s - elapsed())));
       eo.time_limit_s = o.time_limit_s - elapsed();
       SolveResult r = CompactMilpSolver().solve(p, eo);
       tightenWithLpBound(lp, r);
       return finish(r, "compact-milp");
     }
-    // No exact method fits: the rest of the time goes to the heuristic, from its incumbent, and
-    // a share to the LP bound.
-    if (o.time_limit_s - elapsed() - bound_time > 0.2) {
+    // No exact method fits: the rest of the time goes to the heuristic, from its incumbent.
+    if (o.time_limit_s - elapsed() > 0.2) {
       SolveOptions rest = eo;
-      rest.time_limit_s = o.time_limit_s - elapsed() - bound_time;
+      rest.time_limit_s = o.time_limit_s - elapsed();
       rest.stop_on_stagnation = false;
       SolveResult r = HeuristicSolver().solve(p, rest);
       if (!lexBetter(h.reward, h.mission_time, r.reward, r.mission_time)) h = r;
     }
-    tightenWithLpBound(lpBoundFor(p, o, o.time_limit_s - elapsed()), h);
+    tightenWithLpBound(lp, h);
     return finish(h, "heuristic");
   }
 };

@@ -16,7 +16,14 @@ class HeuristicSolver : public Solver {
 };
 
 /// Exact viewpoint re-selection: the fastest choice of one viewpoint per object for the given
-/// object order (start and end at the start node). Returns the node sequence.
-std::vector<int> bestViewpointsForOrder(const SearchProblem& problem, const std::vector<int>& object_order);
+/// object order (start and end at the start node), optionally only among viewpoints whose reward
+/// is at least min_reward[k] at position k. Returns the node sequence, or {} when no choice is
+/// allowed and reachable.
+std::vector<int> bestViewpointsForOrder(const SearchProblem& problem, const std::vector<int>& object_order,
+                                        const std::vector<double>& min_reward = {});
+
+/// The fastest viewpoints for a tour's object order that keep every object's reward (viewpoints
+/// differ in p_success): never a lower reward, never a longer time than the tour's own.
+std::vector<int> fasterViewpoints(const SearchProblem& problem, const std::vector<int>& nodes);
 
 }  // namespace osp
