@@ -360,9 +360,13 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
   last_plan_ = out.plan.viewpoints;
   publish(*world, problem, result, out.plan, out.home);
   if (!dump_dir_.empty()) dump(problem, so, result);
+  std::string proof = "proven optimal";
+  if (result.status != SolveStatus::Optimal) {
+    proof = "not proven optimal: " + result.message;
+    if (result.bound) proof += " (reward " + std::to_string(result.reward) + ", bound " + std::to_string(*result.bound) + ")";
+  }
   ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, solved in %.3f s, %s", result.plan.steps.size(),
-           problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), result.solve_time_s,
-           result.status == SolveStatus::Optimal ? "proven optimal" : ("not proven optimal: " + result.message).c_str());
+           problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), result.solve_time_s, proof.c_str());
   return out;
 }
 

@@ -123,7 +123,7 @@ TEST(HeuristicOnSop, FindsTheTwoForOneOptimumOf28pr136T40p2) {
   }
 }
 
-TEST(KnapsackBound, IsAtLeastTheOptimumAndReportedByTheHeuristic) {
+TEST(RewardBounds, KnapsackAndLpAreAtLeastTheOptimum) {
   std::mt19937 rng(4242);
   int tighter = 0;
   for (int trial = 0; trial < 300; ++trial) {
@@ -136,6 +136,10 @@ TEST(KnapsackBound, IsAtLeastTheOptimumAndReportedByTheHeuristic) {
     const SolveResult dp = run("dp", p, b);
     const double kb = knapsackRewardBound(p, b);
     EXPECT_GE(kb, dp.reward - 1e-9) << "trial " << trial << " budget " << b;
+    const std::optional<LpBound> lp = lpRewardBound(p, b, 30.0);  // non-metric, asymmetric ones too
+    ASSERT_TRUE(lp.has_value());
+    EXPECT_TRUE(lp->converged) << "trial " << trial;
+    EXPECT_GE(lp->value, dp.reward - 1e-9) << "trial " << trial << " budget " << b;
     EXPECT_LE(kb, p.maxReward() + 1e-9);
     tighter += kb < p.maxReward() - 1e-9;
     const SolveResult h = run("heuristic", p, b, 0.0, 2.0);
@@ -153,21 +157,7 @@ TEST(KnapsackBound, IsAtLeastTheOptimumAndReportedByTheHeuristic) {
   EXPECT_EQ(knapsackRewardBound(line, 0.5), 0.0);
 }
 
-TEST(LpBound, IsAtLeastTheOptimum) {
-  std::mt19937 rng(5151);
-  for (int trial = 0; trial < 300; ++trial) {
-    RandomSpec spec;
-    spec.unit_rewards = trial % 3 == 0;
-    spec.max_objects = 7;
-    const SearchProblem p = randomProblem(rng, spec);  // non-metric, asymmetric among them
-    std::uniform_real_distribution<double> frac(0.0, 0.8);
-    const double b = frac(rng) * generousBudget(p);
-    const SolveResult dp = run("dp", p, b);
-    const std::optional<LpBound> lp = lpRewardBound(p, b, 30.0);
-    ASSERT_TRUE(lp.has_value());
-    EXPECT_TRUE(lp->converged) << "trial " << trial;
-    EXPECT_GE(lp->value, dp.reward - 1e-9) << "trial " << trial << " budget " << b;
-  }
+TEST(LpBound, PrunesWhatNoTourReaches) {
   // a 1 s from the start, b 11 s: a budget of 4 s reaches a and back, never b.
   SearchProblem line;
   line.objects = {{"a", 1.0, {{{1, 0, 0}, 0.0, 1.0}}}, {"b", 5.0, {{{11, 0, 0}, 0.0, 1.0}}}};
