@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -58,6 +59,32 @@ TEST(CompactMilpProperty, EqualsTheDp) {
     }
   }
   EXPECT_EQ(compared, 180);
+}
+
+// CBC stopped at its root (-maxNodes 0): the reward bound derived from CBC's objective bound
+// must still be at least the optimum.
+TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
+  std::mt19937 rng(9191);
+  setenv("OSP_CBC_ARGS", "-maxNodes 0 -cuts off", 1);
+  int unfinished = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomMissionSpec spec;
+    spec.objects = 8 + trial % 5;
+    spec.viewpoints_per_object = 3;
+    spec.grid_like = true;
+    spec.unit_rewards = trial % 2 == 0;
+    spec.seed = 500 + trial;
+    const SearchProblem p = makeRandomMission(spec);
+    const double b = 0.4 * tourTime(p, greedyInsertion(p, 1e18));
+    const SolveResult dp = run("dp", p, b);
+    const SolveResult m = run("compact-milp", p, b);
+    ASSERT_TRUE(m.bound.has_value());
+    EXPECT_GE(*m.bound, dp.reward - 1e-9) << "trial " << trial;
+    unfinished += m.status == SolveStatus::Feasible && *m.bound < knapsackRewardBound(p, b) - 1e-9;
+  }
+  unsetenv("OSP_CBC_ARGS");
+  RecordProperty("unfinished_with_cbc_bound", unfinished);
+  EXPECT_GE(unfinished, 10);  // the test exercises the CBC bound, not only the knapsack fallback
 }
 
 TEST(CompactMilpProperty, MinRewardQueryEqualsTheDp) {

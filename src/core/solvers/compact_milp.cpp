@@ -419,10 +419,19 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
       res.message = "compact-milp: time limit reached; the plan is the best found, not proven optimal";
   }
   res.plan = planFromNodes(p, tour);
-  if (!min_reward_mode && have) {
-    // CBC's bound on the weighted objective bounds the reward: time >= 0.
-    if (res.status == SolveStatus::Optimal) res.bound = tourReward(p, tour);
-    else if (weighted_ok && weight > 0) res.bound = std::max(tourReward(p, tour), -out.best_bound / weight);
+  if (!min_reward_mode) {
+    if (have && res.status == SolveStatus::Optimal) {
+      res.bound = tourReward(p, tour);
+    } else if (have && weighted_ok && weight > 0 && std::isfinite(out.best_bound) &&
+               out.best_bound < out.objective - toleranceFor(out.objective)) {
+      // CBC's bound bb on time - weight * reward holds for every plan (the rows added are valid
+      // cuts), and time <= B: reward <= (B - bb) / weight, rounded down to the reward granularity.
+      // (The old -bb / weight assumed time <= 0 and could sit below a reachable reward.) Only a
+      // bb strictly below the incumbent's value is used: a run stopped before its root LP reports
+      // the incumbent's own value.
+      const double raw = (o.budget + toleranceFor(o.budget) - out.best_bound) / weight;
+      res.bound = std::max(tourReward(p, tour), std::floor(raw / gran + 1e-6) * gran);
+    }
   }
   res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   finishResult(p, o, res);
