@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
   std::string solver_name = "dp", pattern = "_T40_", csv_path, shared = OSP_SHARED_DIR, strategy;
   int max_nodes = 100, min_nodes = 0;
   double time_limit = 30;
+  unsigned seed = 1;
   app.add_option("--solver", solver_name);
+  app.add_option("--seed", seed, "seed of the heuristic");
   app.add_option("--strategy", strategy);
   app.add_option("--pattern", pattern, "regex on the file name");
   app.add_option("--max-nodes", max_nodes);
@@ -84,6 +86,7 @@ int main(int argc, char** argv) {
     osp::SolveOptions o;
     o.budget = *p.budget;
     o.time_limit_s = time_limit;
+    o.seed = seed;
     o.strategy = strategy;
     osp::SolveResult r;
     std::string status, message;
