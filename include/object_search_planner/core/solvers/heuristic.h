@@ -1,8 +1,9 @@
 // Anytime local search for the deterministic problem (the Set Orienteering Problem): greedy
 // insertion by reward per added time, then variable neighbourhood search (2-opt, or-opt,
-// insert, swap an object in/out, random removals as shaking) with exact viewpoint re-selection
-// (given the object order, the best viewpoint of each object is a shortest path through the
-// sequence of viewpoint sets). Deterministic for a given seed; stops at the time limit.
+// insert, swap an object in/out, random removals as shaking; a 2-for-1 object swap on each new
+// best tour) with exact viewpoint re-selection (given the object order, the best viewpoint of
+// each object is a shortest path through the sequence of viewpoint sets; it never lowers an
+// object's reward). Deterministic for a given seed; stops at the time limit.
 #pragma once
 
 #include "object_search_planner/core/solvers/solver.h"
