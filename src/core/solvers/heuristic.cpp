@@ -170,7 +170,8 @@ class Vns {
   // 2-opt and or-opt with fixed viewpoints, then exact viewpoint re-selection; until no gain.
   void shorten(Tour& t) {
     for (bool gain = true; gain && !timeUp();) {
-      gain = twoOpt(t) | orOpt(t);
+      const bool reversed = twoOpt(t), moved = orOpt(t);  // both, in this order
+      gain = reversed || moved;
       Tour reselected = make(fasterViewpoints(p_, t.nodes));
       if (reselected.nodes.size() == t.nodes.size() && reselected.time < t.time - toleranceFor(t.time) &&
           better(reselected, t)) {
