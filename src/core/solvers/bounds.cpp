@@ -170,18 +170,9 @@ std::optional<LpBound> lpRewardBound(const SearchProblem& p, double budget, doub
       result.converged = true;
       break;
     }
-    // x(delta-(S)) - y_k >= 0
-    std::vector<char> in_s(n, 0);
     for (const SubtourCut& cut : cuts) {
-      std::fill(in_s.begin(), in_s.end(), 0);
-      for (int v : cut.set) in_s[v] = 1;
-      CoinPackedVector r;
-      for (std::size_t u = 0; u < n; ++u)
-        if (!in_s[u])
-          for (int v : cut.set)
-            if (arc_col[u * n + v] >= 0) r.insert(arc_col[u * n + v], 1.0);
-      r.insert(y_col[cut.k], -1.0);
-      lp.addRow(r, 0.0, inf);
+      const OsiRowCut rc = subtourRow(n, y_col, arc_col, cut);
+      lp.addRow(rc.row(), rc.lb(), rc.ub());
       ++result.cuts;
     }
   }

@@ -124,6 +124,24 @@ std::vector<SubtourCut> separateSubtourCuts(std::size_t n, const std::vector<dou
   return cuts;
 }
 
+OsiRowCut subtourRow(std::size_t n, const std::vector<int>& y_col, const std::vector<int>& arc_col, const SubtourCut& cut) {
+  std::vector<char> in_s(n, 0);
+  for (int v : cut.set) in_s[v] = 1;
+  std::vector<int> idx;
+  std::vector<double> val;
+  for (std::size_t u = 0; u < n; ++u)
+    if (!in_s[u])
+      for (int w : cut.set)
+        if (arc_col[u * n + w] >= 0) idx.push_back(arc_col[u * n + w]), val.push_back(1.0);
+  idx.push_back(y_col[cut.k]);
+  val.push_back(-1.0);
+  OsiRowCut rc;
+  rc.setRow(static_cast<int>(idx.size()), idx.data(), val.data());
+  rc.setLb(0.0);
+  rc.setUb(kInf);
+  return rc;
+}
+
 double rewardGranularity(const SearchProblem& p) {
   // Rewards as integers in units of 1e-6; their gcd is the granularity, when they are exact.
   long long g = 0;
@@ -167,23 +185,7 @@ Layout makeLayout(const SearchProblem& p) {
   return L;
 }
 
-OsiRowCut toRowCut(const Layout& L, const SubtourCut& cut) {
-  std::vector<char> in_s(L.n, 0);
-  for (int v : cut.set) in_s[v] = 1;
-  std::vector<int> idx;
-  std::vector<double> val;
-  for (std::size_t u = 0; u < L.n; ++u)
-    if (!in_s[u])
-      for (int w : cut.set)
-        if (L.arc_col[u * L.n + w] >= 0) idx.push_back(L.arc_col[u * L.n + w]), val.push_back(1.0);
-  idx.push_back(L.y_col[cut.k]);
-  val.push_back(-1.0);
-  OsiRowCut rc;
-  rc.setRow(static_cast<int>(idx.size()), idx.data(), val.data());
-  rc.setLb(0.0);
-  rc.setUb(kInf);
-  return rc;
-}
+OsiRowCut toRowCut(const Layout& L, const SubtourCut& cut) { return subtourRow(L.n, L.y_col, L.arc_col, cut); }
 
 void pointOf(const Layout& L, const double* sol, std::vector<double>& y, std::vector<double>& x) {
   y.assign(L.n, 0.0);
