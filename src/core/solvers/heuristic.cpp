@@ -244,14 +244,15 @@ class Vns {
     std::size_t pos = 0;
   };
 
-  Slot cheapestSlot(const Tour& t, int w) const {
+  Slot cheapestSlot(const std::vector<int>& nodes, int w) const {
     Slot s;
-    for (std::size_t pos = 0; pos <= t.nodes.size(); ++pos) {
-      const double d = addedTime(t, w, pos);
+    for (std::size_t pos = 0; pos <= nodes.size(); ++pos) {
+      const double d = insertionDelta(p_, nodes, w, pos);
       if (d < s.added) s = {d, pos};
     }
     return s;
   }
+  Slot cheapestSlot(const Tour& t, int w) const { return cheapestSlot(t.nodes, w); }
 
   // Cheapest insertions of unvisited objects while the budget allows, best reward per added
   // second first (scores perturbed by `noise` after a shake). Each candidate's cheapest slot is
@@ -361,10 +362,16 @@ class Vns {
     int w = -1;
   };
 
+  // The tour without its nodes at positions i and j.
+  static void withoutPair(const std::vector<int>& nodes, std::size_t i, std::size_t j, std::vector<int>& out) {
+    out.clear();
+    for (std::size_t q = 0; q < nodes.size(); ++q)
+      if (q != i && q != j) out.push_back(nodes[q]);
+  }
+
   std::vector<int> applied(const Tour& t, const TwoForOne& m) const {
     std::vector<int> nodes;
-    for (std::size_t q = 0; q < t.nodes.size(); ++q)
-      if (q != m.i && q != m.j) nodes.push_back(t.nodes[q]);
+    withoutPair(t.nodes, m.i, m.j, nodes);
     nodes.insert(nodes.begin() + static_cast<std::ptrdiff_t>(m.pos), m.w);
     return nodes;
   }
@@ -404,22 +411,15 @@ class Vns {
             removed = saving[i] + saving[j];
           }
           if (!have_slot) s = cheapestSlot(t, w), have_slot = true;
-          double added = s.added;
-          std::size_t pos = s.pos;
+          Slot in = s;
           if (s.pos == i || s.pos == i + 1 || s.pos == j || s.pos == j + 1) {
             // The cached slot borders a removed node: search the reduced tour.
-            reduced.clear();
-            for (std::size_t q = 0; q < k; ++q)
-              if (q != i && q != j) reduced.push_back(t.nodes[q]);
-            added = std::numeric_limits<double>::infinity();
-            for (std::size_t q = 0; q <= reduced.size(); ++q) {
-              const double d = insertionDelta(p_, reduced, w, q);
-              if (d < added) added = d, pos = q;
-            }
+            withoutPair(t.nodes, i, j, reduced);
+            in = cheapestSlot(reduced, w);
           } else {
-            pos -= (s.pos > i) + (s.pos > j);
+            in.pos -= (s.pos > i) + (s.pos > j);
           }
-          const TwoForOne m{r, t.time - removed + added, i, j, pos, w};
+          const TwoForOne m{r, t.time - removed + in.added, i, j, in.pos, w};
           if (fitsBudget(m.time, o_.budget)) {
             if (lexBetter(m.reward, m.time, fit.reward, fit.time)) fit = m;
           } else if (fit.w < 0 && r > t.reward + reward_tol && m.time <= reroute_limit &&
