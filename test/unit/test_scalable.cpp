@@ -33,6 +33,21 @@ SolveResult run(const std::string& solver, const SearchProblem& p, double budget
   return makeSolver(solver)->solve(p, o);
 }
 
+// A grid-like mission (asymmetric, non-metric) as bench_missions draws them.
+SearchProblem gridMission(int objects, int viewpoints, double width_m, bool unit_rewards, unsigned seed) {
+  RandomMissionSpec spec;
+  spec.objects = objects;
+  spec.viewpoints_per_object = viewpoints;
+  spec.width_m = width_m;
+  spec.grid_like = true;
+  spec.unit_rewards = unit_rewards;
+  spec.seed = seed;
+  return makeRandomMission(spec);
+}
+
+// bench_missions' budget: 40% of a greedy tour through every object.
+double missionBudget(const SearchProblem& p) { return 0.4 * tourTime(p, greedyInsertion(p, 1e18)); }
+
 }  // namespace
 
 TEST(CompactMilpProperty, EqualsTheDp) {
@@ -64,18 +79,11 @@ TEST(CompactMilpProperty, EqualsTheDp) {
 // CBC stopped at its root (-maxNodes 0): the reward bound derived from CBC's objective bound
 // must still be at least the optimum.
 TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
-  std::mt19937 rng(9191);
   setenv("OSP_CBC_ARGS", "-maxNodes 0 -cuts off", 1);
   int unfinished = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    RandomMissionSpec spec;
-    spec.objects = 8 + trial % 5;
-    spec.viewpoints_per_object = 3;
-    spec.grid_like = true;
-    spec.unit_rewards = trial % 2 == 0;
-    spec.seed = 500 + trial;
-    const SearchProblem p = makeRandomMission(spec);
-    const double b = 0.4 * tourTime(p, greedyInsertion(p, 1e18));
+    const SearchProblem p = gridMission(8 + trial % 5, 3, 20.0, trial % 2 == 0, 500 + trial);
+    const double b = missionBudget(p);
     const SolveResult dp = run("dp", p, b);
     const SolveResult m = run("compact-milp", p, b);
     ASSERT_TRUE(m.bound.has_value());
@@ -198,15 +206,8 @@ TEST(LpBound, PrunesWhatNoTourReaches) {
 // what limits the reward; the knapsack bound ignores it.
 TEST(LpBound, IsBelowTheKnapsackBoundOnMissions) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    RandomMissionSpec spec;
-    spec.objects = 12;
-    spec.viewpoints_per_object = 4;
-    spec.width_m = 10.0 * std::sqrt(12.0);
-    spec.grid_like = true;
-    spec.unit_rewards = false;
-    spec.seed = seed;
-    const SearchProblem p = makeRandomMission(spec);
-    const double b = 0.4 * tourTime(p, greedyInsertion(p, 1e18));
+    const SearchProblem p = gridMission(12, 4, 10.0 * std::sqrt(12.0), false, seed);
+    const double b = missionBudget(p);
     const SolveResult dp = run("dp", p, b);
     const std::optional<LpBound> lp = lpRewardBound(p, b, 30.0);
     ASSERT_TRUE(lp.has_value());
@@ -217,14 +218,9 @@ TEST(LpBound, IsBelowTheKnapsackBoundOnMissions) {
 }
 
 TEST(AutoOnLargeMissions, ReportsTheLpBound) {
-  RandomMissionSpec spec;
-  spec.objects = 100;
-  spec.viewpoints_per_object = 5;  // beyond dp (64 objects) and compact-milp (400 nodes)
-  spec.width_m = 100.0;
-  spec.grid_like = true;
-  spec.unit_rewards = false;
-  const SearchProblem p = makeRandomMission(spec);
-  const double b = 0.4 * tourTime(p, greedyInsertion(p, 1e18));
+  // 100 x 5: beyond dp (64 objects) and compact-milp (400 nodes).
+  const SearchProblem p = gridMission(100, 5, 100.0, false, 1);
+  const double b = missionBudget(p);
   const SolveResult r = run("auto", p, b, 0.0, 5.0, false);
   EXPECT_EQ(r.status, SolveStatus::Feasible);
   EXPECT_NE(r.auto_choice.find("LP bound"), std::string::npos) << r.auto_choice;
