@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <numeric>
 #include <random>
 
 #include "object_search_planner/core/errors.h"
@@ -155,6 +156,41 @@ TEST(HeuristicOnSop, FindsTheTwoForOneOptimumOf28pr136T40p2) {
     const SolveResult h = makeSolver("heuristic")->solve(p, o);
     EXPECT_NEAR(h.reward, dp.reward, 1e-6) << "seed " << seed;
     EXPECT_TRUE(fitsBudget(h.mission_time, budget));
+  }
+}
+
+// A 6 x 7 lattice of spacing 10 m: the start at a corner, one object at every other point (ids
+// shuffled), each with a second viewpoint far outside. With every object affordable the fastest
+// tour is a Hamiltonian cycle of 42 unit steps (no step is shorter; one dimension is even), which
+// greedy insertion does not find. The 41-node tours run the neighbour-list 2-opt, or-opt and
+// insertion.
+TEST(HeuristicOnLongTours, FindsTheUnitStepCycleOfALattice) {
+  const int cols = 6, rows = 7;
+  const double step = 10.0;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    std::vector<int> cell(cols * rows - 1);
+    std::iota(cell.begin(), cell.end(), 1);
+    std::shuffle(cell.begin(), cell.end(), std::mt19937(seed));
+    SearchProblem p;
+    p.start = {0.0, 0.0, 0.0};
+    for (std::size_t i = 0; i < cell.size(); ++i) {
+      const double x = step * (cell[i] % cols), y = step * (cell[i] / cols);
+      SearchObject o;
+      o.id = "o" + std::to_string(i);
+      o.viewpoints = {Viewpoint{{x, y, 0.0}, 0.0, 1.0}, Viewpoint{{x + 500.0, y + 500.0, 0.0}, 0.0, 1.0}};
+      p.objects.push_back(o);
+    }
+    p.finalize(1.0);
+    const double cycle = step * cols * rows;
+    SolveOptions o;
+    o.budget = 10 * cycle;
+    o.seed = seed;
+    o.stop_on_stagnation = true;
+    o.time_limit_s = 60.0;
+    EXPECT_GT(tourTime(p, greedyInsertion(p, o.budget)), cycle + 1.0) << "greedy already optimal: a weak test";
+    const SolveResult h = makeSolver("heuristic")->solve(p, o);
+    EXPECT_NEAR(h.reward, static_cast<double>(cell.size()), 1e-9) << "seed " << seed;
+    EXPECT_NEAR(h.mission_time, cycle, 1e-6) << "seed " << seed;
   }
 }
 

@@ -3,7 +3,9 @@
 // insert, swap an object in/out, random removals as shaking; a 2-for-1 object swap on each new
 // best tour) with exact viewpoint re-selection (given the object order, the best viewpoint of
 // each object is a shortest path through the sequence of viewpoint sets; it never lowers an
-// object's reward). Deterministic for a given seed; stops at the time limit.
+// object's reward). On tours of more than 16 nodes, insertion slots, 2-opt and or-opt are tried
+// only next to each node's nearest tour objects (neighbour lists), not at every position.
+// Deterministic for a given seed; stops at the time limit.
 #pragma once
 
 #include "object_search_planner/core/solvers/solver.h"
