@@ -266,6 +266,19 @@ TEST(AutoOnLargeMissions, ReportsTheLpBound) {
   EXPECT_LT(*r.bound, knapsackRewardBound(p, b) - 1e-6);
 }
 
+// 50 objects x 12 viewpoints: the DP (seeded by the heuristic) runs to its time limit; auto must
+// still have time for the LP bound (it used to report only the knapsack bound here).
+TEST(AutoOnLargeMissions, KeepsTimeForTheLpBoundAfterTheDp) {
+  const SearchProblem p = gridMission(50, 12, 10.0 * std::sqrt(50.0), false, 5012);
+  const SolveResult a = run("auto", p, missionBudget(p), 0.0, 5.0);
+  ASSERT_EQ(a.status, SolveStatus::Feasible) << a.auto_choice;
+  ASSERT_TRUE(a.stats.count("lp_bound")) << a.auto_choice;
+  ASSERT_TRUE(a.bound.has_value());
+  EXPECT_LT(*a.bound, knapsackRewardBound(p, missionBudget(p)) - 1e-6) << a.auto_choice;
+  EXPECT_GE(*a.bound, a.reward - 1e-9);
+  EXPECT_LT(a.solve_time_s, 5.0 + 1.0);
+}
+
 TEST(AutoProperty, EqualsTheDpAndSaysWhatItChose) {
   std::mt19937 rng(2718);
   for (int trial = 0; trial < 40; ++trial) {

@@ -79,12 +79,16 @@ class AutoSolver : public Solver {
       r.solve_time_s = elapsed();
       return r;
     };
+    bool dp_ran_out = false;
     if (p.numObjects() <= 64) {
-      eo.time_limit_s = std::max(0.05, o.time_limit_s - elapsed());
+      // The LP bound's share stays in reserve: a DP that runs out the clock (50 x 12 missions,
+      // once the incumbent is good enough to keep it under its label cap) left none for it.
+      eo.time_limit_s = std::max(0.05, o.time_limit_s - elapsed() - bound_time);
       try {
         SolveResult r = DpSolver().solve(p, eo);
         if (r.status != SolveStatus::Feasible) return finish(r, "dp");
         why += "; dp hit the time limit";
+        dp_ran_out = true;
         if (lexBetter(r.reward, r.mission_time, h.reward, h.mission_time)) h = r;
       } catch (const ProblemTooLarge& e) {
         why += std::string("; dp refused: ") + e.what();
@@ -93,8 +97,10 @@ class AutoSolver : public Solver {
       why += "; dp needs <= 64 objects";
     }
     // Nothing proven yet: the LP bound next (0.01-0.3 s up to 50 objects), within its share and
-    // half of what is left; compact-milp or the heuristic get the rest.
-    const std::optional<LpBound> lp = lpBoundFor(p, o, std::min(bound_time, 0.5 * (o.time_limit_s - elapsed())));
+    // half of what is left (all of it after a DP that used its time); compact-milp or the
+    // heuristic get the rest.
+    const double left = o.time_limit_s - elapsed();
+    const std::optional<LpBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left));
     if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5) {
       eo.time_limit_s = o.time_limit_s - elapsed();
       SolveResult r = CompactMilpSolver().solve(p, eo);
