@@ -61,6 +61,19 @@ def heuristic_summary():
     print(f"| all | {len(known)} | {sum(g <= 1 + 1e-9 for g in gaps)} | {sum(g < -1e-9 for g in gaps)} | {st.mean(gaps):.2f} | {max(gaps):.2f} |")
     worst = sorted(known, key=lambda r: -float(r['gap_pct']))[:10]
     print('\nLargest gaps: ' + ', '.join(f"{r['file']} {float(r['gap_pct']):.2f}%" for r in worst))
+    seeds = {1: {r['file']: r for r in known if int(r['nodes']) > 500}}
+    for seed in (2, 3):
+        other = {r['file']: r for r in rows(f'heuristic_seed{seed}_large.csv') if float(r['best_known']) > 0}
+        if other:
+            seeds[seed] = other
+    if len(seeds) > 1:
+        files = sorted(set.intersection(*(set(v) for v in seeds.values())))
+        within = {s: {f for f in files if float(v[f]['gap_pct']) <= 1 + 1e-9} for s, v in seeds.items()}
+        per_seed = ', '.join(f'seed {s} {len(w)}' for s, w in within.items())
+        every = set.intersection(*within.values())
+        worst = max(float(v[f]['gap_pct']) for v in seeds.values() for f in files)
+        print(f'\nSeeds on the {len(files)} files of 501-1084 nodes (results/heuristic_seed{{2,3}}_large.csv): within 1%: '
+              f'{per_seed}; on every seed {len(every)}; worst gap over all seeds {worst:.2f}%.')
     t100 = [r for r in rs if float(r['best_known']) == 0]
     inst = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'shared', 'benchmarks', 'sop', 'instances')
     if t100 and os.path.isdir(inst):
