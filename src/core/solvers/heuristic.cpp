@@ -107,7 +107,12 @@ class Vns {
     reward_.resize(n);
     for (std::size_t w = 0; w < n; ++w)
       obs_[w] = p_.observeTime(static_cast<int>(w)), reward_[w] = p_.nodeReward(static_cast<int>(w));
-    // Every node's list of all objects, nearest (round trip to their nearest viewpoint) first.
+    position_of_object_.assign(m, -1);
+    slot_of_node_.resize(n);
+    // Every node's list of all objects, nearest (round trip to their nearest viewpoint) first;
+    // only tours longer than kFullScanTour read it, so small problems (the node's replans) skip
+    // its O(n^2) set-up.
+    if (m <= kFullScanTour) return;
     nearest_objects_.resize(n * m);
     std::vector<double> dist(m);
     for (std::size_t w = 0; w < n; ++w) {
@@ -120,8 +125,6 @@ class Vns {
       std::iota(row, row + static_cast<std::ptrdiff_t>(m), 0);
       std::stable_sort(row, row + static_cast<std::ptrdiff_t>(m), [&](int x, int y) { return dist[x] < dist[y]; });
     }
-    position_of_object_.assign(m, -1);
-    slot_of_node_.resize(n);
   }
 
   Tour run(std::size_t& iterations) {
@@ -701,7 +704,7 @@ class Vns {
   unsigned clock_calls_ = 0;
   const bool symmetric_ = p_.isSymmetric();
   std::vector<double> obs_, reward_;       // observation time and reward per node
-  std::vector<int> nearest_objects_;       // per node: all objects, nearest first
+  std::vector<int> nearest_objects_;       // per node: all objects, nearest first (long tours only)
   std::vector<int> position_of_object_;    // in the tour last indexed, -1 if not in it
   std::vector<int> indexed_objects_;
   std::vector<double> edge_time_;          // travel time into each position of that tour
