@@ -47,8 +47,8 @@ namespace {
 
 class IterativeMilp {
  public:
-  IterativeMilp(const SearchProblem& p, const SolveOptions& o)
-      : p_(p), o_(o), milp_(p, o.max_states),
+  IterativeMilp(const SearchProblem& p, const SolveOptions& o, const IterativeLimits& limits)
+      : p_(p), o_(o), limits_(limits), milp_(p, o.max_states),
         deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
 
   SolveResult run() {
@@ -69,6 +69,7 @@ class IterativeMilp {
       else if (res_.strategy == "bisect") bisect();
       else if (res_.strategy == "direct") direct();
       else throw InputError("strategy: unknown strategy '" + res_.strategy + "' (ascending, descending, bisect, direct)");
+      if (!proven_) keepFallbacks();
       res_.plan = planFromNodes(p_, best_);
       res_.status = proven_ ? SolveStatus::Optimal : SolveStatus::Feasible;
       if (proven_) res_.bound = tourReward(p_, best_);
@@ -80,6 +81,9 @@ class IterativeMilp {
 
  private:
   double remaining() const { return std::chrono::duration<double>(deadline_ - Clock::now()).count(); }
+  bool outOfWork() const {
+    return remaining() <= 0 || (limits_.max_milps > 0 && res_.iterations.size() >= limits_.max_milps);
+  }
 
   // One MILP.7 solve at R_min = level, recorded as an Alg. 1 iteration.
   DmdpMilp::Solution solveAt(double level, const std::vector<int>* start) {
@@ -122,16 +126,37 @@ class IterativeMilp {
     return i;
   }
 
-  // Accepts a plan that fits the budget as the incumbent.
+  // Offers a plan that fits the budget as the incumbent: kept only if lexicographically better
+  // (more reward, or as much and faster), so no iteration can lose a better plan found earlier.
   void accept(const DmdpMilp::Solution& s) {
-    best_ = nodesOfPlan(p_, s.plan);
+    std::vector<int> nodes = nodesOfPlan(p_, s.plan);
+    const double r = tourReward(p_, nodes), t = tourTime(p_, nodes);
+    if (!lexBetter(r, t, tourReward(p_, best_), tourTime(p_, best_))) return;
+    best_ = std::move(nodes);
     best_exact_ = s.status == CbcOutcome::Status::Optimal;
+  }
+
+  // A search stopped early (time or work limit) still returns at least the greedy-insertion
+  // plan and the caller's initial plan when they beat every plan the MILPs found.
+  void keepFallbacks() {
+    std::vector<std::vector<int>> candidates{greedyInsertion(p_, o_.budget)};
+    if (o_.initial_plan) {
+      const PlanEvaluation ev = evaluatePlan(p_, *o_.initial_plan);
+      if (ev.valid && fitsBudget(ev.mission_time, o_.budget)) candidates.push_back(nodesOfPlan(p_, *o_.initial_plan));
+    }
+    for (auto& c : candidates)
+      if (fitsBudget(tourTime(p_, c), o_.budget) &&
+          lexBetter(tourReward(p_, c), tourTime(p_, c), tourReward(p_, best_), tourTime(p_, best_))) {
+        best_ = std::move(c);
+        best_exact_ = false;
+        res_.message = "dmdp-milp: stopped before the MILPs beat the greedy-insertion or initial plan; not proven optimal";
+      }
   }
 
   void ascending() {
     bool complete = true;
     for (std::size_t i = 0; i < levels_.size();) {
-      if (remaining() <= 0) {
+      if (outOfWork()) {
         complete = false;
         break;
       }
@@ -155,48 +180,34 @@ class IterativeMilp {
     proven_ = complete && best_exact_;
   }
 
-  void descending() {
+  // Descending and bisection share one search over the level indices (1-based; index i means
+  // levels_[i - 1]). Invariant: levels 1..lo are reached by the incumbent (lo = 0: the empty
+  // plan) and level hi is not reachable within the budget (hi = levels + 1: past the end); the
+  // fastest time grows with R_min, so the answer is level lo once hi = lo + 1.
+  //   descending (gallop): probes hi - 1, hi - 2, hi - 4, ... below the last level that did not
+  //     fit, so it starts at the top as Alg. 1 read downwards does, but never walks every level;
+  //     once a plan fits, bisection closes the gap (about 2 log2(m) MILPs for an optimum m levels
+  //     below the top instead of m).
+  //   bisect: the midpoint each time.
+  // A plan that fits and collects R proves every level up to R (lo jumps past them).
+  void levelSearch(bool gallop) {
     bool complete = true;
-    std::vector<int> previous;
-    bool have_previous = false;
-    for (std::size_t k = levels_.size(); k-- > 0;) {
-      if (remaining() <= 0) {
-        complete = false;
-        break;
-      }
-      // The plan of a higher level is feasible for this one (MILP.7 has no budget row here).
-      const DmdpMilp::Solution s = solveAt(levels_[k], have_previous ? &previous : nullptr);
-      if (s.status == CbcOutcome::Status::Infeasible) continue;
-      if (!hasPlan(s)) {
-        complete = false;
-        continue;
-      }
-      const double t = evaluatePlan(p_, s.plan).mission_time;
-      if (fitsBudget(t, o_.budget)) {
-        accept(s);
-        break;
-      }
-      if (s.status != CbcOutcome::Status::Optimal) complete = false;
-      previous = nodesOfPlan(p_, s.plan);
-      have_previous = true;
-    }
-    proven_ = complete && best_exact_;
-  }
-
-  void bisect() {
-    bool complete = true;
-    // Invariant: level index lo is reached by the incumbent (lo = 0: the empty plan), hi is not
-    // reachable within the budget (hi = levels + 1: past the end).
     std::size_t lo = 0, hi = levels_.size() + 1;
+    std::size_t step = 1;
     std::vector<std::vector<int>> over_budget;  // plans seen, all with reward >= their level
     while (hi - lo > 1) {
-      if (remaining() <= 0) {
+      if (outOfWork()) {
         complete = false;
         break;
       }
-      const std::size_t mid = (lo + hi) / 2;
+      std::size_t mid = (lo + hi) / 2;
+      if (gallop && lo == 0) {
+        mid = hi > step + 1 ? hi - step : 1;
+        step *= 2;
+      }
       const double level = levels_[mid - 1];
-      // Warm start: the fastest known plan reaching the level, else the incumbent extended.
+      // Warm start: the fastest known plan reaching the level (a plan of a higher level is
+      // feasible for MILP.7 at this one, which has no budget row), else the incumbent extended.
       std::vector<int> start;
       bool have_start = false;
       for (const auto& plan : over_budget)
@@ -222,6 +233,10 @@ class IterativeMilp {
       if (fitsBudget(ev.mission_time, o_.budget)) {
         accept(s);
         lo = std::max(mid, firstLevelAbove(ev.reward));  // levels 1..lo are reached
+        if (lo >= hi) {  // only when an unproven (time-limited) MILP set hi
+          complete = false;
+          break;
+        }
       } else {
         if (s.status != CbcOutcome::Status::Optimal) complete = false;
         over_budget.push_back(nodesOfPlan(p_, s.plan));
@@ -230,6 +245,9 @@ class IterativeMilp {
     }
     proven_ = complete && best_exact_;
   }
+
+  void descending() { levelSearch(true); }
+  void bisect() { levelSearch(false); }
 
   void direct() {
     milp_.setBudgetRow(o_.budget);
@@ -251,6 +269,11 @@ class IterativeMilp {
       milp_.setObjectiveWeights(0.0, 1.0);
       const DmdpMilp::Solution most = solveAt(0.0, &start);
       if (!hasPlan(most)) {
+        proven_ = false;
+        return;
+      }
+      accept(most);  // fits (budget row); kept should the second MILP find nothing in time
+      if (outOfWork()) {
         proven_ = false;
         return;
       }
@@ -290,6 +313,7 @@ class IterativeMilp {
 
   const SearchProblem& p_;
   const SolveOptions& o_;
+  const IterativeLimits limits_;
   DmdpMilp milp_;
   const Clock::time_point deadline_;
   SolveResult res_;
@@ -302,8 +326,12 @@ class IterativeMilp {
 }  // namespace
 
 SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions& options) {
+  return solveIterativeMilp(problem, options, IterativeLimits{});
+}
+
+SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions& options, const IterativeLimits& limits) {
   const auto t0 = Clock::now();
-  SolveResult r = IterativeMilp(problem, options).run();
+  SolveResult r = IterativeMilp(problem, options, limits).run();
   r.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

@@ -5,8 +5,10 @@
 #include "object_search_planner/core/dmdp.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/iterative.h"
+#include "object_search_planner/core/random_problem.h"
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/core/solvers/insertion.h"
 #include "test_support.h"
 
 using namespace osp;
@@ -36,6 +38,37 @@ SearchProblem uniformProblem(int objects, int viewpoints, unsigned seed) {
   }
   p.finalize(1.0);
   return p;
+}
+
+// A robot-like mission (core/random_problem.h) with weighted rewards: r in {1, 2, 3} and every
+// p_success redrawn in (0, 1], so the reward levels are thousands of distinct sums.
+SearchProblem weightedMission(int objects, int viewpoints, unsigned seed) {
+  RandomMissionSpec spec;
+  spec.objects = objects;
+  spec.viewpoints_per_object = viewpoints;
+  spec.unit_rewards = false;
+  spec.seed = seed;
+  SearchProblem p = makeRandomMission(spec);
+  std::mt19937 rng(seed * 7919u + 13u);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (auto& o : p.objects)
+    for (auto& v : o.viewpoints) v.p_success = 1.0 - u(rng);  // (0, 1]
+  p.finalize(spec.speed);
+  return p;
+}
+
+std::size_t levelsAtOrAbove(const std::vector<double>& levels, double reward) {
+  std::size_t n = 0;
+  for (double l : levels) n += l >= reward - toleranceFor(reward);
+  return n;
+}
+
+// The largest R_min of an iteration whose plan fitted the budget: the result must reach it.
+double bestIterationLevel(const SolveResult& r, double budget) {
+  double best = 0.0;
+  for (const IterationRecord& it : r.iterations)
+    if (it.status != SolveStatus::Infeasible && fitsBudget(it.mission_time, budget)) best = std::max(best, it.min_reward);
+  return best;
 }
 
 }  // namespace
@@ -204,4 +237,88 @@ TEST(DmdpMilp, WarmStartFromTheDpPlanIsAccepted) {
   const DmdpMilp::Solution s = milp.solve(10.0, &start, false);
   ASSERT_EQ(s.status, CbcOutcome::Status::Optimal);
   EXPECT_NEAR(evaluatePlan(p, s.plan).mission_time, dp.mission_time, 1e-7);
+}
+
+// Alg. 1 on weighted rewards: every strategy equals the DP, and descending needs a few MILPs
+// (about 2 log2 of the levels above the optimum), not one per level: the old downward walk
+// solved one MILP per level from the top (190+ on a 6 x 4 mission before its time limit).
+TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkipsLevels) {
+  int walked_far = 0;  // cases where a one-MILP-per-level walk would exceed the count bound
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const SearchProblem p = weightedMission(seed % 2 ? 5 : 6, seed <= 2 ? 4 : 3, seed);
+    const std::vector<double> levels = achievableRewardLevels(p);
+    ASSERT_GT(levels.size(), 200u) << "seed " << seed;
+    const double full = solveWith(DpSolver(), p, 1e6).mission_time;
+    for (double frac : {0.35, 0.7}) {
+      const double budget = frac * full;
+      const SolveResult dp = solveWith(DpSolver(), p, budget);
+      ASSERT_EQ(dp.status, SolveStatus::Optimal);
+      const std::size_t above = levelsAtOrAbove(levels, dp.reward);
+      for (const std::string& strategy : iterativeStrategies()) {
+        const SolveResult m = solveWith(DmdpMilpSolver(), p, budget, 0.0, strategy);
+        const std::string what = "seed " + std::to_string(seed) + " budget " + std::to_string(budget) + " " + strategy;
+        ASSERT_EQ(m.status, SolveStatus::Optimal) << what;
+        EXPECT_TRUE(near(m.reward, dp.reward)) << what << ": " << m.reward << " vs dp " << dp.reward;
+        EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << what << ": " << m.mission_time << " vs dp " << dp.mission_time;
+        if (strategy != "descending") continue;
+        const std::size_t milps = m.iterations.size();
+        const std::size_t log_bound = 2 * static_cast<std::size_t>(std::ceil(std::log2(above + 1.0))) + 2;
+        EXPECT_LE(milps, above + 2) << what << ": " << above << " levels >= the optimum";
+        EXPECT_LE(milps, log_bound) << what << ": " << above << " levels >= the optimum";
+        // What the one-level-at-a-time walk would have solved: every level it can reach from
+        // the top of the reachable ones down to the optimum.
+        walked_far += above > log_bound;
+      }
+    }
+  }
+  EXPECT_GE(walked_far, 3);  // the instances do exercise the skipping
+}
+
+// Stopped early by a work limit (k MILPs), every strategy returns a valid plan within the
+// budget that reaches every level an iteration fitted, at least the greedy plan, and never less
+// than with fewer MILPs (the run with k MILPs is a prefix of the run with k + 1).
+TEST(DmdpMilpProperty, StoppedEarlyKeepsTheBestPlanOfAnyIteration) {
+  const SearchProblem p = weightedMission(6, 4, 11);
+  const double full = solveWith(DpSolver(), p, 1e6).mission_time;
+  const double budget = 0.5 * full;
+  const SolveResult dp = solveWith(DpSolver(), p, budget);
+  const double greedy = tourReward(p, greedyInsertion(p, budget));
+  for (const std::string& strategy : iterativeStrategies()) {
+    double previous = 0.0;
+    bool reached_optimum = false;
+    for (std::size_t k = 1; k <= 40 && !reached_optimum; ++k) {
+      SolveOptions o;
+      o.budget = budget;
+      o.strategy = strategy;
+      o.time_limit_s = 60;
+      IterativeLimits limits;
+      limits.max_milps = k;
+      SolveResult r = solveIterativeMilp(p, o, limits);
+      finishResult(p, o, r);  // throws on a plan over the budget
+      const std::string what = strategy + " k=" + std::to_string(k);
+      EXPECT_LE(r.iterations.size(), k) << what;
+      EXPECT_TRUE(fitsBudget(r.mission_time, budget)) << what;
+      EXPECT_TRUE(rewardReaches(r.reward, bestIterationLevel(r, budget))) << what;
+      EXPECT_TRUE(rewardReaches(r.reward, greedy)) << what << ": " << r.reward << " < greedy " << greedy;
+      EXPECT_TRUE(rewardReaches(r.reward, previous)) << what << ": " << r.reward << " < " << previous;
+      EXPECT_LE(r.reward, dp.reward + toleranceFor(dp.reward)) << what;
+      if (r.status == SolveStatus::Optimal) {
+        EXPECT_TRUE(near(r.reward, dp.reward)) << what;
+        reached_optimum = true;
+      }
+      previous = r.reward;
+    }
+    EXPECT_TRUE(reached_optimum) << strategy;
+  }
+  // A wall-clock limit too short for any real search: still a valid plan, at least the greedy one.
+  for (const std::string& strategy : iterativeStrategies()) {
+    SolveOptions o;
+    o.budget = budget;
+    o.strategy = strategy;
+    o.time_limit_s = 1e-3;
+    const SolveResult r = DmdpMilpSolver().solve(p, o);
+    EXPECT_TRUE(fitsBudget(r.mission_time, budget)) << strategy;
+    EXPECT_TRUE(rewardReaches(r.reward, bestIterationLevel(r, budget))) << strategy;
+    EXPECT_TRUE(rewardReaches(r.reward, greedy)) << strategy << ": " << r.reward << " < greedy " << greedy;
+  }
 }
