@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <type_traits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -20,10 +21,41 @@ cv::Mat colourMask(const cv::Mat& hsv, const ColourModelParams& p) {
   return mask;
 }
 
+// A present field must convert (yaml-cpp's as<T>(fallback) would silently keep the default).
+template <typename T>
+void field(const YAML::Node& parent, const char* key, T& value, const std::string& path) {
+  const YAML::Node n = parent[key];
+  if (!n) return;
+  try {
+    value = n.as<T>();
+  } catch (const YAML::Exception&) {
+    throw InputError(path + ": " + key + ": expected " + (std::is_integral_v<T> ? "an integer" : "a number") + ", got '" +
+                     (n.IsScalar() ? n.Scalar() : std::string("a ") + (n.IsSequence() ? "list" : "mapping")) + "'");
+  }
+}
+
 }  // namespace
+
+void validateColourModelParams(const ColourModelParams& p, const std::string& where) {
+  auto bad = [&](const char* name, const std::string& what) { throw InputError(where + ": " + name + ": " + what); };
+  // Bounds keep the histogram small (hue_bins x saturation_bins floats) and the kernels sane.
+  if (p.hue_bins < 1 || p.hue_bins > 180) bad("hue_bins", "must be in 1..180 (got " + std::to_string(p.hue_bins) + ")");
+  if (p.saturation_bins < 1 || p.saturation_bins > 256)
+    bad("saturation_bins", "must be in 1..256 (got " + std::to_string(p.saturation_bins) + ")");
+  if (p.min_saturation < 0 || p.min_saturation > 255) bad("min_saturation", "must be in 0..255");
+  if (p.min_value < 0 || p.min_value > 255) bad("min_value", "must be in 0..255");
+  if (!(p.threshold > 0 && p.threshold < 1)) bad("threshold", "must be in (0, 1)");
+  if (!(p.min_area >= 0 && p.min_area < 1e9)) bad("min_area", "must be a finite number >= 0 (px)");
+  if (!(p.max_area >= p.min_area && p.max_area <= 1e9)) bad("max_area", "must be in [min_area, 1e9] (px)");
+  if (!(p.size_m >= 0 && p.size_m <= 100)) bad("size", "must be in [0, 100] m (0: no size prior)");
+  if (!(p.size_tolerance > 0 && p.size_tolerance <= 100)) bad("size_tolerance", "must be in (0, 100]");
+  if (p.smooth_kernel < 0 || p.smooth_kernel > 99) bad("smooth_kernel", "must be in 0..99 px");
+  if (p.morph_kernel < 0 || p.morph_kernel > 99) bad("morph_kernel", "must be in 0..99 px");
+}
 
 ColourHistogramDetector::ColourHistogramDetector(std::vector<ColourModel> models) : models_(std::move(models)) {
   for (const ColourModel& m : models_) {
+    validateColourModelParams(m.params, "model '" + m.label + "'");
     const int channels[] = {0, 1};
     const int sizes[] = {m.params.hue_bins, m.params.saturation_bins};
     const float h_range[] = {0, 180}, s_range[] = {0, 256};
@@ -137,6 +169,8 @@ std::vector<ColourDetection> ColourHistogramDetector::detect(const cv::Mat& bgr,
 
 std::vector<ColourModel> readColourModels(const std::string& yaml_path, const std::string& base_dir) {
   YAML::Node root;
+  std::error_code ec;
+  if (std::filesystem::is_directory(yaml_path, ec)) throw InputError(yaml_path + ": is a directory");
   try {
     root = YAML::LoadFile(yaml_path);
   } catch (const YAML::Exception& e) {
@@ -165,16 +199,16 @@ std::vector<ColourModel> readColourModels(const std::string& yaml_path, const st
         for (const auto& mk : n["masks"]) m.masks.push_back(cv::imread(path(mk.as<std::string>()), cv::IMREAD_GRAYSCALE));
       ColourModelParams& p = m.params;
       if (const YAML::Node h = n["histogram"]) {
-        p.hue_bins = h["hue_bins"].as<int>(p.hue_bins);
-        p.saturation_bins = h["saturation_bins"].as<int>(p.saturation_bins);
-        p.min_saturation = h["min_saturation"].as<int>(p.min_saturation);
-        p.min_value = h["min_value"].as<int>(p.min_value);
+        field(h, "hue_bins", p.hue_bins, yaml_path);
+        field(h, "saturation_bins", p.saturation_bins, yaml_path);
+        field(h, "min_saturation", p.min_saturation, yaml_path);
+        field(h, "min_value", p.min_value, yaml_path);
       }
-      p.threshold = n["threshold"].as<double>(p.threshold);
-      p.min_area = n["min_area"].as<double>(p.min_area);
-      p.max_area = n["max_area"].as<double>(p.max_area);
-      p.size_m = n["size"].as<double>(p.size_m);
-      p.size_tolerance = n["size_tolerance"].as<double>(p.size_tolerance);
+      field(n, "threshold", p.threshold, yaml_path);
+      field(n, "min_area", p.min_area, yaml_path);
+      field(n, "max_area", p.max_area, yaml_path);
+      field(n, "size", p.size_m, yaml_path);
+      field(n, "size_tolerance", p.size_tolerance, yaml_path);
       if (n["identifier_images"])
         for (const auto& img : n["identifier_images"]) m.identifier_images.push_back(path(img.as<std::string>()));
     } catch (const YAML::Exception& e) {
@@ -182,7 +216,7 @@ std::vector<ColourModel> readColourModels(const std::string& yaml_path, const st
     }
     if (m.label.empty()) throw InputError(yaml_path + ": label: missing");
     if (m.images.empty()) throw InputError(yaml_path + ": model_images: at least one image for '" + m.label + "'");
-    if (!(m.params.threshold > 0 && m.params.threshold < 1)) throw InputError(yaml_path + ": threshold: must be in (0, 1)");
+    validateColourModelParams(m.params, yaml_path + ": '" + m.label + "'");
     models.push_back(std::move(m));
   }
   return models;

@@ -43,6 +43,8 @@ const SimObject* SimWorld::find(const std::string& id) const {
 
 SimWorld readSimWorld(const std::string& path, const std::string& package_dir) {
   YAML::Node root;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory");
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
@@ -54,6 +56,7 @@ SimWorld readSimWorld(const std::string& path, const std::string& package_dir) {
   w.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
   if (!root["map"]) throw InputError(path + ": map: missing (a map_server YAML)");
   w.map_yaml = resolve(root["map"].as<std::string>(), dir, package_dir);
+  if (fs::is_directory(w.map_yaml, ec)) throw InputError(path + ": map: " + w.map_yaml + ": is a directory");
   w.grid = readMapServerYaml(w.map_yaml);
   if (root["wall_height"]) w.wall_height = finite(root["wall_height"], path + ": wall_height");
   if (!(w.wall_height > 0)) throw InputError(path + ": wall_height: must be > 0");

@@ -3,6 +3,7 @@
 
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -10,19 +11,22 @@
 #include "object_search_planner/perception/colour_histogram.h"
 
 int main(int argc, char** argv) {
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);  // errors are ours, one line
   CLI::App app{"Finds candidate objects by colour histogram back-projection."};
   std::string objects, model, label = "object", image_path, depth_path, out_image;
   double fx = 0, fy = 0, cx = 0, cy = 0, threshold = 0.25;
-  app.add_option("image", image_path, "image (any format OpenCV reads)")->required();
-  app.add_option("--objects", objects, "object models YAML (config/objects/*.yaml)");
-  app.add_option("--model", model, "crop of the object (instead of --objects)");
+  app.add_option("image", image_path, "image (any format OpenCV reads)")->required()->check(osp::inputFile());
+  app.add_option("--objects", objects, "object models YAML (config/objects/*.yaml)")->check(osp::inputFile());
+  app.add_option("--model", model, "crop of the object (instead of --objects)")->check(osp::inputFile());
   app.add_option("--label", label, "label for --model");
-  app.add_option("--threshold", threshold, "back-projection threshold for --model, in (0, 1)");
-  app.add_option("--depth", depth_path, "aligned depth image (16-bit mm PNG)");
-  app.add_option("--fx", fx);
-  app.add_option("--fy", fy);
-  app.add_option("--cx", cx);
-  app.add_option("--cy", cy);
+  app.add_option("--threshold", threshold, "back-projection threshold for --model, in (0, 1)")
+      ->check(osp::finiteIn(0, 1, true, true))
+      ->capture_default_str();
+  app.add_option("--depth", depth_path, "aligned depth image (16-bit mm PNG)")->check(osp::inputFile());
+  app.add_option("--fx", fx, "focal length (px), > 0; required with --depth")->check(osp::finiteIn(0, 1e6, true));
+  app.add_option("--fy", fy, "focal length (px), > 0; required with --depth")->check(osp::finiteIn(0, 1e6, true));
+  app.add_option("--cx", cx, "principal point (px)")->check(osp::finiteIn(-1e6, 1e6));
+  app.add_option("--cy", cy, "principal point (px)")->check(osp::finiteIn(-1e6, 1e6));
   app.add_option("--image", out_image, "write the frame with boxes and labels here");
   return osp::runCli("object_search_detect", app, argc, argv, [&]() -> int {
     std::vector<osp::ColourModel> models;
@@ -35,6 +39,7 @@ int main(int argc, char** argv) {
       m.images.push_back(cv::imread(model, cv::IMREAD_COLOR));
       if (m.images[0].empty()) throw osp::InputError(model + ": cannot read image");
       m.params.threshold = threshold;
+      osp::validateColourModelParams(m.params, "--model");
       models.push_back(m);
     } else {
       throw osp::InputError("give --objects or --model");
@@ -46,6 +51,7 @@ int main(int argc, char** argv) {
     if (!depth_path.empty()) {
       depth = cv::imread(depth_path, cv::IMREAD_ANYDEPTH);
       if (depth.empty()) throw osp::InputError(depth_path + ": cannot read depth image");
+      if (!(fx > 0) || !(fy > 0)) throw osp::InputError("--fx, --fy: required (> 0) with --depth");
     }
     const osp::ColourHistogramDetector det(models);
     const auto found = det.detect(img, depth.empty() ? nullptr : &depth, depth.empty() ? nullptr : &K);

@@ -3,6 +3,7 @@
 
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -10,12 +11,15 @@
 #include "object_search_planner/perception/sift_identifier.h"
 
 int main(int argc, char** argv) {
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);  // errors are ours, one line
   CLI::App app{"Identifies a model object in a scene image with SIFT matching and a RANSAC homography."};
   std::string model, scene, out_image;
   int min_inliers = 12;
-  app.add_option("--model", model, "model image")->required();
-  app.add_option("--scene", scene, "scene image")->required();
-  app.add_option("--min-inliers", min_inliers)->capture_default_str();
+  app.add_option("--model", model, "model image")->required()->check(osp::inputFile());
+  app.add_option("--scene", scene, "scene image")->required()->check(osp::inputFile());
+  app.add_option("--min-inliers", min_inliers, "RANSAC homography inliers to identify (a homography needs 4)")
+      ->check(osp::integerIn(4, 100000))
+      ->capture_default_str();
   app.add_option("--image", out_image, "write the scene with the projected outline here");
   return osp::runCli("object_search_identify", app, argc, argv, [&]() -> int {
     const cv::Mat m = cv::imread(model, cv::IMREAD_COLOR), s = cv::imread(scene, cv::IMREAD_COLOR);

@@ -49,10 +49,10 @@ void drawProblem(const osp::OccupancyGrid& g, const osp::SearchProblem& p, const
 int main(int argc, char** argv) {
   CLI::App app{"Turns a SLAM map and candidate objects into a planning problem (viewpoints + travel times)."};
   std::string map_path, cands_path, params_path, octomap_path, out_path, image_path;
-  app.add_option("--map", map_path, "map_server YAML")->required();
-  app.add_option("--candidates", cands_path, "candidates YAML")->required();
-  app.add_option("--params", params_path, "planner parameters (config/planner.yaml)");
-  app.add_option("--octomap", octomap_path, "OcTree (.bt/.ot) for line of sight instead of the extruded map");
+  app.add_option("--map", map_path, "map_server YAML")->required()->check(osp::inputFile());
+  app.add_option("--candidates", cands_path, "candidates YAML")->required()->check(osp::inputFile());
+  app.add_option("--params", params_path, "planner parameters (config/planner.yaml)")->check(osp::inputFile());
+  app.add_option("--octomap", octomap_path, "OcTree (.bt/.ot) for line of sight instead of the extruded map")->check(osp::inputFile());
   app.add_option("--out", out_path, "problem YAML (default: stdout)");
   app.add_option("--image", image_path, "PNG of the map, candidates, viewpoints and rays");
   return osp::runCli("object_search_make_problem", app, argc, argv, [&]() -> int {

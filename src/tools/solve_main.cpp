@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   std::string path, out_path, solver_name = "auto", format = "json";
   std::string budget_text, min_reward_text, time_limit_text = "60";
   osp::SolveOptions opts;
-  app.add_option("problem", path, "problem file (.yaml, .yml, .json or .sop)")->required();
+  app.add_option("problem", path, "problem file (.yaml, .yml, .json or .sop)")->required()->check(osp::inputFile());
   app.add_option("--budget", budget_text, "mission-time budget in s (overrides the file's budget)");
   app.add_option("--min-reward", min_reward_text, "fastest plan with at least this reward (the CMDP query)");
   std::string solvers;
@@ -24,8 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--solver", solver_name, "solver: " + solvers)->capture_default_str();
   app.add_option("--strategy", opts.strategy, "Alg. 1 strategy for dmdp-milp (ascending|descending|bisect|direct)");
   app.add_option("--time-limit", time_limit_text, "wall-clock limit in s")->capture_default_str();
-  app.add_option("--seed", opts.seed, "seed of randomised solvers")->capture_default_str();
-  app.add_option("--max-states", opts.max_states, "size cap: DP labels (default 30M) or DMDP states (default 200k)");
+  app.add_option("--seed", opts.seed, "seed of randomised solvers")->check(osp::integerIn(0, 4294967295LL))->capture_default_str();
+  app.add_option("--max-states", opts.max_states, "size cap: DP labels (default 30M) or DMDP states (default 200k); 0: default")
+      ->check(osp::integerIn(0, 1000000000000LL));
   app.add_option("--format", format, "output: json or table")->check(CLI::IsMember({"json", "table"}))->capture_default_str();
   app.add_option("--out", out_path, "write the output here instead of stdout");
   app.add_flag("--verbose", opts.verbose, "solver log on stderr");

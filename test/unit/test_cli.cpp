@@ -9,6 +9,9 @@
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "test_support.h"
@@ -157,4 +160,147 @@ TEST(SimViewCli, RendersAWorldAndRejectsBadInput) {
   expectBadInput(OSP_SIM_VIEW_CLI, base + " --width 0", "width");
   expectBadInput(OSP_SIM_VIEW_CLI, "--world /nonexistent.yaml", "nonexistent");
   expectBadInput(OSP_SIM_VIEW_CLI, base + " --out /nonexistent_dir/v.png", "--out");
+}
+
+// ---------------------------------------------------------------- bad flags and inputs of every CLI
+
+namespace {
+
+// The CLIs not passed in by CMake sit next to object_search_sim_view.
+std::string toolPath(const std::string& name) { return (fs::path(OSP_SIM_VIEW_CLI).parent_path() / name).string(); }
+
+CliRun runTool(const std::string& tool, const std::string& args) {
+  const std::string out = writeTemp("tool_out.txt", ""), err = writeTemp("tool_err.txt", "");
+  const int status = std::system((tool + " " + args + " >" + out + " 2>" + err + " </dev/null").c_str());
+  auto slurp = [](const std::string& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+}
+
+// Exit 2, nothing on stdout, exactly one line on stderr: "NAME: ..." containing `needle`.
+void expectRejected(const std::string& tool, const std::string& args, const std::string& needle) {
+  ASSERT_TRUE(fs::exists(tool)) << tool << " is not built";
+  const CliRun r = runTool(tool, args);
+  const std::string name = fs::path(tool).filename().string();
+  EXPECT_EQ(r.exit_code, 2) << name << " " << args << "\nstderr: " << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << name << " " << args << "\nstderr: " << r.err;
+  EXPECT_EQ(r.err.rfind(name + ": ", 0), 0u) << name << " " << args << "\nstderr: " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << " " << args << ": one line on stderr: " << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << name << " " << args << "\nstdout: " << r.out;
+}
+
+const std::string kMap = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml";
+const std::string kCands = std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml";
+const std::string kImage = std::string(OSP_TEST_DATA_DIR) + "/images/coffee.png";
+const std::string kCrop = std::string(OSP_TEST_DATA_DIR) + "/images/red_cup_crop.png";
+
+// An object model (config/objects/*.yaml format) with one extra line.
+std::string objectModel(const std::string& name, const std::string& line) {
+  return writeTemp(name, "label: cup\nmodel_images: [" + kCrop + "]\n" + line + "\n");
+}
+
+}  // namespace
+
+TEST(CliInputs, ADirectoryAsInputIsBadInputNamingIt) {
+  const std::string dir = fs::temp_directory_path().string();
+  const std::string solve = OSP_SOLVE_CLI, make = OSP_MAKE_PROBLEM_CLI, view = OSP_SIM_VIEW_CLI;
+  const std::string detect = toolPath("object_search_detect"), identify = toolPath("object_search_identify");
+  const std::string yaml_dir = (fs::temp_directory_path() / ("osp_cli_" + std::to_string(::getpid())) / "dir.yaml").string();
+  fs::create_directories(yaml_dir);  // a directory with a problem file's extension
+  expectRejected(solve, dir, dir + ": is a directory");
+  expectRejected(solve, yaml_dir, "is a directory");
+  expectRejected(make, "--map " + dir + " --candidates " + kCands, "--map: " + dir + ": is a directory");
+  expectRejected(make, "--map " + kMap + " --candidates " + dir, "--candidates: " + dir + ": is a directory");
+  expectRejected(make, "--map " + kMap + " --candidates " + kCands + " --params " + dir, "--params: " + dir + ": is a directory");
+  expectRejected(make, "--map " + kMap + " --candidates " + kCands + " --octomap " + dir, "--octomap");
+  expectRejected(detect, "--model " + kCrop + " " + dir, dir + ": is a directory");
+  expectRejected(detect, "--objects " + dir + " " + kImage, "--objects: " + dir + ": is a directory");
+  expectRejected(detect, "--model " + dir + " " + kImage, "--model: " + dir + ": is a directory");
+  expectRejected(detect, "--model " + kCrop + " --depth " + dir + " " + kImage, "--depth");
+  expectRejected(identify, "--model " + dir + " --scene " + dir, "--model: " + dir + ": is a directory");
+  expectRejected(identify, "--model " + kCrop + " --scene " + dir, "--scene: " + dir + ": is a directory");
+  expectRejected(view, "--world " + dir, "--world: " + dir + ": is a directory");
+}
+
+TEST(CliInputs, NumericFlagsOutOfRangeOrNotFiniteAreBadInput) {
+  const std::string detect = toolPath("object_search_detect"), identify = toolPath("object_search_identify");
+  const std::string view = OSP_SIM_VIEW_CLI;
+  const std::string model = "--model " + kCrop + " ";
+  for (const char* t : {"-1", "0", "1", "nan", "inf", "0.5x"}) expectRejected(detect, model + "--threshold " + t + " " + kImage, "--threshold");
+  expectRejected(detect, model + "--fx 0 " + kImage, "--fx");
+  expectRejected(detect, model + "--fy -5 " + kImage, "--fy");
+  expectRejected(detect, model + "--fx nan " + kImage, "--fx");
+  expectRejected(detect, model + "--cx inf " + kImage, "--cx");
+  expectRejected(detect, model + "--cy nan " + kImage, "--cy");
+  expectRejected(detect, model + "--depth " + kImage + " " + kImage, "--fx");  // depth without intrinsics
+  for (const char* n : {"0", "-3", "1.5", "nan", "1e9"}) expectRejected(identify, "--model " + kCrop + " --scene " + kImage + " --min-inliers " + n, "--min-inliers");
+
+  const std::string base = "--world " + std::string(OSP_CONFIG_DIR) + "/worlds/office.yaml --package-dir " + OSP_CONFIG_DIR + "/.. --out " +
+                           writeTemp("v.png", "") + " ";
+  expectRejected(view, base + "--x 1e300 --y nan", "--x");
+  expectRejected(view, base + "--x 1 --y nan", "--y");
+  expectRejected(view, base + "--x 1", "--y");                     // x without y would be ignored
+  expectRejected(view, base + "--x 100 --y 100", "--x/--y");       // finite, but outside the map
+  expectRejected(view, base + "--x 1 --y 1 --yaw inf", "--yaw");
+  expectRejected(view, base + "--facing cup_desk --distance 0", "--distance");
+  expectRejected(view, base + "--facing cup_desk --distance nan", "--distance");
+  expectRejected(view, base + "--facing cup_desk --bearing nan", "--bearing");
+  expectRejected(view, base + "--width -1", "--width");
+  expectRejected(view, base + "--height 100000", "--height");
+  expectRejected(view, base + "--hfov 180", "--hfov");
+  expectRejected(view, base + "--camera-height nan", "--camera-height");
+
+  const std::string kitchen = std::string(OSP_CONFIG_DIR) + "/examples/kitchen.yaml";
+  expectRejected(OSP_SOLVE_CLI, kitchen + " --max-states -1", "--max-states");  // was wrapped to 2^64 - 1: no cap
+  expectRejected(OSP_SOLVE_CLI, kitchen + " --seed -1", "--seed");
+}
+
+TEST(CliInputs, ObjectModelFieldsOutOfRangeAreBadInputNamingTheField) {
+  const std::string detect = toolPath("object_search_detect");
+  auto bad = [&](const std::string& line, const std::string& field) {
+    expectRejected(detect, "--objects " + objectModel("model.yaml", line) + " " + kImage, field);
+  };
+  bad("histogram: {hue_bins: 1000000000}", "hue_bins");  // was a 128 GB histogram
+  bad("histogram: {hue_bins: 0}", "hue_bins");
+  bad("histogram: {hue_bins: 181}", "hue_bins");
+  bad("histogram: {saturation_bins: 257}", "saturation_bins");
+  bad("histogram: {saturation_bins: many}", "saturation_bins");  // was silently the default
+  bad("histogram: {min_saturation: -1}", "min_saturation");
+  bad("histogram: {min_value: 300}", "min_value");
+  bad("threshold: .nan", "threshold");
+  bad("min_area: -1", "min_area");
+  bad("max_area: 10", "max_area");  // below min_area (150)
+  bad("size: .inf", "size");
+  bad("size_tolerance: 0", "size_tolerance");
+  // The bundled models pass.
+  const CliRun ok = runTool(detect, "--objects " + std::string(OSP_CONFIG_DIR) + "/objects/red_cup.yaml " + kImage);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(nlohmann::json::parse(ok.out).at(0)["label"], "red_cup");
+}
+
+// scripts/demo checks every argument before setup and the build (which take minutes).
+TEST(DemoScript, BadArgumentsExitTwoBeforeTheBuild) {
+  const std::string demo = std::string(OSP_TEST_DATA_DIR) + "/../../scripts/demo";
+  ASSERT_TRUE(fs::exists(demo));
+  const std::string dir = fs::temp_directory_path().string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--solver foo", "--solver"},          {"--solver dmdp-lp", "--solver"},   {"--solver", "--solver"},
+      {"--budget abc", "--budget"},          {"--budget", "--budget"},           {"--budget 0", "--budget"},
+      {"--budget -5", "--budget"},           {"--budget nan", "--budget"},       {"--budget inf", "--budget"},
+      {"--budget 1e999", "--budget"},        {"--budget 0x10", "--budget"},      {"--budget --solver dp", "--budget"},
+      {"--time-factor 0", "--time-factor"},  {"--time-factor nan", "--time-factor"}, {"--time-factor", "--time-factor"},
+      {"--world " + dir, "--world"},         {"--world /nonexistent.yaml", "--world"}, {"--world", "--world"},
+      {"--output", "--output"},              {"--solver dp --budget 60 --time-factor x", "--time-factor"},
+      {"--bogus", "--bogus"}};
+  for (const auto& [args, flag] : cases) {
+    const CliRun r = runTool("bash " + demo, args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\nstderr: " << r.err;
+    EXPECT_EQ(r.err.rfind("scripts/demo: " + flag, 0), 0u) << args << "\nstderr: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": one line on stderr: " << r.err;
+    EXPECT_EQ(r.out.find("building"), std::string::npos) << args << ": started the build\n" << r.out;
+    EXPECT_TRUE(r.out.empty()) << args << ": " << r.out;
+  }
 }

@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -114,6 +119,61 @@ TEST(ColourHistogram, BadFramesAreClearErrors) {
   grey.images.push_back(cv::Mat(10, 10, CV_8UC3, cv::Scalar(128, 128, 128)));
   EXPECT_THROW(ColourHistogramDetector({grey}), InputError);  // no coloured pixel
   EXPECT_THROW(readColourModels("/nonexistent.yaml", "/"), InputError);
+}
+
+namespace {
+
+// The InputError message of f(), or "" when it does not throw one.
+template <typename F>
+std::string inputErrorOf(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ColourHistogram, ModelParametersOutOfRangeAreInputErrorsNamingTheField) {
+  const std::string dir = ::testing::TempDir();
+  auto modelFile = [&](const std::string& line) {
+    const std::string f = dir + "/osp_model.yaml";
+    std::ofstream(f) << "label: cup\nmodel_images: [" << kImages << "red_cup_crop.png]\n" << line << "\n";
+    return f;
+  };
+  for (const auto& [line, field] : std::vector<std::pair<std::string, std::string>>{
+           {"histogram: {hue_bins: 1000000000}", "hue_bins"},  // a 128 GB histogram before
+           {"histogram: {hue_bins: 0}", "hue_bins"},
+           {"histogram: {saturation_bins: 257}", "saturation_bins"},
+           {"histogram: {saturation_bins: lots}", "saturation_bins"},  // silently the default before
+           {"histogram: {min_value: 256}", "min_value"},
+           {"threshold: 1.5", "threshold"},
+           {"min_area: .nan", "min_area"},
+           {"max_area: 1.0e+300", "max_area"},
+           {"size: -1", "size"},
+           {"size_tolerance: .inf", "size_tolerance"}}) {
+    const std::string f = modelFile(line);
+    const std::string err = inputErrorOf([&] { readColourModels(f, "/"); });
+    EXPECT_NE(err.find(f + ": "), std::string::npos) << line << ": " << err;
+    EXPECT_NE(err.find(field + ": "), std::string::npos) << line << ": " << err;
+  }
+  EXPECT_EQ(inputErrorOf([&] { readColourModels(modelFile("histogram: {hue_bins: 180, saturation_bins: 256}"), "/"); }), "");
+  EXPECT_EQ(inputErrorOf([&] { readColourModels(dir, "/"); }), dir + ": is a directory");
+
+  // Models built in code are checked by the detector itself (the detect CLI's --model path).
+  ColourModel m;
+  m.label = "cup";
+  m.images.push_back(load("red_cup_crop.png"));
+  m.params.hue_bins = 1000000000;
+  EXPECT_NE(inputErrorOf([&] { ColourHistogramDetector({m}); }).find("model 'cup': hue_bins"), std::string::npos);
+  m.params.hue_bins = 30;
+  m.params.threshold = -1;  // every pixel above it: the whole image was one detection
+  EXPECT_NE(inputErrorOf([&] { ColourHistogramDetector({m}); }).find("threshold"), std::string::npos);
+  m.params.threshold = 0.3;
+  m.params.smooth_kernel = -4;
+  EXPECT_NE(inputErrorOf([&] { ColourHistogramDetector({m}); }).find("smooth_kernel"), std::string::npos);
 }
 
 TEST(SiftIdentifier, FindsTheBoxInClutterAndRejectsOtherScenes) {

@@ -69,6 +69,11 @@ class ColourHistogramDetector {
   std::vector<cv::Mat> histograms_;
 };
 
+/// Throws InputError "WHERE: FIELD: ..." for a parameter out of its range: hue_bins 1..180,
+/// saturation_bins 1..256, min_saturation/min_value 0..255, threshold (0, 1), 0 <= min_area <=
+/// max_area <= 1e9 px, size [0, 100] m, size_tolerance (0, 100], kernels 0..99 px; NaN refused.
+void validateColourModelParams(const ColourModelParams& params, const std::string& where);
+
 /// Loads config/objects/*.yaml models (paths relative to `base_dir`); throws InputError.
 std::vector<ColourModel> readColourModels(const std::string& yaml_path, const std::string& base_dir);
 
