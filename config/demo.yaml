@@ -3,6 +3,7 @@
 object_search_planner:
   sensor_height: 0.3           # [m] the simulated camera's mount height
   speed: 0.5                   # [m/s] the simulator drives at this speed
+  angular_speed: 1.5           # [rad/s] and turns at this rate
   min_range: 0.9               # [m] closer, the 0.3 m-high camera cuts the cup's bottom off (SIFT: 6-7
   max_range: 1.3               #     inliers at 0.6-0.7 m, 13-24 at 0.8-1.3 m; object_search_sim_view)
   range_step: 0.2

@@ -10,7 +10,8 @@ planning_timeout: 10.0         # [s] solver wall-clock limit per plan
 replan_on_result: true         # replan with the remaining budget on every ObservationResult
 
 # --- robot and map ---
-speed: 0.5                     # [m/s] travel time = grid path length / speed
+speed: 0.5                     # [m/s] travel time = grid path length / speed + turn / angular_speed
+angular_speed: 1.5             # [rad/s] finite > 0; turn = |yaw of the next pose - yaw of this one| (none back to the end)
 robot_radius: 0.2              # [m] inflation of obstacles (distance transform)
 allow_unknown: false           # unknown cells traversable?
 planning_resolution: 0.0       # [m] planning grid; 0 = map resolution up to max_planning_cells

@@ -41,6 +41,7 @@ ProblemBuildOptions readBuildOptions(const std::string& path) {
   if (!r.IsMap()) throw InputError(path + ": expected a mapping of parameters");
   ProblemBuildOptions o;
   get(r, "speed", o.speed, path);
+  get(r, "angular_speed", o.angular_speed, path);
   get(r, "robot_radius", o.traversability.robot_radius, path);
   get(r, "allow_unknown", o.traversability.allow_unknown, path);
   get(r, "planning_resolution", o.paths.planning_resolution, path);

@@ -122,6 +122,27 @@ std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& point
   const std::size_t n = points.size();
   std::vector<int> cells(n);
   for (std::size_t i = 0; i < n; ++i) cells[i] = cellOf(points[i]);
+  // The search measures planning-cell centre to centre; the robot drives from its point to the
+  // centre of its (snapped) cell, along the grid path, then from the far centre to the far
+  // point. That length is achievable and, by the triangle inequality, never shorter than the
+  // straight line (octile >= Euclidean between centres); within one unsnapped cell the straight
+  // line itself is drivable.
+  std::vector<double> offset(n, 0.0);
+  std::vector<char> snapped(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cells[i] < 0) continue;
+    Point2 c;
+    coarse_.cellCenter(cells[i] % coarse_.width, cells[i] / coarse_.width, c.x, c.y);
+    offset[i] = std::hypot(points[i].x - c.x, points[i].y - c.y);
+    Cell own;
+    snapped[i] = !coarse_.worldToCell(points[i].x, points[i].y, own) || own.y * coarse_.width + own.x != cells[i];
+  }
+  auto leg = [&](std::size_t i, std::size_t j, double grid) {
+    if (!std::isfinite(grid)) return grid;
+    const double straight = std::hypot(points[i].x - points[j].x, points[i].y - points[j].y);
+    if (cells[i] == cells[j] && !snapped[i] && !snapped[j]) return straight;
+    return std::max(straight, grid + offset[i] + offset[j]);
+  };
   std::vector<double> m(n * n, kInf);
   for (std::size_t i = 0; i < n; ++i)
     if (cells[i] >= 0) m[i * n + i] = 0.0;
@@ -136,7 +157,7 @@ std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& point
       if (targets.empty()) continue;
       dijkstra(cells[i], targets, dist, nullptr);
       for (std::size_t j = i + 1; j < n; ++j)
-        if (cells[j] >= 0) m[i * n + j] = m[j * n + i] = dist[cells[j]];
+        if (cells[j] >= 0) m[i * n + j] = m[j * n + i] = leg(i, j, dist[cells[j]]);
     }
   };
   std::vector<std::thread> pool;
@@ -159,6 +180,7 @@ std::vector<std::uint8_t> GridPlanner::reachableFrom(const Point2& from) const {
 std::vector<Point2> GridPlanner::path(const Point2& from, const Point2& to) const {
   const int a = cellOf(from), b = cellOf(to);
   if (a < 0 || b < 0) return {};
+  if (a == b) return {from, to};
   std::vector<double> dist;
   std::vector<int> parent;
   dijkstra(a, {b}, dist, &parent);

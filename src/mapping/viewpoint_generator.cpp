@@ -20,6 +20,7 @@ void validateBuildOptions(const ProblemBuildOptions& o) {
   };
   const ViewpointParams& v = o.viewpoints;
   positive(o.speed, "speed");
+  positive(o.angular_speed, "angular_speed");
   positive(o.obstacle_height, "obstacle_height");
   positive(o.octomap_resolution, "octomap_resolution");
   positive(v.max_range, "max_range");
@@ -179,8 +180,15 @@ SearchProblem buildSearchProblem(const OccupancyGrid& grid, const OctomapWorld& 
     if (!std::isfinite(dist[i]))
       throw SolverError("grid paths: viewpoint " + std::to_string(i / n) + " cannot reach " + std::to_string(i % n) +
                         " although both were reachable from the start");
+  // Yaw of every node, in the order of `points`: the start's (the robot's), then the viewpoints'.
+  std::vector<double> yaw{start.yaw};
+  for (const GeneratedViewpoint& g : vps) yaw.push_back(g.viewpoint.pose.yaw);
   p.travelMatrix().resize(n * n);
-  for (std::size_t i = 0; i < n * n; ++i) p.travelMatrix()[i] = dist[i] / o.speed;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double turn = i == j || j == 0 ? 0.0 : angleDiff(yaw[i], yaw[j]);  // none into the end
+      p.travelMatrix()[i * n + j] = dist[i * n + j] / o.speed + turn / o.angular_speed;
+    }
   p.finalize();
   validateProblem(p);
   if (generated) *generated = vps;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <random>
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/dp.h"
@@ -35,6 +36,22 @@ OccupancyGrid twoRooms(bool doorway) {
   for (int y = 0; y < 20; ++y)
     if (!doorway || y < 8 || y > 12) setCell(g, 20, y);
   return g;
+}
+
+double angleBetween(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
+
+// Random free points of a map: traversable map cells with a planning cell.
+std::vector<Point2> randomFreePoints(const OccupancyGrid& g, const std::vector<std::uint8_t>& mask, const GridPlanner& planner,
+                                     std::mt19937& rng, std::size_t n) {
+  std::uniform_real_distribution<double> ux(0.0, g.width * g.resolution), uy(0.0, g.height * g.resolution);
+  std::vector<Point2> pts;
+  for (int tries = 0; pts.size() < n && tries < 100000; ++tries) {
+    const Point2 q{ux(rng), uy(rng)};
+    Cell c;
+    if (!g.worldToCell(q.x, q.y, c) || !mask[static_cast<std::size_t>(c.y) * g.width + c.x] || planner.cellOf(q) < 0) continue;
+    pts.push_back(q);
+  }
+  return pts;
 }
 
 fs::path tempDir() {
@@ -184,6 +201,76 @@ TEST(GridPaths, UnreachableAcrossAFullWallAndCoarsening) {
   EXPECT_NEAR(bp.planningResolution(), 0.3, 1e-12);
 }
 
+// On a planning grid coarser than the map, cell centre to cell centre can be shorter than the
+// points' straight line (3.60 m for points 3.73 m apart, seen on a real map): the matrix adds
+// each point's offset to its planning cell centre, so a leg is never shorter than physically
+// possible, and on an open map stays within the octile factor sqrt(4 - 2 sqrt 2) = 1.0824 plus
+// the two offsets.
+TEST(GridPaths, LegsAreNeverShorterThanTheStraightLineOnACoarseGrid) {
+  std::mt19937 rng(2024);
+  TraversabilityOptions t;
+  t.robot_radius = 0.0;
+  const double octile = std::sqrt(4 - 2 * std::sqrt(2.0));  // max octile / Euclidean = 1.0824
+  int compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const bool cluttered = trial % 2 == 1;
+    OccupancyGrid g = emptyGrid(90 + 7 * trial, 70 + 5 * trial, 0.05);
+    if (cluttered) {  // 3 x 3 blocks over ~12 % of the map
+      std::uniform_int_distribution<int> bx(0, g.width - 3), by(0, g.height - 3);
+      const int blocks = g.width * g.height / 75;
+      for (int b = 0; b < blocks; ++b) {
+        const int x0 = bx(rng), y0 = by(rng);
+        for (int y = y0; y < y0 + 3; ++y)
+          for (int x = x0; x < x0 + 3; ++x) setCell(g, x, y);
+      }
+    }
+    const auto mask = traversableMask(g, t);
+    GridPathOptions po;
+    po.planning_resolution = trial % 3 == 0 ? 0.3 : 0.25 + 0.05 * (trial % 4);  // factor 5..8
+    const GridPlanner planner(g, mask, po);
+    ASSERT_GE(planner.factor(), 5);
+    const double res = planner.planningResolution();
+    const std::vector<Point2> pts = randomFreePoints(g, mask, planner, rng, 25);
+    ASSERT_GE(pts.size(), 20u);
+    const auto m = planner.distanceMatrix(pts);
+    const std::size_t n = pts.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(m[i * n + i], 0.0);
+      for (std::size_t j = 0; j < n; ++j) {
+        if (i == j || !std::isfinite(m[i * n + j])) continue;
+        const double e = std::hypot(pts[i].x - pts[j].x, pts[i].y - pts[j].y);
+        EXPECT_GE(m[i * n + j], e) << "trial " << trial << " " << i << " -> " << j;
+        EXPECT_DOUBLE_EQ(m[i * n + j], m[j * n + i]);
+        if (!cluttered) {
+          EXPECT_TRUE(std::isfinite(m[i * n + j]));
+          // centres: octile <= 1.0824 (e + o_i + o_j), each offset <= res / sqrt 2
+          EXPECT_LE(m[i * n + j], octile * e + (1 + octile) * std::sqrt(2.0) * res + 1e-9) << "trial " << trial;
+          if (e > 20 * res) {
+            EXPECT_LE(m[i * n + j] / e, octile + 0.16) << "trial " << trial;
+          }
+        }
+        ++compared;
+      }
+      // The drawn path of a leg starts and ends at the points themselves.
+      const auto path = planner.path(pts[i], pts[(i + 1) % n]);
+      if (!path.empty()) {
+        EXPECT_DOUBLE_EQ(path.front().x, pts[i].x);
+        EXPECT_DOUBLE_EQ(path.back().y, pts[(i + 1) % n].y);
+        EXPECT_GE(path.size(), 2u);
+      }
+    }
+  }
+  EXPECT_GT(compared, 4000);
+  // Two points in one planning cell: the straight line between them.
+  const OccupancyGrid g = emptyGrid(60, 60, 0.05);
+  GridPathOptions po;
+  po.planning_resolution = 0.3;
+  const GridPlanner planner(g, traversableMask(g, t), po);
+  const auto d = planner.distanceMatrix({{0.31, 0.31}, {0.58, 0.41}});
+  EXPECT_NEAR(d[1], std::hypot(0.27, 0.10), 1e-12);
+  EXPECT_EQ(planner.path({0.31, 0.31}, {0.58, 0.41}).size(), 2u);
+}
+
 TEST(Octomap, LineOfSightThroughADoorwayButNotThroughAWall) {
   const OccupancyGrid rooms = twoRooms(true);
   const OctomapWorld world = OctomapWorld::fromGrid(rooms, 2.0, 0.05);
@@ -242,8 +329,12 @@ TEST(ProblemBuilder, ViewpointsAreFreeReachableVisibleAndTimesAreGridPaths) {
     pts.push_back({g.viewpoint.pose.x, g.viewpoint.pose.y});
   }
   const auto d = planner.distanceMatrix(pts);
+  auto turn = [&](const SearchProblem& q, std::size_t i, std::size_t j) {  // none into the end (node 0)
+    return i == j || j == 0 ? 0.0 : angleBetween(q.poseOf(static_cast<int>(i)).yaw, q.poseOf(static_cast<int>(j)).yaw) / o.angular_speed;
+  };
   for (std::size_t i = 0; i < pts.size(); ++i)
-    for (std::size_t j = 0; j < pts.size(); ++j) EXPECT_NEAR(p.travel(i, j), d[i * pts.size() + j] / o.speed, 1e-9);
+    for (std::size_t j = 0; j < pts.size(); ++j)
+      EXPECT_NEAR(p.travel(i, j), d[i * pts.size() + j] / o.speed + turn(p, i, j), 1e-9);
   for (const auto& vp : p.objects[0].viewpoints) EXPECT_DOUBLE_EQ(vp.observe_time, o.viewpoints.observe_time);
   // The problem is solvable and its plan fits.
   SolveOptions so;
@@ -265,10 +356,75 @@ TEST(ProblemBuilder, ViewpointsAreFreeReachableVisibleAndTimesAreGridPaths) {
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j) {
       const double expected = j > 0 ? dq[i * n + j] : i > 0 ? d[i * n] : robot_to_home;
-      EXPECT_NEAR(q.travel(i, j), expected / o.speed, 1e-9) << i << " -> " << j;
+      EXPECT_NEAR(q.travel(i, j), expected / o.speed + turn(q, i, j), 1e-9) << i << " -> " << j;
     }
   oh.home = Point2{9.0, 1.0};  // outside the map
   EXPECT_THROW(buildSearchProblem(rooms, world, {robot.x, robot.y, 0.0}, cands, oh, report), InputError);
+}
+
+// Travel times model turning: leg a -> b = path / speed + |yaw_b - yaw_a| / angular_speed, no
+// turn on the leg back to the end; on an open map the path is the straight line within the
+// octile factor, and never shorter.
+TEST(ProblemBuilder, TravelTimesAddTheTurnBetweenTheYaws) {
+  const OccupancyGrid g = emptyGrid(80, 80, 0.05);  // 4 x 4 m, no obstacles
+  ProblemBuildOptions o;
+  o.traversability.robot_radius = 0.1;
+  o.paths.planning_resolution = 0.25;
+  o.speed = 0.5;
+  o.angular_speed = 0.8;
+  o.viewpoints.min_range = 0.5;
+  o.viewpoints.max_range = 1.2;
+  o.viewpoints.max_viewpoints_per_object = 3;
+  o.viewpoints.min_separation_deg = 60;
+  const OctomapWorld world = OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution);
+  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.2, 0.8, 1.0, 1.0}, {"b", "box", 3.0, 2.8, 0.5, 1.0, 1.0}};
+  const Pose2D start{2.0, 0.6, 2.5};
+  ProblemBuildReport report;
+  const SearchProblem p = buildSearchProblem(g, world, start, cands, o, report);
+  ASSERT_EQ(p.numObjects(), 2u);
+  ASSERT_GE(p.numNodes(), 5u);
+  const double octile = std::sqrt(4 - 2 * std::sqrt(2.0));
+  const double slack = (1 + octile) * std::sqrt(2.0) * 0.25;  // two offsets to cell centres
+  int turned = 0;
+  for (std::size_t i = 0; i < p.numNodes(); ++i)
+    for (std::size_t j = 0; j < p.numNodes(); ++j) {
+      const Pose2D& a = p.poseOf(static_cast<int>(i));
+      const Pose2D& b = p.poseOf(static_cast<int>(j));
+      const double e = std::hypot(a.x - b.x, a.y - b.y);
+      const double turn = i == j || j == 0 ? 0.0 : angleBetween(a.yaw, b.yaw);
+      if (i == j) {
+        EXPECT_EQ(p.travel(i, j), 0.0);
+        continue;
+      }
+      const double t = p.travel(i, j);
+      EXPECT_GE(t, e / o.speed + turn / o.angular_speed - 1e-9) << i << " -> " << j;
+      EXPECT_LE(t, (octile * e + slack) / o.speed + turn / o.angular_speed + 1e-9) << i << " -> " << j;
+      EXPECT_GE(t, e / o.speed - 1e-9);
+      turned += turn > 0.3;
+    }
+  EXPECT_GT(turned, 4);
+  // Node 0's yaw is the robot's: turning it changes the legs out of the start, not those in.
+  Pose2D turned_start = start;
+  turned_start.yaw = std::remainder(start.yaw + 1.0, 2 * M_PI);
+  const SearchProblem q = buildSearchProblem(g, world, turned_start, cands, o, report);
+  ASSERT_EQ(q.numNodes(), p.numNodes());
+  for (std::size_t j = 1; j < p.numNodes(); ++j) {
+    const double yaw_j = p.poseOf(static_cast<int>(j)).yaw;
+    EXPECT_NEAR(q.travel(0, j) - p.travel(0, j), (angleBetween(turned_start.yaw, yaw_j) - angleBetween(start.yaw, yaw_j)) / o.angular_speed, 1e-9);
+    EXPECT_DOUBLE_EQ(q.travel(j, 0), p.travel(j, 0));
+  }
+  // With home set, the leg into home has no turn either.
+  ProblemBuildOptions oh = o;
+  oh.home = Point2{2.0, 2.0};
+  const SearchProblem h = buildSearchProblem(g, world, start, cands, oh, report);
+  for (std::size_t i = 1; i < h.numNodes(); ++i) {
+    const Pose2D& a = h.poseOf(static_cast<int>(i));
+    const double e = std::hypot(a.x - 2.0, a.y - 2.0);
+    EXPECT_GE(h.travel(i, 0), e / o.speed - 1e-9);
+    EXPECT_LE(h.travel(i, 0), (octile * e + slack) / o.speed + 1e-9);
+  }
+  o.angular_speed = 0.0;
+  EXPECT_THROW(buildSearchProblem(g, world, start, cands, o, report), InputError);
 }
 
 TEST(ProblemBuilder, BadStartIsAClearError) {
@@ -291,6 +447,7 @@ TEST(ProblemBuilder, BadStartIsAClearError) {
 TEST(PlannerParams, ReadsTheShippedConfigAndRejectsBadValues) {
   const ProblemBuildOptions o = readBuildOptions(std::string(OSP_CONFIG_DIR) + "/planner.yaml");
   EXPECT_DOUBLE_EQ(o.speed, 0.5);
+  EXPECT_DOUBLE_EQ(o.angular_speed, 1.5);
   EXPECT_DOUBLE_EQ(o.viewpoints.observe_time, 3.0);
   EXPECT_EQ(o.viewpoints.max_viewpoints_per_object, 6);
   const fs::path d = tempDir();
@@ -298,6 +455,17 @@ TEST(PlannerParams, ReadsTheShippedConfigAndRejectsBadValues) {
   EXPECT_THROW(readBuildOptions((d / "p.yaml").string()), InputError);
   std::ofstream(d / "q.yaml") << "min_range: abc\n";
   EXPECT_THROW(readBuildOptions((d / "q.yaml").string()), InputError);
+  std::ofstream(d / "w.yaml") << "angular_speed: 0.7\n";
+  EXPECT_DOUBLE_EQ(readBuildOptions((d / "w.yaml").string()).angular_speed, 0.7);
+  for (const char* bad : {"angular_speed: 0\n", "angular_speed: -1\n", "angular_speed: .inf\n"}) {
+    std::ofstream(d / "w.yaml") << bad;
+    try {
+      readBuildOptions((d / "w.yaml").string());
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("angular_speed"), std::string::npos) << e.what();
+    }
+  }
   const CandidatesFile c = readCandidatesFile(std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml");
   EXPECT_EQ(c.candidates.size(), 6u);
   std::ofstream(d / "c.yaml") << "candidates:\n  - {id: a, x: 1, y: 1}\n  - {id: a, x: 2, y: 2}\n";
@@ -315,6 +483,8 @@ TEST(ProblemBuilder, RealOfficeMapEndToEnd) {
   EXPECT_EQ(p.numObjects(), 6u);
   EXPECT_TRUE(r.skipped.empty());
   for (std::size_t i = 1; i < p.numNodes(); ++i) {
-    EXPECT_GE(p.travel(0, i) * o.speed, std::hypot(p.poseOf(i).x - c.start.x, p.poseOf(i).y - c.start.y) - 0.1);
+    EXPECT_GE(p.travel(0, i) * o.speed, std::hypot(p.poseOf(i).x - c.start.x, p.poseOf(i).y - c.start.y));
+    for (std::size_t j = 1; j < p.numNodes(); ++j)
+      EXPECT_GE(p.travel(i, j) * o.speed, std::hypot(p.poseOf(i).x - p.poseOf(j).x, p.poseOf(i).y - p.poseOf(j).y)) << i << " -> " << j;
   }
 }

@@ -58,6 +58,15 @@ struct ProblemBuildOptions {
   GridPathOptions paths;
   ViewpointParams viewpoints;
   double speed = 0.5;               ///< m/s
+  /// rad/s, finite > 0 (the simulator's 1.5 by default; a large value makes turns ~free). The
+  /// leg from node a to node b costs  path_length / speed + |yaw_b - yaw_a| / angular_speed
+  /// (the angle wrapped to [0, pi]): the least rotation the robot needs, as it leaves a facing
+  /// yaw_a and must arrive facing yaw_b. The grid path's headings are not used (the matrix keeps
+  /// only lengths), so the model stays a lower bound of a turn-on-the-spot robot's time and the
+  /// matrix stays metric (angular distance obeys the triangle inequality). Node 0's yaw is the
+  /// start's (the robot's); the leg back to node 0 (the start, or `home` when set) has no yaw
+  /// requirement and so no turn.
+  double angular_speed = 1.5;
   double obstacle_height = 2.0;     ///< m, walls extruded from the grid
   double octomap_resolution = 0.1;  ///< m
   /// Where the plan ends; unset = back at the start. Replanning mid-mission sets the mission's
@@ -91,7 +100,8 @@ std::vector<GeneratedViewpoint> generateViewpoints(const OccupancyGrid& grid, co
                                                    const ViewpointParams& params, ProblemBuildReport& report);
 
 /// Everything from the map to the SearchProblem: inflation, planning grid, (OcTree given),
-/// viewpoints, travel-time matrix (grid path length / speed). Throws InputError when the start is
+/// viewpoints, travel-time matrix (grid path length / speed + turn / angular_speed, see
+/// ProblemBuildOptions::angular_speed; a path is never shorter than the straight line). Throws InputError when the start is
 /// outside the map, not finite or not traversable. `generated` receives the viewpoints kept.
 SearchProblem buildSearchProblem(const OccupancyGrid& grid, const OctomapWorld& world, const Pose2D& start,
                                  const std::vector<Candidate>& candidates, const ProblemBuildOptions& options,
