@@ -33,14 +33,16 @@ get_filename_component(OSP_SHARED_DIR "${OSP_SOURCE_DIR}/../shared" ABSOLUTE)
 
 set(ROS_COMPONENTS
   roscpp roslib rosbag std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
-  tf2 tf2_ros tf2_geometry_msgs message_filters actionlib move_base_msgs cv_bridge rosgraph_msgs)
+  tf2 tf2_ros tf2_geometry_msgs message_filters actionlib actionlib_msgs move_base_msgs cv_bridge rosgraph_msgs
+  std_srvs)
 
 if(NOT OSP_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS} message_generation rostest)
   add_message_files(FILES
     CandidateObject.msg CandidateObjectArray.msg Viewpoint.msg ViewpointPlan.msg ObservationResult.msg)
   add_service_files(FILES PlanSearch.srv Identify.srv)
-  generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+  add_action_files(FILES PlanSearch.action)
+  generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
@@ -57,6 +59,7 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/dp.cpp
   src/core/dmdp.cpp
   src/core/iterative.cpp
+  src/core/isolation.cpp
   src/core/solvers/cbc_milp.cpp
   src/core/solvers/dmdp_milp.cpp
   src/core/solvers/insertion.cpp
@@ -150,6 +153,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_mapping test/unit/test_mapping.cpp)
   osp_unit_test(test_perception test/unit/test_perception.cpp)
   osp_unit_test(test_sim test/unit/test_sim.cpp)
+  osp_unit_test(test_robustness test/unit/test_robustness.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view)
 endif()
@@ -159,6 +163,7 @@ if(NOT OSP_CORE_ONLY AND CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_executable(test_planner_node EXCLUDE_FROM_ALL test/ros/test_planner_node.cpp)
   target_link_libraries(test_planner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(test_planner_node ${PROJECT_NAME}_generate_messages_cpp)
   add_dependencies(test_planner_node ${PROJECT_NAME}_generate_messages_cpp object_search_planner_node
     object_search_scenario_publisher)
   add_dependencies(tests test_planner_node)
@@ -177,6 +182,7 @@ if(NOT OSP_CORE_ONLY AND CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/identifier.test DEPENDENCIES test_identifier_node)
   add_rostest(test/ros/planner.test DEPENDENCIES test_planner_node)
   add_rostest(test/ros/planner_bag.test DEPENDENCIES test_planner_node)
+  add_rostest(test/ros/planner_stress.test DEPENDENCIES test_planner_node)
   add_executable(test_mission_node EXCLUDE_FROM_ALL test/ros/test_mission_node.cpp)
   target_link_libraries(test_mission_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(test_mission_node PRIVATE ${catkin_INCLUDE_DIRS})

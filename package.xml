@@ -30,6 +30,8 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>message_filters</depend>
   <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>move_base_msgs</depend>
   <depend>cv_bridge</depend>
   <depend>octomap</depend>

@@ -11,8 +11,10 @@
   <arg name="dump_dir" default=""/>
   <arg name="solver" default="auto"/>
   <arg name="output" default="screen"/>
+  <arg name="respawn" default="false"/>
 
-  <node pkg="object_search_planner" type="object_search_planner_node" name="object_search_planner" output="$(arg output)">
+  <node pkg="object_search_planner" type="object_search_planner_node" name="object_search_planner" output="$(arg output)"
+        respawn="$(arg respawn)" respawn_delay="1">
     <rosparam command="load" file="$(arg config)"/>
     <param name="map_frame" value="$(arg map_frame)"/>
     <param name="base_frame" value="$(arg base_frame)"/>

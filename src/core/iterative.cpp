@@ -49,7 +49,9 @@ class IterativeMilp {
  public:
   IterativeMilp(const SearchProblem& p, const SolveOptions& o, const IterativeLimits& limits)
       : p_(p), o_(o), limits_(limits), milp_(p, o.max_states),
-        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
+    milp_.setRunControls(o.cancel, cbcFault(o));
+  }
 
   SolveResult run() {
     res_.solver = "dmdp-milp";
@@ -75,20 +77,28 @@ class IterativeMilp {
       if (proven_) res_.bound = tourReward(p_, best_);
       else if (res_.message.empty()) res_.message = "dmdp-milp: time limit reached; the plan is the best found, not proven optimal";
     }
+    if (!failure_.empty()) {
+      res_.message = "dmdp-milp: " + failure_ + "; the plan is the best found before it, not proven optimal";
+      if (res_.status == SolveStatus::Optimal) res_.status = SolveStatus::Feasible;
+      res_.bound.reset();
+    }
     res_.stats["milps"] = static_cast<double>(res_.iterations.size());
     return res_;
   }
 
  private:
+  std::string failure_;  // set when a CBC child crashed, hung or was cancelled
   double remaining() const { return std::chrono::duration<double>(deadline_ - Clock::now()).count(); }
   bool outOfWork() const {
-    return remaining() <= 0 || (limits_.max_milps > 0 && res_.iterations.size() >= limits_.max_milps);
+    return remaining() <= 0 || !failure_.empty() || cancelled(o_) ||
+           (limits_.max_milps > 0 && res_.iterations.size() >= limits_.max_milps);
   }
 
   // One MILP.7 solve at R_min = level, recorded as an Alg. 1 iteration.
   DmdpMilp::Solution solveAt(double level, const std::vector<int>* start) {
     milp_.setMinReward(level);
     DmdpMilp::Solution sol = milp_.solve(std::max(0.05, remaining()), start, o_.verbose);
+    if (!sol.failure.empty()) failure_ = sol.failure;  // CBC's child crashed: no more MILPs
     IterationRecord it;
     it.min_reward = level;
     it.solve_time_s = sol.seconds;

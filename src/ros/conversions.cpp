@@ -1,5 +1,8 @@
 #include "object_search_planner/ros/conversions.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2/utils.h>
 
@@ -66,6 +69,18 @@ nav_msgs::OccupancyGrid toGridMsg(const OccupancyGrid& g, const std::string& fra
   m.info.origin = toPoseMsg(g.origin);
   m.data.assign(g.data.begin(), g.data.end());
   return m;
+}
+
+Candidate fromCandidateMsg(const object_search_planner::CandidateObject& c) {
+  Candidate k;
+  k.id = c.id;
+  k.label = c.label;
+  k.x = c.position.x;
+  k.y = c.position.y;
+  k.z = c.position.z;
+  k.score = std::isfinite(c.score) ? std::clamp(static_cast<double>(c.score), 0.0, 1.0) : 0.0;
+  k.reward = c.reward > 0 && std::isfinite(c.reward) ? c.reward : 1.0;
+  return k;
 }
 
 }  // namespace osp

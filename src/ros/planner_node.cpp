@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/io/plan_json.h"
@@ -48,6 +49,8 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   planning_timeout_ = param(pnh_, "planning_timeout", 10.0);
   replan_on_result_ = param(pnh_, "replan_on_result", true);
   dump_dir_ = param<std::string>(pnh_, "dump_dir", "");
+  candidate_tf_timeout_ = param(pnh_, "candidate_tf_timeout", candidate_tf_timeout_);
+  inject_cbc_fault_ = param<std::string>(pnh_, "inject_cbc_fault", "");
   std::vector<double> start;
   if (pnh_.getParam("start", start)) {
     if (start.size() < 2) ROS_WARN("~start: expected [x, y] or [x, y, yaw]; ignored");
@@ -55,6 +58,7 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   }
   ProblemBuildOptions& b = build_;
   b.speed = param(pnh_, "speed", b.speed);
+  b.angular_speed = param(pnh_, "angular_speed", b.angular_speed);
   b.traversability.robot_radius = param(pnh_, "robot_radius", b.traversability.robot_radius);
   b.traversability.allow_unknown = param(pnh_, "allow_unknown", b.traversability.allow_unknown);
   b.paths.planning_resolution = param(pnh_, "planning_resolution", b.paths.planning_resolution);
@@ -82,10 +86,17 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   try {
     validateBuildOptions(b);
     makeSolver(solver_);
+    if (!std::isfinite(planning_timeout_) || !(planning_timeout_ > 0)) throw InputError("planning_timeout: must be a finite number > 0");
+    if (!std::isfinite(candidate_tf_timeout_) || candidate_tf_timeout_ < 0)
+      throw InputError("candidate_tf_timeout: must be a finite number >= 0");
+    SolveOptions fault;
+    fault.inject_cbc_fault = inject_cbc_fault_;
+    validateOptions(fault);
   } catch (const InputError& e) {
     ROS_FATAL("object_search_planner: bad parameter: %s", e.what());
     throw;
   }
+  if (!inject_cbc_fault_.empty()) ROS_WARN("object_search_planner: ~inject_cbc_fault=%s: every CBC solve will fail (tests only)", inject_cbc_fault_.c_str());
 
   plan_pub_ = pnh_.advertise<msgs::ViewpointPlan>("plan", 1, true);
   path_pub_ = pnh_.advertise<nav_msgs::Path>("plan_path", 1, true);
@@ -95,6 +106,10 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   obs_sub_ = nh_.subscribe("observation_results", 10, &PlannerNode::onObservation, this);
   cloud_sub_ = nh_.subscribe("cloud", 1, &PlannerNode::onCloud, this);
   plan_srv_ = pnh_.advertiseService("plan_search", &PlannerNode::onPlanSearch, this);
+  reset_srv_ = pnh_.advertiseService("reset", &PlannerNode::onReset, this);
+  action_ = std::make_unique<actionlib::SimpleActionServer<msgs::PlanSearchAction>>(
+      pnh_, "search", [this](const msgs::PlanSearchGoalConstPtr& g) { onSearchGoal(g); }, false);
+  action_->start();
   replan_thread_ = std::thread(&PlannerNode::replanLoop, this);
   ROS_INFO("object_search_planner: ready (solver %s, map frame %s, base frame %s)", solver_.c_str(), map_frame_.c_str(),
            base_frame_.c_str());
@@ -107,6 +122,7 @@ PlannerNode::~PlannerNode() {
   }
   replan_cv_.notify_all();
   if (replan_thread_.joinable()) replan_thread_.join();
+  if (action_) action_->shutdown();
 }
 
 void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
@@ -118,59 +134,66 @@ void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     w->traversable = traversableMask(w->grid, build_.traversability);
     w->planner = std::make_shared<GridPlanner>(w->grid, w->traversable, build_.paths);
     w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(w->grid, build_.obstacle_height, build_.octomap_resolution));
-    std::lock_guard<std::mutex> l(data_mutex_);
-    w->version = ++map_versions_;
-    world_ = w;  // a solve in progress keeps its own snapshot
+    std::lock_guard<std::mutex> l(state_mutex_);
+    w->version = ++state_.map_versions;
+    state_.world = w;  // a solve in progress keeps its own snapshot
+    state_.map_error.clear();
     ROS_INFO("object_search_planner: map %dx%d at %.3f m received (planning grid %.3f m)", w->grid.width, w->grid.height,
              w->grid.resolution, w->planner->planningResolution());
   } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> l(state_mutex_);
+    state_.map_error = std::string("the last map on ") + map_sub_.getTopic() + " was rejected: " + e.what() +
+                       (state_.world ? " (planning on the previous map)" : "");
     ROS_WARN_THROTTLE(5, "map: dropped: %s", e.what());
   }
 }
 
 void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) {
   std::vector<Candidate> out;
+  std::vector<std::string> dropped;
+  std::string reason;
   const std::string frame = msg->header.frame_id.empty() ? map_frame_ : msg->header.frame_id;
-  for (const auto& c : msg->candidates) {
-    geometry_msgs::PointStamped in, mapped;
-    in.header.frame_id = frame;
-    in.header.stamp = msg->header.stamp;
-    in.point = c.position;
+  // One lookup per message, with a short wait: the callback must not stall the spinner threads.
+  std::optional<geometry_msgs::TransformStamped> tf;
+  if (frame != map_frame_) {
     try {
-      if (frame == map_frame_) {
-        mapped = in;
-      } else {
-        const auto tf = tf_buffer_.lookupTransform(map_frame_, frame, msg->header.stamp, ros::Duration(0.2));
-        tf2::doTransform(in, mapped, tf);
-      }
+      tf = tf_buffer_.lookupTransform(map_frame_, frame, msg->header.stamp, ros::Duration(candidate_tf_timeout_));
     } catch (const tf2::TransformException& e) {
-      ROS_WARN_THROTTLE(5, "candidates: dropped '%s': no transform %s -> %s: %s", c.id.c_str(), frame.c_str(),
-                        map_frame_.c_str(), e.what());
+      reason = "no transform " + frame + " -> " + map_frame_ + ": " + e.what();
+    }
+  }
+  for (const auto& c : msg->candidates) {
+    const std::string id = c.id.empty() ? c.label + "_" + std::to_string(out.size() + dropped.size()) : c.id;
+    if (frame != map_frame_ && !tf) {
+      dropped.push_back(id);
       continue;
     }
-    Candidate k;
-    k.id = c.id.empty() ? c.label + "_" + std::to_string(out.size()) : c.id;
-    k.label = c.label;
-    k.x = mapped.point.x;
-    k.y = mapped.point.y;
-    k.z = mapped.point.z;
-    k.score = std::isfinite(c.score) ? std::clamp(static_cast<double>(c.score), 0.0, 1.0) : 0.0;
-    k.reward = c.reward > 0 && std::isfinite(c.reward) ? c.reward : 1.0;
+    geometry_msgs::Point mapped = c.position;
+    if (tf) tf2::doTransform(c.position, mapped, *tf);
+    Candidate k = fromCandidateMsg(c);
+    k.id = id;
+    k.x = mapped.x;
+    k.y = mapped.y;
+    k.z = mapped.z;
     out.push_back(k);
   }
-  std::lock_guard<std::mutex> l(data_mutex_);
-  candidates_ = std::move(out);
+  if (!dropped.empty())
+    ROS_WARN_THROTTLE(5, "candidates: dropped %zu candidate(s): %s", dropped.size(), reason.c_str());
+  std::lock_guard<std::mutex> l(state_mutex_);
+  state_.candidates = std::move(out);
+  state_.dropped_candidates = std::move(dropped);
+  state_.dropped_reason = reason;
 }
 
 void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
   {
-    std::lock_guard<std::mutex> l(data_mutex_);
+    std::lock_guard<std::mutex> l(state_mutex_);
     if (msg->result == msgs::ObservationResult::IDENTIFIED || msg->result == msgs::ObservationResult::REJECTED) {
-      finished_objects_.insert(msg->object_id);
+      state_.finished_objects.insert(msg->object_id);
     } else if (msg->result == msgs::ObservationResult::FAILED) {
       // That view did not work: the viewpoint planned for this object is used up.
-      for (const auto& v : last_plan_)
-        if (v.object_id == msg->object_id) failed_views_.push_back({v.object_id, fromPoseMsg(v.pose)});
+      for (const auto& v : state_.last_plan)
+        if (v.object_id == msg->object_id) state_.failed_views.push_back({v.object_id, fromPoseMsg(v.pose)});
     } else {
       ROS_WARN_THROTTLE(5, "observation_results: unknown result %d for '%s' ignored", msg->result, msg->object_id.c_str());
       return;
@@ -190,8 +213,8 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
 void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   std::shared_ptr<const World> w;
   {
-    std::lock_guard<std::mutex> l(data_mutex_);
-    w = world_;
+    std::lock_guard<std::mutex> l(state_mutex_);
+    w = state_.world;
   }
   if (!w) return;
   try {
@@ -209,11 +232,23 @@ void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     auto copy = std::make_shared<World>(*w);
     copy->octomap = std::make_shared<OctomapWorld>(w->octomap->clone());
     copy->octomap->insertCloud(pts, {t.x, t.y, t.z}, build_.viewpoints.max_range * 3);
-    std::lock_guard<std::mutex> l(data_mutex_);
-    if (world_ == w) world_ = copy;
+    std::lock_guard<std::mutex> l(state_mutex_);
+    if (state_.world == w) state_.world = copy;
   } catch (const std::exception& e) {
     ROS_WARN_THROTTLE(5, "cloud: dropped: %s", e.what());
   }
+}
+
+bool PlannerNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  res.message = "forgot " + std::to_string(state_.finished_objects.size()) + " identified/rejected objects, " +
+                std::to_string(state_.failed_views.size()) + " failed views and the last request";
+  state_.finished_objects.clear();
+  state_.failed_views.clear();
+  state_.have_last_request = false;
+  res.success = true;
+  ROS_INFO("object_search_planner: reset: %s", res.message.c_str());
+  return true;
 }
 
 bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& error) {
@@ -231,22 +266,102 @@ bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& erro
   return true;
 }
 
+std::string PlannerNode::validate(const PlanRequest& r) const {
+  if (!std::isfinite(r.budget) || !(r.budget > 0)) return "time_budget must be a finite number > 0 (got " + std::to_string(r.budget) + ")";
+  if (!std::isfinite(r.min_reward) || r.min_reward < 0) return "min_reward must be a finite number >= 0";
+  if (!std::isfinite(r.timeout) || r.timeout < 0) return "planning_timeout must be a finite number >= 0";
+  const std::string solver = r.solver.empty() ? solver_ : r.solver;
+  if (solver == "dmdp-lp")
+    return "solver dmdp-lp is an offline diagnostic of the LP relaxation (its plan may break the budget); use it with "
+           "object_search_solve on a dumped problem (~dump_dir), not for a robot";
+  try {
+    makeSolver(solver);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  if (r.home && (!std::isfinite(r.home->x) || !std::isfinite(r.home->y))) return "home must be finite";
+  return "";
+}
+
+PlannerNode::PlanRequest PlannerNode::requestOf(const msgs::PlanSearchGoal& g) {
+  PlanRequest r{g.time_budget, g.min_reward, g.solver, g.planning_timeout, {}, {}};
+  if (g.return_home) r.home = Point2{g.home.x, g.home.y};  // checked by buildSearchProblem
+  r.exclude.insert(g.exclude_objects.begin(), g.exclude_objects.end());
+  return r;
+}
+
+void PlannerNode::remember(const PlanRequest& r, const PlanOutcome& out) {
+  if (!out.success) return;
+  std::lock_guard<std::mutex> l(state_mutex_);
+  state_.last_request = r;
+  state_.last_request.home = out.home;
+  state_.have_last_request = true;
+  state_.last_call = ros::Time::now();
+}
+
 bool PlannerNode::onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch::Response& res) {
-  PlanRequest r{req.time_budget, req.min_reward, req.solver, req.planning_timeout, {}, {}};
-  if (req.return_home) r.home = Point2{req.home.x, req.home.y};  // checked by buildSearchProblem
-  r.exclude.insert(req.exclude_objects.begin(), req.exclude_objects.end());
-  PlanOutcome out = plan(r);
+  const auto t0 = Clock::now();
+  msgs::PlanSearchGoal g;
+  g.time_budget = req.time_budget, g.min_reward = req.min_reward, g.solver = req.solver;
+  g.planning_timeout = req.planning_timeout, g.return_home = req.return_home, g.home = req.home;
+  g.exclude_objects = req.exclude_objects;
+  const PlanRequest r = requestOf(g);
+  const std::string bad = validate(r);
+  if (!bad.empty()) {
+    res.success = false;
+    res.message = bad;
+    res.plan.status = "infeasible";
+    ROS_WARN("object_search_planner: plan_search: %s", bad.c_str());
+    return true;
+  }
+  const PlanOutcome out = plan(r, t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r))));
   res.success = out.success;
   res.message = out.message;
   res.plan = out.plan;
-  if (out.success) {
-    std::lock_guard<std::mutex> l(plan_mutex_);
-    last_request_ = r;
-    last_request_.home = out.home;
-    have_last_request_ = true;
-    last_call_ = ros::Time::now();
-  }
+  remember(r, out);
   return true;
+}
+
+void PlannerNode::onSearchGoal(const msgs::PlanSearchGoalConstPtr& goal) {
+  const auto t0 = Clock::now();
+  const PlanRequest r = requestOf(*goal);
+  msgs::PlanSearchResult result;
+  const std::string bad = validate(r);
+  if (!bad.empty()) {
+    result.success = false;
+    result.message = bad;
+    result.plan.status = "infeasible";
+    action_->setAborted(result, bad);
+    return;
+  }
+  std::atomic<bool> cancel{false};
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r)));
+  std::future<PlanOutcome> solving = std::async(std::launch::async, [&] { return plan(r, deadline, &cancel); });
+  // Feedback twice a second; preemption polled at 20 Hz (cancel answers within 1 s).
+  auto next_feedback = Clock::now();
+  while (solving.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+    if (action_->isPreemptRequested() || !ros::ok()) cancel = true;
+    if (Clock::now() < next_feedback) continue;
+    next_feedback += std::chrono::milliseconds(500);
+    msgs::PlanSearchFeedback fb;
+    {
+      std::lock_guard<std::mutex> l(progress_.mutex);
+      fb.solver = progress_.solving ? progress_.latest.solver : "waiting for the solve in progress";
+      fb.incumbent_reward = progress_.latest.reward;
+      fb.bound = progress_.latest.bound ? *progress_.latest.bound : -1.0;
+    }
+    fb.elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    fb.gap = fb.bound > 0 ? std::max(0.0, fb.bound - fb.incumbent_reward) / fb.bound : -1.0;
+    action_->publishFeedback(fb);
+  }
+  const PlanOutcome out = solving.get();
+  remember(r, out);
+  result.success = out.success;
+  result.message = out.message;
+  result.plan = out.plan;
+  if (cancel && action_->isPreemptRequested()) action_->setPreempted(result, "cancelled: " + out.message);
+  else if (out.success) action_->setSucceeded(result, out.message);
+  else action_->setAborted(result, out.message);
 }
 
 void PlannerNode::replanLoop() {
@@ -258,22 +373,22 @@ void PlannerNode::replanLoop() {
     l.unlock();
     PlanRequest r;
     {
-      std::lock_guard<std::mutex> pl(plan_mutex_);
-      if (!have_last_request_) continue;
-      r = last_request_;
-      r.budget = last_request_.budget - (ros::Time::now() - last_call_).toSec();
+      std::lock_guard<std::mutex> sl(state_mutex_);
+      if (!state_.have_last_request) continue;
+      r = state_.last_request;
+      r.budget = state_.last_request.budget - (ros::Time::now() - state_.last_call).toSec();
     }
     if (!(r.budget > 0)) {
       ROS_INFO("object_search_planner: budget spent; no replan");
       continue;
     }
-    const PlanOutcome out = plan(r);
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r)));
+    const PlanOutcome out = plan(r, deadline);
     if (!out.success) ROS_WARN("object_search_planner: replan failed: %s", out.message.c_str());
   }
 }
 
-PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
-  std::lock_guard<std::mutex> serial(plan_mutex_);
+PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_point deadline, const std::atomic<bool>* cancel) {
   PlanOutcome out;
   out.plan.status = "infeasible";
   auto fail = [&](const std::string& why) {
@@ -282,35 +397,55 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
     ROS_WARN("object_search_planner: plan_search: %s", why.c_str());
     return out;
   };
-  if (!std::isfinite(req.budget) || !(req.budget > 0)) return fail("time_budget must be a finite number > 0 (got " + std::to_string(req.budget) + ")");
-  if (!std::isfinite(req.min_reward) || req.min_reward < 0) return fail("min_reward must be a finite number >= 0");
-  if (!std::isfinite(req.timeout) || req.timeout < 0) return fail("planning_timeout must be a finite number >= 0");
-  const std::string solver_name = req.solver.empty() ? solver_ : req.solver;
-  std::unique_ptr<Solver> solver;
-  try {
-    solver = makeSolver(solver_name);
-  } catch (const InputError& e) {
-    return fail(e.what());
+  // Waiting for a solve in progress counts against this call's deadline.
+  std::unique_lock<std::timed_mutex> serial(solve_mutex_, std::defer_lock);
+  while (!serial.try_lock_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(50)))) {
+    if (Clock::now() >= deadline) return fail("another solve was still running when this call's planning_timeout ran out");
+    if (cancel && cancel->load()) return fail("cancelled while waiting for another solve");
   }
-  std::shared_ptr<const World> world;
-  std::vector<Candidate> candidates;
-  std::set<std::string> finished;
-  std::vector<std::pair<std::string, Pose2D>> failed;
+  const auto seconds_left = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  const auto t_call = Clock::now();
   {
-    std::lock_guard<std::mutex> l(data_mutex_);
-    world = world_;
-    candidates = candidates_;
-    finished = finished_objects_;
-    failed = failed_views_;
+    std::lock_guard<std::mutex> l(progress_.mutex);
+    progress_.latest = SolveProgress{"building the problem", 0.0, 0.0, std::nullopt};
+    progress_.solving = true;
   }
-  if (!world) return fail("no map received yet on " + map_sub_.getTopic());
+  struct Done {
+    Progress& p;
+    ~Done() {
+      std::lock_guard<std::mutex> l(p.mutex);
+      p.solving = false;
+    }
+  } done{progress_};
+
+  const std::string solver_name = req.solver.empty() ? solver_ : req.solver;
+  std::unique_ptr<Solver> solver = makeSolver(solver_name);  // validated before
+  State snap;
+  {
+    std::lock_guard<std::mutex> l(state_mutex_);
+    snap.world = state_.world;
+    snap.map_error = state_.map_error;
+    snap.candidates = state_.candidates;
+    snap.dropped_candidates = state_.dropped_candidates;
+    snap.dropped_reason = state_.dropped_reason;
+    snap.finished_objects = state_.finished_objects;
+    snap.failed_views = state_.failed_views;
+  }
+  std::string notes;  // said with every answer of this call
+  if (!snap.map_error.empty()) notes += " [" + snap.map_error + "]";
+  if (!snap.world) return fail("no map received yet on " + map_sub_.getTopic() + notes);
+  if (!snap.dropped_candidates.empty())
+    notes += " [" + std::to_string(snap.dropped_candidates.size()) + " candidate(s) dropped: " + snap.dropped_reason + "]";
+  if (snap.candidates.empty())
+    return fail((snap.dropped_candidates.empty() ? "no candidates received yet on " + cand_sub_.getTopic()
+                                                 : "every candidate on " + cand_sub_.getTopic() + " was dropped") + notes);
   std::vector<Candidate> open;
-  for (const auto& c : candidates)
-    if (!finished.count(c.id) && !req.exclude.count(c.id)) open.push_back(c);
-  if (candidates.empty()) return fail("no candidates received yet on " + cand_sub_.getTopic());
+  for (const auto& c : snap.candidates)
+    if (!snap.finished_objects.count(c.id) && !req.exclude.count(c.id)) open.push_back(c);
+  const World& world = *snap.world;
   Pose2D start;
   std::string error;
-  if (!startPose(*world, start, error)) return fail(error);
+  if (!startPose(world, start, error)) return fail(error + notes);
 
   SearchProblem problem;
   ProblemBuildReport report;
@@ -319,23 +454,25 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
   build.home = req.home ? req.home : std::optional<Point2>(Point2{start.x, start.y});
   out.home = *build.home;
   try {
-    problem = buildSearchProblem(world->grid, *world->octomap, start, open, build, report);
+    problem = buildSearchProblem(world.grid, *world.octomap, start, open, build, report);
   } catch (const std::exception& e) {
-    return fail(std::string("cannot build the problem: ") + e.what());
+    return fail(std::string("cannot build the problem: ") + e.what() + notes);
   }
   // Viewpoints whose observation failed are used up.
-  if (!failed.empty())
+  if (!snap.failed_views.empty())
     problem = withoutViewpoints(problem, [&](int obj, const Viewpoint& v) {
-      for (const auto& [id, pose] : failed)
+      for (const auto& [id, pose] : snap.failed_views)
         if (id == problem.objects[obj].id && std::hypot(pose.x - v.pose.x, pose.y - v.pose.y) < 0.05) return true;
       return false;
     });
+  const double build_s = std::chrono::duration<double>(Clock::now() - t_call).count();
   std::string skipped;
   for (const auto& [id, why] : report.skipped) skipped += (skipped.empty() ? "" : "; ") + id + ": " + why;
   if (!skipped.empty()) ROS_WARN_THROTTLE(5, "candidates skipped: %s", skipped.c_str());
+  if (!skipped.empty()) notes += " (skipped: " + skipped + ")";
   if (problem.numObjects() == 0) {
-    return fail(open.empty() ? "every candidate is already identified or rejected"
-                             : "no candidate has a valid viewpoint (" + skipped + ")");
+    return fail((open.empty() ? std::string("every candidate is already identified or rejected")
+                              : "no candidate has a valid viewpoint") + notes);
   }
   problem.name = "plan_search";
   problem.budget = req.budget;
@@ -343,30 +480,57 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req) {
   SolveOptions so;
   so.budget = req.budget;
   so.min_reward = req.min_reward;
-  so.time_limit_s = req.timeout > 0 ? req.timeout : planning_timeout_;
+  so.cancel = cancel;
+  so.inject_cbc_fault = inject_cbc_fault_;
+  // What is left of the deadline, less a reserve for publishing the plan and its path.
+  constexpr double kPublishReserve = 0.3;
+  so.time_limit_s = std::max(0.05, seconds_left() - kPublishReserve);
+  const auto t_solve = Clock::now();
+  so.on_progress = [this, t_solve](const SolveProgress& p) {
+    std::lock_guard<std::mutex> l(progress_.mutex);
+    progress_.latest = p;
+    ROS_INFO_THROTTLE(1.0, "object_search_planner: solving: %s, %.1f s, reward %.3f%s", p.solver.c_str(), p.elapsed_s,
+                      p.reward, p.bound ? (", bound " + std::to_string(*p.bound)).c_str() : "");
+  };
+  {
+    std::lock_guard<std::mutex> l(progress_.mutex);
+    progress_.latest.solver = solver_name;
+  }
   SolveResult result;
   try {
     result = solver->solve(problem, so);
   } catch (const std::exception& e) {
-    return fail(std::string("solver ") + solver_name + ": " + e.what());
+    return fail(std::string("solver ") + solver_name + ": " + e.what() + notes);
   }
   const ros::Time stamp = ros::Time::now();
   out.plan = toPlanMsg(problem, so, result);
   out.plan.header.frame_id = map_frame_;
   out.plan.header.stamp = stamp;
   out.success = result.status != SolveStatus::Infeasible;
-  out.message = result.status == SolveStatus::Optimal ? "optimal" : result.message;
-  if (!skipped.empty()) out.message += " (skipped: " + skipped + ")";
-  last_plan_ = out.plan.viewpoints;
-  publish(*world, problem, result, out.plan, out.home);
+  out.message = (result.status == SolveStatus::Optimal ? std::string("optimal") : result.message) + notes;
+  if (!out.success) {
+    // A what-if query without a plan (infeasible min_reward) leaves ~plan and the plan the
+    // identifier follows as they were.
+    out.message = "no plan: " + out.message + "; ~plan unchanged";
+    ROS_WARN("object_search_planner: plan_search: %s", out.message.c_str());
+    return out;
+  }
+  {
+    std::lock_guard<std::mutex> l(state_mutex_);
+    state_.last_plan = out.plan.viewpoints;
+  }
+  publish(world, problem, result, out.plan, out.home);
   if (!dump_dir_.empty()) dump(problem, so, result);
   std::string proof = "proven optimal";
   if (result.status != SolveStatus::Optimal) {
     proof = "not proven optimal: " + result.message;
     if (result.bound) proof += " (reward " + std::to_string(result.reward) + ", bound " + std::to_string(*result.bound) + ")";
   }
-  ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, solved in %.3f s, %s", result.plan.steps.size(),
-           problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), result.solve_time_s, proof.c_str());
+  const double call_s = std::chrono::duration<double>(Clock::now() - t_call).count();
+  ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, built in %.3f s, solved in %.3f s, "
+           "answered in %.3f s, %s",
+           result.plan.steps.size(), problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), build_s,
+           result.solve_time_s, call_s, proof.c_str());
   return out;
 }
 

@@ -1,16 +1,25 @@
 // rostest: drives object_search_planner_node through its topics and service (planner.test and
 // planner_bag.test) and checks the plan against an offline evaluation of the dumped problem.
 #include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <object_search_planner/CandidateObjectArray.h>
 #include <object_search_planner/ObservationResult.h>
+#include <actionlib/client/simple_action_client.h>
 #include <object_search_planner/PlanSearch.h>
+#include <object_search_planner/PlanSearchAction.h>
+#include <std_srvs/Trigger.h>
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <limits>
+#include <mutex>
+#include <random>
+#include <thread>
 
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/io/planner_params.h"
@@ -209,7 +218,8 @@ TEST(PlannerNode, NoMapNoCandidatesOutsideAndUnknownFrames) {
   ros::Duration(1.5).sleep();
   const PlanSearch::Response frame = call("/planner_isolated", 60.0);
   EXPECT_FALSE(frame.success);
-  EXPECT_NE(frame.message.find("no candidates"), std::string::npos) << frame.message;
+  EXPECT_NE(frame.message.find("dropped"), std::string::npos) << frame.message;
+  EXPECT_NE(frame.message.find("no_such_frame"), std::string::npos) << frame.message;
   // Still alive: a valid candidate set plans.
   object_search_planner::CandidateObjectArray good;
   good.header.frame_id = "map";
@@ -282,6 +292,254 @@ TEST(PlannerNode, MatchesTheOfflinePipeline) {
   EXPECT_NEAR(offline.mission_time, r.plan.mission_time, 1e-6);
 }
 
+using SearchClient = actionlib::SimpleActionClient<object_search_planner::PlanSearchAction>;
+
+// A fault inside CBC (this planner's children abort, ~inject_cbc_fault) never takes the node
+// down: compact-milp answers with the heuristic's plan and says what failed; the node goes on.
+TEST(PlannerNode, ACrashingSolverLeavesTheNodeAlive) {
+  waitUntilReady("/planner_faulty", true);
+  for (const char* solver : {"compact-milp", "dmdp-milp", "compact-milp"}) {
+    const PlanSearch::Response r = call("/planner_faulty", 60.0, solver);
+    EXPECT_NE(r.message.find("CBC failed"), std::string::npos) << solver << ": " << r.message;
+    if (std::string(solver) == "compact-milp") {
+      EXPECT_TRUE(r.success) << r.message;
+      EXPECT_EQ(r.plan.status, "feasible");
+      EXPECT_GT(r.plan.objects, 0u);
+    }
+  }
+  const PlanSearch::Response dp = call("/planner_faulty", 60.0, "dp");
+  EXPECT_TRUE(dp.success) << dp.message;
+  EXPECT_EQ(dp.plan.status, "optimal");
+}
+
+TEST(PlannerNode, TheDiagnosticLpIsRefused) {
+  const PlanSearch::Response r = call(g_planner, 60.0, "dmdp-lp");
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("diagnostic"), std::string::npos) << r.message;
+}
+
+// An infeasible what-if query answers success: false and leaves the latched ~plan as it was.
+TEST(PlannerNode, AFailedWhatIfQueryKeepsThePublishedPlan) {
+  const PlanSearch::Response base = call("/planner_isolated", 60.0);
+  ASSERT_TRUE(base.success) << base.message;
+  const PlanSearch::Response whatif = call("/planner_isolated", 60.0, "dp", 1e6);
+  EXPECT_FALSE(whatif.success);
+  EXPECT_NE(whatif.message.find("unchanged"), std::string::npos) << whatif.message;
+  const auto latched = waitFor<object_search_planner::ViewpointPlan>("/planner_isolated/plan");
+  ASSERT_TRUE(latched);
+  EXPECT_EQ(latched->header.stamp, base.plan.header.stamp);
+  EXPECT_EQ(latched->viewpoints.size(), base.plan.viewpoints.size());
+}
+
+// ~reset forgets what was identified, for a new mission.
+TEST(PlannerNode, ResetForgetsIdentifiedObjects) {
+  const PlanSearch::Response base = call("/planner_isolated", 60.0);
+  ASSERT_TRUE(base.success) << base.message;
+  ASSERT_FALSE(base.plan.viewpoints.empty());
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<object_search_planner::ObservationResult>("/isolated_results", 1);
+  for (int i = 0; i < 50 && pub.getNumSubscribers() == 0; ++i) ros::Duration(0.1).sleep();
+  object_search_planner::ObservationResult res;
+  res.object_id = base.plan.viewpoints.front().object_id;
+  res.result = object_search_planner::ObservationResult::IDENTIFIED;
+  pub.publish(res);
+  PlanSearch::Response after;
+  for (int i = 0; i < 50; ++i) {
+    ros::Duration(0.1).sleep();
+    after = call("/planner_isolated", 60.0);
+    if (!after.success) break;
+  }
+  EXPECT_FALSE(after.success);
+  EXPECT_NE(after.message.find("already identified"), std::string::npos) << after.message;
+  ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>("/planner_isolated/reset");
+  ASSERT_TRUE(reset.waitForExistence(ros::Duration(10.0)));
+  std_srvs::Trigger t;
+  ASSERT_TRUE(reset.call(t));
+  EXPECT_TRUE(t.response.success);
+  const PlanSearch::Response again = call("/planner_isolated", 60.0);
+  EXPECT_TRUE(again.success) << again.message;
+  EXPECT_EQ(again.plan.objects, base.plan.objects);
+}
+
+// A map that cannot be used shows in the next answer instead of being dropped silently.
+TEST(PlannerNode, ARejectedMapIsReported) {
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<nav_msgs::OccupancyGrid>("/no_map_here", 1, true);
+  nav_msgs::OccupancyGrid bad;
+  bad.header.frame_id = "map";
+  bad.info.width = 10;
+  bad.info.height = 10;
+  bad.info.resolution = 0.05f;
+  bad.data.assign(7, 0);  // not width x height
+  pub.publish(bad);
+  PlanSearch::Response r;
+  for (int i = 0; i < 50; ++i) {
+    ros::Duration(0.1).sleep();
+    r = call("/planner_nomap", 60.0);
+    if (r.message.find("rejected") != std::string::npos) break;
+  }
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("rejected"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("/no_map_here"), std::string::npos) << r.message;
+}
+
+// The action: feedback while the heuristic runs to its time limit, a result with the plan, and an
+// invalid service request answered while the goal is still running (validated before waiting).
+TEST(PlannerNode, ActionFeedbackAndValidationDuringASolve) {
+  SearchClient client(g_planner + "/search", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(30.0)));
+  std::atomic<int> feedback{0};
+  object_search_planner::PlanSearchGoal goal;
+  goal.time_budget = 40.0;  // not every object fits: the heuristic searches until its limit
+  goal.solver = "heuristic";
+  goal.planning_timeout = 4.0;
+  client.sendGoal(goal, SearchClient::SimpleDoneCallback(), SearchClient::SimpleActiveCallback(),
+                  [&](const object_search_planner::PlanSearchFeedbackConstPtr& fb) {
+                    ++feedback;
+                    EXPECT_GE(fb->elapsed, 0.0);
+                  });
+  for (int i = 0; i < 100 && client.getState() != actionlib::SimpleClientGoalState::ACTIVE; ++i) ros::Duration(0.02).sleep();
+  const PlanSearch::Response bad = call(g_planner, 0.0);
+  EXPECT_FALSE(bad.success);
+  EXPECT_NE(bad.message.find("time_budget"), std::string::npos) << bad.message;
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::ACTIVE) << "the invalid request waited for the solve";
+  ASSERT_TRUE(client.waitForResult(ros::Duration(30.0)));
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
+  const auto result = client.getResult();
+  ASSERT_TRUE(result);
+  EXPECT_TRUE(result->success) << result->message;
+  EXPECT_GT(result->plan.objects, 0u);
+  EXPECT_LE(result->plan.mission_time, goal.time_budget + 1e-9);
+  EXPECT_GE(feedback.load(), 2) << "feedback at least once a second during a 4 s solve";
+}
+
+// Cancel returns the best plan found so far, long before the planning timeout.
+TEST(PlannerNode, CancelReturnsTheBestPlanSoFar) {
+  SearchClient client(g_planner + "/search", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(30.0)));
+  object_search_planner::PlanSearchGoal goal;
+  goal.time_budget = 40.0;
+  goal.solver = "heuristic";
+  goal.planning_timeout = 120.0;
+  std::atomic<bool> progress{false};
+  client.sendGoal(goal, SearchClient::SimpleDoneCallback(), SearchClient::SimpleActiveCallback(),
+                  [&](const object_search_planner::PlanSearchFeedbackConstPtr& fb) {
+                    if (fb->incumbent_reward > 0) progress = true;
+                  });
+  for (int i = 0; i < 600 && !progress; ++i) ros::Duration(0.05).sleep();
+  ASSERT_TRUE(progress) << "no feedback with an incumbent";
+  client.cancelGoal();
+  // 120 s of planning_timeout against a generous 20 s: the answer came from the cancel.
+  ASSERT_TRUE(client.waitForResult(ros::Duration(20.0)));
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::PREEMPTED);
+  const auto result = client.getResult();
+  ASSERT_TRUE(result);
+  EXPECT_TRUE(result->success) << result->message;
+  EXPECT_GT(result->plan.objects, 0u);
+}
+
+// Several threads for a while: maps (good and broken), candidates (map frame and unknown frames),
+// observations, service calls and action goals. The node must stay up and every answer must be
+// consistent: a success within the budget, or a failure that says why.
+TEST(PlannerStress, ConcurrentInputsAndCalls) {
+  ros::NodeHandle pnh("~");
+  double seconds = 20.0;
+  pnh.param("stress_seconds", seconds, seconds);
+  ros::NodeHandle nh;
+  const auto good_map = waitFor<nav_msgs::OccupancyGrid>("/map", 30.0);
+  ASSERT_TRUE(good_map);
+  const auto cands = waitFor<object_search_planner::CandidateObjectArray>("/candidates", 30.0);
+  ASSERT_TRUE(cands);
+  ros::Publisher map_pub = nh.advertise<nav_msgs::OccupancyGrid>("/stress/map", 1, true);
+  ros::Publisher cand_pub = nh.advertise<object_search_planner::CandidateObjectArray>("/stress/candidates", 1, true);
+  ros::Publisher obs_pub = nh.advertise<object_search_planner::ObservationResult>("/stress/observation_results", 10);
+  map_pub.publish(*good_map);
+  cand_pub.publish(*cands);
+  waitUntilReady("/planner_stress", true);
+  const auto until = ros::WallTime::now() + ros::WallDuration(seconds);
+  std::atomic<int> answers{0}, successes{0}, bad{0};
+  std::vector<std::string> problems;
+  std::mutex problems_mutex;
+  auto note = [&](const std::string& what) {
+    std::lock_guard<std::mutex> l(problems_mutex);
+    if (problems.size() < 20) problems.push_back(what);
+    ++bad;
+  };
+  std::vector<std::thread> threads;
+  threads.emplace_back([&] {  // maps: good, then broken, then good again
+    for (int k = 0; ros::WallTime::now() < until; ++k) {
+      nav_msgs::OccupancyGrid m = *good_map;
+      if (k % 3 == 1) m.data.resize(m.data.size() / 2);
+      if (k % 3 == 2) m.info.resolution = 0.0f;
+      map_pub.publish(m);
+      ros::WallDuration(0.7).sleep();
+    }
+    map_pub.publish(*good_map);
+  });
+  threads.emplace_back([&] {  // candidates, sometimes in a frame nobody publishes
+    std::mt19937 rng(7);
+    for (int k = 0; ros::WallTime::now() < until; ++k) {
+      object_search_planner::CandidateObjectArray c = *cands;
+      if (k % 4 == 3) c.header.frame_id = "no_such_frame";
+      std::shuffle(c.candidates.begin(), c.candidates.end(), rng);
+      c.candidates.resize(1 + rng() % c.candidates.size());
+      cand_pub.publish(c);
+      ros::WallDuration(0.3).sleep();
+    }
+    cand_pub.publish(*cands);
+  });
+  threads.emplace_back([&] {  // observations of random candidates
+    std::mt19937 rng(11);
+    while (ros::WallTime::now() < until) {
+      object_search_planner::ObservationResult o;
+      o.object_id = cands->candidates[rng() % cands->candidates.size()].id;
+      o.result = static_cast<std::uint8_t>(rng() % 4);  // 3 is not a known result
+      obs_pub.publish(o);
+      ros::WallDuration(0.2).sleep();
+    }
+  });
+  for (int t = 0; t < 3; ++t)
+    threads.emplace_back([&, t] {  // service calls: good and bad requests, every solver
+      const std::vector<std::string> solvers = {"", "heuristic", "dp", "compact-milp", "auto", "dmdp-lp", "nope"};
+      std::mt19937 rng(100 + t);
+      ros::ServiceClient c = nh.serviceClient<PlanSearch>("/planner_stress/plan_search");
+      while (ros::WallTime::now() < until) {
+        PlanSearch srv;
+        srv.request.time_budget = rng() % 5 == 0 ? -1.0 : 20.0 + rng() % 100;
+        srv.request.solver = solvers[rng() % solvers.size()];
+        srv.request.planning_timeout = 0.5 + (rng() % 10) * 0.1;
+        if (!c.call(srv)) {
+          note("a service call failed at the transport level");
+          ros::WallDuration(0.2).sleep();
+          continue;
+        }
+        ++answers;
+        const auto& r = srv.response;
+        if (r.success) {
+          ++successes;
+          if (r.plan.mission_time > srv.request.time_budget + 1e-6) note("plan over budget: " + r.message);
+          if (r.plan.status == "infeasible") note("success with an infeasible plan: " + r.message);
+        } else if (r.message.empty()) {
+          note("a failure without a message");
+        }
+      }
+    });
+  for (auto& t : threads) t.join();
+  for (const auto& p : problems) ADD_FAILURE() << p;
+  EXPECT_EQ(bad.load(), 0);
+  EXPECT_GT(answers.load(), 10);
+  EXPECT_GT(successes.load(), 0);
+  // Alive and consistent afterwards.
+  map_pub.publish(*good_map);
+  cand_pub.publish(*cands);
+  ros::WallDuration(1.0).sleep();
+  ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>("/planner_stress/reset");
+  std_srvs::Trigger t;
+  ASSERT_TRUE(reset.call(t));
+  const PlanSearch::Response fine = call("/planner_stress", 60.0, "dp");
+  EXPECT_TRUE(fine.success) << fine.message;
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_planner_node");
@@ -292,6 +550,6 @@ int main(int argc, char** argv) {
   if (!only.empty()) ::testing::GTEST_FLAG(filter) = only;
   ros::AsyncSpinner spinner(2);
   spinner.start();
-  waitUntilReady(g_planner, true);
+  if (only.rfind("PlannerStress", 0) != 0) waitUntilReady(g_planner, true);
   return RUN_ALL_TESTS();
 }

@@ -2,12 +2,14 @@
 #pragma once
 
 #include <nav_msgs/OccupancyGrid.h>
+#include <object_search_planner/CandidateObject.h>
 #include <object_search_planner/ViewpointPlan.h>
 
 #include "object_search_planner/mapping/occupancy_grid.h"
 
 #include "object_search_planner/core/problem.h"
 #include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/mapping/viewpoint_generator.h"
 
 namespace osp {
 
@@ -17,6 +19,10 @@ Pose2D fromPoseMsg(const geometry_msgs::Pose& pose);
 /// The solved plan as a ViewpointPlan message (header left to the caller).
 object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& problem, const SolveOptions& options,
                                                const SolveResult& result);
+
+/// A candidate message in its own frame: score clamped to [0, 1] (0 when not finite), reward 1
+/// when not a finite number > 0. The caller transforms the position.
+Candidate fromCandidateMsg(const object_search_planner::CandidateObject& msg);
 
 /// nav_msgs/OccupancyGrid <-> the core grid (throws InputError naming the topic's fields).
 OccupancyGrid fromGridMsg(const nav_msgs::OccupancyGrid& msg);

@@ -2,18 +2,23 @@
 // A thin wrapper: everything from the map to the plan is the core library.
 #pragma once
 
+#include <actionlib/server/simple_action_server.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <object_search_planner/CandidateObjectArray.h>
 #include <object_search_planner/ObservationResult.h>
 #include <object_search_planner/PlanSearch.h>
+#include <object_search_planner/PlanSearchAction.h>
 #include <object_search_planner/ViewpointPlan.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -34,6 +39,8 @@ class PlannerNode {
   ~PlannerNode();
 
  private:
+  using Clock = std::chrono::steady_clock;
+
   // The world derived from one map message; replaced, never mutated, when a new map arrives.
   struct World {
     OccupancyGrid grid;
@@ -47,7 +54,7 @@ class PlannerNode {
     double budget = 0.0;
     double min_reward = 0.0;
     std::string solver;
-    double timeout = 0.0;
+    double timeout = 0.0;              ///< 0 = ~planning_timeout
     std::optional<Point2> home;        ///< unset: back to the pose at the call
     std::set<std::string> exclude;     ///< finished by the caller
   };
@@ -59,47 +66,74 @@ class PlannerNode {
     Point2 home;
   };
 
+  // Everything the callbacks share; one owner, one mutex (state_mutex_).
+  struct State {
+    std::shared_ptr<const World> world;
+    std::string map_error;                          ///< why the last map was rejected ("" = none)
+    std::vector<Candidate> candidates;
+    std::vector<std::string> dropped_candidates;    ///< last message: ids without a transform
+    std::string dropped_reason;
+    std::set<std::string> finished_objects;         ///< IDENTIFIED or REJECTED
+    std::vector<std::pair<std::string, Pose2D>> failed_views;
+    std::vector<msgs::Viewpoint> last_plan;         ///< the plan last published on ~plan
+    ros::Time last_call;                            ///< ROS time: simulated time in simulation
+    PlanRequest last_request;
+    bool have_last_request = false;
+    unsigned map_versions = 0;
+  };
+
+  /// Progress of the solve in flight, for action feedback and the throttled log.
+  struct Progress {
+    std::mutex mutex;
+    SolveProgress latest;
+    bool solving = false;
+  };
+
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg);
   void onObservation(const msgs::ObservationResult::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   bool onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch::Response& res);
+  bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  void onSearchGoal(const msgs::PlanSearchGoalConstPtr& goal);
   void replanLoop();
 
-  /// Builds the problem from the current snapshot and solves it; publishes on success.
-  PlanOutcome plan(const PlanRequest& request);
+  /// "" when the request is well formed (checked before waiting for a solve in progress).
+  std::string validate(const PlanRequest& request) const;
+  /// Snapshot, build, solve, publish, all within `deadline`; a what-if query that finds no plan
+  /// (infeasible min_reward) leaves ~plan as it was.
+  PlanOutcome plan(const PlanRequest& request, Clock::time_point deadline, const std::atomic<bool>* cancel = nullptr);
   bool startPose(const World& world, Pose2D& start, std::string& error);
   void publish(const World& world, const SearchProblem& problem, const SolveResult& result, const msgs::ViewpointPlan& plan,
                const Point2& home);
   void dump(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
+  void remember(const PlanRequest& request, const PlanOutcome& outcome);
+  double timeoutOf(const PlanRequest& request) const { return request.timeout > 0 ? request.timeout : planning_timeout_; }
+  static PlanRequest requestOf(const msgs::PlanSearchGoal& goal);
 
   ros::NodeHandle nh_, pnh_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber map_sub_, cand_sub_, obs_sub_, cloud_sub_;
   ros::Publisher plan_pub_, path_pub_, marker_pub_;
-  ros::ServiceServer plan_srv_;
+  ros::ServiceServer plan_srv_, reset_srv_;
+  std::unique_ptr<actionlib::SimpleActionServer<msgs::PlanSearchAction>> action_;
 
-  // Parameters.
+  // Parameters (read once in the constructor, then constant).
   std::string map_frame_, base_frame_, solver_, dump_dir_;
   bool start_from_tf_ = true, replan_on_result_ = true;
   double planning_timeout_ = 10.0;
+  double candidate_tf_timeout_ = 0.05;
   Pose2D start_param_;
   bool have_start_param_ = false;
   ProblemBuildOptions build_;
+  std::string inject_cbc_fault_;  // tests only (~inject_cbc_fault)
 
-  std::mutex data_mutex_;  // world_, candidates_, observations
-  std::shared_ptr<const World> world_;
-  std::vector<Candidate> candidates_;
-  std::set<std::string> finished_objects_;        // IDENTIFIED or REJECTED
-  std::vector<std::pair<std::string, Pose2D>> failed_views_;
-  unsigned map_versions_ = 0;
+  mutable std::mutex state_mutex_;
+  State state_;
 
-  std::mutex plan_mutex_;  // serialises solves
-  ros::Time last_call_;  // ROS time: simulated time in simulation
-  PlanRequest last_request_;
-  bool have_last_request_ = false;
-  std::vector<msgs::Viewpoint> last_plan_;
+  std::timed_mutex solve_mutex_;  // one solve at a time; waiting counts against the deadline
+  Progress progress_;
 
   std::mutex replan_mutex_;
   std::condition_variable replan_cv_;

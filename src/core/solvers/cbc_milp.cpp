@@ -5,24 +5,44 @@
 #include <coin/CoinTime.hpp>
 #include <coin/OsiClpSolverInterface.hpp>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <sstream>
-#include <cmath>
-#include <mutex>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/isolation.h"
+#include "object_search_planner/core/solvers/solver.h"
 
 namespace osp {
+
+CbcSettings::Fault cbcFault(const SolveOptions& o) {
+  if (o.inject_cbc_fault.empty()) return CbcSettings::Fault::None;
+  if (o.inject_cbc_fault == "abort") return CbcSettings::Fault::Abort;
+  if (o.inject_cbc_fault == "segfault") return CbcSettings::Fault::Segfault;
+  if (o.inject_cbc_fault == "hang") return CbcSettings::Fault::Hang;
+  throw InputError("inject_cbc_fault: unknown fault '" + o.inject_cbc_fault + "' (abort, segfault, hang)");
+}
 
 void nameColumns(OsiClpSolverInterface& model) {
   model.setIntParam(OsiNameDiscipline, 2);
   for (int i = 0; i < model.getNumCols(); ++i) model.setColName(i, "x" + std::to_string(i));
 }
 
-CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s) {
-  // The stand-alone driver is not known to be re-entrant: one solve at a time per process.
-  static std::mutex cbc_mutex;
-  std::lock_guard<std::mutex> lock(cbc_mutex);
+namespace {
+
+// Runs inside the isolated child: the whole CbcMain0/CbcMain1 solve.
+CbcOutcome solveInProcess(const OsiClpSolverInterface& base, const CbcSettings& s) {
   const auto t0 = std::chrono::steady_clock::now();
+  switch (s.fault) {
+    case CbcSettings::Fault::Abort: std::abort();
+    case CbcSettings::Fault::Segfault: std::raise(SIGSEGV); break;
+    case CbcSettings::Fault::Hang: for (;;) pause();
+    case CbcSettings::Fault::None: break;
+  }
 
   OsiClpSolverInterface solver(base);
   solver.messageHandler()->setLogLevel(s.verbose ? 1 : 0);
@@ -74,6 +94,57 @@ CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s)
     out.status = CbcOutcome::Status::Infeasible;
   else
     out.status = has_solution ? CbcOutcome::Status::Feasible : CbcOutcome::Status::NoSolution;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::string encode(const CbcOutcome& o) {
+  ByteWriter w;
+  w.put(static_cast<int>(o.status));
+  w.putVector(o.x);
+  w.put(o.objective);
+  w.put(o.best_bound);
+  w.put(o.nodes);
+  w.put(o.seconds);
+  return w.take();
+}
+
+CbcOutcome decode(const std::string& bytes) {
+  ByteReader r(bytes);
+  CbcOutcome o;
+  o.status = static_cast<CbcOutcome::Status>(r.get<int>());
+  o.x = r.getVector<double>();
+  o.objective = r.get<double>();
+  o.best_bound = r.get<double>();
+  o.nodes = r.get<int>();
+  o.seconds = r.get<double>();
+  return o;
+}
+
+}  // namespace
+
+// CBC's own -seconds stops it; the child is killed this long after, should CBC not stop (a root
+// LP or a heuristic that does not look at the clock).
+constexpr double kCbcGraceSeconds = 0.5;
+
+CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const IsolatedRun run = runIsolated([&] { return encode(solveInProcess(base, s)); },
+                                      std::max(0.01, s.time_limit_s) + kCbcGraceSeconds, s.cancel);
+  CbcOutcome out;
+  if (run.ok()) {
+    try {
+      out = decode(run.payload);
+    } catch (const std::exception& e) {
+      out = CbcOutcome{};
+      out.failure = std::string("CBC's result was unreadable: ") + e.what();
+    }
+  } else {
+    out.failure = run.outcome == IsolatedRun::Outcome::Cancelled ? "CBC was cancelled"
+                  : run.outcome == IsolatedRun::Outcome::TimedOut
+                      ? "CBC did not stop at its time limit and was killed"
+                      : "CBC failed (" + run.error + ")";
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

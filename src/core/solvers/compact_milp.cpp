@@ -315,7 +315,22 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   const double gran = rewardGranularity(p);
   const bool min_reward_mode = o.min_reward > 0;
   const double weight = min_reward_mode ? 0.0 : (gran > 0 ? (o.budget + 1.0) / gran : 0.0);
-  const bool weighted_ok = min_reward_mode || (gran > 0 && weight * p.maxReward() < 1e9);
+  // One weighted objective only while CBC can resolve it: integral coefficients (SOP files) up
+  // to 1e9, else magnitudes up to 1e6. Real-valued p_success makes the granularity 1e-6 and the
+  // weight ~1e8: CBC then never closes an absolute gap of 1e-9 (30 s on a 36-viewpoint office
+  // problem) and Debian's CBC aborted in CbcModel::reducedCostFix on one such model. Those get
+  // two solves instead: the reward first, then the fastest tour collecting it.
+  bool integral = gran > 0 && std::abs(weight - std::round(weight)) < 1e-9;
+  for (std::size_t w = 1; w < n && integral; ++w) {
+    const double c = p.observeTime(static_cast<int>(w)) - weight * p.nodeReward(static_cast<int>(w));
+    integral = std::abs(c - std::round(c)) < 1e-9 * std::max(1.0, std::abs(c));
+  }
+  for (std::size_t a = 0; a < L.arcs.size() && integral; ++a) {
+    const double t = p.travel(L.arcs[a].first, L.arcs[a].second);
+    integral = std::abs(t - std::round(t)) < 1e-9;
+  }
+  const double magnitude = weight * p.maxReward();
+  const bool weighted_ok = min_reward_mode || (gran > 0 && magnitude < (integral ? 1e9 : 1e6));
   std::vector<double> obj(L.cols, 0.0);
   for (std::size_t v = 1; v < n; ++v) {
     const double o_v = p.observeTime(static_cast<int>(v)), r_v = p.nodeReward(static_cast<int>(v));
@@ -367,9 +382,12 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
     s.verbose = o.verbose;
     s.preprocess = false;  // the cut generator works on the original columns
     s.cut_generators.push_back({&gsec, "GSEC", true});
+    s.cancel = o.cancel;
+    s.fault = cbcFault(o);
     if (start_ok) s.start = startVector(p, L, start_nodes);
     out = solveWithCbc(model, s);
     ++rounds;
+    if (!out.failure.empty()) break;
     if (out.status != CbcOutcome::Status::Optimal && out.status != CbcOutcome::Status::Feasible) break;
     std::vector<SubtourCut> cuts;
     tour = tourOf(L, out.x, cuts);
@@ -392,7 +410,14 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   res.stats["arcs"] = static_cast<double>(L.arcs.size());
   const bool have = out.status == CbcOutcome::Status::Optimal || out.status == CbcOutcome::Status::Feasible;
   if (!have) {
-    if (start_ok && !min_reward_mode) {
+    if (!out.failure.empty()) {
+      tour = start_ok ? start_nodes : std::vector<int>{};
+      res.status = start_ok || !min_reward_mode ? SolveStatus::Feasible : SolveStatus::Infeasible;
+      res.message = "compact-milp: " + out.failure + "; " +
+                    (start_ok ? std::string("the plan is the heuristic's warm start, not proven optimal")
+                              : std::string(min_reward_mode ? "no plan known" : "the plan is empty, not proven optimal"));
+      res.stats["cbc_failed"] = 1;
+    } else if (start_ok && !min_reward_mode) {
       tour = start_nodes;
       res.status = SolveStatus::Feasible;
       res.message = "compact-milp: time limit reached before CBC improved the warm start; not proven optimal";

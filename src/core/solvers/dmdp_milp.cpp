@@ -119,8 +119,11 @@ DmdpMilp::Solution DmdpMilp::solve(double time_limit_s, const std::vector<int>* 
   // MILP.7 (6 objects x 4 viewpoints: 4.6 s with it, 0.22 s without); the LP is near-integral.
   settings.preprocess = false;
   if (start_nodes) settings.start = occupationOf(*start_nodes);
+  settings.cancel = cancel_;
+  settings.fault = fault_;
   const CbcOutcome out = solveWithCbc(*model_, settings);
   Solution sol;
+  sol.failure = out.failure;
   sol.status = out.status;
   sol.objective = out.objective;
   sol.best_bound = out.best_bound;

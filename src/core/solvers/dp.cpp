@@ -118,7 +118,7 @@ class LabelSetting {
     for (std::size_t k = 0; k < p_.numObjects() && layer_begin < layer_end && !timed_out; ++k) {
       states_.clear();
       for (std::size_t li = layer_begin; li < layer_end; ++li) {
-        if ((li & 255) == 0 && Clock::now() > deadline_) {
+        if ((li & 255) == 0 && (Clock::now() > deadline_ || cancelled(o_))) {
           timed_out = true;
           break;
         }

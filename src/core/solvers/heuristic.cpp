@@ -136,6 +136,7 @@ class Vns {
     improve(current);
     deepen(current);
     Tour best = current;
+    report(best);
     const int kmax = std::max(1, std::min<int>(static_cast<int>(p_.numObjects()) / 2, 30));
     int k = 1;
     std::size_t last_gain = 0;
@@ -148,6 +149,7 @@ class Vns {
         deepen(cand);
         best = cand;
         last_gain = iterations;
+        report(best);
       }
       // Stagnation: stop (when asked: auto and warm starts want a quick incumbent) or restart
       // from a noisy greedy tour, keeping the best.
@@ -181,7 +183,12 @@ class Vns {
   // Reads the clock on every 16th call only (the calls sit in inner loops of microseconds).
   bool timeUp() {
     if (expired_ || (++clock_calls_ & 15) != 0) return expired_;
-    return expired_ = Clock::now() > deadline_;
+    return expired_ = Clock::now() > deadline_ || cancelled(o_);
+  }
+
+  void report(const Tour& best) const {
+    if (!o_.on_progress) return;
+    o_.on_progress({"heuristic", std::chrono::duration<double>(Clock::now() - started_).count(), best.reward, std::nullopt});
   }
 
   Tour make(std::vector<int> nodes) const {
@@ -699,6 +706,7 @@ class Vns {
   const SearchProblem& p_;
   const SolveOptions& o_;
   std::mt19937 rng_;
+  const Clock::time_point started_ = Clock::now();
   const Clock::time_point deadline_;
   bool expired_ = false;
   unsigned clock_calls_ = 0;

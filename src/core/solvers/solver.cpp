@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/isolation.h"
+#include "object_search_planner/core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
@@ -31,9 +33,33 @@ constexpr std::size_t kAutoMaxMilpNodes = 400;  // arc model: ~N^2 binaries
 // in 0.1-6 s on 20-100-object missions, 22-60 s on 200; a round stopped early still bounds).
 constexpr double kAutoBoundShare = 0.2;
 
+// The LP bound runs CLP in a child process (core/isolation.h): a CLP assert or an LP that does not
+// look at the clock (1000+ objects) ends the child, never the caller or the deadline.
 std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds) {
-  if (o.min_reward > 0 || seconds < 0.05) return std::nullopt;
-  return lpRewardBound(p, o.budget, seconds);
+  if (o.min_reward > 0 || seconds < 0.05 || cancelled(o)) return std::nullopt;
+  constexpr double kGrace = 0.2;
+  const IsolatedRun run = runIsolated(
+      [&] {
+        ByteWriter w;
+        const std::optional<LpBound> b = lpRewardBound(p, o.budget, seconds);
+        w.put<char>(b.has_value());
+        if (b) w.put(b->value), w.put(b->cut_rounds), w.put(b->cuts), w.put<char>(b->converged);
+        return w.take();
+      },
+      seconds + kGrace, o.cancel);
+  if (!run.ok()) return std::nullopt;
+  try {
+    ByteReader r(run.payload);
+    if (!r.get<char>()) return std::nullopt;
+    LpBound b;
+    b.value = r.get<double>();
+    b.cut_rounds = r.get<int>();
+    b.cuts = r.get<int>();
+    b.converged = r.get<char>() != 0;
+    return b;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
 }
 
 // Tightens an unproven result's bound with an LP bound.
@@ -53,11 +79,16 @@ class AutoSolver : public Solver {
     validateOptions(o);
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    auto stage = [&](const std::string& name, double reward, std::optional<double> bound = std::nullopt) {
+      if (o.on_progress) o.on_progress({name, elapsed(), reward, bound});
+    };
     const bool exact_possible = p.numObjects() <= 64 || p.numNodes() <= kAutoMaxMilpNodes;
     const double bound_time = kAutoBoundShare * o.time_limit_s;
     if (!exact_possible) {
       // The LP bound first: it stops within its share, and the heuristic uses all that is left.
+      stage("lp-bound", 0.0);
       const std::optional<LpBound> lp = lpBoundFor(p, o, bound_time);
+      stage("heuristic", 0.0, lp ? std::optional<double>(lp->value) : std::nullopt);
       SolveOptions ho = o;
       ho.time_limit_s = std::max(0.05, o.time_limit_s - elapsed());
       SolveResult h = HeuristicSolver().solve(p, ho);
@@ -70,6 +101,7 @@ class AutoSolver : public Solver {
     SolveOptions ho = o;
     ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
     ho.stop_on_stagnation = true;
+    stage("heuristic", 0.0);
     SolveResult h = HeuristicSolver().solve(p, ho);
     std::string why = "heuristic incumbent " + std::to_string(h.reward) + " in " + std::to_string(h.solve_time_s) + " s";
     SolveOptions eo = o;
@@ -79,8 +111,13 @@ class AutoSolver : public Solver {
       r.solve_time_s = elapsed();
       return r;
     };
+    if (cancelled(o)) {
+      h.message = "auto: cancelled after the heuristic incumbent; not proven optimal";
+      return finish(h, "heuristic (cancelled)");
+    }
     bool dp_ran_out = false;
     if (p.numObjects() <= 64) {
+      stage("dp", h.reward, h.bound);
       // The LP bound's share stays in reserve: a DP that runs out the clock (50 x 12 missions,
       // once the incumbent is good enough to keep it under its label cap) left none for it.
       eo.time_limit_s = std::max(0.05, o.time_limit_s - elapsed() - bound_time);
@@ -100,15 +137,19 @@ class AutoSolver : public Solver {
     // half of what is left (all of it after a DP that used its time); compact-milp or the
     // heuristic get the rest.
     const double left = o.time_limit_s - elapsed();
+    stage("lp-bound", h.reward, h.bound);
     const std::optional<LpBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left));
-    if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5) {
+    if (lp) stage("lp-bound", h.reward, std::max(lp->value, h.reward));
+    if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5 && !cancelled(o)) {
+      stage("compact-milp", h.reward, lp ? std::optional<double>(std::max(lp->value, h.reward)) : h.bound);
       eo.time_limit_s = o.time_limit_s - elapsed();
       SolveResult r = CompactMilpSolver().solve(p, eo);
       tightenWithLpBound(lp, r);
       return finish(r, "compact-milp");
     }
     // No exact method fits: the rest of the time goes to the heuristic, from its incumbent.
-    if (o.time_limit_s - elapsed() > 0.2) {
+    if (o.time_limit_s - elapsed() > 0.2 && !cancelled(o)) {
+      stage("heuristic", h.reward, lp ? std::optional<double>(std::max(lp->value, h.reward)) : h.bound);
       SolveOptions rest = eo;
       rest.time_limit_s = o.time_limit_s - elapsed();
       rest.stop_on_stagnation = false;
@@ -140,6 +181,7 @@ void validateOptions(const SolveOptions& o) {
   if (!std::isfinite(o.budget) || o.budget < 0) throw InputError("budget: must be a finite number >= 0");
   if (!std::isfinite(o.min_reward) || o.min_reward < 0) throw InputError("min_reward: must be a finite number >= 0");
   if (!std::isfinite(o.time_limit_s) || !(o.time_limit_s > 0)) throw InputError("time_limit: must be a finite number > 0");
+  cbcFault(o);  // throws for an unknown fault name
 }
 
 void finishResult(const SearchProblem& p, const SolveOptions& o, SolveResult& r) {

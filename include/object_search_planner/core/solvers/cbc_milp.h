@@ -1,8 +1,11 @@
 // The one place that talks to CBC: solves a MILP held in an OsiClpSolverInterface through the
 // stand-alone solver's driver (CbcMain0/CbcMain1: its presolve, cuts and heuristics) with a
-// wall-clock limit, an optional MIP start and optional extra cut generators.
+// wall-clock limit, an optional MIP start and optional extra cut generators. CBC runs in a forked
+// child (core/isolation.h): an assert, a crash or a hang inside it ends that child only, and the
+// caller gets Status::NoSolution with `failure` saying what happened.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,10 @@ struct CbcSettings {
   std::vector<CbcCutGeneratorSpec> cut_generators;
   bool preprocess = true;     ///< CBC preprocessing; off when lazy cuts complete the model
   std::vector<std::string> extra_args;  ///< more CbcMain1 arguments (before -solve)
+  const std::atomic<bool>* cancel = nullptr;  ///< set: the child is killed, NoSolution
+  /// For tests of the isolation: the child aborts, raises SIGSEGV or hangs before solving.
+  enum class Fault { None, Abort, Segfault, Hang };
+  Fault fault = Fault::None;
 };
 
 struct CbcOutcome {
@@ -34,12 +41,18 @@ struct CbcOutcome {
   double best_bound = 0.0;  ///< proven lower bound on the (minimised) objective
   int nodes = 0;
   double seconds = 0.0;
+  std::string failure;  ///< non-empty when CBC's child crashed, hung or was cancelled
 };
+
+struct SolveOptions;
+/// The fault SolveOptions::inject_cbc_fault asks for; throws InputError for an unknown name.
+CbcSettings::Fault cbcFault(const SolveOptions& options);
 
 /// Names every column "x<i>" (needed for MIP starts); call before solveWithCbc.
 void nameColumns(OsiClpSolverInterface& model);
 
-/// Minimises the model's objective. The model is copied, not changed.
+/// Minimises the model's objective in a child process. The model is copied, not changed; cut
+/// generators run in the child, so state they gather there does not come back.
 CbcOutcome solveWithCbc(const OsiClpSolverInterface& model, const CbcSettings& settings);
 
 }  // namespace osp

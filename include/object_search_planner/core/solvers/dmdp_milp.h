@@ -37,9 +37,15 @@ class DmdpMilp {
     double objective = 0.0;
     double best_bound = 0.0;
     double seconds = 0.0;
+    std::string failure;       ///< CBC's child crashed, hung or was cancelled (status NoSolution)
   };
   /// Solves MILP.7 with CBC; the plan is the unique path of Theorem 1 (SolverError if not).
   Solution solve(double time_limit_s, const std::vector<int>* start_nodes, bool verbose) const;
+  /// Cancel flag and injected fault (tests) passed to every CBC child of solve().
+  void setRunControls(const std::atomic<bool>* cancel, CbcSettings::Fault fault) {
+    cancel_ = cancel;
+    fault_ = fault;
+  }
 
   struct Relaxation {
     bool feasible = false;
@@ -62,6 +68,8 @@ class DmdpMilp {
   std::unique_ptr<OsiClpSolverInterface> model_;
   int reward_row_ = 0;
   int budget_row_ = 0;
+  const std::atomic<bool>* cancel_ = nullptr;
+  CbcSettings::Fault fault_ = CbcSettings::Fault::None;
 };
 
 /// `--solver dmdp-milp`: Alg. 1 over MILP.7 (strategy from SolveOptions::strategy).

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -15,6 +17,14 @@ namespace osp {
 enum class SolveStatus { Optimal, Feasible, Infeasible };
 std::string toString(SolveStatus status);
 
+/// What a solve has so far, for feedback (action, log) during long solves.
+struct SolveProgress {
+  std::string solver;      ///< the stage running: heuristic, dp, compact-milp, lp-bound, ...
+  double elapsed_s = 0.0;  ///< since the solve started
+  double reward = 0.0;     ///< the best plan's reward so far (0 before any plan)
+  std::optional<double> bound;  ///< proven upper bound on the reward, when known
+};
+
 struct SolveOptions {
   double budget = 0.0;            ///< mission-time budget B (s), >= 0
   double min_reward = 0.0;        ///< > 0: fastest plan with reward >= min_reward (the CMDP query)
@@ -26,7 +36,16 @@ struct SolveOptions {
   bool verbose = false;
   std::optional<Plan> initial_plan;  ///< a known plan within the budget (incumbent / MIP start)
   bool stop_on_stagnation = false;   ///< heuristic: stop when it stops improving, not at the time limit
+  /// Set by another thread to stop early: the solver returns the best plan it has (Feasible).
+  const std::atomic<bool>* cancel = nullptr;
+  /// Called from the solving thread when the incumbent or the bound changes, and between stages.
+  std::function<void(const SolveProgress&)> on_progress;
+  /// For tests of the fault isolation: "abort", "segfault" or "hang" makes every CBC child
+  /// process do that instead of solving.
+  std::string inject_cbc_fault;
 };
+
+inline bool cancelled(const SolveOptions& o) { return o.cancel && o.cancel->load(); }
 
 /// One MILP (or DP pass) solved inside Alg. 1.
 struct IterationRecord {

@@ -1,0 +1,208 @@
+#!/usr/bin/env python3
+"""Call latency and peak memory of the planner node against the number of candidates.
+
+For each count N: a synthetic 60 x 60 m office map (rooms, doors, 0.05 m cells) and N candidates
+in free space are published by object_search_scenario_publisher; a fresh object_search_planner_node
+(config/planner.yaml) gets one plan_search call with the given planning_timeout; the wall time of
+the call, its answer and the node's peak resident memory (VmHWM) are recorded.
+
+  bench/node_latency.py [--counts 10,100,500,1000,2000] [--timeout 10] [--budget 600] [--seed 1]
+                        [--solver auto] [--out bench/results/node_latency.csv]
+
+Needs a built workspace (scripts/build); runs its own roscore on a free port.
+"""
+import argparse
+import csv
+import os
+import random
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEVEL = os.path.join(ROOT, ".catkin_ws", "devel")
+BIN = os.path.join(DEVEL, "lib", "object_search_planner")
+
+SIZE_M, RES = 60.0, 0.05
+
+
+def office_map(rng):
+    """Cells: 0 free, 1 wall. 6 x 6 rooms of 10 m with 1.2 m doors, 0.15 m walls."""
+    n = int(SIZE_M / RES)
+    cells = bytearray(n * n)
+    wall = int(0.15 / RES)
+    door = int(1.2 / RES)
+    room = int(10.0 / RES)
+
+    def block(x0, y0, x1, y1):
+        for y in range(max(0, y0), min(n, y1)):
+            cells[y * n + max(0, x0):y * n + min(n, x1)] = b"\x01" * (min(n, x1) - max(0, x0))
+
+    for k in range(0, n + 1, room):
+        block(k - wall, 0, k + wall, n)  # vertical walls
+        block(0, k - wall, n, k + wall)  # horizontal walls
+    for i in range(6):
+        for j in range(6):
+            cx, cy = i * room + room // 2, j * room + room // 2
+            # doors east and north of each room
+            for y in range(cy - door // 2, cy + door // 2):
+                for x in range((i + 1) * room - wall, (i + 1) * room + wall):
+                    if 0 < x < n - wall and 0 <= y < n:
+                        cells[y * n + x] = 0
+            for x in range(cx - door // 2, cx + door // 2):
+                for y in range((j + 1) * room - wall, (j + 1) * room + wall):
+                    if 0 < y < n - wall and 0 <= x < n:
+                        cells[y * n + x] = 0
+            # a table in each room
+            tx, ty = cx + rng.randint(-60, 60), cy + rng.randint(-60, 60)
+            block(tx - 10, ty - 6, tx + 10, ty + 6)
+    return n, cells
+
+
+def write_map(dirname, n, cells):
+    pgm = os.path.join(dirname, "office60.pgm")
+    with open(pgm, "wb") as f:
+        f.write(b"P5\n%d %d\n255\n" % (n, n))
+        # map_server: row 0 of the image is the top (largest y)
+        for y in range(n - 1, -1, -1):
+            f.write(bytes(0 if c else 254 for c in cells[y * n:(y + 1) * n]))
+    yml = os.path.join(dirname, "office60.yaml")
+    with open(yml, "w") as f:
+        f.write("image: office60.pgm\nresolution: %.3f\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                "occupied_thresh: 0.65\nfree_thresh: 0.196\n" % RES)
+    return yml
+
+
+def free_far_from_walls(n, cells, x, y, clearance):
+    r = int(clearance / RES)
+    cx, cy = int(x / RES), int(y / RES)
+    for yy in range(cy - r, cy + r + 1):
+        for xx in range(cx - r, cx + r + 1):
+            if not (0 <= xx < n and 0 <= yy < n) or cells[yy * n + xx]:
+                return False
+    return True
+
+
+def write_candidates(dirname, n, cells, count, rng):
+    path = os.path.join(dirname, "cands_%d.yaml" % count)
+    start = (5.0, 5.0)
+    with open(path, "w") as f:
+        f.write("frame_id: map\nstart: {x: %.2f, y: %.2f, yaw: 0.0}\ncandidates:\n" % start)
+        k = 0
+        while k < count:
+            x, y = rng.uniform(0.5, SIZE_M - 0.5), rng.uniform(0.5, SIZE_M - 0.5)
+            if not free_far_from_walls(n, cells, x, y, 0.3):
+                continue
+            f.write("  - {id: c%d, label: cup, x: %.3f, y: %.3f, z: 0.75, score: %.2f}\n"
+                    % (k, x, y, rng.uniform(0.5, 1.0)))
+            k += 1
+    return path
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(("", 0))
+    p = s.getsockname()[1]
+    s.close()
+    return p
+
+
+def peak_rss_mb(pid):
+    try:
+        with open("/proc/%d/status" % pid) as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return float("nan")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--counts", default="10,100,500,1000,2000")
+    ap.add_argument("--timeout", type=float, default=10.0)
+    ap.add_argument("--budget", type=float, default=600.0)
+    ap.add_argument("--solver", default="auto")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "node_latency.csv"))
+    a = ap.parse_args()
+    counts = [int(c) for c in a.counts.split(",")]
+    if not os.path.exists(os.path.join(BIN, "object_search_planner_node")):
+        sys.exit("node_latency: build first (scripts/build)")
+    rng = random.Random(a.seed)
+    tmp = tempfile.mkdtemp(prefix="osp_latency_")
+    n, cells = office_map(rng)
+    map_yaml = write_map(tmp, n, cells)
+
+    port = free_port()
+    env = dict(os.environ)
+    env["ROS_MASTER_URI"] = "http://localhost:%d" % port
+    env["ROS_HOME"] = os.path.join(tmp, "ros_home")
+    env["PATH"] = "/usr/bin:" + env.get("PATH", "")
+    # The devel space's environment, for the package's messages and rospack.
+    out = subprocess.run(["bash", "-c", "source %s/setup.bash && env -0" % DEVEL], env=env, capture_output=True, check=True)
+    for item in out.stdout.split(b"\0"):
+        if b"=" in item:
+            k, v = item.split(b"=", 1)
+            env[k.decode()] = v.decode()
+    core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    rows = []
+    try:
+        time.sleep(3)
+        sys.path[:0] = [p for p in env.get("PYTHONPATH", "").split(":") if p]
+        os.environ.update(env)
+        import rospy  # noqa: E402
+        from object_search_planner.srv import PlanSearch, PlanSearchRequest  # noqa: E402
+        rospy.init_node("node_latency_bench", anonymous=True, disable_signals=True)
+        for count in counts:
+            cands = write_candidates(tmp, n, cells, count, rng)
+            ns = "/bench_%d" % count
+            pub = subprocess.Popen([os.path.join(BIN, "object_search_scenario_publisher"), "__name:=scenario_%d" % count,
+                                    "_map_yaml:=" + map_yaml, "_candidates_file:=" + cands, "_rate:=0.2",
+                                    "map:=%s/map" % ns, "candidates:=%s/candidates" % ns],
+                                   env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "planner.yaml"), "/planner_%d" % count],
+                           env=env, check=True)
+            planner = subprocess.Popen([os.path.join(BIN, "object_search_planner_node"), "__name:=planner_%d" % count,
+                                        "map:=%s/map" % ns, "candidates:=%s/candidates" % ns],
+                                       env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            srv = "/planner_%d/plan_search" % count
+            rospy.wait_for_service(srv, timeout=60)
+            call = rospy.ServiceProxy(srv, PlanSearch)
+            # Ready: map and candidates arrived (a tiny budget answers fast).
+            for _ in range(240):
+                r = call(PlanSearchRequest(time_budget=1.0, planning_timeout=1.0))
+                if "no map" not in r.message and "no candidates" not in r.message:
+                    break
+                time.sleep(0.5)
+            base_rss = peak_rss_mb(planner.pid)
+            t0 = time.monotonic()
+            r = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver))
+            latency = time.monotonic() - t0
+            rss = peak_rss_mb(planner.pid)
+            rows.append({"candidates": count, "timeout_s": a.timeout, "latency_s": round(latency, 3),
+                         "within_timeout_plus_1s": latency <= a.timeout + 1.0, "success": r.success,
+                         "status": r.plan.status, "planned_objects": r.plan.objects,
+                         "expected_reward": round(r.plan.expected_reward, 3),
+                         "mission_time_s": round(r.plan.mission_time, 1), "peak_rss_mb": round(rss, 1),
+                         "rss_before_call_mb": round(base_rss, 1), "message": r.message[:160]})
+            print(rows[-1], flush=True)
+            for p in (planner, pub):
+                p.terminate()
+                p.wait()
+    finally:
+        core.terminate()
+        core.wait()
+    os.makedirs(os.path.dirname(a.out), exist_ok=True)
+    with open(a.out, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    print("wrote", a.out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,127 @@
+#include "object_search_planner/core/isolation.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cerrno>
+#include <cstring>
+
+namespace osp {
+
+namespace {
+
+bool writeAll(int fd, const char* data, std::size_t n) {
+  while (n > 0) {
+    const ssize_t k = ::write(fd, data, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    data += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+// Child: [1 byte: 'R' result | 'E' exception message][payload].
+[[noreturn]] void childMain(int fd, const std::function<std::string()>& work) {
+  char tag = 'R';
+  std::string bytes;
+  try {
+    bytes = work();
+  } catch (const std::exception& e) {
+    tag = 'E';
+    bytes = e.what();
+  } catch (...) {
+    tag = 'E';
+    bytes = "unknown exception";
+  }
+  const bool ok = writeAll(fd, &tag, 1) && writeAll(fd, bytes.data(), bytes.size());
+  ::close(fd);
+  ::_exit(ok ? 0 : 3);  // no atexit handlers, no destructors of the parent's objects
+}
+
+std::string describeStatus(int status) {
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    const char* name = ::strsignal(sig);
+    return "killed by signal " + std::to_string(sig) + " (" + (name ? name : "?") + ")";
+  }
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  return "ended abnormally";
+}
+
+}  // namespace
+
+IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout_s, const std::atomic<bool>* cancel) {
+  IsolatedRun run;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    run.error = std::string("cannot create a pipe: ") + std::strerror(errno);
+    return run;
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    run.error = std::string("cannot fork: ") + std::strerror(errno);
+    return run;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    childMain(fds[1], work);
+  }
+  ::close(fds[1]);
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  std::string bytes;
+  bool eof = false, killed = false;
+  char buf[1 << 16];
+  while (!eof) {
+    if (cancel && cancel->load()) {
+      run.outcome = IsolatedRun::Outcome::Cancelled;
+      run.error = "cancelled";
+      killed = true;
+      break;
+    }
+    const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (left <= 0) {
+      run.outcome = IsolatedRun::Outcome::TimedOut;
+      run.error = "did not finish within " + std::to_string(timeout_s) + " s and was killed";
+      killed = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int wait_ms = cancel ? 10 : static_cast<int>(std::min(left * 1000.0 + 1.0, 1000.0));
+    const int r = ::poll(&p, 1, wait_ms);
+    if (r < 0 && errno != EINTR) break;
+    if (r <= 0) continue;
+    const ssize_t k = ::read(fds[0], buf, sizeof buf);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) eof = true;
+    else bytes.append(buf, static_cast<std::size_t>(k));
+  }
+  ::close(fds[0]);
+  if (killed) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (killed) return run;
+  if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) || bytes.empty()) {
+    run.outcome = IsolatedRun::Outcome::Crashed;
+    run.error = describeStatus(status);
+    return run;
+  }
+  if (bytes[0] == 'E') {
+    run.outcome = IsolatedRun::Outcome::Threw;
+    run.error = bytes.substr(1);
+    return run;
+  }
+  run.outcome = IsolatedRun::Outcome::Ok;
+  run.payload = bytes.substr(1);
+  return run;
+}
+
+}  // namespace osp

@@ -1,0 +1,126 @@
+// A solver fault never takes the caller down; cancel and time limits hold for the whole call.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <thread>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/isolation.h"
+#include "object_search_planner/core/solvers/compact_milp.h"
+#include "object_search_planner/core/solvers/dmdp_milp.h"
+#include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/core/solvers/heuristic.h"
+#include "object_search_planner/core/solvers/solver.h"
+#include "test_support.h"
+
+namespace osp {
+namespace {
+
+TEST(RunIsolated, ReturnsTheChildsBytes) {
+  const IsolatedRun r = runIsolated([] { return std::string("plan\0bytes", 10); }, 30.0);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.payload, std::string("plan\0bytes", 10));
+}
+
+TEST(RunIsolated, LargePayloadsArriveWhole) {
+  const IsolatedRun r = runIsolated([] { return std::string(5'000'000, 'x'); }, 30.0);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.payload.size(), 5'000'000u);
+}
+
+TEST(RunIsolated, AnAbortEndsTheChildOnly) {
+  const IsolatedRun r = runIsolated([]() -> std::string { std::abort(); }, 30.0);
+  EXPECT_EQ(r.outcome, IsolatedRun::Outcome::Crashed);
+  EXPECT_NE(r.error.find("signal " + std::to_string(SIGABRT)), std::string::npos) << r.error;
+}
+
+TEST(RunIsolated, AnExceptionBecomesAMessage) {
+  const IsolatedRun r = runIsolated([]() -> std::string { throw std::runtime_error("bad model"); }, 30.0);
+  EXPECT_EQ(r.outcome, IsolatedRun::Outcome::Threw);
+  EXPECT_EQ(r.error, "bad model");
+}
+
+TEST(RunIsolated, AHangIsKilledAtTheTimeout) {
+  const IsolatedRun r = runIsolated([]() -> std::string {
+    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  }, 0.2);
+  EXPECT_EQ(r.outcome, IsolatedRun::Outcome::TimedOut);
+}
+
+TEST(RunIsolated, CancelKillsTheChild) {
+  std::atomic<bool> cancel{false};
+  std::thread t([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    cancel = true;
+  });
+  const IsolatedRun r = runIsolated([]() -> std::string {
+    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  }, 600.0, &cancel);
+  t.join();
+  EXPECT_EQ(r.outcome, IsolatedRun::Outcome::Cancelled);
+}
+
+SearchProblem faultTestProblem(unsigned seed) {
+  std::mt19937 rng(seed);
+  test::RandomSpec spec;
+  spec.max_objects = 6;
+  spec.max_viewpoints = 3;
+  SearchProblem p;
+  do p = test::randomProblem(rng, spec);
+  while (p.numObjects() < 3);
+  return p;
+}
+
+class CbcFaults : public ::testing::TestWithParam<std::string> {};
+
+// compact-milp answers with the heuristic's warm start and names what failed.
+TEST_P(CbcFaults, CompactMilpKeepsTheWarmStart) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const SearchProblem p = faultTestProblem(seed);
+    SolveOptions o;
+    o.budget = 0.5 * test::generousBudget(p) / p.numNodes();
+    o.time_limit_s = 2.0;
+    o.inject_cbc_fault = GetParam();
+    SolveOptions ho = o;
+    ho.stop_on_stagnation = true;
+    ho.time_limit_s = 0.2;
+    const SolveResult r = CompactMilpSolver().solve(p, o);
+    EXPECT_EQ(r.status, SolveStatus::Feasible) << r.message;
+    EXPECT_NE(r.message.find("CBC"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("not proven optimal"), std::string::npos) << r.message;
+    EXPECT_EQ(r.stats.at("cbc_failed"), 1);
+    const PlanEvaluation ev = evaluatePlan(p, r.plan);
+    ASSERT_TRUE(ev.valid);
+    EXPECT_TRUE(fitsBudget(ev.mission_time, o.budget));
+    // The fallback is never worse than the DP optimum allows, and not empty when the heuristic had a plan.
+    const SolveResult dp = DpSolver().solve(p, o);
+    EXPECT_LE(r.reward, dp.reward + 1e-9);
+    const SolveResult h = HeuristicSolver().solve(p, ho);
+    if (h.reward > 0) EXPECT_GT(r.reward, 0.0);
+  }
+}
+
+TEST_P(CbcFaults, DmdpMilpSaysWhatFailed) {
+  const SearchProblem p = faultTestProblem(4);
+  SolveOptions o;
+  o.budget = 0.5 * test::generousBudget(p) / p.numNodes();
+  o.time_limit_s = 2.0;
+  o.inject_cbc_fault = GetParam();
+  const SolveResult r = DmdpMilpSolver().solve(p, o);
+  EXPECT_NE(r.status, SolveStatus::Optimal);
+  EXPECT_NE(r.message.find("CBC"), std::string::npos) << r.message;
+  EXPECT_TRUE(evaluatePlan(p, r.plan).valid);
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, CbcFaults, ::testing::Values("abort", "segfault", "hang"));
+
+TEST(CbcFaultNames, UnknownIsAnInputError) {
+  const SearchProblem p = faultTestProblem(1);
+  SolveOptions o;
+  o.budget = 10;
+  o.inject_cbc_fault = "explode";
+  EXPECT_THROW(CompactMilpSolver().solve(p, o), InputError);
+}
+
+}  // namespace
+}  // namespace osp
