@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
@@ -88,10 +89,17 @@ class Executor {
       finish();
       return;
     }
+    leg_end_ = mission_start_;
     for (int round = 1;; ++round) {
-      runPlans();
+      const std::optional<double> home_planned = runPlans();
       ROS_INFO("executor: going home (%s)", log_.end_reason.c_str());
+      const double d0 = distanceDriven();
+      osp::MissionLog::Leg home = startLeg("", home_planned.value_or(std::numeric_limits<double>::quiet_NaN()), 0.0);
+      home.plan = home_plan_;
       log_.returned_home = drive(home_, 300.0);
+      home.drive = (ros::Time::now() - leg_start_).toSec();
+      home.reached = log_.returned_home;
+      endLeg(home, d0);
       // Candidates first seen on the way (after the last plan) are worth another round.
       if (!ros::ok() || log_.end_reason != "plan empty" || budgetLeft() <= 0 || !newCandidates()) break;
       ROS_INFO("executor: new candidates since the last plan; round %d", round + 1);
@@ -111,28 +119,76 @@ class Executor {
     return false;
   }
 
-  void runPlans() {
+  // Follows plans until one is empty or the budget is spent; each followed plan is one leg (drive
+  // to its first viewpoint, observe). Returns the planned time of the drive home, known when the
+  // last plan followed had exactly one viewpoint (its mission_time minus that viewpoint's
+  // departure) or when the round's first plan was empty (its mission_time); otherwise nullopt.
+  std::optional<double> runPlans() {
+    std::optional<double> home_planned;
+    home_plan_ = -1;
     std::optional<msgs::ViewpointPlan> plan = requestPlan();
+    if (plan && plan->viewpoints.empty()) home_planned = plan->mission_time, home_plan_ = static_cast<int>(log_.plans.size()) - 1;
     while (ros::ok() && plan && !plan->viewpoints.empty()) {
       const msgs::Viewpoint v = plan->viewpoints.front();
-      if (budgetLeft() <= 0) {
+      const int plan_index = static_cast<int>(log_.plans.size()) - 1;
+      if (budgetLeft() <= 0) {  // home from the last viewpoint reached: home_planned stays
         log_.end_reason = "budget spent";
         break;
       }
+      home_planned.reset();
+      home_plan_ = -1;
       ROS_INFO("executor: -> %s at (%.2f, %.2f), %.1f s of budget left", v.object_id.c_str(), v.pose.position.x,
                v.pose.position.y, budgetLeft());
+      const double d0 = distanceDriven();
+      osp::MissionLog::Leg leg = startLeg(v.object_id, v.arrival_time, v.departure_time - v.arrival_time);
+      leg.plan = plan_index;
       const bool arrived = drive(osp::fromPoseMsg(v.pose), 5 * v.arrival_time + 60.0);
+      const ros::Time arrived_at = ros::Time::now();
+      leg.drive = (arrived_at - leg_start_).toSec();
+      leg.reached = arrived;
       if (arrived) {
         ros::Duration(observe_settle_).sleep();  // a frame from the final pose
         observe(v.object_id);
+        leg.observe = (ros::Time::now() - arrived_at).toSec();
+        if (plan->viewpoints.size() == 1) home_planned = plan->mission_time - v.departure_time, home_plan_ = plan_index;
       } else {
         ROS_WARN("executor: could not reach the viewpoint of %s; leaving it out", v.object_id.c_str());
         ++failures_[v.object_id];
         finished_.insert(v.object_id);
       }
+      endLeg(leg, d0);
       plan = requestPlan();
     }
     if (log_.end_reason.empty()) log_.end_reason = plan ? "plan empty" : "no plan";
+    return home_planned;
+  }
+
+  // A leg starts when its drive does; the mission time since the last leg ended went to planning.
+  osp::MissionLog::Leg startLeg(const std::string& object_id, double planned_drive, double planned_observe) {
+    osp::MissionLog::Leg leg;
+    leg_start_ = ros::Time::now();
+    leg.object_id = object_id;
+    leg.start = (leg_start_ - mission_start_).toSec();
+    leg.replan = (leg_start_ - leg_end_).toSec();
+    leg.planned_drive = planned_drive;
+    leg.planned_observe = planned_observe;
+    return leg;
+  }
+
+  void endLeg(osp::MissionLog::Leg& leg, double distance_at_start) {
+    leg_end_ = ros::Time::now();
+    osp::Pose2D p;
+    if (currentPose(p)) recordPose(p, 0.05);
+    std::lock_guard<std::mutex> l(mutex_);
+    leg.distance = log_.distance - distance_at_start;
+    log_.legs.push_back(leg);
+  }
+
+  double distanceDriven() {
+    osp::Pose2D p;
+    if (currentPose(p)) recordPose(p, 0.05);
+    std::lock_guard<std::mutex> l(mutex_);
+    return log_.distance;
   }
 
   double budgetLeft() const { return budget_ - (ros::Time::now() - mission_start_).toSec(); }
@@ -339,7 +395,8 @@ class Executor {
   osp::MissionLog log_;
   osp::OccupancyGrid grid_;
   osp::Pose2D home_;
-  ros::Time mission_start_;
+  ros::Time mission_start_, leg_start_, leg_end_;  // leg_*: the mission thread's current leg
+  int home_plan_ = -1;  // index into log_.plans of the plan the drive home's planned time is from
   std::set<std::string> finished_, known_at_last_plan_;
   std::map<std::string, int> failures_;
   std::atomic<bool> started_{false};  // set by the mission thread, read by the timer

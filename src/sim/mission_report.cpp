@@ -26,7 +26,45 @@ int countResults(const MissionLog& log, const std::string& result) {
 
 nlohmann::json poseJson(const Pose2D& p) { return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
 
+bool known(const MissionLog::Leg& l) { return std::isfinite(l.planned_drive) && std::isfinite(l.planned_observe); }
+double plannedTotal(const MissionLog::Leg& l) { return l.planned_drive + l.planned_observe; }
+double executedTotal(const MissionLog::Leg& l) { return l.drive + l.observe; }
+double percent(double error, double planned) { return planned > 0 ? 100 * error / planned : 0.0; }
+// JSON null for an unknown (NaN) number.
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// "+1.2" / "-0.3": errors always carry their sign.
+std::string signedFixed(double v, int precision) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << std::showpos << v;
+  return s.str();
+}
+
 }  // namespace
+
+MissionTiming missionTiming(const MissionLog& log) {
+  MissionTiming t;
+  t.executed = log.time_used;
+  double known_executed = 0;
+  for (const auto& l : log.legs) {
+    t.replan += l.replan;
+    if (!known(l)) {
+      ++t.legs_unknown;
+      t.unknown_executed += executedTotal(l);
+      continue;
+    }
+    t.planned += plannedTotal(l);
+    t.drive_planned += l.planned_drive, t.drive_executed += l.drive;
+    t.observe_planned += l.planned_observe, t.observe_executed += l.observe;
+    known_executed += executedTotal(l);
+  }
+  t.compared = t.executed - t.unknown_executed;
+  t.error = t.compared - t.planned;
+  t.error_percent = percent(t.error, t.planned);
+  t.other = t.compared - known_executed - t.replan;
+  t.within_budget = log.time_used <= log.budget;
+  return t;
+}
 
 std::vector<TruthRow> matchTruth(const MissionLog& log, const SimWorld& world, double match_radius) {
   // Greedy by distance over all (object, candidate) pairs: the closest pairs are matched first.
@@ -88,6 +126,24 @@ nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
                           {"candidates_open", p.candidates_open}, {"mission_time", p.mission_time},
                           {"expected_reward", p.expected_reward}, {"call_seconds", p.call_seconds}, {"status", p.status},
                           {"solver", p.solver}, {"message", p.message}});
+  j["legs"] = nlohmann::json::array();
+  for (const auto& l : log.legs) {
+    const bool k = known(l);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double planned = k ? plannedTotal(l) : nan, error = k ? executedTotal(l) - planned : nan;
+    j["legs"].push_back({{"object_id", l.object_id}, {"home", l.object_id.empty()}, {"plan", l.plan}, {"start", l.start},
+                         {"reached", l.reached}, {"distance", l.distance}, {"replan", l.replan},
+                         {"planned", {{"drive", num(l.planned_drive)}, {"observe", num(l.planned_observe)}, {"total", num(planned)}}},
+                         {"executed", {{"drive", l.drive}, {"observe", l.observe}, {"total", executedTotal(l)}}},
+                         {"error", num(error)}, {"error_percent", k && planned > 0 ? num(percent(error, planned)) : nlohmann::json(nullptr)}});
+  }
+  const MissionTiming t = missionTiming(log);
+  j["timing"] = {{"planned", t.planned}, {"executed", t.executed}, {"compared", t.compared}, {"error", t.error},
+                 {"error_percent", t.error_percent}, {"legs_unknown", t.legs_unknown}, {"unknown_executed", t.unknown_executed},
+                 {"replan", t.replan}, {"other", t.other},
+                 {"drive", {{"planned", t.drive_planned}, {"executed", t.drive_executed}}},
+                 {"observe", {{"planned", t.observe_planned}, {"executed", t.observe_executed}}},
+                 {"within_budget", t.within_budget}};
   j["trajectory"] = nlohmann::json::array();
   for (const auto& p : log.trajectory) j["trajectory"].push_back({p.x, p.y});
   if (world) {
@@ -117,6 +173,38 @@ std::string formatMissionReport(const MissionLog& log, const SimWorld* world) {
     s << std::setw(10) << p.time << std::setw(13) << p.budget_left << std::setw(6) << p.candidates_open << std::setw(12) << p.viewpoints
       << std::setw(13) << p.mission_time << std::setprecision(3) << std::setw(10) << p.call_seconds << std::setprecision(1) << "  "
       << p.status << (p.message.empty() || p.message == "optimal" ? "" : " (" + p.message + ")") << "\n";
+  if (!log.legs.empty()) {
+    const MissionTiming t = missionTiming(log);
+    s << "\nplanned vs executed time (" << log.legs.size() << " legs; error = executed - planned):\n";
+    s << "     t [s]  leg              m driven  replan  drive plan  exec  observe plan  exec   total plan  exec    error [s]      [%]\n";
+    for (const auto& l : log.legs) {
+      const bool k = known(l);
+      const double planned = plannedTotal(l), error = executedTotal(l) - planned;
+      s << std::setw(10) << l.start << "  " << std::left << std::setw(16) << (l.object_id.empty() ? "(home)" : l.object_id) << std::right
+        << std::setw(9) << l.distance << std::setw(8) << l.replan;
+      if (k) s << std::setw(12) << l.planned_drive;
+      else s << std::setw(12) << "?";
+      s << std::setw(6) << l.drive << std::setw(14) << l.planned_observe << std::setw(6) << l.observe;
+      if (k)
+        s << std::setw(13) << planned << std::setw(6) << executedTotal(l) << std::setw(13) << signedFixed(error, 1) << std::setw(9)
+          << (planned > 0 ? signedFixed(percent(error, planned), 1) : std::string("-"));
+      else
+        s << std::setw(13) << "?" << std::setw(6) << executedTotal(l) << std::setw(13) << "?" << std::setw(9) << "?";
+      s << (l.reached ? "" : "  not reached") << "\n";
+    }
+    s << "mission time   planned " << t.planned << " s, executed " << t.executed << " s";
+    if (t.legs_unknown) s << " (" << t.compared << " s without the " << t.legs_unknown << " leg(s) with no planned time)";
+    s << ": error " << signedFixed(t.error, 1) << " s (" << signedFixed(t.error_percent, 1) << "%); "
+      << (t.within_budget ? "within" : "OVER") << " the " << log.budget << " s budget";
+    if (!t.within_budget) s << " by " << log.time_used - log.budget << " s";
+    s << "\n";
+    s << "  error from   drives " << signedFixed(t.drive_executed - t.drive_planned, 1) << " s (" << t.drive_executed << " of "
+      << t.drive_planned << "), observations " << signedFixed(t.observe_executed - t.observe_planned, 1) << " s ("
+      << t.observe_executed << " of " << t.observe_planned << "), replanning " << signedFixed(t.replan, 1) << " s, other "
+      << signedFixed(t.other, 1) << " s\n";
+    if (t.legs_unknown)
+      s << "  ? = no planned time: the drive home is planned only when the last plan followed had one viewpoint left\n";
+  }
   s << "\nobservations:\n";
   for (const auto& o : log.observations)
     s << std::setw(10) << o.time << "  " << std::left << std::setw(16) << o.object_id << std::right << o.result << "\n";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -268,4 +269,82 @@ TEST(MissionReport, MatchesCandidatesToTheTruthAndWritesEverything) {
   const cv::Mat img = drawMission(w.grid, log, &w);
   EXPECT_GT(img.cols, 500);
   EXPECT_GT(img.rows, 500);
+}
+
+// Planned against executed time: per leg and for the mission, in the report and in mission.json.
+TEST(MissionReport, ComparesPlannedAndExecutedTimes) {
+  MissionLog log;
+  log.world = "room";
+  log.budget = 60;
+  MissionLog::Leg a;  // planned 8 + 2, executed 9 + 1.5 after 0.5 s of planning
+  a.object_id = "red_cup_0", a.plan = 0, a.start = 0.5, a.replan = 0.5;
+  a.planned_drive = 8, a.planned_observe = 2, a.drive = 9, a.observe = 1.5, a.distance = 3.5;
+  MissionLog::Leg b;  // planned 4 + 2, executed 6 + 1.25
+  b.object_id = "green_tin_1", b.plan = 1, b.start = 11.5, b.replan = 0.5;
+  b.planned_drive = 4, b.planned_observe = 2, b.drive = 6, b.observe = 1.25, b.distance = 1.5;
+  MissionLog::Leg home;  // planned 5, executed 5.5
+  home.plan = 1, home.start = 19.5, home.replan = 0.25, home.planned_drive = 5, home.drive = 5.5;
+  log.legs = {a, b, home};
+  log.time_used = 0.5 + 10.5 + 0.5 + 7.25 + 0.25 + 5.5 + 0.5;  // 25.0, 0.5 s outside the legs
+  const double planned = 10 + 6 + 5, executed = 25, error = executed - planned, percent = 100 * error / planned;  // +4 s, +19.0%
+
+  MissionTiming t = missionTiming(log);
+  EXPECT_DOUBLE_EQ(t.planned, planned);
+  EXPECT_DOUBLE_EQ(t.executed, executed);
+  EXPECT_DOUBLE_EQ(t.error, error);
+  EXPECT_NEAR(t.error_percent, percent, 1e-9);
+  EXPECT_DOUBLE_EQ(t.drive_planned, 17);
+  EXPECT_DOUBLE_EQ(t.drive_executed, 20.5);
+  EXPECT_DOUBLE_EQ(t.observe_planned, 4);
+  EXPECT_DOUBLE_EQ(t.observe_executed, 2.75);
+  EXPECT_DOUBLE_EQ(t.replan, 1.25);
+  EXPECT_NEAR(t.other, 0.5, 1e-9);
+  EXPECT_NEAR(t.drive_executed - t.drive_planned + t.observe_executed - t.observe_planned + t.replan + t.other, t.error, 1e-9);
+  EXPECT_TRUE(t.within_budget);
+  EXPECT_EQ(t.legs_unknown, 0);
+
+  const auto j = missionToJson(log, nullptr);
+  ASSERT_EQ(j["legs"].size(), 3u);
+  EXPECT_EQ(j["legs"][0]["object_id"], "red_cup_0");
+  EXPECT_DOUBLE_EQ(j["legs"][0]["planned"]["total"].get<double>(), 10);
+  EXPECT_DOUBLE_EQ(j["legs"][0]["executed"]["total"].get<double>(), 10.5);
+  EXPECT_DOUBLE_EQ(j["legs"][0]["error"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["legs"][0]["error_percent"].get<double>(), 5);
+  EXPECT_DOUBLE_EQ(j["legs"][1]["error"].get<double>(), 7.25 - 6);
+  EXPECT_TRUE(j["legs"][2]["home"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["legs"][2]["error_percent"].get<double>(), 10);
+  EXPECT_DOUBLE_EQ(j["timing"]["planned"].get<double>(), planned);
+  EXPECT_DOUBLE_EQ(j["timing"]["executed"].get<double>(), executed);
+  EXPECT_DOUBLE_EQ(j["timing"]["error"].get<double>(), error);
+  EXPECT_NEAR(j["timing"]["error_percent"].get<double>(), percent, 1e-9);
+  EXPECT_TRUE(j["timing"]["within_budget"].get<bool>());
+
+  std::string text = formatMissionReport(log, nullptr);
+  EXPECT_NE(text.find("mission time   planned 21.0 s, executed 25.0 s: error +4.0 s (+19.0%); within the 60.0 s budget"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("drives +3.5 s (20.5 of 17.0), observations -1.2 s (2.8 of 4.0), replanning +1.2 s, other +0.5 s"),
+            std::string::npos) << text;
+  // The leg rows: planned / executed totals, error in s and %.
+  EXPECT_NE(text.find("10.0  10.5         +0.5     +5.0"), std::string::npos) << text;
+  EXPECT_NE(text.find("6.0   7.2         +1.2    +20.8"), std::string::npos) << text;
+  EXPECT_NE(text.find("(home)"), std::string::npos) << text;
+
+  // Over budget, and a drive home with no planned time: left out of the comparison, said so.
+  log.budget = 20;
+  log.legs[2].planned_drive = std::numeric_limits<double>::quiet_NaN();
+  t = missionTiming(log);
+  EXPECT_FALSE(t.within_budget);
+  EXPECT_EQ(t.legs_unknown, 1);
+  EXPECT_DOUBLE_EQ(t.planned, 16);
+  EXPECT_DOUBLE_EQ(t.compared, 25 - 5.5);
+  EXPECT_DOUBLE_EQ(t.error, 3.5);
+  const auto j2 = missionToJson(log, nullptr);
+  EXPECT_TRUE(j2["legs"][2]["planned"]["total"].is_null());
+  EXPECT_TRUE(j2["legs"][2]["error"].is_null());
+  EXPECT_FALSE(j2["timing"]["within_budget"].get<bool>());
+  EXPECT_EQ(j2["timing"]["legs_unknown"], 1);
+  text = formatMissionReport(log, nullptr);
+  EXPECT_NE(text.find("executed 25.0 s (19.5 s without the 1 leg(s) with no planned time): error +3.5 s (+21.9%); OVER the 20.0 s budget by 5.0 s"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("? = no planned time"), std::string::npos) << text;
 }

@@ -34,6 +34,20 @@ struct MissionLog {
     double call_seconds = 0;   ///< wall time of the plan_search call (build + solve)
     std::string status, solver, message;
   };
+  /// One leg as the executor ran it: replan, drive to the first viewpoint of the current plan,
+  /// observe it; or (object_id "") the drive home. Planned times come from the plan followed,
+  /// executed times are measured on the mission clock (simulated time in the demo).
+  struct Leg {
+    std::string object_id;            ///< "" = the drive home
+    int plan = -1;                    ///< index into `plans` of the plan followed; -1 = none
+    double start = 0;                 ///< s after the mission clock started, when the drive began
+    double replan = 0;                ///< executed s in plan_search before the drive (planned: none)
+    double planned_drive = 0;         ///< s: the viewpoint's arrival_time; NaN = unknown (home legs only)
+    double planned_observe = 0;       ///< s: its departure_time - arrival_time (home: 0)
+    double drive = 0, observe = 0;    ///< executed s; observe = settle + identify
+    double distance = 0;              ///< m driven in this leg
+    bool reached = true;              ///< false: move_base failed, nothing observed
+  };
 
   std::string world;
   Pose2D start;
@@ -48,7 +62,26 @@ struct MissionLog {
   std::vector<SeenCandidate> candidates;
   std::vector<Observation> observations;
   std::vector<PlanRecord> plans;
+  std::vector<Leg> legs;
 };
+
+/// Planned against executed time for the mission: planned = the legs' planned drive + observe
+/// times (the drive home from the last plan followed, when it had one viewpoint left; otherwise
+/// unknown and left out), executed = time_used, which also holds the replanning between legs.
+struct MissionTiming {
+  double planned = 0;           ///< s, sum over the legs with a known planned time
+  double executed = 0;          ///< s, time_used
+  double compared = 0;          ///< s, executed minus the legs without a planned time (= executed when all are known)
+  double error = 0;             ///< s, compared - planned
+  double error_percent = 0;     ///< 100 error / planned (0 when planned is 0)
+  int legs_unknown = 0;         ///< legs without a planned time (left out of `planned`)
+  double unknown_executed = 0;  ///< s, their executed drive + observe time
+  double replan = 0;            ///< s, executed time in plan_search before every leg (planned: none)
+  double other = 0;             ///< s, compared time outside every leg's replan/drive/observe
+  double drive_planned = 0, drive_executed = 0, observe_planned = 0, observe_executed = 0;  ///< over the known legs
+  bool within_budget = true;    ///< time_used <= budget
+};
+MissionTiming missionTiming(const MissionLog& log);
 
 /// Per true object: the candidate that found it (nearest within `match_radius` m, each candidate
 /// used once) and what the identifier said of that candidate.
