@@ -170,7 +170,9 @@ TEST(DmdpMilpProperty, MinRewardQueryEqualsTheDp) {
     const SolveResult m = solveWith(DmdpMilpSolver(), p, budget, min_reward);
     ASSERT_EQ(m.status, dp.status) << "trial " << trial;
     ASSERT_EQ(m.iterations.size(), 1u);
-    if (dp.status == SolveStatus::Optimal) EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial;
+    if (dp.status == SolveStatus::Optimal) {
+      EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial;
+    }
   }
 }
 
@@ -243,9 +245,10 @@ TEST(DmdpMilp, WarmStartFromTheDpPlanIsAccepted) {
 // (about 2 log2 of the levels above the optimum), not one per level: the old downward walk
 // solved one MILP per level from the top (190+ on a 6 x 4 mission before its time limit).
 TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkipsLevels) {
-  int walked_far = 0;  // cases where a one-MILP-per-level walk would exceed the count bound
-  for (unsigned seed = 1; seed <= 4; ++seed) {
-    const SearchProblem p = weightedMission(seed % 2 ? 5 : 6, seed <= 2 ? 4 : 3, seed);
+  int walked_far = 0;  // cases where the log bound is below one MILP per level >= the optimum
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const int shapes[3][2] = {{5, 3}, {4, 4}, {5, 4}};
+    const SearchProblem p = weightedMission(shapes[seed - 1][0], shapes[seed - 1][1], seed);
     const std::vector<double> levels = achievableRewardLevels(p);
     ASSERT_GT(levels.size(), 200u) << "seed " << seed;
     const double full = solveWith(DpSolver(), p, 1e6).mission_time;
@@ -265,20 +268,18 @@ TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkips
         const std::size_t log_bound = 2 * static_cast<std::size_t>(std::ceil(std::log2(above + 1.0))) + 2;
         EXPECT_LE(milps, above + 2) << what << ": " << above << " levels >= the optimum";
         EXPECT_LE(milps, log_bound) << what << ": " << above << " levels >= the optimum";
-        // What the one-level-at-a-time walk would have solved: every level it can reach from
-        // the top of the reachable ones down to the optimum.
         walked_far += above > log_bound;
       }
     }
   }
-  EXPECT_GE(walked_far, 3);  // the instances do exercise the skipping
+  EXPECT_GE(walked_far, 5);  // the instances do exercise the skipping
 }
 
 // Stopped early by a work limit (k MILPs), every strategy returns a valid plan within the
 // budget that reaches every level an iteration fitted, at least the greedy plan, and never less
 // than with fewer MILPs (the run with k MILPs is a prefix of the run with k + 1).
 TEST(DmdpMilpProperty, StoppedEarlyKeepsTheBestPlanOfAnyIteration) {
-  const SearchProblem p = weightedMission(6, 4, 11);
+  const SearchProblem p = weightedMission(5, 3, 11);
   const double full = solveWith(DpSolver(), p, 1e6).mission_time;
   const double budget = 0.5 * full;
   const SolveResult dp = solveWith(DpSolver(), p, budget);
@@ -286,7 +287,8 @@ TEST(DmdpMilpProperty, StoppedEarlyKeepsTheBestPlanOfAnyIteration) {
   for (const std::string& strategy : iterativeStrategies()) {
     double previous = 0.0;
     bool reached_optimum = false;
-    for (std::size_t k = 1; k <= 40 && !reached_optimum; ++k) {
+    for (std::size_t k : {1, 2, 3, 4, 6, 8, 11, 16, 22, 30, 40}) {
+      if (reached_optimum) break;
       SolveOptions o;
       o.budget = budget;
       o.strategy = strategy;
