@@ -15,6 +15,7 @@ import argparse
 import csv
 import os
 import random
+import re
 import socket
 import subprocess
 import sys
@@ -166,9 +167,11 @@ def main():
                                    env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "planner.yaml"), "/planner_%d" % count],
                            env=env, check=True)
+            log_path = os.path.join(tmp, "planner_%d.log" % count)
+            log = open(log_path, "w")
             planner = subprocess.Popen([os.path.join(BIN, "object_search_planner_node"), "__name:=planner_%d" % count,
                                         "map:=%s/map" % ns, "candidates:=%s/candidates" % ns],
-                                       env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                       env=env, stdout=log, stderr=subprocess.STDOUT)
             srv = "/planner_%d/plan_search" % count
             rospy.wait_for_service(srv, timeout=60)
             call = rospy.ServiceProxy(srv, PlanSearch)
@@ -183,12 +186,18 @@ def main():
             r = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver))
             latency = time.monotonic() - t0
             rss = peak_rss_mb(planner.pid)
+            time.sleep(0.5)
+            with open(log_path) as f:
+                text = f.read()
+            built = re.findall(r"built in ([0-9.]+) s, solved in ([0-9.]+) s", text)
+            build_s, solve_s = (float(built[-1][0]), float(built[-1][1])) if built else (float("nan"), float("nan"))
             rows.append({"candidates": count, "timeout_s": a.timeout, "latency_s": round(latency, 3),
                          "within_timeout_plus_1s": latency <= a.timeout + 1.0, "success": r.success,
                          "status": r.plan.status, "planned_objects": r.plan.objects,
                          "expected_reward": round(r.plan.expected_reward, 3),
                          "mission_time_s": round(r.plan.mission_time, 1), "peak_rss_mb": round(rss, 1),
-                         "rss_before_call_mb": round(base_rss, 1), "message": r.message[:160]})
+                         "rss_before_call_mb": round(base_rss, 1),
+                         "build_s": build_s, "solve_s": solve_s, "message": r.message[:160]})
             print(rows[-1], flush=True)
             for p in (planner, pub):
                 p.terminate()

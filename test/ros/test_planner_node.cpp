@@ -502,16 +502,21 @@ TEST(PlannerStress, ConcurrentInputsAndCalls) {
     threads.emplace_back([&, t] {  // service calls: good and bad requests, every solver
       const std::vector<std::string> solvers = {"", "heuristic", "dp", "compact-milp", "auto", "dmdp-lp", "nope"};
       std::mt19937 rng(100 + t);
-      ros::ServiceClient c = nh.serviceClient<PlanSearch>("/planner_stress/plan_search");
+      // Persistent connections: a fresh connection per call asks the (Python) master each time,
+      // and under this load its lookups fail now and then, which says nothing about the node.
+      ros::ServiceClient c = nh.serviceClient<PlanSearch>("/planner_stress/plan_search", true);
       while (ros::WallTime::now() < until) {
         PlanSearch srv;
         srv.request.time_budget = rng() % 5 == 0 ? -1.0 : 20.0 + rng() % 100;
         srv.request.solver = solvers[rng() % solvers.size()];
         srv.request.planning_timeout = 0.5 + (rng() % 10) * 0.1;
         if (!c.call(srv)) {
-          note("a service call failed at the transport level");
-          ros::WallDuration(0.2).sleep();
-          continue;
+          // The node must still be there: reconnect and call again once.
+          c = nh.serviceClient<PlanSearch>("/planner_stress/plan_search", true);
+          if (!c.waitForExistence(ros::Duration(5.0)) || !c.call(srv)) {
+            note("plan_search is gone or does not answer");
+            continue;
+          }
         }
         ++answers;
         const auto& r = srv.response;
