@@ -9,7 +9,7 @@ object_search_planner:
   range_step: 0.2
   optimal_range: 1.0
   range_sigma: 0.5
-  observe_time: 2.0            # [s] settle + identify
+  observe_time: 1.0            # [s] settle (0.8) + identify: 0.8-1.4 s measured in the demo (mission.json legs)
   planning_timeout: 5.0
   replan_on_result: false      # the executor replans after every observation itself
 object_search_sim:

@@ -96,7 +96,7 @@ class Executor {
       const double d0 = distanceDriven();
       osp::MissionLog::Leg home = startLeg("", home_planned.value_or(std::numeric_limits<double>::quiet_NaN()), 0.0);
       home.plan = home_plan_;
-      log_.returned_home = drive(home_, 300.0);
+      log_.returned_home = drive(homeGoal(), 300.0);
       home.drive = (ros::Time::now() - leg_start_).toSec();
       home.reached = log_.returned_home;
       endLeg(home, d0);
@@ -161,6 +161,15 @@ class Executor {
     }
     if (log_.end_reason.empty()) log_.end_reason = plan ? "plan empty" : "no plan";
     return home_planned;
+  }
+
+  // Home, facing the way the robot comes in (the straight line from where it is): the planner
+  // plans no turn into the end, and turning back to the start's yaw cost 1-2 s per mission.
+  osp::Pose2D homeGoal() {
+    osp::Pose2D p, goal = home_;
+    if (currentPose(p) && std::hypot(home_.x - p.x, home_.y - p.y) > 0.05) goal.yaw = std::atan2(home_.y - p.y, home_.x - p.x);
+    else if (currentPose(p)) goal.yaw = p.yaw;
+    return goal;
   }
 
   // A leg starts when its drive does; the mission time since the last leg ended went to planning.
