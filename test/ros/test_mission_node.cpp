@@ -145,6 +145,20 @@ TEST(Mission, WholeMissionSurvivesAPlannerRestart) {
   // The plans keep the budget (the final turn on the spot at home may run a little over).
   EXPECT_LE(r["time_used"].get<double>(), g_budget + 5.0);
   for (const auto& p : r["plans"]) EXPECT_LE(p["mission_time"].get<double>(), p["budget_left"].get<double>() + 1e-6);
+  // Planned vs executed: one leg per observation (plus unreached viewpoints) and a drive home per
+  // round; the legs and their replanning account for time_used.
+  ASSERT_GE(r["legs"].size(), r["observations"].size() + 1);
+  EXPECT_TRUE(r["legs"].back()["home"].get<bool>());
+  double executed = 0;
+  for (const auto& l : r["legs"]) {
+    EXPECT_GE(l["executed"]["drive"].get<double>(), 0) << l.dump();
+    EXPECT_GE(l["replan"].get<double>(), 0) << l.dump();
+    if (!l["home"].get<bool>()) EXPECT_GT(l["planned"]["drive"].get<double>(), 0) << l.dump();
+    executed += l["replan"].get<double>() + l["executed"]["total"].get<double>();
+  }
+  EXPECT_NEAR(executed, r["time_used"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(r["timing"]["executed"].get<double>(), r["time_used"].get<double>());
+  EXPECT_EQ(r["timing"]["within_budget"].get<bool>(), r["time_used"].get<double>() <= g_budget);
 }
 
 TEST(Mission, TinyBudgetKeepsTheRobotHome) {
