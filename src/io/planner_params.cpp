@@ -67,6 +67,7 @@ ProblemBuildOptions readBuildOptions(const std::string& path) {
   get(r, "use_detection_score", v.use_detection_score, path);
   get(r, "observe_time", v.observe_time, path);
   get(r, "max_viewpoints_per_object", v.max_viewpoints_per_object, path);
+  get(r, "max_viewpoints_total", v.max_viewpoints_total, path);
   get(r, "min_separation", v.min_separation_deg, path);
   get(r, "skip_candidates_in_obstacles", v.skip_candidates_in_obstacles, path);
   try {

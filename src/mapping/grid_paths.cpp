@@ -118,7 +118,7 @@ void GridPlanner::dijkstra(int source, const std::vector<int>& targets, std::vec
   }
 }
 
-std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& points) const {
+std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& points, CellDistanceCache* cache) const {
   const std::size_t n = points.size();
   std::vector<int> cells(n);
   for (std::size_t i = 0; i < n; ++i) cells[i] = cellOf(points[i]);
@@ -146,25 +146,58 @@ std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& point
   std::vector<double> m(n * n, kInf);
   for (std::size_t i = 0; i < n; ++i)
     if (cells[i] >= 0) m[i * n + i] = 0.0;
-  // The grid graph is undirected: source i only needs targets j > i.
+  CellDistanceCache local;
+  if (!cache) cache = &local;
+  fillCache(cells, *cache);
+  std::lock_guard<std::mutex> l(cache->mutex_);
+  std::vector<int> slot(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (cells[i] >= 0) slot[i] = cache->slot_.at(cells[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (slot[i] < 0) continue;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (slot[j] < 0) continue;
+      const int hi = std::max(slot[i], slot[j]), lo = std::min(slot[i], slot[j]);
+      const double grid = hi == lo ? 0.0 : static_cast<double>(cache->rows_[hi][lo]);
+      m[i * n + j] = m[j * n + i] = leg(i, j, grid);
+    }
+  }
+  return m;
+}
+
+void GridPlanner::fillCache(const std::vector<int>& cells, CellDistanceCache& cache) const {
+  std::lock_guard<std::mutex> l(cache.mutex_);
+  std::size_t fresh = 0;
+  for (int c : cells) fresh += c >= 0 && !cache.slot_.count(c);
+  if (cache.cells_.size() + fresh > cache.max_cells_) {  // start over: only what is asked for now
+    cache.cells_.clear();
+    cache.slot_.clear();
+    cache.rows_.clear();
+  }
+  const std::size_t first_new = cache.cells_.size();
+  for (int c : cells)
+    if (c >= 0 && cache.slot_.emplace(c, static_cast<int>(cache.cells_.size())).second) cache.cells_.push_back(c);
+  const std::size_t total = cache.cells_.size();
+  if (total == first_new) return;
+  cache.rows_.resize(total);
+  // Slot s needs the distances to slots 0..s-1 only (the grid graph is undirected).
   auto work = [&](unsigned tid) {
     std::vector<double> dist;
-    for (std::size_t i = tid; i < n; i += threads_) {
-      if (cells[i] < 0) continue;
-      std::vector<int> targets;
-      for (std::size_t j = i + 1; j < n; ++j)
-        if (cells[j] >= 0) targets.push_back(cells[j]);
-      if (targets.empty()) continue;
-      dijkstra(cells[i], targets, dist, nullptr);
-      for (std::size_t j = i + 1; j < n; ++j)
-        if (cells[j] >= 0) m[i * n + j] = m[j * n + i] = leg(i, j, dist[cells[j]]);
+    for (std::size_t s = first_new + tid; s < total; s += threads_) {
+      std::vector<double>& row = cache.rows_[s];
+      row.assign(s, kInf);
+      if (s == 0) continue;
+      dijkstra(cache.cells_[s], std::vector<int>(cache.cells_.begin(), cache.cells_.begin() + static_cast<std::ptrdiff_t>(s)), dist,
+               nullptr);
+      for (std::size_t t = 0; t < s; ++t) row[t] = dist[cache.cells_[t]];
     }
   };
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads_; ++t) pool.emplace_back(work, t);
   work(0);
   for (auto& t : pool) t.join();
-  return m;
+  cache.bytes_ = 0;
+  for (const auto& r : cache.rows_) cache.bytes_ += r.capacity() * sizeof(double);
 }
 
 std::vector<std::uint8_t> GridPlanner::reachableFrom(const Point2& from) const {

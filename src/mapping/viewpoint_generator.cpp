@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "object_search_planner/core/errors.h"
 
@@ -13,6 +14,13 @@ using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 double angleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
 }  // namespace
+
+double turnAngle(const Point2& from, double from_yaw, const Point2& to, std::optional<double> to_yaw) {
+  const double dx = to.x - from.x, dy = to.y - from.y;
+  if (std::hypot(dx, dy) < 1e-9) return to_yaw ? angleDiff(from_yaw, *to_yaw) : 0.0;
+  const double heading = std::atan2(dy, dx);
+  return angleDiff(from_yaw, heading) + (to_yaw ? angleDiff(heading, *to_yaw) : 0.0);
+}
 
 void validateBuildOptions(const ProblemBuildOptions& o) {
   auto positive = [](double v, const char* name) {
@@ -35,164 +43,234 @@ void validateBuildOptions(const ProblemBuildOptions& o) {
   if (!(v.min_p_success >= 0 && v.min_p_success <= 1)) throw InputError("min_p_success: must be in [0, 1]");
   if (!std::isfinite(v.observe_time) || v.observe_time < 0) throw InputError("observe_time: must be >= 0");
   if (v.max_viewpoints_per_object < 1) throw InputError("max_viewpoints_per_object: must be >= 1");
+  if (v.max_viewpoints_total < 1) throw InputError("max_viewpoints_total: must be >= 1");
   if (!std::isfinite(v.min_separation_deg) || v.min_separation_deg < 0) throw InputError("min_separation: must be >= 0");
   if (!std::isfinite(v.max_elevation_deg) || v.max_elevation_deg <= 0 || v.max_elevation_deg > 90)
     throw InputError("max_elevation: must be in (0, 90]");
 }
 
-std::vector<GeneratedViewpoint> generateViewpoints(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
-                                                   const GridPlanner& planner, const std::vector<std::uint8_t>& reachable,
-                                                   const OctomapWorld& world, const std::vector<Candidate>& candidates,
-                                                   const ViewpointParams& P, ProblemBuildReport& report) {
-  std::vector<GeneratedViewpoint> out;
+ProblemBuilder::ProblemBuilder(const OccupancyGrid& grid, std::shared_ptr<const OctomapWorld> world,
+                               const ProblemBuildOptions& options)
+    : shared_(std::make_shared<Shared>()), world_(std::move(world)), poses_(std::make_shared<PoseCache>()), options_(options) {
+  validateBuildOptions(options_);
+  if (!world_) throw InputError("problem builder: no OcTree");
+  auto t0 = Clock::now();
+  shared_->grid = grid;
+  shared_->traversable = traversableMask(grid, options_.traversability);
+  shared_->inflation_s = seconds(t0);
+  t0 = Clock::now();
+  shared_->planner = std::make_unique<GridPlanner>(shared_->grid, shared_->traversable, options_.paths);
+  shared_->planning_grid_s = seconds(t0);
+}
+
+ProblemBuilder ProblemBuilder::withWorld(std::shared_ptr<const OctomapWorld> world) const {
+  ProblemBuilder b(*this);
+  if (!world) throw InputError("problem builder: no OcTree");
+  b.world_ = std::move(world);
+  b.poses_ = std::make_shared<PoseCache>();
+  return b;
+}
+
+std::size_t ProblemBuilder::cachedCandidates() const {
+  std::lock_guard<std::mutex> l(poses_->mutex);
+  return poses_->by_candidate.size();
+}
+
+// Every pose of a candidate that is free, in line of sight and likely enough, best first;
+// independent of the start (reachability is checked per build).
+std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candidate& c, bool& cached) const {
+  char key[160];
+  std::snprintf(key, sizeof key, "%a %a %a %a ", c.x, c.y, c.z, c.score);
+  const std::string k = key + c.label;
+  {
+    std::lock_guard<std::mutex> l(poses_->mutex);
+    const auto it = poses_->by_candidate.find(k);
+    cached = it != poses_->by_candidate.end();
+    if (cached) return it->second;
+  }
+  auto out = std::make_shared<Poses>();
+  const OccupancyGrid& grid = shared_->grid;
+  const ViewpointParams& P = options_.viewpoints;
   const double max_elev = P.max_elevation_deg * M_PI / 180.0;
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    const Candidate& c = candidates[i];
-    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) {
-      report.skipped.push_back({c.id, "non-finite position"});
-      continue;
-    }
-    Cell cell;
-    if (!grid.worldToCell(c.x, c.y, cell)) {
-      report.skipped.push_back({c.id, "outside the map"});
-      continue;
-    }
-    if (P.skip_candidates_in_obstacles && grid.at(cell.x, cell.y) >= 65) {
-      report.skipped.push_back({c.id, "inside an obstacle of the map"});
-      continue;
-    }
-    struct Pose {
-      Viewpoint vp;
-      double bearing;
-      Point3 eye;
-    };
-    std::vector<Pose> valid;
+  Cell cell;
+  if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) {
+    out->skip = "non-finite position";
+  } else if (!grid.worldToCell(c.x, c.y, cell)) {
+    out->skip = "outside the map";
+  } else if (P.skip_candidates_in_obstacles && grid.at(cell.x, cell.y) >= options_.traversability.occupied_value) {
+    out->skip = "inside an obstacle of the map";
+  } else {
     for (double r = std::max(P.min_range, 1e-3); r <= P.max_range + 1e-9; r += P.range_step)
       for (double a = 0; a < 360.0 - 1e-9; a += P.angle_step_deg) {
         const double th = a * M_PI / 180.0;
         const double x = c.x + r * std::cos(th), y = c.y + r * std::sin(th);
-        ++report.poses_sampled;
+        ++out->sampled;
         Cell pc;
-        if (!grid.worldToCell(x, y, pc) || !traversable[static_cast<std::size_t>(pc.y) * grid.width + pc.x]) {
-          ++report.poses_blocked;
+        if (!grid.worldToCell(x, y, pc) || !shared_->traversable[static_cast<std::size_t>(pc.y) * grid.width + pc.x]) {
+          ++out->blocked;
           continue;
         }
-        if (!planner.isReachable(reachable, {x, y})) {
-          ++report.poses_unreachable;
+        const int planning_cell = shared_->planner->cellOf({x, y});
+        if (planning_cell < 0) {
+          ++out->blocked;
           continue;
         }
         const Point3 eye{x, y, P.sensor_height}, target{c.x, c.y, c.z};
         const double horizontal = r, vertical = c.z - P.sensor_height;
         const double elevation = std::atan2(std::abs(vertical), horizontal);
-        if (elevation > max_elev) {
-          ++report.poses_occluded;
-          continue;
-        }
-        if (!world.lineOfSight(eye, target, P.object_radius, P.ignore_unknown)) {
-          ++report.poses_occluded;
+        if (elevation > max_elev || !world_->lineOfSight(eye, target, P.object_radius, P.ignore_unknown)) {
+          ++out->occluded;
           continue;
         }
         const double d = std::hypot(horizontal, vertical);
         double p = P.p_max * std::exp(-0.5 * std::pow((d - P.optimal_range) / P.range_sigma, 2)) * std::cos(elevation);
         if (P.use_detection_score) p *= std::clamp(c.score, 0.0, 1.0);
         if (p < P.min_p_success || !(p > 0)) continue;
-        Viewpoint vp;
-        vp.pose = {x, y, std::atan2(c.y - y, c.x - x)};
-        vp.observe_time = P.observe_time;
-        vp.p_success = std::min(1.0, p);
-        valid.push_back({vp, th, eye});
+        ScoredPose sp;
+        sp.viewpoint.pose = {x, y, std::atan2(c.y - y, c.x - x)};
+        sp.viewpoint.observe_time = P.observe_time;
+        sp.viewpoint.p_success = std::min(1.0, p);
+        sp.bearing = th;
+        sp.eye = eye;
+        sp.cell = planning_cell;
+        out->valid.push_back(sp);
       }
-    // Best first, spread out in bearing around the candidate.
-    std::stable_sort(valid.begin(), valid.end(), [](const Pose& a, const Pose& b) { return a.vp.p_success > b.vp.p_success; });
-    std::vector<const Pose*> kept;
-    const double sep = P.min_separation_deg * M_PI / 180.0;
-    for (const Pose& v : valid) {
-      if (static_cast<int>(kept.size()) >= P.max_viewpoints_per_object) break;
-      bool far = true;
-      for (const Pose* k : kept) far = far && angleDiff(k->bearing, v.bearing) >= sep - 1e-9;
-      if (far) kept.push_back(&v);
-    }
-    if (kept.empty()) {
-      report.skipped.push_back({c.id, "no valid viewpoint (free, reachable, in line of sight)"});
-      continue;
-    }
-    for (const Pose* k : kept) out.push_back({static_cast<int>(i), k->vp, k->eye, {c.x, c.y, c.z}});
+    std::stable_sort(out->valid.begin(), out->valid.end(),
+                     [](const ScoredPose& a, const ScoredPose& b) { return a.viewpoint.p_success > b.viewpoint.p_success; });
   }
-  return out;
+  std::lock_guard<std::mutex> l(poses_->mutex);
+  return poses_->by_candidate.emplace(k, std::move(out)).first->second;
 }
 
-SearchProblem buildSearchProblem(const OccupancyGrid& grid, const OctomapWorld& world, const Pose2D& start,
-                                 const std::vector<Candidate>& candidates, const ProblemBuildOptions& o,
-                                 ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated) {
-  validateBuildOptions(o);
-  auto t0 = Clock::now();
-  const std::vector<std::uint8_t> traversable = traversableMask(grid, o.traversability);
-  report.seconds["inflation"] = seconds(t0);
-  t0 = Clock::now();
-  const GridPlanner planner(grid, traversable, o.paths);
-  report.seconds["planning_grid"] = seconds(t0);
+SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candidate>& candidates,
+                                    const std::optional<Point2>& home, ProblemBuildReport& report,
+                                    std::vector<GeneratedViewpoint>* generated) const {
+  const OccupancyGrid& grid = shared_->grid;
+  const GridPlanner& planner = *shared_->planner;
+  const ViewpointParams& P = options_.viewpoints;
+  report.seconds["inflation"] = shared_->inflation_s;
+  report.seconds["planning_grid"] = shared_->planning_grid_s;
   if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.yaw))
     throw InputError("start: must be finite");
   Cell sc;
   if (!grid.worldToCell(start.x, start.y, sc))
     throw InputError("start: (" + std::to_string(start.x) + ", " + std::to_string(start.y) + ") is outside the map");
-  if (grid.at(sc.x, sc.y) >= o.traversability.occupied_value || planner.cellOf({start.x, start.y}) < 0)
+  if (grid.at(sc.x, sc.y) >= options_.traversability.occupied_value || planner.cellOf({start.x, start.y}) < 0)
     throw InputError("start: (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
                      ") is in an obstacle or closer than robot_radius to one");
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   const std::vector<std::uint8_t> reachable = planner.reachableFrom({start.x, start.y});
-  const std::vector<GeneratedViewpoint> vps =
-      generateViewpoints(grid, traversable, planner, reachable, world, candidates, o.viewpoints, report);
+  // Per candidate: the reachable poses, best first, spread out in bearing around it.
+  std::vector<std::vector<const ScoredPose*>> kept(candidates.size());
+  std::vector<std::shared_ptr<const Poses>> poses(candidates.size());
+  const double sep = P.min_separation_deg * M_PI / 180.0;
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    bool cached = false;
+    poses[i] = posesOf(candidates[i], cached);
+    report.candidates_cached += cached;
+    const Poses& ps = *poses[i];
+    report.poses_sampled += ps.sampled;
+    report.poses_blocked += ps.blocked;
+    report.poses_occluded += ps.occluded;
+    if (!ps.skip.empty()) {
+      report.skipped.push_back({candidates[i].id, ps.skip});
+      continue;
+    }
+    for (const ScoredPose& v : ps.valid) {
+      if (!reachable[v.cell]) {
+        ++report.poses_unreachable;
+        continue;
+      }
+      if (static_cast<int>(kept[i].size()) >= P.max_viewpoints_per_object) break;
+      bool far = true;
+      for (const ScoredPose* k : kept[i]) far = far && angleDiff(k->bearing, v.bearing) >= sep - 1e-9;
+      if (far) kept[i].push_back(&v);
+    }
+    if (kept[i].empty()) report.skipped.push_back({candidates[i].id, "no valid viewpoint (free, reachable, in line of sight)"});
+    total += kept[i].size();
+  }
+  // Too many: every object keeps its best, then its second best, ... up to the cap.
+  if (total > static_cast<std::size_t>(P.max_viewpoints_total)) {
+    std::size_t budget = static_cast<std::size_t>(P.max_viewpoints_total), rank = 0;
+    std::vector<std::size_t> keep(candidates.size(), 0);
+    while (budget > 0) {
+      bool any = false;
+      for (std::size_t i = 0; i < candidates.size() && budget > 0; ++i)
+        if (kept[i].size() > rank) keep[i] = rank + 1, --budget, any = true;
+      if (!any) break;
+      ++rank;
+    }
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (kept[i].size() > keep[i]) report.viewpoints_dropped += kept[i].size() - keep[i];
+      kept[i].resize(keep[i]);
+    }
+    report.warnings.push_back("kept " + std::to_string(P.max_viewpoints_total) + " of " + std::to_string(total) +
+                              " viewpoints (max_viewpoints_total): each object its best ones first");
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      if (kept[i].empty() && poses[i]->skip.empty() && !poses[i]->valid.empty())
+        report.skipped.push_back({candidates[i].id, "no viewpoint left within max_viewpoints_total"});
+  }
   report.seconds["viewpoints"] = seconds(t0);
 
   SearchProblem p;
   p.start = start;
-  std::vector<int> object_of_candidate(candidates.size(), -1);
+  std::vector<GeneratedViewpoint> vps;
   std::vector<Point2> points{{start.x, start.y}};
-  for (const GeneratedViewpoint& g : vps) {
-    if (object_of_candidate[g.object] < 0) {
-      object_of_candidate[g.object] = static_cast<int>(p.objects.size());
-      const Candidate& c = candidates[g.object];
-      p.objects.push_back({c.id, c.reward > 0 && std::isfinite(c.reward) ? c.reward : 1.0, {}});
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (kept[i].empty()) continue;
+    const Candidate& c = candidates[i];
+    p.objects.push_back({c.id, c.reward > 0 && std::isfinite(c.reward) ? c.reward : 1.0, {}});
+    for (const ScoredPose* k : kept[i]) {
+      p.objects.back().viewpoints.push_back(k->viewpoint);
+      points.push_back({k->viewpoint.pose.x, k->viewpoint.pose.y});
+      vps.push_back({static_cast<int>(i), k->viewpoint, k->eye, {c.x, c.y, c.z}});
     }
-    p.objects[object_of_candidate[g.object]].viewpoints.push_back(g.viewpoint);
-    points.push_back({g.viewpoint.pose.x, g.viewpoint.pose.y});
   }
   const std::size_t n = points.size();
-  if (o.home) {
-    if (!std::isfinite(o.home->x) || !std::isfinite(o.home->y)) throw InputError("home: must be finite");
-    if (planner.cellOf(*o.home) < 0 || !planner.isReachable(reachable, *o.home))
-      throw InputError("home: (" + std::to_string(o.home->x) + ", " + std::to_string(o.home->y) +
+  if (home) {
+    if (!std::isfinite(home->x) || !std::isfinite(home->y)) throw InputError("home: must be finite");
+    if (planner.cellOf(*home) < 0 || !planner.isReachable(reachable, *home))
+      throw InputError("home: (" + std::to_string(home->x) + ", " + std::to_string(home->y) +
                        ") is not reachable from the start");
-    points.push_back(*o.home);
+    points.push_back(*home);
   }
   t0 = Clock::now();
-  std::vector<double> dist = planner.distanceMatrix(points);
+  const std::size_t cells_before = shared_->distances.cells();
+  std::vector<double> dist = planner.distanceMatrix(points, &shared_->distances);
+  report.cells_searched = shared_->distances.cells() - cells_before;
   report.seconds["travel_times"] = seconds(t0);
-  if (o.home) {  // column 0 := to home; then drop home's row and column
-    const std::size_t m = n + 1;
-    std::vector<double> folded(n * n);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < n; ++j) folded[i * n + j] = dist[i * m + (j == 0 ? n : j)];
-    dist = std::move(folded);
-  }
-  for (std::size_t i = 0; i < dist.size(); ++i)
-    if (!std::isfinite(dist[i]))
-      throw SolverError("grid paths: viewpoint " + std::to_string(i / n) + " cannot reach " + std::to_string(i % n) +
-                        " although both were reachable from the start");
+  const std::size_t m = home ? n + 1 : n;  // with home: column 0 := to home, home's row dropped
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (!std::isfinite(dist[i * m + (home && j == 0 ? n : j)]))
+        throw SolverError("grid paths: viewpoint " + std::to_string(i) + " cannot reach " + std::to_string(j) +
+                          " although both were reachable from the start");
   // Yaw of every node, in the order of `points`: the start's (the robot's), then the viewpoints'.
   std::vector<double> yaw{start.yaw};
   for (const GeneratedViewpoint& g : vps) yaw.push_back(g.viewpoint.pose.yaw);
   p.travelMatrix().resize(n * n);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j) {
-      const double turn = i == j || j == 0 ? 0.0 : angleDiff(yaw[i], yaw[j]);  // none into the end
-      p.travelMatrix()[i * n + j] = dist[i * n + j] / o.speed + turn / o.angular_speed;
+      if (i == j && !(home && i == 0)) continue;  // 0 -> 0 with home: the robot straight home
+      const Point2& to = j == 0 && home ? points[n] : points[j];
+      p.travelMatrix()[i * n + j] = dist[i * m + (home && j == 0 ? n : j)] / options_.speed +
+                                    turnAngle(points[i], yaw[i], to, j == 0 ? std::nullopt : std::optional<double>(yaw[j])) /
+                                        options_.angular_speed;
     }
+  dist = {};
   p.finalize();
   validateProblem(p);
-  if (generated) *generated = vps;
+  if (generated) *generated = std::move(vps);
   return p;
+}
+
+SearchProblem buildSearchProblem(const OccupancyGrid& grid, const OctomapWorld& world, const Pose2D& start,
+                                 const std::vector<Candidate>& candidates, const ProblemBuildOptions& o,
+                                 ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated) {
+  // The caller keeps the OcTree alive for the call: a non-owning pointer.
+  const ProblemBuilder builder(grid, std::shared_ptr<const OctomapWorld>(&world, [](const OctomapWorld*) {}), o);
+  return builder.build(start, candidates, o.home, report, generated);
 }
 
 }  // namespace osp

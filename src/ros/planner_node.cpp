@@ -81,6 +81,7 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   v.use_detection_score = param(pnh_, "use_detection_score", v.use_detection_score);
   v.observe_time = param(pnh_, "observe_time", v.observe_time);
   v.max_viewpoints_per_object = param(pnh_, "max_viewpoints_per_object", v.max_viewpoints_per_object);
+  v.max_viewpoints_total = param(pnh_, "max_viewpoints_total", v.max_viewpoints_total);
   v.min_separation_deg = param(pnh_, "min_separation", v.min_separation_deg);
   v.skip_candidates_in_obstacles = param(pnh_, "skip_candidates_in_obstacles", v.skip_candidates_in_obstacles);
   try {
@@ -128,18 +129,17 @@ PlannerNode::~PlannerNode() {
 void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   try {
     auto w = std::make_shared<World>();
-    w->grid = fromGridMsg(*msg);
+    const OccupancyGrid grid = fromGridMsg(*msg);
     if (!msg->header.frame_id.empty() && msg->header.frame_id != map_frame_)
       ROS_WARN_THROTTLE(10, "map: frame '%s' differs from map_frame '%s'", msg->header.frame_id.c_str(), map_frame_.c_str());
-    w->traversable = traversableMask(w->grid, build_.traversability);
-    w->planner = std::make_shared<GridPlanner>(w->grid, w->traversable, build_.paths);
-    w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(w->grid, build_.obstacle_height, build_.octomap_resolution));
+    w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, build_.obstacle_height, build_.octomap_resolution));
+    w->builder = std::make_shared<ProblemBuilder>(grid, w->octomap, build_);
     std::lock_guard<std::mutex> l(state_mutex_);
     w->version = ++state_.map_versions;
     state_.world = w;  // a solve in progress keeps its own snapshot
     state_.map_error.clear();
-    ROS_INFO("object_search_planner: map %dx%d at %.3f m received (planning grid %.3f m)", w->grid.width, w->grid.height,
-             w->grid.resolution, w->planner->planningResolution());
+    ROS_INFO("object_search_planner: map %dx%d at %.3f m received (planning grid %.3f m)", grid.width, grid.height,
+             grid.resolution, w->builder->planner().planningResolution());
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> l(state_mutex_);
     state_.map_error = std::string("the last map on ") + map_sub_.getTopic() + " was rejected: " + e.what() +
@@ -230,8 +230,10 @@ void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     const auto& t = tf.transform.translation;
     // The OcTree is shared with solves in progress only through const access; insertion replaces it.
     auto copy = std::make_shared<World>(*w);
-    copy->octomap = std::make_shared<OctomapWorld>(w->octomap->clone());
-    copy->octomap->insertCloud(pts, {t.x, t.y, t.z}, build_.viewpoints.max_range * 3);
+    auto octomap = std::make_shared<OctomapWorld>(w->octomap->clone());
+    octomap->insertCloud(pts, {t.x, t.y, t.z}, build_.viewpoints.max_range * 3);
+    copy->octomap = octomap;
+    copy->builder = std::make_shared<ProblemBuilder>(w->builder->withWorld(octomap));
     std::lock_guard<std::mutex> l(state_mutex_);
     if (state_.world == w) state_.world = copy;
   } catch (const std::exception& e) {
@@ -262,7 +264,7 @@ bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& erro
       return false;
     }
   }
-  start = have_start_param_ ? start_param_ : world.grid.origin;
+  start = have_start_param_ ? start_param_ : world.builder->grid().origin;
   return true;
 }
 
@@ -449,12 +451,11 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
 
   SearchProblem problem;
   ProblemBuildReport report;
-  ProblemBuildOptions build = build_;
   // Replans keep the first call's destination, so the robot still ends the mission at home.
-  build.home = req.home ? req.home : std::optional<Point2>(Point2{start.x, start.y});
-  out.home = *build.home;
+  const Point2 home = req.home ? *req.home : Point2{start.x, start.y};
+  out.home = home;
   try {
-    problem = buildSearchProblem(world.grid, *world.octomap, start, open, build, report);
+    problem = world.builder->build(start, open, home, report);
   } catch (const std::exception& e) {
     return fail(std::string("cannot build the problem: ") + e.what() + notes);
   }
@@ -470,6 +471,7 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
   for (const auto& [id, why] : report.skipped) skipped += (skipped.empty() ? "" : "; ") + id + ": " + why;
   if (!skipped.empty()) ROS_WARN_THROTTLE(5, "candidates skipped: %s", skipped.c_str());
   if (!skipped.empty()) notes += " (skipped: " + skipped + ")";
+  for (const auto& w : report.warnings) notes += " [" + w + "]";
   if (problem.numObjects() == 0) {
     return fail((open.empty() ? std::string("every candidate is already identified or rejected")
                               : "no candidate has a valid viewpoint") + notes);
@@ -527,10 +529,10 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
     if (result.bound) proof += " (reward " + std::to_string(result.reward) + ", bound " + std::to_string(*result.bound) + ")";
   }
   const double call_s = std::chrono::duration<double>(Clock::now() - t_call).count();
-  ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, built in %.3f s, solved in %.3f s, "
-           "answered in %.3f s, %s",
+  ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, built in %.3f s (%zu of %zu candidates "
+           "cached, %zu grid searches), solved in %.3f s, answered in %.3f s, %s",
            result.plan.steps.size(), problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), build_s,
-           result.solve_time_s, call_s, proof.c_str());
+           report.candidates_cached, open.size(), report.cells_searched, result.solve_time_s, call_s, proof.c_str());
   return out;
 }
 
@@ -547,7 +549,7 @@ void PlannerNode::publish(const World& world, const SearchProblem& p, const Solv
   }
   if (stops.size() > 1) stops.push_back(home);
   for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
-    const auto leg = world.planner->path(stops[i], stops[i + 1]);
+    const auto leg = world.builder->planner().path(stops[i], stops[i + 1]);
     for (std::size_t k = i == 0 ? 0 : 1; k < leg.size(); ++k) {
       geometry_msgs::PoseStamped ps;
       ps.header = path.header;

@@ -329,12 +329,19 @@ TEST(ProblemBuilder, ViewpointsAreFreeReachableVisibleAndTimesAreGridPaths) {
     pts.push_back({g.viewpoint.pose.x, g.viewpoint.pose.y});
   }
   const auto d = planner.distanceMatrix(pts);
-  auto turn = [&](const SearchProblem& q, std::size_t i, std::size_t j) {  // none into the end (node 0)
-    return i == j || j == 0 ? 0.0 : angleBetween(q.poseOf(static_cast<int>(i)).yaw, q.poseOf(static_cast<int>(j)).yaw) / o.angular_speed;
+  // Face the next point, drive, turn to its yaw; into the end (node 0, at `end`) no final yaw.
+  auto turn = [&](const SearchProblem& q, std::size_t i, std::size_t j, Point2 end) {
+    if (i == j && j != 0) return 0.0;
+    const Pose2D& a = q.poseOf(static_cast<int>(i));
+    const Pose2D& b = q.poseOf(static_cast<int>(j));
+    const Point2 to = j == 0 ? end : Point2{b.x, b.y};
+    if (j == 0 && std::hypot(to.x - a.x, to.y - a.y) < 1e-9) return 0.0;
+    const double bearing = std::atan2(to.y - a.y, to.x - a.x);
+    return (angleBetween(a.yaw, bearing) + (j == 0 ? 0.0 : angleBetween(bearing, b.yaw))) / o.angular_speed;
   };
   for (std::size_t i = 0; i < pts.size(); ++i)
     for (std::size_t j = 0; j < pts.size(); ++j)
-      EXPECT_NEAR(p.travel(i, j), d[i * pts.size() + j] / o.speed + turn(p, i, j), 1e-9);
+      EXPECT_NEAR(p.travel(i, j), d[i * pts.size() + j] / o.speed + turn(p, i, j, pts[0]), 1e-9);
   for (const auto& vp : p.objects[0].viewpoints) EXPECT_DOUBLE_EQ(vp.observe_time, o.viewpoints.observe_time);
   // The problem is solvable and its plan fits.
   SolveOptions so;
@@ -356,14 +363,14 @@ TEST(ProblemBuilder, ViewpointsAreFreeReachableVisibleAndTimesAreGridPaths) {
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j) {
       const double expected = j > 0 ? dq[i * n + j] : i > 0 ? d[i * n] : robot_to_home;
-      EXPECT_NEAR(q.travel(i, j), expected / o.speed + turn(q, i, j), 1e-9) << i << " -> " << j;
+      EXPECT_NEAR(q.travel(i, j), expected / o.speed + turn(q, i, j, *oh.home), 1e-9) << i << " -> " << j;
     }
   oh.home = Point2{9.0, 1.0};  // outside the map
   EXPECT_THROW(buildSearchProblem(rooms, world, {robot.x, robot.y, 0.0}, cands, oh, report), InputError);
 }
 
-// Travel times model turning: leg a -> b = path / speed + |yaw_b - yaw_a| / angular_speed, no
-// turn on the leg back to the end; on an open map the path is the straight line within the
+// Travel times model turning: leg a -> b = path / speed + (turn to face b, then to b's yaw) /
+// angular_speed, only the first turn on the leg back to the end; on an open map the path is the straight line within the
 // octile factor, and never shorter.
 TEST(ProblemBuilder, TravelTimesAddTheTurnBetweenTheYaws) {
   const OccupancyGrid g = emptyGrid(80, 80, 0.05);  // 4 x 4 m, no obstacles
@@ -391,7 +398,9 @@ TEST(ProblemBuilder, TravelTimesAddTheTurnBetweenTheYaws) {
       const Pose2D& a = p.poseOf(static_cast<int>(i));
       const Pose2D& b = p.poseOf(static_cast<int>(j));
       const double e = std::hypot(a.x - b.x, a.y - b.y);
-      const double turn = i == j || j == 0 ? 0.0 : angleBetween(a.yaw, b.yaw);
+      // Face b, drive, turn to b's yaw (none into the start).
+      const double bearing = std::atan2(b.y - a.y, b.x - a.x);
+      const double turn = i == j ? 0.0 : angleBetween(a.yaw, bearing) + (j == 0 ? 0.0 : angleBetween(bearing, b.yaw));
       if (i == j) {
         EXPECT_EQ(p.travel(i, j), 0.0);
         continue;
@@ -400,6 +409,7 @@ TEST(ProblemBuilder, TravelTimesAddTheTurnBetweenTheYaws) {
       EXPECT_GE(t, e / o.speed + turn / o.angular_speed - 1e-9) << i << " -> " << j;
       EXPECT_LE(t, (octile * e + slack) / o.speed + turn / o.angular_speed + 1e-9) << i << " -> " << j;
       EXPECT_GE(t, e / o.speed - 1e-9);
+      if (j != 0) EXPECT_GE(turn + 1e-12, angleBetween(a.yaw, b.yaw));  // at least the least rotation
       turned += turn > 0.3;
     }
   EXPECT_GT(turned, 4);
@@ -409,22 +419,90 @@ TEST(ProblemBuilder, TravelTimesAddTheTurnBetweenTheYaws) {
   const SearchProblem q = buildSearchProblem(g, world, turned_start, cands, o, report);
   ASSERT_EQ(q.numNodes(), p.numNodes());
   for (std::size_t j = 1; j < p.numNodes(); ++j) {
-    const double yaw_j = p.poseOf(static_cast<int>(j)).yaw;
-    EXPECT_NEAR(q.travel(0, j) - p.travel(0, j), (angleBetween(turned_start.yaw, yaw_j) - angleBetween(start.yaw, yaw_j)) / o.angular_speed, 1e-9);
+    const Pose2D& b = p.poseOf(static_cast<int>(j));
+    const double bearing = std::atan2(b.y - start.y, b.x - start.x);
+    EXPECT_NEAR(q.travel(0, j) - p.travel(0, j), (angleBetween(turned_start.yaw, bearing) - angleBetween(start.yaw, bearing)) / o.angular_speed, 1e-9);
     EXPECT_DOUBLE_EQ(q.travel(j, 0), p.travel(j, 0));
   }
-  // With home set, the leg into home has no turn either.
+  // With home set, the leg into home turns to face home and no further.
   ProblemBuildOptions oh = o;
   oh.home = Point2{2.0, 2.0};
   const SearchProblem h = buildSearchProblem(g, world, start, cands, oh, report);
   for (std::size_t i = 1; i < h.numNodes(); ++i) {
     const Pose2D& a = h.poseOf(static_cast<int>(i));
     const double e = std::hypot(a.x - 2.0, a.y - 2.0);
-    EXPECT_GE(h.travel(i, 0), e / o.speed - 1e-9);
-    EXPECT_LE(h.travel(i, 0), (octile * e + slack) / o.speed + 1e-9);
+    const double face = angleBetween(a.yaw, std::atan2(2.0 - a.y, 2.0 - a.x)) / o.angular_speed;
+    EXPECT_GE(h.travel(i, 0), e / o.speed + face - 1e-9);
+    EXPECT_LE(h.travel(i, 0), (octile * e + slack) / o.speed + face + 1e-9);
   }
   o.angular_speed = 0.0;
   EXPECT_THROW(buildSearchProblem(g, world, start, cands, o, report), InputError);
+}
+
+// A builder kept across calls answers exactly what a fresh build answers, and a replan from a
+// new robot pose searches the grid from that one cell only, reusing every candidate's poses.
+TEST(ProblemBuilder, CachedBuildsEqualFreshBuildsAndReplansSearchOneCell) {
+  const OccupancyGrid rooms = twoRooms(true);
+  ProblemBuildOptions o;
+  o.traversability.robot_radius = 0.1;
+  o.viewpoints.min_range = 0.4;
+  o.viewpoints.max_range = 1.0;
+  o.viewpoints.range_step = 0.3;
+  o.octomap_resolution = 0.05;
+  auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(rooms, o.obstacle_height, o.octomap_resolution));
+  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.0, 0.8, 0.9, 1.0}, {"b", "box", 3.0, 0.5, 0.5, 1.0, 2.0},
+                                     {"c", "box", 3.2, 1.5, 0.5, 0.7, 1.0}};
+  const ProblemBuilder builder(rooms, world, o);
+  ProblemBuildReport first;
+  const SearchProblem p1 = builder.build({0.5, 1.0, 0.0}, cands, Point2{0.5, 1.0}, first);
+  EXPECT_EQ(first.candidates_cached, 0u);
+  for (const Pose2D robot : {Pose2D{0.7, 1.2, 0.5}, Pose2D{2.6, 1.0, -1.0}}) {
+    ProblemBuildReport again, fresh_report;
+    const SearchProblem cached = builder.build(robot, cands, Point2{0.5, 1.0}, again);
+    ProblemBuildOptions oh = o;
+    oh.home = Point2{0.5, 1.0};
+    const SearchProblem fresh = buildSearchProblem(rooms, *world, robot, cands, oh, fresh_report);
+    EXPECT_EQ(again.candidates_cached, cands.size());
+    EXPECT_LE(again.cells_searched, 1u) << "only the robot's new cell";
+    EXPECT_GT(first.cells_searched, 10u);
+    ASSERT_EQ(cached.numNodes(), fresh.numNodes());
+    for (std::size_t k = 0; k < cached.travelMatrix().size(); ++k)
+      EXPECT_DOUBLE_EQ(cached.travelMatrix()[k], fresh.travelMatrix()[k]) << k;
+  }
+  // Another OcTree (a cloud was inserted): the poses are measured again, the grid is shared.
+  const ProblemBuilder other = builder.withWorld(world);
+  ProblemBuildReport r;
+  other.build({0.5, 1.0, 0.0}, cands, std::nullopt, r);
+  EXPECT_EQ(r.candidates_cached, 0u);
+  EXPECT_EQ(r.cells_searched, 0u);
+}
+
+// Above max_viewpoints_total every object keeps its best viewpoints first, and it is said.
+TEST(ProblemBuilder, TheViewpointCapKeepsEveryObjectsBestFirst) {
+  const OccupancyGrid g = emptyGrid(80, 80);
+  ProblemBuildOptions o;
+  o.traversability.robot_radius = 0.1;
+  o.viewpoints.max_viewpoints_per_object = 4;
+  std::vector<Candidate> cands;
+  for (int k = 0; k < 5; ++k) cands.push_back({"o" + std::to_string(k), "x", 1.5 + 1.2 * k, 4.0, 0.8, 1.0, 1.0});
+  const OctomapWorld world = OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution);
+  ProblemBuildReport all_report;
+  const SearchProblem all = buildSearchProblem(g, world, {0.5, 0.5, 0.0}, cands, o, all_report);
+  ASSERT_EQ(all.numViewpoints(), 20u);
+  o.viewpoints.max_viewpoints_total = 7;
+  ProblemBuildReport report;
+  const SearchProblem capped = buildSearchProblem(g, world, {0.5, 0.5, 0.0}, cands, o, report);
+  EXPECT_EQ(capped.numViewpoints(), 7u);
+  EXPECT_EQ(report.viewpoints_dropped, 13u);
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_NE(report.warnings[0].find("max_viewpoints_total"), std::string::npos);
+  ASSERT_EQ(capped.numObjects(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_GE(capped.objects[i].viewpoints.size(), 1u);
+    EXPECT_LE(capped.objects[i].viewpoints.size(), 2u);
+    // The best of each object survives.
+    EXPECT_DOUBLE_EQ(capped.objects[i].viewpoints[0].p_success, all.objects[i].viewpoints[0].p_success);
+  }
 }
 
 TEST(ProblemBuilder, BadStartIsAClearError) {

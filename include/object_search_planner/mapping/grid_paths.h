@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cstdint>
+#include <mutex>
+#include <unordered_map>
 #include <vector>
 
 #include "object_search_planner/mapping/occupancy_grid.h"
@@ -26,6 +28,32 @@ struct GridPathOptions {
   unsigned threads = 0;                   ///< 0 = hardware concurrency
 };
 
+/// Grid distances between planning cells measured so far on one GridPlanner, kept across calls
+/// (a replan after one observation measures only the robot's new cell). Lower-triangular rows of
+/// doubles: 4 N^2 bytes for N cells; above `max_cells` it starts over with the cells asked for.
+/// Thread-safe; belongs to one planner (one map).
+class CellDistanceCache {
+ public:
+  explicit CellDistanceCache(std::size_t max_cells = 8000) : max_cells_(max_cells) {}
+  std::size_t cells() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return cells_.size();
+  }
+  std::size_t bytes() const {
+    std::lock_guard<std::mutex> l(mutex_);
+    return bytes_;
+  }
+
+ private:
+  friend class GridPlanner;
+  mutable std::mutex mutex_;
+  std::vector<int> cells_;                 // slot -> planning cell
+  std::unordered_map<int, int> slot_;      // planning cell -> slot
+  std::vector<std::vector<double>> rows_;  // rows_[s][t], t < s: distance between slots s and t
+  std::size_t bytes_ = 0;
+  std::size_t max_cells_;
+};
+
 class GridPlanner {
  public:
   /// `traversable` is the map-resolution mask of traversableMask().
@@ -37,8 +65,9 @@ class GridPlanner {
   /// Planning cell of a map point (snapped to a free cell within snap_radius), or -1.
   int cellOf(const Point2& p) const;
 
-  /// Path lengths (m) between all points, row-major n x n; +inf where unreachable.
-  std::vector<double> distanceMatrix(const std::vector<Point2>& points) const;
+  /// Path lengths (m) between all points, row-major n x n; +inf where unreachable. With a cache,
+  /// only cells it has not seen are searched (one Dijkstra each, to every cell it holds).
+  std::vector<double> distanceMatrix(const std::vector<Point2>& points, CellDistanceCache* cache = nullptr) const;
 
   /// Per planning cell: reachable from `from` (all false when `from` has no free cell).
   std::vector<std::uint8_t> reachableFrom(const Point2& from) const;
@@ -51,6 +80,7 @@ class GridPlanner {
   std::vector<Point2> path(const Point2& from, const Point2& to) const;
 
  private:
+  void fillCache(const std::vector<int>& cells, CellDistanceCache& cache) const;
   void dijkstra(int source, const std::vector<int>& targets, std::vector<double>& dist_out, std::vector<int>* parent) const;
 
   OccupancyGrid coarse_;  // the planning grid (data: 0 traversable, 100 blocked)

@@ -15,8 +15,11 @@
 #pragma once
 
 #include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "object_search_planner/core/problem.h"
@@ -49,6 +52,10 @@ struct ViewpointParams {
   bool use_detection_score = true;
   double observe_time = 3.0;       ///< s per observation
   int max_viewpoints_per_object = 6;
+  /// Above this many viewpoints in one problem, objects keep their best ones in rounds (every
+  /// object its best, then every object its second best, ...): the travel-time matrix grows with
+  /// its square (4000: 128 MB and ~6 s of grid searches on a 60 x 60 m map). Said in warnings.
+  int max_viewpoints_total = 4000;
   double min_separation_deg = 30.0;
   bool skip_candidates_in_obstacles = true;
 };
@@ -58,14 +65,13 @@ struct ProblemBuildOptions {
   GridPathOptions paths;
   ViewpointParams viewpoints;
   double speed = 0.5;               ///< m/s
-  /// rad/s, finite > 0 (the simulator's 1.5 by default; a large value makes turns ~free). The
-  /// leg from node a to node b costs  path_length / speed + |yaw_b - yaw_a| / angular_speed
-  /// (the angle wrapped to [0, pi]): the least rotation the robot needs, as it leaves a facing
-  /// yaw_a and must arrive facing yaw_b. The grid path's headings are not used (the matrix keeps
-  /// only lengths), so the model stays a lower bound of a turn-on-the-spot robot's time and the
-  /// matrix stays metric (angular distance obeys the triangle inequality). Node 0's yaw is the
-  /// start's (the robot's); the leg back to node 0 (the start, or `home` when set) has no yaw
-  /// requirement and so no turn.
+  /// rad/s, finite > 0 (the simulator's 1.5 by default; a large value makes turns ~free). A
+  /// leg from node a to node b costs  path_length / speed + turnAngle(a, b) / angular_speed:
+  /// the robot turns on the spot from yaw_a to face b, drives, and turns to yaw_b (the straight
+  /// bearing a -> b stands for the path's headings, exact in open space). Measured on the demo
+  /// (issue 14): the least rotation |yaw_b - yaw_a| alone planned 5.8 s of turning where the
+  /// simulated robot took 19.3 s. The leg into node 0 (the start, or `home` when set) turns to
+  /// face it and has no final yaw. Node 0's yaw is the start's (the robot's).
   double angular_speed = 1.5;
   double obstacle_height = 2.0;     ///< m, walls extruded from the grid
   double octomap_resolution = 0.1;  ///< m
@@ -82,6 +88,9 @@ struct ProblemBuildReport {
   std::size_t poses_blocked = 0;      ///< not traversable
   std::size_t poses_unreachable = 0;  ///< not reachable from the start
   std::size_t poses_occluded = 0;     ///< no line of sight
+  std::size_t candidates_cached = 0;  ///< candidates whose poses came from the builder's cache
+  std::size_t cells_searched = 0;     ///< planning cells this build ran a grid search from
+  std::size_t viewpoints_dropped = 0; ///< by max_viewpoints_total
 };
 
 /// A viewpoint with its ray, for drawing.
@@ -91,21 +100,76 @@ struct GeneratedViewpoint {
   Point3 eye, target;
 };
 
-/// Samples and scores the viewpoints of each candidate (see above). Candidates without any
-/// valid viewpoint, with non-finite coordinates, outside the map or (optionally) in an obstacle
-/// are reported in `report.skipped`, never silently dropped.
-std::vector<GeneratedViewpoint> generateViewpoints(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
-                                                   const GridPlanner& planner, const std::vector<std::uint8_t>& reachable,
-                                                   const OctomapWorld& world, const std::vector<Candidate>& candidates,
-                                                   const ViewpointParams& params, ProblemBuildReport& report);
+/// What problem building derives from one map, built once and kept across calls: the inflated
+/// mask, the planning grid, the OcTree (given), each candidate's scored poses (cached by its
+/// position, score and label: the parameters are the builder's) and the grid distances between
+/// planning cells. A replan after one observation recomputes only what changed: the robot's new
+/// cell (one grid search) and nothing of the candidates it has seen before. Thread-safe: build()
+/// may run while another thread builds on the same builder.
+class ProblemBuilder {
+ public:
+  ProblemBuilder(const OccupancyGrid& grid, std::shared_ptr<const OctomapWorld> world, const ProblemBuildOptions& options);
+  /// The same map with another OcTree (a point cloud was inserted): grid and distances shared,
+  /// poses measured again.
+  ProblemBuilder withWorld(std::shared_ptr<const OctomapWorld> world) const;
 
-/// Everything from the map to the SearchProblem: inflation, planning grid, (OcTree given),
-/// viewpoints, travel-time matrix (grid path length / speed + turn / angular_speed, see
-/// ProblemBuildOptions::angular_speed; a path is never shorter than the straight line). Throws InputError when the start is
-/// outside the map, not finite or not traversable. `generated` receives the viewpoints kept.
+  /// Candidates -> viewpoints -> travel-time matrix (grid path length / speed + turn /
+  /// angular_speed, see ProblemBuildOptions::angular_speed; a leg is never shorter than the
+  /// straight line). `home` overrides options().home. Candidates without a valid viewpoint, with
+  /// non-finite coordinates, outside the map or (optionally) in an obstacle are reported in
+  /// `report.skipped`, never silently dropped. Throws InputError when the start is outside the
+  /// map, not finite or not traversable, or home is not reachable.
+  SearchProblem build(const Pose2D& start, const std::vector<Candidate>& candidates, const std::optional<Point2>& home,
+                      ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated = nullptr) const;
+
+  const OccupancyGrid& grid() const { return shared_->grid; }
+  const std::vector<std::uint8_t>& traversable() const { return shared_->traversable; }
+  const GridPlanner& planner() const { return *shared_->planner; }
+  const OctomapWorld& world() const { return *world_; }
+  const ProblemBuildOptions& options() const { return options_; }
+  std::size_t cachedCandidates() const;
+  std::size_t cachedCells() const { return shared_->distances.cells(); }
+
+  struct ScoredPose {
+    Viewpoint viewpoint;
+    double bearing = 0.0;  ///< around the candidate, for min_separation
+    Point3 eye;
+    int cell = -1;         ///< planning cell, for reachability from the start
+  };
+
+ private:
+  struct Shared {
+    OccupancyGrid grid;
+    std::vector<std::uint8_t> traversable;
+    std::unique_ptr<GridPlanner> planner;
+    CellDistanceCache distances;
+    double inflation_s = 0.0, planning_grid_s = 0.0;
+  };
+  struct Poses {
+    std::vector<ScoredPose> valid;  ///< best first
+    std::string skip;               ///< why the candidate has none ("" = it has some)
+    std::size_t sampled = 0, blocked = 0, occluded = 0;
+  };
+  struct PoseCache {
+    std::mutex mutex;
+    std::unordered_map<std::string, std::shared_ptr<const Poses>> by_candidate;
+  };
+  std::shared_ptr<const Poses> posesOf(const Candidate& c, bool& cached) const;
+
+  std::shared_ptr<Shared> shared_;
+  std::shared_ptr<const OctomapWorld> world_;
+  std::shared_ptr<PoseCache> poses_;
+  ProblemBuildOptions options_;
+};
+
+/// One-shot form of ProblemBuilder (the CLI, tests): builds the map's parts and the problem.
 SearchProblem buildSearchProblem(const OccupancyGrid& grid, const OctomapWorld& world, const Pose2D& start,
                                  const std::vector<Candidate>& candidates, const ProblemBuildOptions& options,
                                  ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated = nullptr);
+
+/// Radians turned on a leg: from `from_yaw` to the bearing from -> to, then to `to_yaw` (none when
+/// unset); |to_yaw - from_yaw| wrapped when the points coincide. Never below |to_yaw - from_yaw|.
+double turnAngle(const Point2& from, double from_yaw, const Point2& to, std::optional<double> to_yaw);
 
 /// Throws InputError naming the parameter when an option is out of range.
 void validateBuildOptions(const ProblemBuildOptions& options);

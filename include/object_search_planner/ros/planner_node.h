@@ -42,11 +42,11 @@ class PlannerNode {
   using Clock = std::chrono::steady_clock;
 
   // The world derived from one map message; replaced, never mutated, when a new map arrives.
+  // Its ProblemBuilder keeps the viewpoints and grid distances measured on this map, so a replan
+  // recomputes only what changed.
   struct World {
-    OccupancyGrid grid;
-    std::vector<std::uint8_t> traversable;
-    std::shared_ptr<GridPlanner> planner;
-    std::shared_ptr<OctomapWorld> octomap;
+    std::shared_ptr<const ProblemBuilder> builder;
+    std::shared_ptr<const OctomapWorld> octomap;
     unsigned version = 0;
   };
 

@@ -32,11 +32,14 @@ constexpr std::size_t kAutoMaxMilpNodes = 400;  // arc model: ~N^2 binaries
 // Share of the time limit an unproven result spends on the object-level LP bound (it converged
 // in 0.1-6 s on 20-100-object missions, 22-60 s on 200; a round stopped early still bounds).
 constexpr double kAutoBoundShare = 0.2;
+// Above this many objects the LP (one arc column per object pair) does not converge within any
+// share of a planning timeout (22-26 s at 200 objects), and its time is better the heuristic's.
+constexpr std::size_t kAutoMaxLpObjects = 300;
 
 // The LP bound runs CLP in a child process (core/isolation.h): a CLP assert or an LP that does not
 // look at the clock (1000+ objects) ends the child, never the caller or the deadline.
 std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds) {
-  if (o.min_reward > 0 || seconds < 0.05 || cancelled(o)) return std::nullopt;
+  if (o.min_reward > 0 || seconds < 0.05 || cancelled(o) || p.numObjects() > kAutoMaxLpObjects) return std::nullopt;
   constexpr double kGrace = 0.2;
   const IsolatedRun run = runIsolated(
       [&] {
