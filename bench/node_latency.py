@@ -175,9 +175,11 @@ def main():
             srv = "/planner_%d/plan_search" % count
             rospy.wait_for_service(srv, timeout=60)
             call = rospy.ServiceProxy(srv, PlanSearch)
-            # Ready: map and candidates arrived (a tiny budget answers fast).
+            # Ready: map and candidates arrived. Every candidate excluded, so nothing is built
+            # or cached before the measured call.
+            ids = ["c%d" % k for k in range(count)]
             for _ in range(240):
-                r = call(PlanSearchRequest(time_budget=1.0, planning_timeout=1.0))
+                r = call(PlanSearchRequest(time_budget=1.0, planning_timeout=1.0, exclude_objects=ids))
                 if "no map" not in r.message and "no candidates" not in r.message:
                     break
                 time.sleep(0.5)
@@ -186,22 +188,32 @@ def main():
             r = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver))
             latency = time.monotonic() - t0
             rss = peak_rss_mb(planner.pid)
-            time.sleep(0.5)
-            with open(log_path) as f:
-                text = f.read()
-            built = re.findall(r"built in ([0-9.]+) s, solved in ([0-9.]+) s", text)
-            build_s, solve_s = (float(built[-1][0]), float(built[-1][1])) if built else (float("nan"), float("nan"))
+            # A replan after one observation: the first planned object excluded, the rest cached.
+            first = [r.plan.viewpoints[0].object_id] if r.plan.viewpoints else []
+            t1 = time.monotonic()
+            r2 = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver,
+                                        exclude_objects=first))
+            replan_latency = time.monotonic() - t1
+            rss = max(rss, peak_rss_mb(planner.pid))
             rows.append({"candidates": count, "timeout_s": a.timeout, "latency_s": round(latency, 3),
                          "within_timeout_plus_1s": latency <= a.timeout + 1.0, "success": r.success,
                          "status": r.plan.status, "planned_objects": r.plan.objects,
                          "expected_reward": round(r.plan.expected_reward, 3),
                          "mission_time_s": round(r.plan.mission_time, 1), "peak_rss_mb": round(rss, 1),
                          "rss_before_call_mb": round(base_rss, 1),
-                         "build_s": build_s, "solve_s": solve_s, "message": r.message[:160]})
-            print(rows[-1], flush=True)
+                         "build_s": float("nan"), "solve_s": float("nan"), "replan_build_s": float("nan"),
+                         "replan_latency_s": round(replan_latency, 3), "replan_success": r2.success, "message": r.message[:160]})
             for p in (planner, pub):
                 p.terminate()
                 p.wait()
+            log.close()
+            with open(log_path) as f:  # the node's stdout is flushed when it ends
+                text = f.read()
+            built = re.findall(r"built in ([0-9.]+) s .*?, solved in ([0-9.]+) s", text)
+            if len(built) >= 2:
+                rows[-1]["build_s"], rows[-1]["solve_s"] = float(built[-2][0]), float(built[-2][1])
+                rows[-1]["replan_build_s"] = float(built[-1][0])
+            print(rows[-1], flush=True)
     finally:
         core.terminate()
         core.wait()

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -29,7 +30,7 @@ namespace {
 
 class Reader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+  Reader(std::string source, std::string base_dir) : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& what) const {
     std::ostringstream os;
@@ -104,7 +105,7 @@ class Reader {
 
   SearchProblem problem(const YAML::Node& root) const {
     if (!root.IsMap()) fail(root, "(document)", "expected a mapping with start and objects");
-    allowOnly(root, "", {"name", "budget", "speed", "start", "objects", "travel_time"});
+    allowOnly(root, "", {"name", "budget", "speed", "start", "objects", "travel_time", "travel_time_file"});
     SearchProblem p;
     if (root["name"]) p.name = string(root["name"], "name");
     if (root["budget"]) {
@@ -154,7 +155,14 @@ class Reader {
     }
     std::size_t nodes = 1;
     for (const auto& o : p.objects) nodes += o.viewpoints.size();
-    if (const YAML::Node tt = root["travel_time"]) {
+    if (root["travel_time"] && root["travel_time_file"])
+      fail(root["travel_time_file"], "travel_time_file", "give travel_time or travel_time_file, not both");
+    if (const YAML::Node tf = root["travel_time_file"]) {
+      const std::string name = string(tf, "travel_time_file");
+      const std::string file = !name.empty() && name[0] != '/' && !base_dir_.empty() ? base_dir_ + "/" + name : name;
+      p.travelMatrix() = readTravelTimeFile(file, nodes);
+      p.finalize();
+    } else if (const YAML::Node tt = root["travel_time"]) {
       requireSeq(tt, "travel_time");
       if (tt.size() != nodes)
         fail(tt, "travel_time", "expected " + std::to_string(nodes) + " rows (start + " + std::to_string(nodes - 1) +
@@ -186,11 +194,12 @@ class Reader {
 
  private:
   std::string source_;
+  std::string base_dir_;
 };
 
 }  // namespace
 
-SearchProblem parseProblemYaml(const std::string& text, const std::string& source) {
+SearchProblem parseProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -202,14 +211,15 @@ SearchProblem parseProblemYaml(const std::string& text, const std::string& sourc
     throw InputError(os.str());
   }
   try {
-    return Reader(source).problem(root);
+    return Reader(source, base_dir).problem(root);
   } catch (const YAML::Exception& e) {
     throw InputError(source + ": malformed problem: " + e.msg);
   }
 }
 
 SearchProblem readProblemYaml(const std::string& path) {
-  SearchProblem p = parseProblemYaml(readTextFile(path), path);
+  const auto dir_end = path.find_last_of('/');
+  SearchProblem p = parseProblemYaml(readTextFile(path), path, dir_end == std::string::npos ? "." : path.substr(0, dir_end));
   if (p.name.empty()) {
     const auto slash = path.find_last_of('/');
     std::string stem = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -218,7 +228,7 @@ SearchProblem readProblemYaml(const std::string& path) {
   return p;
 }
 
-void writeProblemYaml(const SearchProblem& p, std::ostream& out) {
+void writeProblemYaml(const SearchProblem& p, std::ostream& out, const std::string& travel_time_file) {
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << YAML::BeginMap;
@@ -239,22 +249,77 @@ void writeProblemYaml(const SearchProblem& p, std::ostream& out) {
     e << YAML::EndSeq << YAML::EndMap;
   }
   e << YAML::EndSeq;
-  e << YAML::Key << "travel_time" << YAML::Value << YAML::BeginSeq;
-  const std::size_t n = p.numNodes();
-  for (std::size_t a = 0; a < n; ++a) {
-    e << YAML::Flow << YAML::BeginSeq;
-    for (std::size_t b = 0; b < n; ++b) e << p.travelMatrix()[a * n + b];
+  if (!travel_time_file.empty()) {
+    e << YAML::Key << "travel_time_file" << YAML::Value << travel_time_file;
+  } else {
+    e << YAML::Key << "travel_time" << YAML::Value << YAML::BeginSeq;
+    const std::size_t n = p.numNodes();
+    for (std::size_t a = 0; a < n; ++a) {
+      e << YAML::Flow << YAML::BeginSeq;
+      for (std::size_t b = 0; b < n; ++b) e << p.travelMatrix()[a * n + b];
+      e << YAML::EndSeq;
+    }
     e << YAML::EndSeq;
   }
-  e << YAML::EndSeq << YAML::EndMap;
+  e << YAML::EndMap;
   out << e.c_str() << "\n";
 }
 
-void writeProblemYamlFile(const SearchProblem& p, const std::string& path) {
+void writeProblemYamlFile(const SearchProblem& p, const std::string& path, MatrixEncoding encoding) {
+  const bool binary = encoding == MatrixEncoding::Binary ||
+                      (encoding == MatrixEncoding::Auto && p.numNodes() > kInlineMatrixMaxNodes);
+  std::string side;
+  if (binary) {
+    const auto slash = path.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+    std::string stem = slash == std::string::npos ? path : path.substr(slash + 1);
+    stem = stem.substr(0, stem.find_last_of('.'));
+    side = stem + ".travel_time.bin";
+    writeTravelTimeFile(p.travelMatrix(), p.numNodes(), dir + side);
+  }
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot open for writing");
-  writeProblemYaml(p, out);
+  writeProblemYaml(p, out, side);
   if (!out) throw InputError(path + ": write error");
+}
+
+namespace {
+constexpr char kTravelMagic[8] = {'O', 'S', 'P', 'T', 'T', '0', '1', '\n'};
+}
+
+void writeTravelTimeFile(const std::vector<double>& matrix, std::size_t nodes, const std::string& path) {
+  if (matrix.size() != nodes * nodes) throw InputError(path + ": matrix is not nodes x nodes");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(path + ": cannot open for writing");
+  const std::uint64_t n = nodes;
+  out.write(kTravelMagic, sizeof kTravelMagic);
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  out.write(reinterpret_cast<const char*>(matrix.data()), static_cast<std::streamsize>(matrix.size() * sizeof(double)));
+  if (!out) throw InputError(path + ": write error");
+}
+
+std::vector<double> readTravelTimeFile(const std::string& path, std::size_t nodes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError("travel_time_file: " + path + ": is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("travel_time_file: " + path + ": cannot open");
+  char magic[sizeof kTravelMagic];
+  std::uint64_t n = 0;
+  if (!in.read(magic, sizeof magic) || std::memcmp(magic, kTravelMagic, sizeof magic) != 0)
+    throw InputError("travel_time_file: " + path + ": not a travel-time file (bad header)");
+  if (!in.read(reinterpret_cast<char*>(&n), sizeof n) || n != nodes)
+    throw InputError("travel_time_file: " + path + ": holds " + std::to_string(n) + " nodes, the problem has " +
+                     std::to_string(nodes) + " (start + viewpoints)");
+  std::vector<double> m(nodes * nodes);
+  if (!in.read(reinterpret_cast<char*>(m.data()), static_cast<std::streamsize>(m.size() * sizeof(double))))
+    throw InputError("travel_time_file: " + path + ": truncated (expected " + std::to_string(nodes) + " x " +
+                     std::to_string(nodes) + " doubles)");
+  if (in.peek() != std::char_traits<char>::eof()) throw InputError("travel_time_file: " + path + ": trailing bytes");
+  for (std::size_t k = 0; k < m.size(); ++k)
+    if (!std::isfinite(m[k]) || m[k] < 0)
+      throw InputError("travel_time_file: " + path + ": travel_time[" + std::to_string(k / nodes) + "][" +
+                       std::to_string(k % nodes) + "]: must be a finite number >= 0");
+  return m;
 }
 
 }  // namespace osp

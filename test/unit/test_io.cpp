@@ -1,4 +1,9 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include <filesystem>
 #include <sstream>
@@ -120,6 +125,63 @@ TEST(ProblemYaml, RoundTripsThroughTheWriter) {
     }
     EXPECT_EQ(*q.budget, 17.25);
   }
+}
+
+// Large problems keep their matrix in a binary side file: it reads back bit for bit, and every
+// way the file can be wrong is an InputError naming the file.
+TEST(ProblemYaml, BinaryMatrixSideFileRoundTripsAndIsChecked) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("osp_tt_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::mt19937 rng(3);
+  SearchProblem p = osp::test::randomProblem(rng);
+  p.budget = 9.5;
+  const std::string yaml = dir + "/big.yaml";
+  writeProblemYamlFile(p, yaml, MatrixEncoding::Binary);
+  ASSERT_TRUE(std::filesystem::exists(dir + "/big.travel_time.bin"));
+  const SearchProblem q = readProblemYaml(yaml);
+  EXPECT_EQ(q.travelMatrix(), p.travelMatrix());
+  EXPECT_EQ(q.numNodes(), p.numNodes());
+  EXPECT_LT(std::filesystem::file_size(yaml), 200u * (p.numNodes() + 2));  // no matrix inline
+  auto expectError = [&](const std::string& what) {
+    try {
+      readProblemYaml(yaml);
+      ADD_FAILURE() << "no error, expected '" << what << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("travel_time_file"), std::string::npos) << e.what();
+    }
+  };
+  const std::string bin = dir + "/big.travel_time.bin";
+  const std::string good = readTextFile(bin);
+  auto rewrite = [&](const std::string& bytes) { std::ofstream(bin, std::ios::binary) << bytes; };
+  rewrite(good.substr(0, good.size() - 8));
+  expectError("truncated");
+  rewrite(good + "x");
+  expectError("trailing bytes");
+  std::string bad = good;
+  bad[0] = 'X';
+  rewrite(bad);
+  expectError("bad header");
+  bad = good;
+  const double negative = -1.0;
+  std::memcpy(&bad[16 + 8 * 3], &negative, sizeof negative);
+  rewrite(bad);
+  expectError("travel_time[0][3]");
+  SearchProblem other = osp::test::randomProblem(rng);
+  while (other.numNodes() == p.numNodes()) other = osp::test::randomProblem(rng);
+  writeTravelTimeFile(other.travelMatrix(), other.numNodes(), bin);
+  expectError("nodes");
+  std::filesystem::remove(bin);
+  expectError("cannot open");
+  // Both keys at once is ambiguous.
+  std::ostringstream both;
+  writeProblemYaml(p, both);
+  EXPECT_THROW(parseProblemYaml(both.str() + "travel_time_file: x.bin\n", "both.yaml"), InputError);
+  // Auto keeps small problems inline (one readable file).
+  writeProblemYamlFile(p, dir + "/small.yaml");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/small.travel_time.bin"));
+  EXPECT_EQ(readProblemYaml(dir + "/small.yaml").travelMatrix(), p.travelMatrix());
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ProblemYaml, MalformedInputsNameTheField) {

@@ -80,7 +80,10 @@ TEST(CompactMilpProperty, EqualsTheDp) {
 // CBC stopped at its root (-maxNodes 0): the reward bound derived from CBC's objective bound
 // must still be at least the optimum.
 TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
-  setenv("OSP_CBC_ARGS", "-maxNodes 0 -cuts off", 1);
+  struct CbcArgs {  // unset again however the test ends (an ASSERT returns early)
+    CbcArgs() { setenv("OSP_CBC_ARGS", "-maxNodes 0 -cuts off", 1); }
+    ~CbcArgs() { unsetenv("OSP_CBC_ARGS"); }
+  } cbc_args;
   int unfinished = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const SearchProblem p = gridMission(8 + trial % 5, 3, 20.0, trial % 2 == 0, 500 + trial);
@@ -91,7 +94,6 @@ TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
     EXPECT_GE(*m.bound, dp.reward - 1e-9) << "trial " << trial;
     unfinished += m.status == SolveStatus::Feasible && *m.bound < knapsackRewardBound(p, b) - 1e-9;
   }
-  unsetenv("OSP_CBC_ARGS");
   RecordProperty("unfinished_with_cbc_bound", unfinished);
   EXPECT_GE(unfinished, 10);  // the test exercises the CBC bound, not only the knapsack fallback
 }
@@ -267,16 +269,19 @@ TEST(AutoOnLargeMissions, ReportsTheLpBound) {
 }
 
 // 50 objects x 12 viewpoints: the DP (seeded by the heuristic) runs to its time limit; auto must
-// still have time for the LP bound (it used to report only the knapsack bound here).
+// still have time for the LP bound (it used to report only the knapsack bound here). 15 s, not
+// 5: the bound's share (20%) must hold one LP solve of 50 objects on a loaded 2-core machine
+// under the sanitizers (0.1-0.3 s alone; it failed there with the 1 s share of a 5 s limit).
 TEST(AutoOnLargeMissions, KeepsTimeForTheLpBoundAfterTheDp) {
   const SearchProblem p = gridMission(50, 12, 10.0 * std::sqrt(50.0), false, 5012);
-  const SolveResult a = run("auto", p, missionBudget(p), 0.0, 5.0);
+  const double limit = 15.0;
+  const SolveResult a = run("auto", p, missionBudget(p), 0.0, limit);
   ASSERT_EQ(a.status, SolveStatus::Feasible) << a.auto_choice;
   ASSERT_TRUE(a.stats.count("lp_bound")) << a.auto_choice;
   ASSERT_TRUE(a.bound.has_value());
   EXPECT_LT(*a.bound, knapsackRewardBound(p, missionBudget(p)) - 1e-6) << a.auto_choice;
   EXPECT_GE(*a.bound, a.reward - 1e-9);
-  EXPECT_LT(a.solve_time_s, 5.0 + 1.0);
+  EXPECT_LT(a.solve_time_s, limit + 2.0);  // the deadline holds for the whole call
 }
 
 TEST(AutoProperty, EqualsTheDpAndSaysWhatItChose) {

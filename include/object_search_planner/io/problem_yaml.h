@@ -3,6 +3,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "object_search_planner/core/problem.h"
 
@@ -10,12 +11,26 @@ namespace osp {
 
 /// Parses problem text; `source` names the file in error messages. Throws InputError
 /// ("source:line:col: field: what is wrong") for malformed input; the result is validated.
-SearchProblem parseProblemYaml(const std::string& text, const std::string& source);
+/// `travel_time_file` names a binary matrix beside the YAML (relative to `base_dir`).
+SearchProblem parseProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir = "");
 SearchProblem readProblemYaml(const std::string& path);
 
-/// Writes the problem with its full travel_time matrix, so it reads back identically.
-void writeProblemYaml(const SearchProblem& problem, std::ostream& out);
-void writeProblemYamlFile(const SearchProblem& problem, const std::string& path);
+/// Writes the problem with its full travel_time matrix inline, or with `travel_time_file: NAME`
+/// when a name is given (the caller writes that file), so it reads back identically.
+void writeProblemYaml(const SearchProblem& problem, std::ostream& out, const std::string& travel_time_file = "");
+
+/// Inline rows for small problems; above this many nodes the matrix goes to a binary side file
+/// (500 candidates inline were 179 MB of YAML that took 5 GB and 150 s to read back).
+constexpr std::size_t kInlineMatrixMaxNodes = 200;
+enum class MatrixEncoding { Auto, Inline, Binary };
+/// Binary: writes PATH's stem + ".travel_time.bin" beside it and names it in the YAML.
+void writeProblemYamlFile(const SearchProblem& problem, const std::string& path, MatrixEncoding encoding = MatrixEncoding::Auto);
+
+/// The side file: 8-byte magic "OSPTT01\n", uint64 node count, nodes x nodes doubles (row-major,
+/// native little-endian). Reading checks the header, the size and every value (finite, >= 0),
+/// each error naming the file and the entry.
+void writeTravelTimeFile(const std::vector<double>& matrix, std::size_t nodes, const std::string& path);
+std::vector<double> readTravelTimeFile(const std::string& path, std::size_t nodes);
 
 /// Reads a whole file; throws InputError naming the path when it cannot.
 std::string readTextFile(const std::string& path);
