@@ -14,6 +14,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   echo '![auto on random missions](results/missions.png)'
   echo
+  echo "## The planner node under load (bench/node_latency.py)"
+  echo
+  cat bench/results/node_latency.md
+  echo
   echo "## Map to problem (bench_mapping)"
   echo
   cat bench/results/mapping.md

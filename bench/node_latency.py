@@ -121,6 +121,18 @@ def peak_rss_mb(pid):
     return float("nan")
 
 
+def write_markdown(rows, path):
+    with open(path, "w") as f:
+        f.write("| candidates | first call s | within timeout + 1 s | build s | solve s | status | objects planned "
+                "| peak RSS MB | replan call s | replan build s | note |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            note = r["message"].split("[", 1)[1].rstrip("]") if "[" in r["message"] else ""
+            f.write("| %s | %.2f | %s | %s | %s | %s | %s | %.0f | %.2f | %s | %s |\n" % (
+                r["candidates"], r["latency_s"], "yes" if r["within_timeout_plus_1s"] else "**no**",
+                r["build_s"], r["solve_s"], r["status"], r["planned_objects"], r["peak_rss_mb"],
+                r["replan_latency_s"], r["replan_build_s"], note))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--counts", default="10,100,500,1000,2000")
@@ -143,6 +155,7 @@ def main():
     env["ROS_MASTER_URI"] = "http://localhost:%d" % port
     env["ROS_HOME"] = os.path.join(tmp, "ros_home")
     env["PATH"] = "/usr/bin:" + env.get("PATH", "")
+    env["ROSCONSOLE_STDOUT_LINE_BUFFERED"] = "1"  # the node's log lines reach its file at once
     # The devel space's environment, for the package's messages and rospack.
     out = subprocess.run(["bash", "-c", "source %s/setup.bash && env -0" % DEVEL], env=env, capture_output=True, check=True)
     for item in out.stdout.split(b"\0"):
@@ -222,7 +235,9 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
-    print("wrote", a.out)
+    md = os.path.splitext(a.out)[0] + ".md"
+    write_markdown(rows, md)
+    print("wrote", a.out, "and", md)
 
 
 if __name__ == "__main__":
