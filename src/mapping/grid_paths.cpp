@@ -165,7 +165,15 @@ std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& point
   return m;
 }
 
-void GridPlanner::fillCache(const std::vector<int>& cells, CellDistanceCache& cache) const {
+std::size_t GridPlanner::measure(const std::vector<Point2>& points, CellDistanceCache& cache,
+                                 std::chrono::steady_clock::time_point deadline, std::size_t at_least) const {
+  std::vector<int> cells(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) cells[i] = cellOf(points[i]);
+  return fillCache(cells, cache, deadline, at_least);
+}
+
+std::size_t GridPlanner::fillCache(const std::vector<int>& cells, CellDistanceCache& cache,
+                                   std::chrono::steady_clock::time_point deadline, std::size_t at_least) const {
   std::lock_guard<std::mutex> l(cache.mutex_);
   std::size_t fresh = 0;
   for (int c : cells) fresh += c >= 0 && !cache.slot_.count(c);
@@ -175,29 +183,49 @@ void GridPlanner::fillCache(const std::vector<int>& cells, CellDistanceCache& ca
     cache.rows_.clear();
   }
   const std::size_t first_new = cache.cells_.size();
-  for (int c : cells)
+  // The slot that the first `at_least` points need, measured whatever the clock says.
+  std::size_t forced = first_new;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const int c = cells[i];
     if (c >= 0 && cache.slot_.emplace(c, static_cast<int>(cache.cells_.size())).second) cache.cells_.push_back(c);
+    if (i + 1 == at_least) forced = cache.cells_.size();
+  }
   const std::size_t total = cache.cells_.size();
-  if (total == first_new) return;
-  cache.rows_.resize(total);
-  // Slot s needs the distances to slots 0..s-1 only (the grid graph is undirected).
-  auto work = [&](unsigned tid) {
-    std::vector<double> dist;
-    for (std::size_t s = first_new + tid; s < total; s += threads_) {
-      std::vector<double>& row = cache.rows_[s];
-      row.assign(s, kInf);
-      if (s == 0) continue;
-      dijkstra(cache.cells_[s], std::vector<int>(cache.cells_.begin(), cache.cells_.begin() + static_cast<std::ptrdiff_t>(s)), dist,
-               nullptr);
-      for (std::size_t t = 0; t < s; ++t) row[t] = dist[cache.cells_[t]];
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads_; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& t : pool) t.join();
+  if (total > first_new) {
+    cache.rows_.resize(total);
+    std::vector<char> done(total, 1);
+    for (std::size_t s = first_new; s < total; ++s) done[s] = 0;
+    // Slot s needs the distances to slots 0..s-1 only (the grid graph is undirected).
+    auto work = [&](unsigned tid) {
+      std::vector<double> dist;
+      for (std::size_t s = first_new + tid; s < total; s += threads_) {
+        if (s >= forced && std::chrono::steady_clock::now() > deadline) return;
+        std::vector<double>& row = cache.rows_[s];
+        row.assign(s, kInf);
+        if (s > 0) {
+          dijkstra(cache.cells_[s], std::vector<int>(cache.cells_.begin(), cache.cells_.begin() + static_cast<std::ptrdiff_t>(s)),
+                   dist, nullptr);
+          for (std::size_t t = 0; t < s; ++t) row[t] = dist[cache.cells_[t]];
+        }
+        done[s] = 1;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads_; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& t : pool) t.join();
+    // Keep the longest complete prefix of slots.
+    std::size_t keep = first_new;
+    while (keep < total && done[keep]) ++keep;
+    for (std::size_t s = keep; s < total; ++s) cache.slot_.erase(cache.cells_[s]);
+    cache.cells_.resize(keep);
+    cache.rows_.resize(keep);
+  }
   cache.bytes_ = 0;
   for (const auto& r : cache.rows_) cache.bytes_ += r.capacity() * sizeof(double);
+  std::size_t covered = 0;
+  while (covered < cells.size() && (cells[covered] < 0 || cache.slot_.count(cells[covered]))) ++covered;
+  return covered;
 }
 
 std::vector<std::uint8_t> GridPlanner::reachableFrom(const Point2& from) const {

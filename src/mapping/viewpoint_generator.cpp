@@ -144,7 +144,7 @@ std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candi
 
 SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candidate>& candidates,
                                     const std::optional<Point2>& home, ProblemBuildReport& report,
-                                    std::vector<GeneratedViewpoint>* generated) const {
+                                    std::vector<GeneratedViewpoint>* generated, Deadline deadline) const {
   const OccupancyGrid& grid = shared_->grid;
   const GridPlanner& planner = *shared_->planner;
   const ViewpointParams& P = options_.viewpoints;
@@ -165,7 +165,13 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
   std::vector<std::shared_ptr<const Poses>> poses(candidates.size());
   const double sep = P.min_separation_deg * M_PI / 180.0;
   std::size_t total = 0;
+  std::size_t late = 0;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (i > 0 && Clock::now() > deadline) {
+      report.skipped.push_back({candidates[i].id, "not sampled before the planning deadline"});
+      ++late;
+      continue;
+    }
     bool cached = false;
     poses[i] = posesOf(candidates[i], cached);
     report.candidates_cached += cached;
@@ -208,10 +214,54 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
     report.warnings.push_back("kept " + std::to_string(P.max_viewpoints_total) + " of " + std::to_string(total) +
                               " viewpoints (max_viewpoints_total): each object its best ones first");
     for (std::size_t i = 0; i < candidates.size(); ++i)
-      if (kept[i].empty() && poses[i]->skip.empty() && !poses[i]->valid.empty())
+      if (kept[i].empty() && poses[i] && poses[i]->skip.empty() && !poses[i]->valid.empty())
         report.skipped.push_back({candidates[i].id, "no viewpoint left within max_viewpoints_total"});
   }
+  if (late > 0)
+    report.warnings.push_back(std::to_string(late) + " of " + std::to_string(candidates.size()) +
+                              " candidates not sampled before the planning deadline");
   report.seconds["viewpoints"] = seconds(t0);
+  if (home && (!std::isfinite(home->x) || !std::isfinite(home->y))) throw InputError("home: must be finite");
+  if (home && (planner.cellOf(*home) < 0 || !planner.isReachable(reachable, *home)))
+    throw InputError("home: (" + std::to_string(home->x) + ", " + std::to_string(home->y) + ") is not reachable from the start");
+  // Grid searches in order of worth: start, home, every object's best viewpoint, then every
+  // object's second best, ...; with a deadline, the viewpoints not measured by then are dropped.
+  {
+    t0 = Clock::now();
+    std::vector<Point2> order{{start.x, start.y}};
+    if (home) order.push_back(*home);
+    const std::size_t fixed = order.size();
+    std::vector<std::pair<std::size_t, std::size_t>> rank_of;  // (candidate, rank) per ordered viewpoint
+    for (std::size_t r = 0;; ++r) {
+      bool any = false;
+      for (std::size_t i = 0; i < candidates.size(); ++i)
+        if (kept[i].size() > r) {
+          order.push_back({kept[i][r]->viewpoint.pose.x, kept[i][r]->viewpoint.pose.y});
+          rank_of.push_back({i, r});
+          any = true;
+        }
+      if (!any) break;
+    }
+    const std::size_t cells_before = shared_->distances.cells();
+    const std::size_t covered = planner.measure(order, shared_->distances, deadline, fixed + 1);
+    report.cells_searched = shared_->distances.cells() - cells_before;
+    if (covered < order.size()) {
+      std::vector<std::size_t> keep(candidates.size(), 0);
+      for (std::size_t k = 0; k + fixed < covered; ++k) keep[rank_of[k].first] = rank_of[k].second + 1;
+      std::size_t dropped = 0;
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        dropped += kept[i].size() - keep[i];
+        if (keep[i] == 0 && !kept[i].empty())
+          report.skipped.push_back({candidates[i].id, "travel times not measured before the planning deadline"});
+        kept[i].resize(keep[i]);
+      }
+      report.viewpoints_dropped += dropped;
+      report.warnings.push_back("travel times for " + std::to_string(covered > fixed ? covered - fixed : 0) + " of " +
+                                std::to_string(order.size() - fixed) +
+                                " viewpoints measured before the planning deadline (every object's best first)");
+    }
+    report.seconds["grid_searches"] = seconds(t0);
+  }
 
   SearchProblem p;
   p.start = start;
@@ -228,18 +278,10 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
     }
   }
   const std::size_t n = points.size();
-  if (home) {
-    if (!std::isfinite(home->x) || !std::isfinite(home->y)) throw InputError("home: must be finite");
-    if (planner.cellOf(*home) < 0 || !planner.isReachable(reachable, *home))
-      throw InputError("home: (" + std::to_string(home->x) + ", " + std::to_string(home->y) +
-                       ") is not reachable from the start");
-    points.push_back(*home);
-  }
+  if (home) points.push_back(*home);
   t0 = Clock::now();
-  const std::size_t cells_before = shared_->distances.cells();
-  std::vector<double> dist = planner.distanceMatrix(points, &shared_->distances);
-  report.cells_searched = shared_->distances.cells() - cells_before;
-  report.seconds["travel_times"] = seconds(t0);
+  std::vector<double> dist = planner.distanceMatrix(points, &shared_->distances);  // all measured above
+  report.seconds["travel_times"] = seconds(t0) + report.seconds["grid_searches"];
   const std::size_t m = home ? n + 1 : n;  // with home: column 0 := to home, home's row dropped
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j)

@@ -268,6 +268,9 @@ bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& erro
   return true;
 }
 
+// Share of a call's time left that building the problem may use (the solver gets the rest).
+constexpr double kBuildShare = 0.5;
+
 std::string PlannerNode::validate(const PlanRequest& r) const {
   if (!std::isfinite(r.budget) || !(r.budget > 0)) return "time_budget must be a finite number > 0 (got " + std::to_string(r.budget) + ")";
   if (!std::isfinite(r.min_reward) || r.min_reward < 0) return "min_reward must be a finite number >= 0";
@@ -455,7 +458,11 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
   const Point2 home = req.home ? *req.home : Point2{start.x, start.y};
   out.home = home;
   try {
-    problem = world.builder->build(start, open, home, report);
+    // Half of what is left for building at the most (sampling and grid searches stop there,
+    // keeping every object's best viewpoints first); the solver gets the rest.
+    const auto build_deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kBuildShare * seconds_left()));
+    problem = world.builder->build(start, open, home, report, nullptr, build_deadline);
   } catch (const std::exception& e) {
     return fail(std::string("cannot build the problem: ") + e.what() + notes);
   }

@@ -505,6 +505,31 @@ TEST(ProblemBuilder, TheViewpointCapKeepsEveryObjectsBestFirst) {
   }
 }
 
+// A build past its deadline still answers: the start and one viewpoint measured, the rest
+// skipped with the reason; with time, everything.
+TEST(ProblemBuilder, ADeadlineStopsSamplingAndGridSearchesWithTheBestFirst) {
+  const OccupancyGrid g = emptyGrid(80, 80);
+  ProblemBuildOptions o;
+  o.traversability.robot_radius = 0.1;
+  std::vector<Candidate> cands;
+  for (int k = 0; k < 4; ++k) cands.push_back({"o" + std::to_string(k), "x", 1.5 + 1.5 * k, 4.0, 0.8, 1.0, 1.0});
+  auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution));
+  const ProblemBuilder late(g, world, o);
+  ProblemBuildReport report;
+  const SearchProblem p = late.build({0.5, 0.5, 0.0}, cands, std::nullopt, report, nullptr, std::chrono::steady_clock::now());
+  ASSERT_EQ(p.numObjects(), 1u);
+  EXPECT_EQ(p.numViewpoints(), 1u);
+  EXPECT_EQ(report.skipped.size(), 3u);
+  for (const auto& [id, why] : report.skipped) EXPECT_NE(why.find("deadline"), std::string::npos) << id << ": " << why;
+  ASSERT_FALSE(report.warnings.empty());
+  const ProblemBuilder in_time(g, world, o);
+  ProblemBuildReport full;
+  const SearchProblem q = in_time.build({0.5, 0.5, 0.0}, cands, std::nullopt, full);
+  EXPECT_EQ(q.numObjects(), 4u);
+  EXPECT_TRUE(full.warnings.empty());
+  EXPECT_DOUBLE_EQ(p.objects[0].viewpoints[0].p_success, q.objects[0].viewpoints[0].p_success);  // its best
+}
+
 TEST(ProblemBuilder, BadStartIsAClearError) {
   const OccupancyGrid rooms = twoRooms(true);
   const OctomapWorld world = OctomapWorld::fromGrid(rooms, 2.0, 0.1);

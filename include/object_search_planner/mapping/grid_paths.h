@@ -7,6 +7,7 @@
 // integer factor beyond (2000 x 2000 at 0.05 m -> 334 x 334 at 0.30 m by default).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <unordered_map>
@@ -69,6 +70,12 @@ class GridPlanner {
   /// only cells it has not seen are searched (one Dijkstra each, to every cell it holds).
   std::vector<double> distanceMatrix(const std::vector<Point2>& points, CellDistanceCache* cache = nullptr) const;
 
+  /// Searches from the cells of `points` in their order, into `cache`, until `deadline`; returns
+  /// how many leading points have every distance among them measured (points outside the grid
+  /// count as measured). The first `at_least` points are measured whatever the clock says.
+  std::size_t measure(const std::vector<Point2>& points, CellDistanceCache& cache,
+                      std::chrono::steady_clock::time_point deadline, std::size_t at_least) const;
+
   /// Per planning cell: reachable from `from` (all false when `from` has no free cell).
   std::vector<std::uint8_t> reachableFrom(const Point2& from) const;
   bool isReachable(const std::vector<std::uint8_t>& reachable, const Point2& p) const {
@@ -80,7 +87,11 @@ class GridPlanner {
   std::vector<Point2> path(const Point2& from, const Point2& to) const;
 
  private:
-  void fillCache(const std::vector<int>& cells, CellDistanceCache& cache) const;
+  /// Adds the cells the cache lacks, in order; with a deadline, stops and keeps the longest
+  /// complete prefix. Returns how many of `cells` (in order) are in the cache afterwards.
+  std::size_t fillCache(const std::vector<int>& cells, CellDistanceCache& cache,
+                        std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(),
+                        std::size_t at_least = 0) const;
   void dijkstra(int source, const std::vector<int>& targets, std::vector<double>& dist_out, std::vector<int>* parent) const;
 
   OccupancyGrid coarse_;  // the planning grid (data: 0 traversable, 100 blocked)

@@ -14,6 +14,7 @@
 // most max_viewpoints_per_object, at least min_separation apart in bearing around the candidate.
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -90,7 +91,7 @@ struct ProblemBuildReport {
   std::size_t poses_occluded = 0;     ///< no line of sight
   std::size_t candidates_cached = 0;  ///< candidates whose poses came from the builder's cache
   std::size_t cells_searched = 0;     ///< planning cells this build ran a grid search from
-  std::size_t viewpoints_dropped = 0; ///< by max_viewpoints_total
+  std::size_t viewpoints_dropped = 0; ///< by max_viewpoints_total or the deadline
 };
 
 /// A viewpoint with its ray, for drawing.
@@ -119,8 +120,14 @@ class ProblemBuilder {
   /// non-finite coordinates, outside the map or (optionally) in an obstacle are reported in
   /// `report.skipped`, never silently dropped. Throws InputError when the start is outside the
   /// map, not finite or not traversable, or home is not reachable.
+  /// With a `deadline`, the grid searches stop there: the start, home and one viewpoint are
+  /// always measured, then every object's best viewpoint, then every object's second best, ...
+  /// as far as the clock allows (said in `report.warnings`); candidates not sampled by then are
+  /// skipped with that reason.
+  using Deadline = std::chrono::steady_clock::time_point;
   SearchProblem build(const Pose2D& start, const std::vector<Candidate>& candidates, const std::optional<Point2>& home,
-                      ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated = nullptr) const;
+                      ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated = nullptr,
+                      Deadline deadline = Deadline::max()) const;
 
   const OccupancyGrid& grid() const { return shared_->grid; }
   const std::vector<std::uint8_t>& traversable() const { return shared_->traversable; }
