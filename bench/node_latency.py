@@ -126,7 +126,7 @@ def write_markdown(rows, path):
         f.write("| candidates | first call s | within timeout + 1 s | build s | solve s | status | objects planned "
                 "| peak RSS MB | replan call s | replan build s | note |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
-            note = r["message"].split("[", 1)[1].rstrip("]") if "[" in r["message"] else ""
+            note = r["message"].split("[", 1)[1].rstrip("]").replace("] [", "; ") if "[" in r["message"] else ""
             f.write("| %s | %.2f | %s | %s | %s | %s | %s | %.0f | %.2f | %s | %s |\n" % (
                 r["candidates"], r["latency_s"], "yes" if r["within_timeout_plus_1s"] else "**no**",
                 r["build_s"], r["solve_s"], r["status"], r["planned_objects"], r["peak_rss_mb"],
