@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <random>
 
 #include "object_search_planner/io/planner_params.h"
@@ -52,6 +53,48 @@ int main(int argc, char** argv) {
                 p.numViewpoints(), total);
     csv << "willow," << n << "," << load << "," << report.seconds["inflation"] << "," << octree << ","
         << report.seconds["viewpoints"] << "," << report.seconds["travel_times"] << "," << p.numViewpoints() << "," << total << "\n";
+  }
+  // A kept ProblemBuilder: the cold build of 1000 candidates, then replans after an observation
+  // (the robot elsewhere, one candidate fewer): only the robot's cell is searched again.
+  {
+    const OccupancyGrid g = readMapServerYaml(map);
+    auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, opts.obstacle_height, opts.octomap_resolution));
+    const ProblemBuilder builder(g, world, opts);
+    const Pose2D start{20.65, 22.85, 0.0};
+    const auto reach = builder.planner().reachableFrom({start.x, start.y});
+    std::mt19937 rng(1000);
+    std::uniform_int_distribution<int> ux(0, g.width - 1), uy(0, g.height - 1);
+    std::vector<Candidate> cands;
+    while (cands.size() < 1000) {
+      const int x = ux(rng), y = uy(rng);
+      double wx, wy;
+      g.cellCenter(x, y, wx, wy);
+      if (!builder.traversable()[static_cast<std::size_t>(y) * g.width + x] || !builder.planner().isReachable(reach, {wx, wy}))
+        continue;
+      cands.push_back({"c" + std::to_string(cands.size()), "obj", wx, wy, 0.8, 0.9, 1.0});
+    }
+    ProblemBuildReport cold;
+    auto t0 = Clock::now();
+    const SearchProblem p = builder.build(start, cands, Point2{start.x, start.y}, cold);
+    const double cold_s = since(t0);
+    std::printf("\nProblemBuilder, willow, 1000 candidates (%zu viewpoints): cold build %.3f s (grid searches from %zu cells)\n",
+                p.numViewpoints(), cold_s, cold.cells_searched);
+    csv << "willow_builder_cold,1000,0,0,0," << cold.seconds["viewpoints"] << "," << cold.seconds["travel_times"] << ","
+        << p.numViewpoints() << "," << cold_s << "\n";
+    for (int k = 1; k <= 3; ++k) {
+      cands.erase(cands.begin());
+      const Pose2D robot{p.objects[k].viewpoints[0].pose.x, p.objects[k].viewpoints[0].pose.y, 0.3};
+      ProblemBuildReport warm;
+      t0 = Clock::now();
+      const SearchProblem q = builder.build(robot, cands, Point2{start.x, start.y}, warm);
+      const double warm_s = since(t0);
+      std::printf("  replan %d: %.3f s (%zu of %zu candidates cached, grid searches from %zu cells; viewpoints %.3f s, "
+                  "travel times %.3f s)\n",
+                  k, warm_s, warm.candidates_cached, cands.size(), warm.cells_searched, warm.seconds["viewpoints"],
+                  warm.seconds["travel_times"]);
+      csv << "willow_builder_replan" << k << ",999,0,0,0," << warm.seconds["viewpoints"] << "," << warm.seconds["travel_times"]
+          << "," << q.numViewpoints() << "," << warm_s << "\n";
+    }
   }
   // 300 viewpoints on a 2000 x 2000 grid (0.05 m, 100 m x 100 m) with walls every 10 m, doors.
   OccupancyGrid big;

@@ -124,13 +124,14 @@ def peak_rss_mb(pid):
 def write_markdown(rows, path):
     with open(path, "w") as f:
         f.write("| candidates | first call s | within timeout + 1 s | build s | solve s | status | objects planned "
-                "| peak RSS MB | replan call s | replan build s | note |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+                "| peak RSS MB | replan call s | replan build s | 2nd replan build s | note |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
             note = r["message"].split("[", 1)[1].rstrip("]").replace("] [", "; ") if "[" in r["message"] else ""
-            f.write("| %s | %.2f | %s | %s | %s | %s | %s | %.0f | %.2f | %s | %s |\n" % (
+            f.write("| %s | %.2f | %s | %s | %s | %s | %s | %.0f | %.2f | %s | %s | %s |\n" % (
                 r["candidates"], r["latency_s"], "yes" if r["within_timeout_plus_1s"] else "**no**",
                 r["build_s"], r["solve_s"], r["status"], r["planned_objects"], r["peak_rss_mb"],
-                r["replan_latency_s"], r["replan_build_s"], note))
+                r["replan_latency_s"], r["replan_build_s"], r.get("replan2_build_s", "nan"), note))
 
 
 def main():
@@ -207,6 +208,12 @@ def main():
             r2 = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver,
                                         exclude_objects=first))
             replan_latency = time.monotonic() - t1
+            # A second replan (two objects done): the steady state once the caches hold everything
+            # the first calls measured.
+            second = first + ([r2.plan.viewpoints[0].object_id] if r2.plan.viewpoints else [])
+            t2 = time.monotonic()
+            call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver, exclude_objects=second))
+            replan2_latency = time.monotonic() - t2
             rss = max(rss, peak_rss_mb(planner.pid))
             rows.append({"candidates": count, "timeout_s": a.timeout, "latency_s": round(latency, 3),
                          "within_timeout_plus_1s": latency <= a.timeout + 1.0, "success": r.success,
@@ -215,7 +222,8 @@ def main():
                          "mission_time_s": round(r.plan.mission_time, 1), "peak_rss_mb": round(rss, 1),
                          "rss_before_call_mb": round(base_rss, 1),
                          "build_s": float("nan"), "solve_s": float("nan"), "replan_build_s": float("nan"),
-                         "replan_latency_s": round(replan_latency, 3), "replan_success": r2.success, "message": r.message[:160]})
+                         "replan_latency_s": round(replan_latency, 3), "replan_success": r2.success,
+                         "replan2_build_s": float("nan"), "replan2_latency_s": round(replan2_latency, 3), "message": r.message[:160]})
             for p in (planner, pub):
                 p.terminate()
                 p.wait()
@@ -223,9 +231,10 @@ def main():
             with open(log_path) as f:  # the node's stdout is flushed when it ends
                 text = f.read()
             built = re.findall(r"built in ([0-9.]+) s .*?, solved in ([0-9.]+) s", text)
-            if len(built) >= 2:
-                rows[-1]["build_s"], rows[-1]["solve_s"] = float(built[-2][0]), float(built[-2][1])
-                rows[-1]["replan_build_s"] = float(built[-1][0])
+            if len(built) >= 3:
+                rows[-1]["build_s"], rows[-1]["solve_s"] = float(built[-3][0]), float(built[-3][1])
+                rows[-1]["replan_build_s"] = float(built[-2][0])
+                rows[-1]["replan2_build_s"] = float(built[-1][0])
             print(rows[-1], flush=True)
     finally:
         core.terminate()

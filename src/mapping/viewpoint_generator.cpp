@@ -15,11 +15,24 @@ double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Cloc
 double angleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
 }  // namespace
 
+namespace {
+// |a - b| wrapped to [0, pi] for angles already in [-pi, pi] (a few ns; std::remainder is ~10x
+// slower, and a 4000-viewpoint matrix computes 32M of these).
+double wrappedDiff(double a, double b) {
+  double d = a - b;
+  if (d > M_PI) d -= 2 * M_PI;
+  else if (d < -M_PI) d += 2 * M_PI;
+  return std::abs(d);
+}
+double normalized(double a) { return a >= -M_PI && a <= M_PI ? a : std::remainder(a, 2 * M_PI); }
+}  // namespace
+
 double turnAngle(const Point2& from, double from_yaw, const Point2& to, std::optional<double> to_yaw) {
   const double dx = to.x - from.x, dy = to.y - from.y;
-  if (std::hypot(dx, dy) < 1e-9) return to_yaw ? angleDiff(from_yaw, *to_yaw) : 0.0;
+  from_yaw = normalized(from_yaw);
+  if (dx * dx + dy * dy < 1e-18) return to_yaw ? wrappedDiff(from_yaw, normalized(*to_yaw)) : 0.0;
   const double heading = std::atan2(dy, dx);
-  return angleDiff(from_yaw, heading) + (to_yaw ? angleDiff(heading, *to_yaw) : 0.0);
+  return wrappedDiff(from_yaw, heading) + (to_yaw ? wrappedDiff(heading, normalized(*to_yaw)) : 0.0);
 }
 
 void validateBuildOptions(const ProblemBuildOptions& o) {
@@ -292,13 +305,29 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
   std::vector<double> yaw{start.yaw};
   for (const GeneratedViewpoint& g : vps) yaw.push_back(g.viewpoint.pose.yaw);
   p.travelMatrix().resize(n * n);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j) {
-      if (i == j && !(home && i == 0)) continue;  // 0 -> 0 with home: the robot straight home
-      const Point2& to = j == 0 && home ? points[n] : points[j];
-      p.travelMatrix()[i * n + j] = dist[i * m + (home && j == 0 ? n : j)] / options_.speed +
-                                    turnAngle(points[i], yaw[i], to, j == 0 ? std::nullopt : std::optional<double>(yaw[j])) /
-                                        options_.angular_speed;
+  std::vector<double>& T = p.travelMatrix();
+  const double inv_speed = 1.0 / options_.speed, inv_turn = 1.0 / options_.angular_speed;
+  for (double& y : yaw) y = std::remainder(y, 2 * M_PI);
+  // Legs out of and into node 0 (into it: home when set, no final yaw).
+  for (std::size_t k = 0; k < n; ++k) {
+    const Point2& end = home ? points[n] : points[0];
+    if (k > 0 || home) T[k * n] = dist[k * m + (home ? n : 0)] * inv_speed + turnAngle(points[k], yaw[k], end, std::nullopt) * inv_turn;
+    if (k > 0) T[k] = dist[k] * inv_speed + turnAngle(points[0], yaw[0], points[k], yaw[k]) * inv_turn;
+  }
+  // Viewpoint pairs: one atan2 serves both directions (the reverse heading is opposite).
+  for (std::size_t i = 1; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double dx = points[j].x - points[i].x, dy = points[j].y - points[i].y;
+      double ij, ji;
+      if (dx * dx + dy * dy < 1e-18) {
+        ij = ji = wrappedDiff(yaw[i], yaw[j]);
+      } else {
+        const double h = std::atan2(dy, dx), back = h > 0 ? h - M_PI : h + M_PI;
+        ij = wrappedDiff(yaw[i], h) + wrappedDiff(h, yaw[j]);
+        ji = wrappedDiff(yaw[j], back) + wrappedDiff(back, yaw[i]);
+      }
+      T[i * n + j] = dist[i * m + j] * inv_speed + ij * inv_turn;
+      T[j * n + i] = dist[j * m + i] * inv_speed + ji * inv_turn;
     }
   dist = {};
   p.finalize();
