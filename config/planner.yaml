@@ -36,6 +36,6 @@ min_p_success: 0.05            # viewpoints below are dropped
 use_detection_score: true      # multiply p by the detector's score
 observe_time: 3.0              # [s] per observation
 max_viewpoints_per_object: 6
-max_viewpoints_total: 4000      # above it, each object keeps its best viewpoints first (matrix ~ its square)
+max_viewpoints_total: 2000     # above it, each object keeps its best viewpoints first (matrix ~ its square)
 min_separation: 30.0           # [deg] bearing between two kept viewpoints of one candidate
 skip_candidates_in_obstacles: true

@@ -55,8 +55,10 @@ struct ViewpointParams {
   int max_viewpoints_per_object = 6;
   /// Above this many viewpoints in one problem, objects keep their best ones in rounds (every
   /// object its best, then every object its second best, ...): the travel-time matrix grows with
-  /// its square (4000: 128 MB and ~6 s of grid searches on a 60 x 60 m map). Said in warnings.
-  int max_viewpoints_total = 4000;
+  /// its square. 2000 keeps a 1000-candidate replan's build near 0.5 s and the cold build within
+  /// a 10 s call's half (measured: 4000 took 9 s cold and 2.4-2.9 s per replan on the Willow map
+  /// of bench_mapping, most of a replan assembling the 4000^2 matrix). Said in warnings.
+  int max_viewpoints_total = 2000;
   double min_separation_deg = 30.0;
   bool skip_candidates_in_obstacles = true;
 };
