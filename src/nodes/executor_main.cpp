@@ -163,14 +163,10 @@ class Executor {
     return home_planned;
   }
 
-  // Home, facing the way the robot comes in (the straight line from where it is): the planner
-  // plans no turn into the end, and turning back to the start's yaw cost 1-2 s per mission.
-  osp::Pose2D homeGoal() {
-    osp::Pose2D p, goal = home_;
-    if (currentPose(p) && std::hypot(home_.x - p.x, home_.y - p.y) > 0.05) goal.yaw = std::atan2(home_.y - p.y, home_.x - p.x);
-    else if (currentPose(p)) goal.yaw = p.yaw;
-    return goal;
-  }
+  // Home at the start's yaw: the final turn sweeps the camera over the start's view, where new
+  // candidates (the office's hall tin) are often first seen, for another round. The planner does
+  // not plan that turn (PlanSearch's home has no yaw): 1-2 s the report shows as drive error.
+  osp::Pose2D homeGoal() const { return home_; }
 
   // A leg starts when its drive does; the mission time since the last leg ended went to planning.
   osp::MissionLog::Leg startLeg(const std::string& object_id, double planned_drive, double planned_observe) {

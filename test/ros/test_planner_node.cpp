@@ -134,6 +134,22 @@ TEST(PlannerNode, PlansWithinTheBudgetAndMatchesTheOfflineOptimum) {
                          path->poses[i].pose.position.y - path->poses[i - 1].pose.position.y);
   double travel = r.plan.mission_time;
   for (const auto& v : r.plan.viewpoints) travel -= v.observe_time;
+  // Less the turns of config/planner.yaml's model (angular_speed 1.5 rad/s): face the next
+  // stop, drive, turn to the viewpoint's yaw; into home only the first turn.
+  auto wrap = [](double a) { return std::abs(std::remainder(a, 2 * M_PI)); };
+  std::vector<osp::Pose2D> stops{p.start};
+  for (const auto& v : r.plan.viewpoints) {
+    const auto& q = v.pose.orientation;
+    stops.push_back({v.pose.position.x, v.pose.position.y,
+                     std::atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))});
+  }
+  stops.push_back({p.start.x, p.start.y, 0.0});
+  double turns = 0;
+  for (std::size_t k = 0; k + 1 < stops.size(); ++k) {
+    const double bearing = std::atan2(stops[k + 1].y - stops[k].y, stops[k + 1].x - stops[k].x);
+    turns += wrap(stops[k].yaw - bearing) + (k + 2 < stops.size() ? wrap(bearing - stops[k + 1].yaw) : 0.0);
+  }
+  travel -= turns / 1.5;
   EXPECT_NEAR(length / 0.5, travel, 0.1 * travel + 1.0);  // speed 0.5 m/s; path = grid cells
   const auto markers = waitFor<visualization_msgs::MarkerArray>(g_planner + "/markers");
   ASSERT_TRUE(markers);
@@ -288,8 +304,11 @@ TEST(PlannerNode, MatchesTheOfflinePipeline) {
   EXPECT_NEAR(offline.reward, r.plan.expected_reward, 1e-6);
   const osp::PlanEvaluation ev = osp::evaluatePlan(p, planFromMsg(p, r.plan));
   ASSERT_TRUE(ev.valid) << ev.error;
-  EXPECT_NEAR(ev.mission_time, r.plan.mission_time, 1e-6);
-  EXPECT_NEAR(offline.mission_time, r.plan.mission_time, 1e-6);
+  // The map message carries its resolution as float32 (0.05 -> 0.0500000007): every length the
+  // node measures is 1.5e-8 longer, relatively, than the file's (1.2e-6 s on this 86 s tour).
+  const double float32_map = 1e-7 * r.plan.mission_time + 1e-9;
+  EXPECT_NEAR(ev.mission_time, r.plan.mission_time, float32_map);
+  EXPECT_NEAR(offline.mission_time, r.plan.mission_time, float32_map);
 }
 
 using SearchClient = actionlib::SimpleActionClient<object_search_planner::PlanSearchAction>;
