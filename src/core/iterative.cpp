@@ -99,6 +99,8 @@ class IterativeMilp {
     milp_.setMinReward(level);
     DmdpMilp::Solution sol = milp_.solve(std::max(0.05, remaining()), start, o_.verbose);
     if (!sol.failure.empty()) failure_ = sol.failure;  // CBC's child crashed: no more MILPs
+    if (o_.on_progress && hasPlan(sol))
+      o_.on_progress({"dmdp-milp", o_.time_limit_s - remaining(), evaluatePlan(p_, sol.plan).reward, std::nullopt});
     IterationRecord it;
     it.min_reward = level;
     it.solve_time_s = sol.seconds;

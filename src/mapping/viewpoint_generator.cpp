@@ -230,11 +230,16 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
       if (kept[i].empty() && poses[i] && poses[i]->skip.empty() && !poses[i]->valid.empty())
         report.skipped.push_back({candidates[i].id, "no viewpoint left within max_viewpoints_total"});
   }
+  if (late > 0) report.cut_by_deadline = true;
   if (late > 0)
     report.warnings.push_back(std::to_string(late) + " of " + std::to_string(candidates.size()) +
                               " candidates not sampled before the planning deadline");
   report.seconds["viewpoints"] = seconds(t0);
   if (home && (!std::isfinite(home->x) || !std::isfinite(home->y))) throw InputError("home: must be finite");
+  Cell hc;
+  if (home && (!grid.worldToCell(home->x, home->y, hc) || grid.at(hc.x, hc.y) >= options_.traversability.occupied_value))
+    throw InputError("home: (" + std::to_string(home->x) + ", " + std::to_string(home->y) +
+                     ") is outside the map or in an obstacle");
   if (home && (planner.cellOf(*home) < 0 || !planner.isReachable(reachable, *home)))
     throw InputError("home: (" + std::to_string(home->x) + ", " + std::to_string(home->y) + ") is not reachable from the start");
   // Grid searches in order of worth: start, home, every object's best viewpoint, then every
@@ -269,6 +274,7 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
         kept[i].resize(keep[i]);
       }
       report.viewpoints_dropped += dropped;
+      report.cut_by_deadline = true;
       report.warnings.push_back("travel times for " + std::to_string(covered > fixed ? covered - fixed : 0) + " of " +
                                 std::to_string(order.size() - fixed) +
                                 " viewpoints measured before the planning deadline (every object's best first)");

@@ -12,6 +12,7 @@
 #include <future>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/bounds.h"
 #include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/problem_yaml.h"
 #include "object_search_planner/ros/conversions.h"
@@ -497,13 +498,18 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
   const auto t_solve = Clock::now();
   so.on_progress = [this, t_solve](const SolveProgress& p) {
     std::lock_guard<std::mutex> l(progress_.mutex);
+    const std::optional<double> known = progress_.latest.bound;  // a bound stays until a better one
+    const double best = progress_.latest.reward;
     progress_.latest = p;
+    progress_.latest.reward = std::max(best, p.reward);
+    if (known) progress_.latest.bound = p.bound ? std::min(*p.bound, *known) : *known;
     ROS_INFO_THROTTLE(1.0, "object_search_planner: solving: %s, %.1f s, reward %.3f%s", p.solver.c_str(), p.elapsed_s,
                       p.reward, p.bound ? (", bound " + std::to_string(*p.bound)).c_str() : "");
   };
   {
     std::lock_guard<std::mutex> l(progress_.mutex);
     progress_.latest.solver = solver_name;
+    if (so.min_reward <= 0) progress_.latest.bound = knapsackRewardBound(problem, so.budget);  // until a solver says better
   }
   SolveResult result;
   try {
@@ -516,6 +522,12 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
   out.plan.header.frame_id = map_frame_;
   out.plan.header.stamp = stamp;
   out.success = result.status != SolveStatus::Infeasible;
+  if (report.cut_by_deadline && result.status == SolveStatus::Optimal) {
+    // Optimal for what was measured in time, not for every candidate: say so.
+    result.status = SolveStatus::Feasible;
+    result.message = "optimal for the candidates and viewpoints measured before the deadline, not proven optimal for all";
+    out.plan.status = toString(result.status);
+  }
   out.message = (result.status == SolveStatus::Optimal ? std::string("optimal") : result.message) + notes;
   if (!out.success) {
     // A what-if query without a plan (infeasible min_reward) leaves ~plan and the plan the

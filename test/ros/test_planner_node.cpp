@@ -331,6 +331,20 @@ TEST(PlannerNode, ACrashingSolverLeavesTheNodeAlive) {
   EXPECT_EQ(dp.plan.status, "optimal");
 }
 
+// A call whose deadline cuts the build short answers with what was measured and never calls
+// that plan optimal.
+TEST(PlannerNode, ACallCutShortByItsDeadlineIsNotCalledOptimal) {
+  PlanSearch::Request req;
+  req.time_budget = 120.0;
+  req.solver = "dp";
+  req.planning_timeout = 1e-9;  // over before the build starts: the start and one viewpoint only
+  const PlanSearch::Response r = call(g_planner, req);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.plan.status, "feasible") << r.message;
+  EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;
+  EXPECT_LE(r.plan.mission_time, req.time_budget + 1e-9);
+}
+
 TEST(PlannerNode, TheDiagnosticLpIsRefused) {
   const PlanSearch::Response r = call(g_planner, 60.0, "dmdp-lp");
   EXPECT_FALSE(r.success);

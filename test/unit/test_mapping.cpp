@@ -367,6 +367,8 @@ TEST(ProblemBuilder, ViewpointsAreFreeReachableVisibleAndTimesAreGridPaths) {
     }
   oh.home = Point2{9.0, 1.0};  // outside the map
   EXPECT_THROW(buildSearchProblem(rooms, world, {robot.x, robot.y, 0.0}, cands, oh, report), InputError);
+  oh.home = Point2{2.05, 0.35};  // in the wall (a snap to a free cell nearby must not hide it)
+  EXPECT_THROW(buildSearchProblem(rooms, world, {robot.x, robot.y, 0.0}, cands, oh, report), InputError);
 }
 
 // Travel times model turning: leg a -> b = path / speed + (turn to face b, then to b's yaw) /

@@ -94,6 +94,7 @@ struct ProblemBuildReport {
   std::size_t candidates_cached = 0;  ///< candidates whose poses came from the builder's cache
   std::size_t cells_searched = 0;     ///< planning cells this build ran a grid search from
   std::size_t viewpoints_dropped = 0; ///< by max_viewpoints_total or the deadline
+  bool cut_by_deadline = false;       ///< candidates or viewpoints left out because time ran out
 };
 
 /// A viewpoint with its ray, for drawing.

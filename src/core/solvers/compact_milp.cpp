@@ -372,6 +372,9 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   const bool start_ok = fitsBudget(tourTime(p, start_nodes), o.budget) &&
                         (!min_reward_mode || rewardReaches(tourReward(p, start_nodes), o.min_reward));
 
+  if (o.on_progress)
+    o.on_progress({"compact-milp (CBC)", std::chrono::duration<double>(Clock::now() - t0).count(),
+                   start_ok ? tourReward(p, start_nodes) : 0.0, std::nullopt});
   SubtourCutGenerator gsec(L);
   int rounds = 0, added_rows = 0;
   CbcOutcome out;
