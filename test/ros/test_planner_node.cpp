@@ -268,8 +268,11 @@ TEST(PlannerNode, AnIdentifiedObjectLeavesAndTheReplanUsesTheRemainingBudget) {
   object_search_planner::ObservationResult res;
   res.object_id = first;
   res.result = object_search_planner::ObservationResult::IDENTIFIED;
-  pub.publish(res);
+  // Two planners listen on /observation_results (this one and planner_nomap): a subscriber count
+  // above 0 does not say this one is connected yet, so the result is sent again until the
+  // replan comes (IDENTIFIED twice is the same as once).
   for (int i = 0; i < 200 && !replanned; ++i) {
+    if (i % 10 == 0) pub.publish(res);
     ros::spinOnce();
     ros::Duration(0.05).sleep();
   }
