@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/stochastic/policy.h"
 
 namespace osp {
 
@@ -68,6 +69,8 @@ struct SolveResult {
   std::string message;                ///< e.g. why the result is not proven optimal
   std::string auto_choice;            ///< set by the auto solver: what it chose and why
   std::map<std::string, double> stats;  ///< solver-specific counters (labels, nodes, cuts, ...)
+  /// Adaptive solvers: the whole policy; `plan` is then its all-success branch.
+  std::shared_ptr<const Policy> policy;
 };
 
 constexpr std::size_t kDefaultDpMaxLabels = 30'000'000;    // about 1.5 GB

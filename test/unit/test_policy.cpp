@@ -1,0 +1,114 @@
+// The policy evaluator: exact expectations against an independent enumeration of outcome
+// sequences, and every rule of the stochastic model refused with the branch named.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "object_search_planner/core/stochastic/policy.h"
+#include "test_support.h"
+
+namespace osp {
+namespace {
+
+// Two objects, one with two viewpoints; integer times; start = node 0.
+SearchProblem twoObjects() {
+  SearchProblem p;
+  p.objects = {{"a", 2.0, {{{1, 0, 0}, 1.0, 0.5}, {{2, 0, 0}, 0.0, 0.8}}}, {"b", 1.0, {{{0, 1, 0}, 2.0, 0.9}}}};
+  p.finalize();
+  const int n = static_cast<int>(p.numNodes());
+  for (int u = 0; u < n; ++u)
+    for (int w = 0; w < n; ++w) p.setTravel(u, w, u == w ? 0.0 : 1.0 + u + 2 * w);
+  return p;
+}
+
+// Looks at a[0]; found -> b; missed -> a[1] -> b either way.
+Policy lookTwice(const SearchProblem& p) {
+  const int a0 = p.node(0, 0), a1 = p.node(0, 1), b = p.node(1, 0);
+  Policy pol;
+  const double t_a0 = p.travel(0, a0);
+  const double leave_a0 = t_a0 + 1.0;
+  const double t_b_after_a0 = leave_a0 + p.travel(a0, b);
+  const double t_a1 = leave_a0 + p.travel(a0, a1);
+  const double t_b_after_a1 = t_a1 + p.travel(a1, b);
+  pol.nodes = {{0, 0, t_a0, 1, 2}, {1, 0, t_b_after_a0, -1, -1}, {0, 1, t_a1, 3, 3}, {1, 0, t_b_after_a1, -1, -1}};
+  pol.root = 0;
+  return pol;
+}
+
+TEST(Policy, ExpectationsMatchAnEnumerationOfOutcomes) {
+  const SearchProblem p = twoObjects();
+  const Policy pol = lookTwice(p);
+  const PolicyEvaluation ev = evaluatePolicy(p, pol, 1e6);
+  ASSERT_TRUE(ev.valid) << ev.error;
+  const int a0 = p.node(0, 0), a1 = p.node(0, 1), b = p.node(1, 0);
+  // Branch times, written out from the travel-time formula.
+  const double home_via_a0 = p.travel(0, a0) + 1.0 + p.travel(a0, b) + 2.0 + p.travel(b, 0);
+  const double home_via_a1 = p.travel(0, a0) + 1.0 + p.travel(a0, a1) + 0.0 + p.travel(a1, b) + 2.0 + p.travel(b, 0);
+  EXPECT_TRUE(test::near(ev.expected_reward, 0.5 * 2.0 + 0.5 * 0.8 * 2.0 + 0.9 * 1.0));
+  EXPECT_TRUE(test::near(ev.expected_mission_time, 0.5 * home_via_a0 + 0.5 * home_via_a1));
+  EXPECT_TRUE(test::near(ev.worst_mission_time, std::max(home_via_a0, home_via_a1)));
+  EXPECT_TRUE(test::near(ev.expected_looks, 1.0 + 1.0 + 0.5));
+  EXPECT_EQ(ev.branches, 6u);  // found: b found/missed; missed: a1 found/missed x b found/missed
+}
+
+TEST(Policy, RefusesEveryBrokenRuleNamingTheBranch) {
+  const SearchProblem p = twoObjects();
+  const Policy good = lookTwice(p);
+  const double worst = evaluatePolicy(p, good, 1e6).worst_mission_time;
+  EXPECT_TRUE(evaluatePolicy(p, good, worst).valid);
+  const PolicyEvaluation over = evaluatePolicy(p, good, worst - 0.5);
+  EXPECT_FALSE(over.valid);
+  EXPECT_NE(over.error.find("over the budget"), std::string::npos) << over.error;
+  EXPECT_FALSE(evaluatePolicy(p, good, 1e6, 1).valid);  // a second look at a
+
+  Policy again = good;  // after finding a, look at it again
+  again.nodes[1] = {0, 1, again.nodes[2].arrival, -1, -1};  // a[1] right after a[0], as node 2
+  const PolicyEvaluation twice = evaluatePolicy(p, again, 1e6);
+  EXPECT_FALSE(twice.valid);
+  EXPECT_NE(twice.error.find("already identified"), std::string::npos) << twice.error;
+
+  Policy reuse = good;  // after missing from a[0], look from a[0] again
+  reuse.nodes[2].viewpoint = 0;
+  EXPECT_FALSE(evaluatePolicy(p, reuse, 1e6).valid);
+
+  Policy late = good;
+  late.nodes[1].arrival += 1.0;
+  const PolicyEvaluation wrong_time = evaluatePolicy(p, late, 1e6);
+  EXPECT_FALSE(wrong_time.valid);
+  EXPECT_NE(wrong_time.error.find("arrival"), std::string::npos) << wrong_time.error;
+
+  Policy dangling = good;
+  dangling.nodes[0].on_success = 7;
+  EXPECT_FALSE(evaluatePolicy(p, dangling, 1e6).valid);
+}
+
+TEST(Policy, APlanAsAPolicyHasThePlansValue) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const SearchProblem p = test::randomProblem(rng);
+    const double budget = test::generousBudget(p);
+    const test::BruteForceResult best = test::bruteForce(p, budget * 0.3);
+    ASSERT_TRUE(best.found);
+    const Plan plan = planFromNodes(p, best.nodes);
+    const Policy pol = policyFromPlan(p, plan);
+    const PolicyEvaluation ev = evaluatePolicy(p, pol, budget * 0.3);
+    ASSERT_TRUE(ev.valid) << ev.error;
+    EXPECT_TRUE(test::near(ev.expected_reward, best.reward));
+    EXPECT_TRUE(test::near(ev.worst_mission_time, best.time));
+    EXPECT_TRUE(test::near(ev.expected_mission_time, best.time));
+    const Plan back = allSuccessBranch(pol);
+    EXPECT_EQ(nodesOfPlan(p, back), best.nodes);
+  }
+}
+
+TEST(Policy, StayingHomeIsWorthNothingAndTakesNoTime) {
+  const SearchProblem p = twoObjects();
+  const PolicyEvaluation ev = evaluatePolicy(p, Policy{}, 0.0);
+  ASSERT_TRUE(ev.valid);
+  EXPECT_EQ(ev.expected_reward, 0.0);
+  EXPECT_EQ(ev.worst_mission_time, 0.0);
+  EXPECT_EQ(ev.branches, 1u);
+}
+
+}  // namespace
+}  // namespace osp
