@@ -5,6 +5,7 @@
 #include <random>
 
 #include "object_search_planner/core/stochastic/policy.h"
+#include "stochastic_reference.h"
 #include "test_support.h"
 
 namespace osp {
@@ -108,6 +109,56 @@ TEST(Policy, StayingHomeIsWorthNothingAndTakesNoTime) {
   EXPECT_EQ(ev.expected_reward, 0.0);
   EXPECT_EQ(ev.worst_mission_time, 0.0);
   EXPECT_EQ(ev.branches, 1u);
+}
+
+// The two references agree with each other and with the evaluator, on problems small enough to
+// enumerate every policy: this is what makes them trustworthy for the solvers' tests.
+TEST(StochasticReference, BellmanEqualsTheBestOfAllPoliciesAndItsTreeEvaluatesToItsValue) {
+  std::mt19937 rng(5);
+  int adaptive_gains = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    test::RandomSpec spec;
+    spec.max_objects = 3;
+    spec.max_viewpoints = 2;
+    SearchProblem p = test::randomProblem(rng, spec);
+    while (p.numViewpoints() > 4) p = test::randomProblem(rng, spec);
+    const double budget = test::generousBudget(p) * std::uniform_real_distribution<double>(0.0, 0.6)(rng);
+    const int looks = trial % 3 == 0 ? 1 : kUnlimitedLooks;
+    const test::ReferencePolicy ref = test::bellmanReference(p, budget, looks);
+    const test::StochasticValue best = test::bestOf(test::enumerateAllPolicies(p, budget, looks));
+    EXPECT_TRUE(test::near(ref.value.reward, best.reward)) << trial;
+    EXPECT_TRUE(test::near(ref.value.time, best.time)) << trial;
+    const PolicyEvaluation ev = evaluatePolicy(p, ref.policy, budget, looks);
+    ASSERT_TRUE(ev.valid) << ev.error;
+    EXPECT_TRUE(test::near(ev.expected_reward, ref.value.reward));
+    EXPECT_TRUE(test::near(ev.expected_mission_time, ref.value.time));
+    EXPECT_LE(ev.worst_mission_time, budget + toleranceFor(budget));
+    // Never below the best one-look plan (that plan, followed whatever happens, is a policy);
+    // count how often looking again is worth something, so the instances do test it.
+    const test::BruteForceResult plan = test::bruteForce(p, budget);
+    ASSERT_TRUE(plan.found);
+    EXPECT_GE(ref.value.reward, plan.reward - 1e-9);
+    if (ref.value.reward > plan.reward + 1e-9) ++adaptive_gains;
+  }
+  EXPECT_GT(adaptive_gains, 10);
+}
+
+TEST(StochasticReference, WithCertainObservationsTheOptimumIsTheDeterministicOne) {
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 100; ++trial) {
+    test::RandomSpec spec;
+    spec.max_objects = 4;
+    spec.max_viewpoints = 2;
+    spec.unit_rewards = trial % 2 == 0;
+    SearchProblem p = test::randomProblem(rng, spec);
+    for (auto& o : p.objects)
+      for (auto& v : o.viewpoints) v.p_success = 1.0;
+    const double budget = test::generousBudget(p) * std::uniform_real_distribution<double>(0.0, 0.5)(rng);
+    const test::ReferencePolicy ref = test::bellmanReference(p, budget);
+    const test::BruteForceResult plan = test::bruteForce(p, budget);
+    EXPECT_TRUE(test::near(ref.value.reward, plan.reward)) << trial;
+    EXPECT_TRUE(test::near(ref.value.time, plan.time)) << trial;
+  }
 }
 
 }  // namespace

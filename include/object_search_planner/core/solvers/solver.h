@@ -44,6 +44,11 @@ struct SolveOptions {
   /// For tests of the fault isolation: "abort", "segfault" or "hang" makes every CBC child
   /// process do that instead of solving.
   std::string inject_cbc_fault;
+  /// Stochastic solvers (adaptive, adaptive-milp): observations of one object at most.
+  int max_looks = kUnlimitedLooks;
+  /// adaptive-milp only: bound the EXPECTED mission time by the budget (the paper's CMDP) instead
+  /// of every outcome branch; some branches may then overrun.
+  bool expected_time_constraint = false;
 };
 
 inline bool cancelled(const SolveOptions& o) { return o.cancel && o.cancel->load(); }
