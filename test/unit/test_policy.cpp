@@ -102,6 +102,22 @@ TEST(Policy, APlanAsAPolicyHasThePlansValue) {
   }
 }
 
+TEST(Policy, ASubPolicyKeepsItsBranchesAndTheirLatestReturn) {
+  const SearchProblem p = twoObjects();
+  const Policy pol = lookTwice(p);
+  const PolicyEvaluation ev = evaluatePolicy(p, pol, 1e6);
+  EXPECT_DOUBLE_EQ(latestReturnBelow(p, pol, pol.root), ev.worst_mission_time);
+  // After missing a from a[0]: a[1] then b (node 2 of lookTwice).
+  const Policy missed = subPolicy(pol, 2);
+  ASSERT_EQ(missed.nodes.size(), 2u);  // node 3 shared by both outcomes of a[1]
+  EXPECT_EQ(missed.nodes[missed.root].viewpoint, 1);
+  EXPECT_EQ(missed.nodes[0].on_success, missed.nodes[0].on_failure);
+  const int b = p.node(1, 0);
+  EXPECT_DOUBLE_EQ(latestReturnBelow(p, missed, missed.root), pol.nodes[3].arrival + 2.0 + p.travel(b, 0));
+  EXPECT_EQ(latestReturnBelow(p, pol, -1), -1.0);
+  EXPECT_TRUE(subPolicy(pol, -1).empty());
+}
+
 TEST(Policy, StayingHomeIsWorthNothingAndTakesNoTime) {
   const SearchProblem p = twoObjects();
   const PolicyEvaluation ev = evaluatePolicy(p, Policy{}, 0.0);

@@ -1,6 +1,7 @@
 #include "object_search_planner/core/stochastic/policy.h"
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <utility>
 
@@ -134,6 +135,44 @@ PolicyEvaluation evaluatePolicy(const SearchProblem& problem, const Policy& poli
   ev.expected_looks = r.looks;
   ev.branches = r.branches;
   return ev;
+}
+
+double latestReturnBelow(const SearchProblem& problem, const Policy& policy, int node) {
+  std::vector<double> memo(policy.nodes.size(), -1.0);
+  std::vector<char> done(policy.nodes.size(), 0);
+  // Children always come from a later decision, so the recursion ends; depth <= viewpoints.
+  std::function<double(int)> latest = [&](int i) -> double {
+    if (done[i]) return memo[i];
+    const PolicyNode& n = policy.nodes[i];
+    const int v = problem.node(n.object, n.viewpoint);
+    const double leave = n.arrival + problem.viewpointAt(v).observe_time;
+    const auto end = [&](int child) { return child < 0 ? leave + problem.travel(v, 0) : latest(child); };
+    double t = end(n.on_success);
+    if (problem.viewpointAt(v).p_success < 1.0) t = std::max(t, end(n.on_failure));
+    done[i] = 1;
+    return memo[i] = t;
+  };
+  return node < 0 ? -1.0 : latest(node);
+}
+
+Policy subPolicy(const Policy& policy, int node) {
+  Policy out;
+  if (node < 0) return out;
+  std::vector<int> renumbered(policy.nodes.size(), -1);
+  std::function<int(int)> copy = [&](int i) -> int {
+    if (i < 0) return -1;
+    if (renumbered[i] >= 0) return renumbered[i];
+    const int k = static_cast<int>(out.nodes.size());
+    renumbered[i] = k;
+    out.nodes.push_back(policy.nodes[i]);
+    const int s = copy(policy.nodes[i].on_success);
+    const int f = copy(policy.nodes[i].on_failure);
+    out.nodes[k].on_success = s;
+    out.nodes[k].on_failure = f;
+    return k;
+  };
+  out.root = copy(node);
+  return out;
 }
 
 Plan allSuccessBranch(const Policy& policy) {

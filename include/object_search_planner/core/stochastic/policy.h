@@ -55,6 +55,13 @@ struct PolicyEvaluation {
 PolicyEvaluation evaluatePolicy(const SearchProblem& problem, const Policy& policy, double budget,
                                 int max_looks = kUnlimitedLooks);
 
+/// The latest time any branch below `node` (inclusive) is back home, from the arrivals stored in
+/// the policy; branches of probability 0 (after a certain success) are not counted. -1 = home now.
+double latestReturnBelow(const SearchProblem& problem, const Policy& policy, int node);
+
+/// The sub-policy starting at `node`, with its nodes renumbered (for storage or publishing).
+Policy subPolicy(const Policy& policy, int node);
+
 /// The branch where every observation succeeds, as a deterministic plan.
 Plan allSuccessBranch(const Policy& policy);
 
