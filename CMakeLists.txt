@@ -68,6 +68,7 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/bounds.cpp
   src/core/random_problem.cpp
   src/core/stochastic/policy.cpp
+  src/core/stochastic/policy_follower.cpp
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "object_search_planner/core/stochastic/policy.h"
+#include "object_search_planner/core/stochastic/policy_follower.h"
 #include "stochastic_reference.h"
 #include "test_support.h"
 
@@ -116,6 +117,55 @@ TEST(Policy, ASubPolicyKeepsItsBranchesAndTheirLatestReturn) {
   EXPECT_DOUBLE_EQ(latestReturnBelow(p, missed, missed.root), pol.nodes[3].arrival + 2.0 + p.travel(b, 0));
   EXPECT_EQ(latestReturnBelow(p, pol, -1), -1.0);
   EXPECT_TRUE(subPolicy(pol, -1).empty());
+}
+
+TEST(PolicyFollower, FollowsForeseenOutcomesAndHandsBackTheRest) {
+  auto p = std::make_shared<const SearchProblem>(twoObjects());
+  auto pol = std::make_shared<const Policy>(lookTwice(*p));
+  const double worst = evaluatePolicy(*p, *pol, 1e6).worst_mission_time;
+  const double leave_a0 = pol->nodes[0].arrival + 1.0;
+
+  PolicyFollower missed(p, pol, worst);
+  EXPECT_EQ(missed.expectedObject(), "a");
+  const auto d1 = missed.observe("a", false, leave_a0);
+  ASSERT_TRUE(d1.followed) << d1.reason;
+  ASSERT_EQ(d1.remaining.steps.size(), 2u);  // a[1], then b
+  EXPECT_EQ(d1.remaining.steps[0].viewpoint, 1);
+  EXPECT_EQ(d1.remaining.steps[1].object, 1);
+  EXPECT_DOUBLE_EQ(d1.planned_return, worst);  // the missed branch is the long one here
+  const auto d2 = missed.observe("a", true, pol->nodes[2].arrival);
+  ASSERT_TRUE(d2.followed) << d2.reason;
+  EXPECT_EQ(missed.expectedObject(), "b");
+  const auto d3 = missed.observe("b", false, pol->nodes[3].arrival + 2.0);
+  ASSERT_TRUE(d3.followed);
+  EXPECT_TRUE(d3.remaining.steps.empty());
+  EXPECT_EQ(missed.current(), -1);
+  EXPECT_FALSE(missed.observe("b", true, 100).followed);  // home: nothing more to follow
+
+  PolicyFollower found(p, pol, worst);
+  const auto f = found.observe("a", true, leave_a0);
+  ASSERT_TRUE(f.followed);
+  ASSERT_EQ(f.remaining.steps.size(), 1u);
+  EXPECT_EQ(f.remaining.steps[0].object, 1);
+}
+
+TEST(PolicyFollower, RefusesUnforeseenResultsAndLatenessThatCouldOverrun) {
+  auto p = std::make_shared<const SearchProblem>(twoObjects());
+  auto pol = std::make_shared<const Policy>(lookTwice(*p));
+  const double worst = evaluatePolicy(*p, *pol, 1e6).worst_mission_time;
+  const double leave_a0 = pol->nodes[0].arrival + 1.0;
+  PolicyFollower wrong(p, pol, worst);
+  const auto d = wrong.observe("b", true, leave_a0);
+  EXPECT_FALSE(d.followed);
+  EXPECT_NE(d.reason.find("'a'"), std::string::npos) << d.reason;
+  EXPECT_EQ(wrong.expectedObject(), "a");  // unchanged
+
+  PolicyFollower late(p, pol, worst);
+  EXPECT_FALSE(late.observe("a", false, leave_a0 + 0.5).followed);  // the long branch would overrun
+  PolicyFollower late_but_fine(p, pol, worst + 1.0);
+  EXPECT_TRUE(late_but_fine.observe("a", false, leave_a0 + 0.5).followed);
+  PolicyFollower early(p, pol, worst);
+  EXPECT_TRUE(early.observe("a", false, leave_a0 - 3.0).followed);
 }
 
 TEST(Policy, StayingHomeIsWorthNothingAndTakesNoTime) {
