@@ -1,0 +1,163 @@
+// The pieces of the heuristic's variable neighbourhood search (heuristic.h), each testable on
+// its own: the tour index with its neighbour lists, the route moves (fixed objects: 2-opt,
+// or-opt, viewpoint re-selection) and the object moves (insert, swap in, 2-for-1 swap, forced
+// insertion). Every move keeps Tour::time and Tour::reward equal to tourTime / tourReward of its
+// nodes. Not a stable interface: for heuristic.cpp and its tests.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "object_search_planner/core/solvers/solver.h"
+
+namespace osp::vns {
+
+// Granular cheapest insertion: a node's slots are tried next to the kSlotNeighbours objects of
+// the tour nearest to it (and at both ends), not at every position; tours of at most
+// kFullScanTour nodes are scanned whole. On 1000-node files the full scans were ~75% of the time.
+constexpr std::size_t kSlotNeighbours = 10;
+constexpr std::size_t kFullScanTour = 16;
+// Likewise, 2-opt and or-opt on long tours try the moves that join a node to one of its
+// kMoveNeighbours nearest tour objects.
+constexpr std::size_t kMoveNeighbours = 8;
+
+struct Tour {
+  std::vector<int> nodes;
+  double time = 0.0;    ///< tourTime(nodes)
+  double reward = 0.0;  ///< tourReward(nodes)
+};
+
+Tour makeTour(const SearchProblem& problem, std::vector<int> nodes);
+/// More reward, or the same reward faster (lexBetter).
+bool better(const Tour& a, const Tour& b);
+
+/// The solve's deadline and cancel flag; reads the clock on every 16th call only (the calls sit
+/// in inner loops of microseconds). Once up, stays up.
+class Deadline {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit Deadline(const SolveOptions& options);
+  bool timeUp();
+
+ private:
+  const SolveOptions& o_;
+  const Clock::time_point deadline_;
+  bool expired_ = false;
+  unsigned calls_ = 0;
+};
+
+/// Where a node would go in a tour: before nodes[pos], adding `added` seconds.
+struct Slot {
+  double added = std::numeric_limits<double>::infinity();
+  std::size_t pos = 0;
+};
+
+/// Per-node data (observation time, reward, neighbour lists) and the index of one tour: where
+/// each object sits and the travel time into each position. The slot and neighbour queries read
+/// the tour last passed to index().
+class TourIndex {
+ public:
+  explicit TourIndex(const SearchProblem& problem);
+
+  const SearchProblem& problem() const { return p_; }
+  bool symmetric() const { return symmetric_; }
+  double observeTime(int w) const { return obs_[w]; }
+  double reward(int w) const { return reward_[w]; }
+  /// Travel times from node w (a row of the row-major matrix).
+  const double* row(int w) const { return p_.travelMatrix().data() + static_cast<std::size_t>(w) * p_.numNodes(); }
+
+  /// Marks where each object sits in `nodes` and caches its edges' travel times.
+  void index(const std::vector<int>& nodes);
+  /// Travel time into position pos of the indexed tour (pos == size: the way home).
+  double edgeTime(std::size_t pos) const { return edge_time_[pos]; }
+
+  /// insertionDelta with the observation time read from the cache (the hot loops' main cost).
+  double addedTime(const std::vector<int>& nodes, int w, std::size_t pos) const {
+    const int a = pos == 0 ? 0 : nodes[pos - 1], b = pos == nodes.size() ? 0 : nodes[pos];
+    return p_.travel(a, w) + obs_[w] + p_.travel(w, b) - (nodes.empty() ? 0.0 : p_.travel(a, b));
+  }
+  /// Exact: every position.
+  Slot scanSlots(const std::vector<int>& nodes, int w) const;
+  /// Granular: both ends of the tour and both sides of the kSlotNeighbours tour objects nearest
+  /// to w. `nodes` must be the tour last indexed.
+  Slot cheapestSlot(const std::vector<int>& nodes, int w) const;
+
+  /// Calls f(position) for the `count` objects of the indexed tour nearest to node w (its own
+  /// object included when it is in the tour). Only for problems of more than kFullScanTour objects.
+  template <class F>
+  void forNearPositions(int w, std::size_t count, F&& f) const {
+    const std::size_t m = p_.numObjects();
+    const int* near = nearest_objects_.data() + static_cast<std::size_t>(w) * m;
+    for (std::size_t q = 0, found = 0; q < m && found < count; ++q) {
+      const int pos = position_of_object_[near[q]];
+      if (pos < 0) continue;
+      ++found;
+      f(static_cast<std::size_t>(pos));
+    }
+  }
+
+ private:
+  const SearchProblem& p_;
+  const bool symmetric_;
+  std::vector<double> obs_, reward_;     // observation time and reward per node
+  std::vector<int> nearest_objects_;     // per node: all objects, nearest first (long tours only)
+  std::vector<int> position_of_object_;  // in the tour last indexed, -1 if not in it
+  std::vector<int> indexed_objects_;
+  std::vector<double> edge_time_;        // travel time into each position of that tour
+};
+
+// ---- route moves: the same objects, a faster tour
+
+/// Reverses segments while that shortens the tour (long tours: only the reversals that make a
+/// node adjacent to one of its kMoveNeighbours nearest tour objects). True when it changed t.
+bool twoOpt(TourIndex& index, Tour& t, Deadline& deadline);
+/// Moves segments of 1-3 nodes to their best other place while that shortens the tour.
+bool orOpt(TourIndex& index, Tour& t, Deadline& deadline);
+/// Exact viewpoint re-selection for t's object order (fasterViewpoints): taken when strictly
+/// faster and never lower in reward. True when it changed t.
+bool reselectViewpoints(const SearchProblem& problem, Tour& t);
+/// 2-opt, or-opt, viewpoint re-selection until none gains.
+void shorten(TourIndex& index, Tour& t, Deadline& deadline);
+
+// ---- object moves: other objects, within the budget
+
+class ObjectMoves {
+ public:
+  ObjectMoves(TourIndex& index, double budget, Deadline& deadline, std::mt19937& rng)
+      : ix_(index), p_(index.problem()), budget_(budget), deadline_(deadline), rng_(rng),
+        slot_of_node_(index.problem().numNodes()) {}
+
+  /// Cheapest insertions of unvisited objects while the budget allows, best reward per added
+  /// second first (scores perturbed by up to `noise` after a shake). True when it added any.
+  bool insertAll(Tour& t, double noise = 0.0);
+  /// Replaces one visited object by an unvisited one: more reward within the budget, or the
+  /// same reward faster. True when it changed t (then better(t, before)).
+  bool swapIn(Tour& t);
+  /// Replaces two visited objects by one unvisited object worth at least as much, within the
+  /// budget. True when it changed t (then better(t, before)).
+  bool swapTwoForOne(Tour& t);
+  /// Forces up to k random unvisited objects in (cheapest slot), then drops the objects that save
+  /// the most time per reward lost until the tour fits the budget.
+  void forceIn(Tour& t, int k);
+
+ private:
+  struct TwoForOne {
+    double reward = 0.0, time = 0.0;
+    std::size_t i = 0, j = 0, pos = 0;
+    int w = -1;
+  };
+  std::vector<int> applied(const Tour& t, const TwoForOne& m) const;
+
+  TourIndex& ix_;
+  const SearchProblem& p_;
+  const double budget_;
+  Deadline& deadline_;
+  std::mt19937& rng_;
+  std::vector<int> slots_tour_;      // the tour insertAll left slot_of_node_ for
+  std::vector<Slot> slot_of_node_;
+};
+
+}  // namespace osp::vns
