@@ -50,7 +50,7 @@ class IterativeMilp {
   IterativeMilp(const SearchProblem& p, const SolveOptions& o, const IterativeLimits& limits)
       : p_(p), o_(o), limits_(limits), milp_(p, o.max_states),
         deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
-    milp_.setRunControls(o.cancel, cbcFault(o));
+    milp_.setRunControls(o.cancel, cbcFault(o), o.cbc_extra_args);
   }
 
   SolveResult run() {
@@ -103,6 +103,7 @@ class IterativeMilp {
       o_.on_progress({"dmdp-milp", o_.time_limit_s - remaining(), evaluatePlan(p_, sol.plan).reward, std::nullopt});
     IterationRecord it;
     it.min_reward = level;
+    it.solved = sol.status != CbcOutcome::Status::NoSolution;  // a limit, cancel or fault stopped it
     it.solve_time_s = sol.seconds;
     it.mission_time = evaluatePlan(p_, sol.plan).mission_time;
     it.status = sol.status == CbcOutcome::Status::Optimal    ? SolveStatus::Optimal

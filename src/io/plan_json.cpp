@@ -40,7 +40,7 @@ nlohmann::json planToJson(const SearchProblem& p, const SolveOptions& o, const S
     json its = json::array();
     for (const auto& it : r.iterations)
       its.push_back({{"min_reward", it.min_reward},
-                     {"status", toString(it.status)},
+                     {"status", it.solved ? toString(it.status) : std::string("not solved")},
                      {"mission_time", it.mission_time},
                      {"solve_time_s", it.solve_time_s}});
     j["iterations"] = its;

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
-#include <sstream>
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/isolation.h"
@@ -70,11 +69,6 @@ CbcOutcome solveInProcess(const OsiClpSolverInterface& base, const CbcSettings& 
   // as fast or faster (measured). Off for every model.
   args.insert(args.end(), {"-presolve", "off"});
   for (const auto& a : s.extra_args) args.push_back(a);
-  // Expert override for experiments, e.g. OSP_CBC_ARGS="-cuts off -heuristics off".
-  if (const char* env = std::getenv("OSP_CBC_ARGS")) {
-    std::istringstream in(env);
-    for (std::string a; in >> a;) args.push_back(a);
-  }
   args.insert(args.end(), {"-solve", "-quit"});
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());

@@ -121,6 +121,7 @@ DmdpMilp::Solution DmdpMilp::solve(double time_limit_s, const std::vector<int>* 
   if (start_nodes) settings.start = occupationOf(*start_nodes);
   settings.cancel = cancel_;
   settings.fault = fault_;
+  settings.extra_args = extra_args_;
   const CbcOutcome out = solveWithCbc(*model_, settings);
   Solution sol;
   sol.failure = out.failure;

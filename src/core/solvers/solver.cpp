@@ -164,17 +164,44 @@ class AutoSolver : public Solver {
   }
 };
 
+// The one list of solvers: adding one is its own files plus one line here.
+struct SolverEntry {
+  const char* name;
+  const char* description;  // one line, for --help and error messages
+  std::unique_ptr<Solver> (*make)();
+};
+
+template <class S>
+std::unique_ptr<Solver> make() {
+  return std::make_unique<S>();
+}
+
+const SolverEntry kSolvers[] = {
+    {"auto", "picks by size: heuristic incumbent, then dp, compact-milp or the heuristic", make<AutoSolver>},
+    {"dp", "exact label-setting DP over the DMDP (at most 64 objects)", make<DpSolver>},
+    {"compact-milp", "exact arc MILP with lazy subtour cuts (CBC)", make<CompactMilpSolver>},
+    {"heuristic", "anytime variable neighbourhood search", make<HeuristicSolver>},
+    {"dmdp-milp", "the paper's Alg. 1: iterated MILP.7 over the DMDP (CBC)", make<DmdpMilpSolver>},
+    {"dmdp-lp", "diagnostic: the LP relaxation of MILP.7; its plan follows the most probable actions", make<DmdpLpSolver>},
+};
+
 }  // namespace
 
-std::vector<std::string> solverNames() { return {"auto", "dp", "compact-milp", "heuristic", "dmdp-milp", "dmdp-lp"}; }
+std::vector<std::string> solverNames() {
+  std::vector<std::string> names;
+  for (const SolverEntry& e : kSolvers) names.push_back(e.name);
+  return names;
+}
+
+std::string solverDescription(const std::string& name) {
+  for (const SolverEntry& e : kSolvers)
+    if (name == e.name) return e.description;
+  return "";
+}
 
 std::unique_ptr<Solver> makeSolver(const std::string& name) {
-  if (name == "auto") return std::make_unique<AutoSolver>();
-  if (name == "dp") return std::make_unique<DpSolver>();
-  if (name == "dmdp-milp") return std::make_unique<DmdpMilpSolver>();
-  if (name == "dmdp-lp") return std::make_unique<DmdpLpSolver>();
-  if (name == "heuristic") return std::make_unique<HeuristicSolver>();
-  if (name == "compact-milp") return std::make_unique<CompactMilpSolver>();
+  for (const SolverEntry& e : kSolvers)
+    if (name == e.name) return e.make();
   std::string known;
   for (const auto& n : solverNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("solver: unknown solver '" + name + "' (known: " + known + ")");

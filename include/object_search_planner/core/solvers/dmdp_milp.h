@@ -41,10 +41,12 @@ class DmdpMilp {
   };
   /// Solves MILP.7 with CBC; the plan is the unique path of Theorem 1 (SolverError if not).
   Solution solve(double time_limit_s, const std::vector<int>* start_nodes, bool verbose) const;
-  /// Cancel flag and injected fault (tests) passed to every CBC child of solve().
-  void setRunControls(const std::atomic<bool>* cancel, CbcSettings::Fault fault) {
+  /// Cancel flag, injected fault (tests) and expert CBC arguments passed to every CBC child of solve().
+  void setRunControls(const std::atomic<bool>* cancel, CbcSettings::Fault fault,
+                      std::vector<std::string> extra_args = {}) {
     cancel_ = cancel;
     fault_ = fault;
+    extra_args_ = std::move(extra_args);
   }
 
   struct Relaxation {
@@ -70,6 +72,7 @@ class DmdpMilp {
   int budget_row_ = 0;
   const std::atomic<bool>* cancel_ = nullptr;
   CbcSettings::Fault fault_ = CbcSettings::Fault::None;
+  std::vector<std::string> extra_args_;
 };
 
 /// `--solver dmdp-milp`: Alg. 1 over MILP.7 (strategy from SolveOptions::strategy).

@@ -5,7 +5,9 @@
 // Each state keeps the Pareto set of (time, reward) labels, so the result is the exact
 // lexicographic optimum of DESIGN.md section 3 for any non-negative matrix and any p_v, r_i.
 // Pruning: the budget (with a lower bound on the time back to the start), dominance within a
-// state, and a completion bound (reward of every object still reachable within the budget).
+// state, and a completion bound: a fractional knapsack over the objects not yet identified that
+// are still reachable within the budget (each weighs a lower bound on its added time, is worth
+// r_j times its best reachable p_v), against the incumbent.
 #pragma once
 
 #include "object_search_planner/core/solvers/solver.h"
@@ -24,8 +26,8 @@ class DpSolver : public Solver {
 std::vector<double> shortestPathClosure(const SearchProblem& problem);
 
 /// Lower bound on the time from each node (after observing there) back to the start over any
-/// sequence of further viewpoints: shortest paths with arc cost t(u,w) + o_w. Exact when the
-/// matrix violates the triangle inequality, where t(v, start) is not a bound.
+/// sequence of further viewpoints: shortest paths with arc cost t(u,w) + o_w. Still a lower bound
+/// when the matrix violates the triangle inequality, where t(v, start) is not one.
 std::vector<double> returnTimeLowerBounds(const SearchProblem& problem);
 
 }  // namespace osp

@@ -44,6 +44,10 @@ struct SolveOptions {
   /// For tests of the fault isolation: "abort", "segfault" or "hang" makes every CBC child
   /// process do that instead of solving.
   std::string inject_cbc_fault;
+  /// Expert: more CbcMain1 arguments for every CBC solve of compact-milp and dmdp-milp (e.g.
+  /// {"-maxNodes", "0"} stops at the root), after the planner's own and before -solve. For
+  /// experiments and tests; results are then whatever those arguments make CBC return.
+  std::vector<std::string> cbc_extra_args;
   /// Stochastic solvers (adaptive, adaptive-milp): observations of one object at most.
   int max_looks = kUnlimitedLooks;
   /// adaptive-milp only: bound the EXPECTED mission time by the budget (the paper's CMDP) instead
@@ -56,6 +60,9 @@ inline bool cancelled(const SolveOptions& o) { return o.cancel && o.cancel->load
 /// One MILP (or DP pass) solved inside Alg. 1.
 struct IterationRecord {
   double min_reward = 0.0;
+  /// false: a time limit, a cancel or a CBC fault stopped this MILP before it found a plan or
+  /// proved there is none (status is then Infeasible, but nothing was proven).
+  bool solved = true;
   SolveStatus status = SolveStatus::Infeasible;
   double mission_time = 0.0;
   double solve_time_s = 0.0;
@@ -91,6 +98,8 @@ class Solver {
 
 /// Names accepted by makeSolver, in the order the CLI lists them.
 std::vector<std::string> solverNames();
+/// The one-line description of a solver in solverNames() ("" for other names).
+std::string solverDescription(const std::string& name);
 /// Throws InputError("solver: unknown ...") for names not in solverNames().
 std::unique_ptr<Solver> makeSolver(const std::string& name);
 
