@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <queue>
 
 #include "object_search_planner/core/errors.h"
@@ -217,7 +219,7 @@ class SubtourCutGenerator : public CglCutGenerator {
   Layout L_;
 };
 
-std::vector<double> startVector(const SearchProblem& p, const Layout& L, const std::vector<int>& nodes) {
+std::vector<double> startVector(const Layout& L, const std::vector<int>& nodes) {
   std::vector<double> s(L.cols, 0.0);
   int here = 0;
   for (int w : nodes) {
@@ -251,36 +253,28 @@ std::vector<int> tourOf(const Layout& L, const std::vector<double>& sol, std::ve
   return nodes;
 }
 
-}  // namespace
-
-SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions& o) {
-  validateOptions(o);
-  const auto t0 = Clock::now();
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s));
-  auto remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
-  if (p.numNodes() > 1500)
-    throw ProblemTooLarge("compact-milp: " + std::to_string(p.numNodes() - 1) +
-                          " viewpoints need too many arc variables; use the heuristic");
-  const Layout L = makeLayout(p);
-  const std::size_t n = L.n;
-
-  // Rows: out(v) - y_v = 0, in(v) - y_v = 0 (v >= 1); out(0) - in(0) = 0; out(0) <= 1;
-  // y_v - out(0) <= 0; objects; budget; reward (min_reward mode).
+// Rows of the model before it is loaded into CLP.
+struct RowSet {
   std::vector<std::vector<std::pair<int, double>>> rows;
-  std::vector<double> rlb, rub;
-  auto addRow = [&](std::vector<std::pair<int, double>> r, double lb, double ub) {
+  std::vector<double> lb, ub;
+  void add(std::vector<std::pair<int, double>> r, double l, double u) {
     rows.push_back(std::move(r));
-    rlb.push_back(lb);
-    rub.push_back(ub);
-  };
+    lb.push_back(l);
+    ub.push_back(u);
+  }
+};
+
+// out(v) - y_v = 0, in(v) - y_v = 0 (v >= 1); out(0) - in(0) = 0; out(0) <= 1; y_v - out(0) <= 0.
+void addFlowRows(const Layout& L, RowSet& rows) {
+  const std::size_t n = L.n;
   for (std::size_t v = 1; v < n; ++v) {
     std::vector<std::pair<int, double>> out{{L.y_col[v], -1.0}}, in{{L.y_col[v], -1.0}};
     for (std::size_t w = 0; w < n; ++w) {
       if (L.arc_col[v * n + w] >= 0) out.push_back({L.arc_col[v * n + w], 1.0});
       if (L.arc_col[w * n + v] >= 0) in.push_back({L.arc_col[w * n + v], 1.0});
     }
-    addRow(out, 0, 0);
-    addRow(in, 0, 0);
+    rows.add(out, 0, 0);
+    rows.add(in, 0, 0);
   }
   std::vector<std::pair<int, double>> balance, out0;
   for (std::size_t w = 1; w < n; ++w) {
@@ -288,18 +282,23 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
     balance.push_back({L.arc_col[w * n], -1.0});
     out0.push_back({L.arc_col[w], 1.0});
   }
-  addRow(balance, 0, 0);
-  addRow(out0, 0, 1);
+  rows.add(balance, 0, 0);
+  rows.add(out0, 0, 1);
   for (std::size_t v = 1; v < n; ++v) {
     std::vector<std::pair<int, double>> r{{L.y_col[v], 1.0}};
     for (std::size_t w = 1; w < n; ++w) r.push_back({L.arc_col[w], -1.0});
-    addRow(r, -kInf, 0);
+    rows.add(r, -kInf, 0);
   }
+}
+
+// One viewpoint per object; the budget; the reward (min_reward mode).
+void addResourceRows(const SearchProblem& p, const SolveOptions& o, const Layout& L, RowSet& rows) {
+  const std::size_t n = L.n;
   for (std::size_t i = 0; i < p.numObjects(); ++i) {
     std::vector<std::pair<int, double>> r;
     for (std::size_t v = 0; v < p.objects[i].viewpoints.size(); ++v)
       r.push_back({L.y_col[p.node(static_cast<int>(i), static_cast<int>(v))], 1.0});
-    if (r.size() > 1) addRow(r, -kInf, 1);
+    if (r.size() > 1) rows.add(r, -kInf, 1);
   }
   std::vector<std::pair<int, double>> budget, reward;
   for (std::size_t v = 1; v < n; ++v) {
@@ -308,13 +307,27 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   }
   for (std::size_t a = 0; a < L.arcs.size(); ++a)
     budget.push_back({L.first_arc + static_cast<int>(a), p.travel(L.arcs[a].first, L.arcs[a].second)});
-  addRow(budget, -kInf, o.budget + toleranceFor(o.budget));
-  if (o.min_reward > 0) addRow(reward, o.min_reward - toleranceFor(o.min_reward), kInf);
+  rows.add(budget, -kInf, o.budget + toleranceFor(o.budget));
+  if (o.min_reward > 0) rows.add(reward, o.min_reward - toleranceFor(o.min_reward), kInf);
+}
 
-  // Objective: lexicographic by a weight that is exact for the reward granularity.
-  const double gran = rewardGranularity(p);
-  const bool min_reward_mode = o.min_reward > 0;
-  const double weight = min_reward_mode ? 0.0 : (gran > 0 ? (o.budget + 1.0) / gran : 0.0);
+// Lexicographic by a weight that is exact for the reward granularity, when CBC can resolve it.
+struct Objective {
+  bool min_reward_mode = false;
+  double granularity = 0.0;
+  double weight = 0.0;
+  bool weighted_ok = false;   // one weighted objective; otherwise the reward alone, then a second solve
+  std::vector<double> coef;   // per column
+};
+
+Objective makeObjective(const SearchProblem& p, const SolveOptions& o, const Layout& L) {
+  const std::size_t n = L.n;
+  Objective obj;
+  obj.granularity = rewardGranularity(p);
+  obj.min_reward_mode = o.min_reward > 0;
+  const double gran = obj.granularity;
+  const double weight = obj.min_reward_mode ? 0.0 : (gran > 0 ? (o.budget + 1.0) / gran : 0.0);
+  obj.weight = weight;
   // One weighted objective only while CBC can resolve it: integral coefficients (SOP files) up
   // to 1e9, else magnitudes up to 1e6. Real-valued p_success makes the granularity 1e-6 and the
   // weight ~1e8: CBC then never closes an absolute gap of 1e-9 (30 s on a 36-viewpoint office
@@ -330,55 +343,71 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
     integral = std::abs(t - std::round(t)) < 1e-9;
   }
   const double magnitude = weight * p.maxReward();
-  const bool weighted_ok = min_reward_mode || (gran > 0 && magnitude < (integral ? 1e9 : 1e6));
-  std::vector<double> obj(L.cols, 0.0);
+  obj.weighted_ok = obj.min_reward_mode || (gran > 0 && magnitude < (integral ? 1e9 : 1e6));
+  obj.coef.assign(L.cols, 0.0);
   for (std::size_t v = 1; v < n; ++v) {
     const double o_v = p.observeTime(static_cast<int>(v)), r_v = p.nodeReward(static_cast<int>(v));
-    obj[L.y_col[v]] = min_reward_mode ? o_v : (weighted_ok ? o_v - weight * r_v : -r_v);  // else: reward alone first
+    obj.coef[L.y_col[v]] = obj.min_reward_mode ? o_v : (obj.weighted_ok ? o_v - weight * r_v : -r_v);
   }
-  if (weighted_ok || min_reward_mode)
+  if (obj.weighted_ok || obj.min_reward_mode)
     for (std::size_t a = 0; a < L.arcs.size(); ++a)
-      obj[L.first_arc + static_cast<int>(a)] = p.travel(L.arcs[a].first, L.arcs[a].second);
+      obj.coef[L.first_arc + static_cast<int>(a)] = p.travel(L.arcs[a].first, L.arcs[a].second);
+  return obj;
+}
 
+void loadModel(const Layout& L, const RowSet& rows, const Objective& obj, OsiClpSolverInterface& model) {
   std::vector<CoinBigIndex> starts{0};
   std::vector<int> idx;
   std::vector<double> val;
-  for (const auto& r : rows) {
+  for (const auto& r : rows.rows) {
     for (const auto& [c, v] : r) idx.push_back(c), val.push_back(v);
     starts.push_back(static_cast<CoinBigIndex>(idx.size()));
   }
-  CoinPackedMatrix matrix(false, L.cols, static_cast<int>(rows.size()), static_cast<CoinBigIndex>(idx.size()),
+  CoinPackedMatrix matrix(false, L.cols, static_cast<int>(rows.rows.size()), static_cast<CoinBigIndex>(idx.size()),
                           val.data(), idx.data(), starts.data(), nullptr);
   std::vector<double> clb(L.cols, 0.0), cub(L.cols, 1.0);
-  OsiClpSolverInterface model;
-  model.loadProblem(matrix, clb.data(), cub.data(), obj.data(), rlb.data(), rub.data());
+  model.loadProblem(matrix, clb.data(), cub.data(), obj.coef.data(), rows.lb.data(), rows.ub.data());
   for (int c = 0; c < L.cols; ++c) model.setInteger(c);
   nameColumns(model);
+}
 
-  SolveResult res;
-  res.solver = name();
-  // Warm start: the heuristic's plan (or the caller's), feasible for the budget.
-  std::vector<int> start_nodes;
+// The MIP start: the caller's plan, else the heuristic's (maximise mode), else greedy insertion
+// up to min_reward; `ok` when it fits the budget (and reaches min_reward).
+struct WarmStart {
+  std::vector<int> nodes;
+  bool ok = false;
+};
+
+WarmStart warmStart(const SearchProblem& p, const SolveOptions& o) {
+  const bool min_reward_mode = o.min_reward > 0;
+  WarmStart start;
   if (o.initial_plan) {
-    start_nodes = nodesOfPlan(p, *o.initial_plan);
+    start.nodes = nodesOfPlan(p, *o.initial_plan);
   } else if (!min_reward_mode) {
     SolveOptions ho = o;
     ho.time_limit_s = std::min(std::max(0.05, 0.1 * o.time_limit_s), 2.0);
     ho.stop_on_stagnation = true;
-    start_nodes = nodesOfPlan(p, HeuristicSolver().solve(p, ho).plan);
-  } else if (extendToReward(p, start_nodes, o.min_reward) && !fitsBudget(tourTime(p, start_nodes), o.budget)) {
-    start_nodes.clear();
+    start.nodes = nodesOfPlan(p, HeuristicSolver().solve(p, ho).plan);
+  } else if (extendToReward(p, start.nodes, o.min_reward) && !fitsBudget(tourTime(p, start.nodes), o.budget)) {
+    start.nodes.clear();
   }
-  const bool start_ok = fitsBudget(tourTime(p, start_nodes), o.budget) &&
-                        (!min_reward_mode || rewardReaches(tourReward(p, start_nodes), o.min_reward));
+  start.ok = fitsBudget(tourTime(p, start.nodes), o.budget) &&
+             (!min_reward_mode || rewardReaches(tourReward(p, start.nodes), o.min_reward));
+  return start;
+}
 
-  if (o.on_progress)
-    o.on_progress({"compact-milp (CBC)", std::chrono::duration<double>(Clock::now() - t0).count(),
-                   start_ok ? tourReward(p, start_nodes) : 0.0, std::nullopt});
-  SubtourCutGenerator gsec(L);
-  int rounds = 0, added_rows = 0;
+struct CutLoop {
   CbcOutcome out;
-  std::vector<int> tour;
+  std::vector<int> tour;  // empty unless out has a solution without subtours
+  int rounds = 0, added_rows = 0;
+};
+
+// CBC with the GSEC generator as lazy constraints; the cuts a solution slipped past become rows
+// and CBC runs again, until a solution has no subtour or the time is up.
+CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStart& start,
+                          OsiClpSolverInterface& model, const std::function<double()>& remaining) {
+  SubtourCutGenerator gsec(L);
+  CutLoop loop;
   for (;;) {
     CbcSettings s;
     s.time_limit_s = std::max(0.05, remaining());
@@ -387,55 +416,120 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
     s.cut_generators.push_back({&gsec, "GSEC", true});
     s.cancel = o.cancel;
     s.fault = cbcFault(o);
-    if (start_ok) s.start = startVector(p, L, start_nodes);
-    out = solveWithCbc(model, s);
-    ++rounds;
-    if (!out.failure.empty()) break;
-    if (out.status != CbcOutcome::Status::Optimal && out.status != CbcOutcome::Status::Feasible) break;
+    s.extra_args = o.cbc_extra_args;
+    if (start.ok) s.start = startVector(L, start.nodes);
+    loop.out = solveWithCbc(model, s);
+    ++loop.rounds;
+    if (!loop.out.failure.empty()) break;
+    if (loop.out.status != CbcOutcome::Status::Optimal && loop.out.status != CbcOutcome::Status::Feasible) break;
     std::vector<SubtourCut> cuts;
-    tour = tourOf(L, out.x, cuts);
+    loop.tour = tourOf(L, loop.out.x, cuts);
     if (cuts.empty()) break;
-    // The lazy cuts did not reach this solution: add them as rows and solve again.
     for (const SubtourCut& c : cuts) {
       const OsiRowCut rc = toRowCut(L, c);
       model.addRow(rc.row(), rc.lb(), rc.ub());
-      ++added_rows;
+      ++loop.added_rows;
     }
-    tour.clear();
+    loop.tour.clear();
     if (remaining() <= 0) {
-      out.status = CbcOutcome::Status::NoSolution;
+      loop.out.status = CbcOutcome::Status::NoSolution;
       break;
     }
   }
-  res.stats["cbc_rounds"] = rounds;
-  res.stats["gsec_rows_added"] = added_rows;
+  return loop;
+}
+
+// The result when CBC has no solution: the warm start (if any) and why.
+void resultWithoutCbcSolution(const CutLoop& loop, const WarmStart& start, bool min_reward_mode, SolveResult& res,
+                              std::vector<int>& tour) {
+  const CbcOutcome& out = loop.out;
+  if (!out.failure.empty()) {
+    tour = start.ok ? start.nodes : std::vector<int>{};
+    res.status = start.ok || !min_reward_mode ? SolveStatus::Feasible : SolveStatus::Infeasible;
+    res.message = "compact-milp: " + out.failure + "; " +
+                  (start.ok ? std::string("the plan is the heuristic's warm start, not proven optimal")
+                            : std::string(min_reward_mode ? "no plan known" : "the plan is empty, not proven optimal"));
+    res.stats["cbc_failed"] = 1;
+  } else if (start.ok && !min_reward_mode) {
+    tour = start.nodes;
+    res.status = SolveStatus::Feasible;
+    res.message = loop.rounds == 0
+                      ? "compact-milp: time limit reached while building the model; the plan is the warm start, not proven optimal"
+                      : "compact-milp: time limit reached before CBC improved the warm start; not proven optimal";
+  } else if (start.ok) {
+    tour = start.nodes;
+    res.status = SolveStatus::Feasible;
+    res.message = "compact-milp: time limit reached; not proven fastest";
+  } else {
+    res.status = SolveStatus::Infeasible;
+    res.message = out.status == CbcOutcome::Status::Infeasible ? "no plan reaches min_reward within the budget"
+                                                               : "compact-milp: time limit reached before any plan was found";
+  }
+}
+
+// A reward bound from CBC's objective bound bb on time - weight * reward: it holds for every
+// plan (the rows added are valid cuts), and time <= B, so reward <= (B - bb) / weight, rounded
+// down to the reward granularity. Only a bb strictly below the incumbent's value is used: a run
+// stopped before its root LP reports the incumbent's own value.
+std::optional<double> rewardBoundFromCbc(const SearchProblem& p, const SolveOptions& o, const Objective& obj,
+                                         const CbcOutcome& out, const std::vector<int>& tour) {
+  if (!obj.weighted_ok || obj.weight <= 0 || !std::isfinite(out.best_bound) ||
+      out.best_bound >= out.objective - toleranceFor(out.objective))
+    return std::nullopt;
+  const double raw = (o.budget + toleranceFor(o.budget) - out.best_bound) / obj.weight;
+  return std::max(tourReward(p, tour), std::floor(raw / obj.granularity + 1e-6) * obj.granularity);
+}
+
+}  // namespace
+
+SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions& o) {
+  validateOptions(o);
+  const auto t0 = Clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s));
+  const std::function<double()> remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  if (p.numNodes() > 1500)
+    throw ProblemTooLarge("compact-milp: " + std::to_string(p.numNodes() - 1) +
+                          " viewpoints need too many arc variables; use the heuristic");
+  const bool min_reward_mode = o.min_reward > 0;
+  // The warm start first: it is the answer when the model's build (seconds on large problems)
+  // runs out of time. The time limit is checked between the build's stages.
+  const WarmStart start = warmStart(p, o);
+  const Layout L = makeLayout(p);
+  Objective obj;
+  OsiClpSolverInterface model;
+  bool built = false;
+  if (remaining() > 0) {
+    RowSet rows;
+    addFlowRows(L, rows);
+    if (remaining() > 0) {
+      addResourceRows(p, o, L, rows);
+      obj = makeObjective(p, o, L);
+      if (remaining() > 0) {
+        loadModel(L, rows, obj, model);
+        built = remaining() > 0;
+      }
+    }
+  }
+
+  SolveResult res;
+  res.solver = name();
+  if (o.on_progress)
+    o.on_progress({"compact-milp (CBC)", std::chrono::duration<double>(Clock::now() - t0).count(),
+                   start.ok ? tourReward(p, start.nodes) : 0.0, std::nullopt});
+  CutLoop loop;
+  if (built) loop = solveWithLazyCuts(L, o, start, model, remaining);
+  const CbcOutcome& out = loop.out;
+  res.stats["cbc_rounds"] = loop.rounds;
+  res.stats["gsec_rows_added"] = loop.added_rows;
   res.stats["cbc_nodes"] = out.nodes;
   res.stats["arcs"] = static_cast<double>(L.arcs.size());
+  std::vector<int> tour = loop.tour;
   const bool have = out.status == CbcOutcome::Status::Optimal || out.status == CbcOutcome::Status::Feasible;
   if (!have) {
-    if (!out.failure.empty()) {
-      tour = start_ok ? start_nodes : std::vector<int>{};
-      res.status = start_ok || !min_reward_mode ? SolveStatus::Feasible : SolveStatus::Infeasible;
-      res.message = "compact-milp: " + out.failure + "; " +
-                    (start_ok ? std::string("the plan is the heuristic's warm start, not proven optimal")
-                              : std::string(min_reward_mode ? "no plan known" : "the plan is empty, not proven optimal"));
-      res.stats["cbc_failed"] = 1;
-    } else if (start_ok && !min_reward_mode) {
-      tour = start_nodes;
-      res.status = SolveStatus::Feasible;
-      res.message = "compact-milp: time limit reached before CBC improved the warm start; not proven optimal";
-    } else if (start_ok) {
-      tour = start_nodes;
-      res.status = SolveStatus::Feasible;
-      res.message = "compact-milp: time limit reached; not proven fastest";
-    } else {
-      res.status = SolveStatus::Infeasible;
-      res.message = out.status == CbcOutcome::Status::Infeasible ? "no plan reaches min_reward within the budget"
-                                                                 : "compact-milp: time limit reached before any plan was found";
-    }
+    resultWithoutCbcSolution(loop, start, min_reward_mode, res, tour);
   } else {
     res.status = out.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal : SolveStatus::Feasible;
-    if (!weighted_ok && !min_reward_mode && res.status == SolveStatus::Optimal && tourReward(p, tour) > 0) {
+    if (!obj.weighted_ok && !min_reward_mode && res.status == SolveStatus::Optimal && tourReward(p, tour) > 0) {
       // Two solves: the reward is optimal; now the fastest tour collecting it.
       SolveOptions second = o;
       second.min_reward = tourReward(p, tour);
@@ -449,19 +543,9 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
       res.message = "compact-milp: time limit reached; the plan is the best found, not proven optimal";
   }
   res.plan = planFromNodes(p, tour);
-  if (!min_reward_mode) {
-    if (have && res.status == SolveStatus::Optimal) {
-      res.bound = tourReward(p, tour);
-    } else if (have && weighted_ok && weight > 0 && std::isfinite(out.best_bound) &&
-               out.best_bound < out.objective - toleranceFor(out.objective)) {
-      // CBC's bound bb on time - weight * reward holds for every plan (the rows added are valid
-      // cuts), and time <= B: reward <= (B - bb) / weight, rounded down to the reward granularity.
-      // (The old -bb / weight assumed time <= 0 and could sit below a reachable reward.) Only a
-      // bb strictly below the incumbent's value is used: a run stopped before its root LP reports
-      // the incumbent's own value.
-      const double raw = (o.budget + toleranceFor(o.budget) - out.best_bound) / weight;
-      res.bound = std::max(tourReward(p, tour), std::floor(raw / gran + 1e-6) * gran);
-    }
+  if (!min_reward_mode && have) {
+    if (res.status == SolveStatus::Optimal) res.bound = tourReward(p, tour);
+    else if (const std::optional<double> b = rewardBoundFromCbc(p, o, obj, out, tour)) res.bound = b;
   }
   res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   finishResult(p, o, res);
