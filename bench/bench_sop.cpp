@@ -40,21 +40,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const std::string dir = shared + "/benchmarks/sop";
-  std::map<std::string, std::pair<double, int>> best;  // file -> (best known, proven)
-  {
-    std::ifstream csv(dir + "/best_known.csv");
-    if (!csv) {
-      std::cerr << "bench_sop: " << dir << "/best_known.csv: cannot open\n";
-      return 2;
-    }
-    std::string line;
-    std::getline(csv, line);
-    while (std::getline(csv, line)) {
-      std::vector<std::string> f;
-      std::stringstream ss(line);
-      for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-      if (f.size() >= 5) best[f[0]] = {std::stod(f[1]), std::stoi(f[4])};
-    }
+  std::map<std::string, osp::BestKnown> best;  // file -> best known reward, proven
+  try {
+    best = osp::readBestKnownCsv(dir + "/best_known.csv");
+  } catch (const osp::InputError& e) {
+    std::cerr << "bench_sop: " << e.what() << "\n";
+    return 2;
   }
   struct Entry {
     std::size_t nodes;
@@ -104,7 +95,7 @@ int main(int argc, char** argv) {
       fs::create_directories(plans_dir);
       std::ofstream(plans_dir + "/" + f.name + ".json") << osp::planToJson(p, o, r).dump(1) << "\n";
     }
-    const double bk = best.count(f.name) ? best[f.name].first : 0.0;  // 0: none (T100 files)
+    const double bk = best.count(f.name) ? best[f.name].reward : 0.0;  // 0: none (T100 files)
     const double gap = bk > 0 ? 100.0 * (bk - r.reward) / bk : 0.0;
     const bool proven = status == "optimal";
     proven_count += proven;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/io/problem_yaml.h"
@@ -180,5 +181,42 @@ class SopParser {
 SearchProblem parseSop(const std::string& text, const std::string& source) { return SopParser(text, source).parse(); }
 
 SearchProblem readSop(const std::string& path) { return parseSop(readTextFile(path), path); }
+
+std::map<std::string, BestKnown> parseBestKnownCsv(const std::string& text, const std::string& source) {
+  std::map<std::string, BestKnown> best;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  auto fail = [&](const std::string& what) {
+    throw InputError(source + ":" + std::to_string(line_no) + ": " + what);
+  };
+  std::getline(in, line);  // the header
+  ++line_no;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    if (f.size() < 5) fail("expected 5 columns (file,best_known,bc_upper_bound,bc_time_s,proven_optimal)");
+    BestKnown b;
+    std::size_t used = 0;
+    try {
+      b.reward = std::stod(f[1], &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != f[1].size() || !std::isfinite(b.reward)) fail("best_known: expected a number, got '" + f[1] + "'");
+    if (f[4] != "0" && f[4] != "1") fail("proven_optimal: expected 0 or 1, got '" + f[4] + "'");
+    b.proven = f[4] == "1";
+    best[f[0]] = b;
+  }
+  return best;
+}
+
+std::map<std::string, BestKnown> readBestKnownCsv(const std::string& path) {
+  return parseBestKnownCsv(readTextFile(path), path);
+}
 
 }  // namespace osp

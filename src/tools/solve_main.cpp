@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
     if (!(opts.time_limit_s > 0)) throw osp::InputError("--time-limit: must be > 0");
 
     auto solver = osp::makeSolver(solver_name);
+    // Only Alg. 1 has strategies; any other solver would ignore the flag silently.
+    if (!opts.strategy.empty() && solver_name != "dmdp-milp")
+      throw osp::InputError("--strategy: only --solver dmdp-milp has strategies (not " + solver_name + ")");
     const osp::SolveResult result = solver->solve(problem, opts);
 
     std::ofstream file;

@@ -119,6 +119,15 @@ TEST(Cli, BadInputsExitTwoWithOneLine) {
   expectBadInput(std::string(OSP_CONFIG_DIR) + "/examples/kitchen.yaml --max-states 3 --solver dp", "max_states");
 }
 
+// --strategy is Alg. 1's: every other solver would ignore it, so it is refused for them.
+TEST(Cli, StrategyOnlyForDmdpMilp) {
+  for (const std::string solver : {"auto", "dp", "compact-milp", "heuristic", "dmdp-lp"})
+    expectBadInput(kExample + " --solver " + solver + " --strategy bisect", "--strategy");
+  const CliRun r = runCli(kExample + " --solver dmdp-milp --strategy bisect --time-limit 30");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"strategy\": \"bisect\""), std::string::npos) << r.out;
+}
+
 // A tool run that must exit 2 with a one-line error containing `needle`.
 void expectBadInput(const std::string& tool, const std::string& args, const std::string& needle) {
   const std::string err = writeTemp("cli_err.txt", "");

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "object_search_planner/core/dmdp.h"
@@ -15,16 +16,6 @@ using namespace osp;
 using namespace osp::test;
 
 namespace {
-
-SolveResult solveWith(Solver&& solver, const SearchProblem& p, double budget, double min_reward = 0.0,
-                      const std::string& strategy = "") {
-  SolveOptions o;
-  o.budget = budget;
-  o.min_reward = min_reward;
-  o.strategy = strategy;
-  o.time_limit_s = 60;
-  return solver.solve(p, o);
-}
 
 SearchProblem uniformProblem(int objects, int viewpoints, unsigned seed) {
   std::mt19937 rng(seed);
@@ -99,7 +90,7 @@ TEST(Dmdp, RefusesGraphsAboveTheSizeLimit) {
     EXPECT_NE(std::string(e.what()).find("max_states"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("states"), std::string::npos);
   }
-  EXPECT_THROW(solveWith(DmdpMilpSolver(), uniformProblem(30, 4, 2), 10.0), ProblemTooLarge);
+  EXPECT_THROW(solveWith("dmdp-milp", uniformProblem(30, 4, 2), 10.0), ProblemTooLarge);
 }
 
 TEST(DmdpMilp, TheoremOnePathPropertyIsChecked) {
@@ -137,12 +128,12 @@ TEST(DmdpMilpProperty, EveryStrategyEqualsTheDp) {
     const double full = generousBudget(p);
     std::uniform_real_distribution<double> frac(0.05, 0.5);
     std::vector<double> budgets{0.0, full, frac(rng) * full};
-    const SolveResult at = solveWith(DpSolver(), p, frac(rng) * full);
+    const SolveResult at = solveWith("dp", p, frac(rng) * full);
     if (at.mission_time > 0) budgets.push_back(at.mission_time);  // T = B exactly
     for (double b : budgets) {
-      const SolveResult dp = solveWith(DpSolver(), p, b);
+      const SolveResult dp = solveWith("dp", p, b);
       for (const std::string& strategy : iterativeStrategies()) {
-        const SolveResult m = solveWith(DmdpMilpSolver(), p, b, 0.0, strategy);
+        const SolveResult m = solveWith("dmdp-milp", p, b, 0.0, 60.0, true, strategy);
         ASSERT_EQ(m.status, SolveStatus::Optimal) << "trial " << trial << " " << strategy;
         EXPECT_TRUE(near(m.reward, dp.reward)) << "trial " << trial << " " << strategy << " budget " << b << ": "
                                                << m.reward << " vs dp " << dp.reward;
@@ -159,6 +150,7 @@ TEST(DmdpMilpProperty, EveryStrategyEqualsTheDp) {
 
 TEST(DmdpMilpProperty, MinRewardQueryEqualsTheDp) {
   std::mt19937 rng(99);
+  int with_plan = 0;
   for (int trial = 0; trial < 60; ++trial) {
     RandomSpec spec;
     spec.max_objects = 4;
@@ -166,19 +158,23 @@ TEST(DmdpMilpProperty, MinRewardQueryEqualsTheDp) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const double budget = u(rng) * generousBudget(p) * 0.5;
     const double min_reward = (0.1 + u(rng)) * p.maxReward();
-    const SolveResult dp = solveWith(DpSolver(), p, budget, min_reward);
-    const SolveResult m = solveWith(DmdpMilpSolver(), p, budget, min_reward);
+    const SolveResult dp = solveWith("dp", p, budget, min_reward);
+    const SolveResult m = solveWith("dmdp-milp", p, budget, min_reward);
     ASSERT_EQ(m.status, dp.status) << "trial " << trial;
     ASSERT_EQ(m.iterations.size(), 1u);
     if (dp.status == SolveStatus::Optimal) {
       EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial;
+      ++with_plan;
     }
   }
+  std::printf("min-reward queries with a plan: %d of 60\n", with_plan);
+  EXPECT_GE(with_plan, 10);  // the times were compared, not only "infeasible" twice
+  EXPECT_LE(with_plan, 55);
 }
 
 TEST(DmdpMilp, MinRewardAboveTheTotalIsInfeasible) {
   const SearchProblem p = uniformProblem(3, 2, 8);
-  const SolveResult r = solveWith(DmdpMilpSolver(), p, 1000.0, 3.5);
+  const SolveResult r = solveWith("dmdp-milp", p, 1000.0, 3.5);
   EXPECT_EQ(r.status, SolveStatus::Infeasible);
   EXPECT_TRUE(r.plan.steps.empty());
   EXPECT_FALSE(r.message.empty());
@@ -186,7 +182,7 @@ TEST(DmdpMilp, MinRewardAboveTheTotalIsInfeasible) {
 
 TEST(DmdpMilp, UnknownStrategyIsAnInputError) {
   const SearchProblem p = uniformProblem(2, 1, 3);
-  EXPECT_THROW(solveWith(DmdpMilpSolver(), p, 10.0, 0.0, "sideways"), InputError);
+  EXPECT_THROW(solveWith("dmdp-milp", p, 10.0, 0.0, 60.0, true, "sideways"), InputError);
 }
 
 TEST(DmdpMilp, RewardLevelsAreDistinctSums) {
@@ -223,16 +219,16 @@ TEST(DmdpLp, RelaxationOfEq4IsAStochasticPolicy) {
   const DmdpMilp::Solution exact = milp.solve(10.0, nullptr, false);
   ASSERT_EQ(exact.status, CbcOutcome::Status::Optimal);
   EXPECT_NEAR(exact.objective, 3.0, 1e-9);
-  const SolveResult dp = solveWith(DpSolver(), p, 100.0, 1.5);
+  const SolveResult dp = solveWith("dp", p, 100.0, 1.5);
   EXPECT_NEAR(dp.mission_time, 3.0, 1e-9);
-  const SolveResult lp = solveWith(DmdpLpSolver(), p, 100.0, 1.5);
+  const SolveResult lp = solveWith("dmdp-lp", p, 100.0, 1.5);
   EXPECT_EQ(lp.stats.at("fractional_states"), rel.fractional_states);
   EXPECT_NEAR(lp.stats.at("lp_mission_time"), 2.25, 1e-7);
 }
 
 TEST(DmdpMilp, WarmStartFromTheDpPlanIsAccepted) {
   const SearchProblem p = uniformProblem(4, 3, 5);
-  const SolveResult dp = solveWith(DpSolver(), p, 25.0);
+  const SolveResult dp = solveWith("dp", p, 25.0);
   DmdpMilp milp(p, 100'000);
   milp.setMinReward(dp.reward);
   const std::vector<int> start = nodesOfPlan(p, dp.plan);
@@ -251,14 +247,14 @@ TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkips
     const SearchProblem p = weightedMission(shapes[seed - 1][0], shapes[seed - 1][1], seed);
     const std::vector<double> levels = achievableRewardLevels(p);
     ASSERT_GT(levels.size(), 200u) << "seed " << seed;
-    const double full = solveWith(DpSolver(), p, 1e6).mission_time;
+    const double full = solveWith("dp", p, 1e6).mission_time;
     for (double frac : {0.35, 0.7}) {
       const double budget = frac * full;
-      const SolveResult dp = solveWith(DpSolver(), p, budget);
+      const SolveResult dp = solveWith("dp", p, budget);
       ASSERT_EQ(dp.status, SolveStatus::Optimal);
       const std::size_t above = levelsAtOrAbove(levels, dp.reward);
       for (const std::string& strategy : iterativeStrategies()) {
-        const SolveResult m = solveWith(DmdpMilpSolver(), p, budget, 0.0, strategy);
+        const SolveResult m = solveWith("dmdp-milp", p, budget, 0.0, 60.0, true, strategy);
         const std::string what = "seed " + std::to_string(seed) + " budget " + std::to_string(budget) + " " + strategy;
         ASSERT_EQ(m.status, SolveStatus::Optimal) << what;
         EXPECT_TRUE(near(m.reward, dp.reward)) << what << ": " << m.reward << " vs dp " << dp.reward;
@@ -280,9 +276,9 @@ TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkips
 // than with fewer MILPs (the run with k MILPs is a prefix of the run with k + 1).
 TEST(DmdpMilpProperty, StoppedEarlyKeepsTheBestPlanOfAnyIteration) {
   const SearchProblem p = weightedMission(5, 3, 11);
-  const double full = solveWith(DpSolver(), p, 1e6).mission_time;
+  const double full = solveWith("dp", p, 1e6).mission_time;
   const double budget = 0.5 * full;
-  const SolveResult dp = solveWith(DpSolver(), p, budget);
+  const SolveResult dp = solveWith("dp", p, budget);
   const double greedy = tourReward(p, greedyInsertion(p, budget));
   for (const std::string& strategy : iterativeStrategies()) {
     double previous = 0.0;
@@ -299,6 +295,7 @@ TEST(DmdpMilpProperty, StoppedEarlyKeepsTheBestPlanOfAnyIteration) {
       finishResult(p, o, r);  // throws on a plan over the budget
       const std::string what = strategy + " k=" + std::to_string(k);
       EXPECT_LE(r.iterations.size(), k) << what;
+      for (const IterationRecord& it : r.iterations) EXPECT_TRUE(it.solved) << what;  // no clock stops them
       EXPECT_TRUE(fitsBudget(r.mission_time, budget)) << what;
       EXPECT_TRUE(rewardReaches(r.reward, bestIterationLevel(r, budget))) << what;
       EXPECT_TRUE(rewardReaches(r.reward, greedy)) << what << ": " << r.reward << " < greedy " << greedy;

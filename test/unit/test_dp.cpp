@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <cstdio>
 #include <random>
 
 #include "object_search_planner/core/errors.h"
@@ -15,28 +16,24 @@ using namespace osp::test;
 
 namespace {
 
-SolveResult runDp(const SearchProblem& p, double budget, double min_reward = 0.0) {
-  SolveOptions o;
-  o.budget = budget;
-  o.min_reward = min_reward;
-  return DpSolver().solve(p, o);
-}
-
-void expectSameAsBruteForce(const SearchProblem& p, double budget, double min_reward, const std::string& what) {
+// Returns whether a plan exists (the brute force found one), so callers can count those cases.
+bool expectSameAsBruteForce(const SearchProblem& p, double budget, double min_reward, const std::string& what) {
   const BruteForceResult bf = bruteForce(p, budget, min_reward);
-  const SolveResult dp = runDp(p, budget, min_reward);
+  const SolveResult dp = solveWith("dp", p, budget, min_reward);
   if (!bf.found) {
     EXPECT_EQ(dp.status, SolveStatus::Infeasible) << what;
     EXPECT_TRUE(dp.plan.steps.empty()) << what;
-    return;
+    return false;
   }
-  ASSERT_EQ(dp.status, SolveStatus::Optimal) << what;
+  EXPECT_EQ(dp.status, SolveStatus::Optimal) << what;
+  if (dp.status != SolveStatus::Optimal) return true;
   EXPECT_TRUE(near(dp.reward, bf.reward)) << what << " dp " << dp.reward << " bf " << bf.reward;
   EXPECT_TRUE(near(dp.mission_time, bf.time)) << what << " dp " << dp.mission_time << " bf " << bf.time;
   const PlanEvaluation ev = evaluatePlan(p, dp.plan);
   EXPECT_TRUE(ev.valid);
   EXPECT_TRUE(fitsBudget(ev.mission_time, budget)) << what;
   if (min_reward > 0) EXPECT_TRUE(rewardReaches(ev.reward, min_reward)) << what;
+  return true;
 }
 
 }  // namespace
@@ -59,7 +56,7 @@ TEST(DpProperty, EqualsBruteForceOnRandomTinyInstances) {
     // The budget exactly equal to an optimal mission time is feasible (T = B).
     const BruteForceResult at = bruteForce(p, frac(rng) * full);
     if (at.found && at.time > 0) {
-      const SolveResult dp = runDp(p, at.time);
+      const SolveResult dp = solveWith("dp", p, at.time);
       EXPECT_TRUE(near(dp.reward, at.reward)) << "trial " << trial << " budget = optimal time " << at.time << " dp " << dp.reward << "/" << dp.mission_time << " bf " << at.reward << " " << toString(dp.status);
       EXPECT_TRUE(near(dp.mission_time, at.time)) << "trial " << trial << " budget = optimal time";
       ++instances;
@@ -70,6 +67,7 @@ TEST(DpProperty, EqualsBruteForceOnRandomTinyInstances) {
 
 TEST(DpProperty, MinRewardQueryEqualsBruteForce) {
   std::mt19937 rng(7);
+  int feasible = 0;
   for (int trial = 0; trial < 200; ++trial) {
     RandomSpec spec;
     spec.unit_rewards = trial % 2 == 0;
@@ -79,14 +77,18 @@ TEST(DpProperty, MinRewardQueryEqualsBruteForce) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const double budget = trial % 4 == 0 ? full : u(rng) * 0.5 * full;
     const double min_reward = (0.05 + u(rng)) * p.maxReward();  // sometimes above the total: infeasible
-    expectSameAsBruteForce(p, budget, min_reward, "trial " + std::to_string(trial));
+    feasible += expectSameAsBruteForce(p, budget, min_reward, "trial " + std::to_string(trial));
   }
+  RecordProperty("feasible_min_reward_queries", feasible);
+  std::printf("min-reward queries with a plan: %d of 200\n", feasible);
+  EXPECT_GE(feasible, 40);  // both kinds of answer are compared, not only "infeasible"
+  EXPECT_LE(feasible, 180);
 }
 
 TEST(Dp, BudgetZeroGivesTheEmptyPlan) {
   std::mt19937 rng(3);
   const SearchProblem p = randomProblem(rng);
-  const SolveResult r = runDp(p, 0.0);
+  const SolveResult r = solveWith("dp", p, 0.0);
   EXPECT_EQ(r.status, SolveStatus::Optimal);
   // Only zero-time tours fit; a random instance may have one, so compare with brute force.
   EXPECT_TRUE(near(r.reward, bruteForce(p, 0.0).reward));
@@ -101,7 +103,7 @@ TEST(Dp, NonMetricShortcutThroughAViewpointIsUsed) {
   p.objects = {{"a", 1.0, {{{1, 0, 0}, 0.0, 1.0}}}, {"b", 1.0, {{{2, 0, 0}, 0.0, 1.0}}}};
   p.travelMatrix() = {0, 1, 50, 100, 0, 1, 1, 50, 0};
   p.finalize();
-  const SolveResult r = runDp(p, 3.0);
+  const SolveResult r = solveWith("dp", p, 3.0);
   EXPECT_EQ(r.plan.steps.size(), 2u);
   EXPECT_DOUBLE_EQ(r.mission_time, 3.0);
   const auto h = returnTimeLowerBounds(p);
@@ -149,7 +151,7 @@ TEST(Dp, RejectsBadOptions) {
 TEST(Dp, MinRewardAboveTheTotalIsInfeasible) {
   std::mt19937 rng(9);
   const SearchProblem p = randomProblem(rng);
-  const SolveResult r = runDp(p, generousBudget(p), p.maxReward() + 1.0);
+  const SolveResult r = solveWith("dp", p, generousBudget(p), p.maxReward() + 1.0);
   EXPECT_EQ(r.status, SolveStatus::Infeasible);
   EXPECT_TRUE(r.plan.steps.empty());
   EXPECT_FALSE(r.message.empty());
@@ -159,14 +161,7 @@ TEST(Dp, MinRewardAboveTheTotalIsInfeasible) {
 TEST(DpSop, ReachesBestKnownOnSmallFiles) {
   const std::string dir = sharedDir() + "/benchmarks/sop";
   if (!std::filesystem::exists(dir + "/best_known.csv")) GTEST_SKIP() << "no " << dir << " (../shared absent)";
-  std::map<std::string, double> best;
-  std::ifstream csv(dir + "/best_known.csv");
-  std::string line;
-  std::getline(csv, line);
-  while (std::getline(csv, line)) {
-    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
-    best[line.substr(0, c1)] = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
-  }
+  const std::map<std::string, BestKnown> best = readBestKnownCsv(dir + "/best_known.csv");
   for (const std::string name : {"11berlin52", "11eil51", "14st70", "16eil76"})
     for (const std::string profit : {"p1", "p2"}) {
       const std::string file = name + "_T40_" + profit + ".sop";
@@ -177,7 +172,7 @@ TEST(DpSop, ReachesBestKnownOnSmallFiles) {
       const SolveResult r = DpSolver().solve(p, o);
       EXPECT_EQ(r.status, SolveStatus::Optimal) << file;
       ASSERT_TRUE(best.count(file)) << file;
-      EXPECT_DOUBLE_EQ(r.reward, best[file]) << file;
+      EXPECT_DOUBLE_EQ(r.reward, best.at(file).reward) << file;
       EXPECT_LE(r.mission_time, o.budget) << file;
     }
 }

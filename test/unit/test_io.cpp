@@ -41,23 +41,13 @@ travel_time:
 )";
 
 void expectYamlError(const std::string& text, const std::string& needle) {
-  try {
-    parseProblemYaml(text, "bad.yaml");
-    FAIL() << "expected an InputError containing '" << needle << "' for:\n" << text;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-    EXPECT_EQ(msg.rfind("bad.yaml", 0), 0u) << "message must start with the source: " << msg;
-  }
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseProblemYaml(text, "bad.yaml"); }, {needle})) << text;
+  const std::string msg = osp::test::inputErrorMessage([&] { parseProblemYaml(text, "bad.yaml"); });
+  EXPECT_EQ(msg.rfind("bad.yaml", 0), 0u) << "message must start with the source: " << msg;
 }
 
 void expectSopError(const std::string& text, const std::string& needle) {
-  try {
-    parseSop(text, "bad.sop");
-    FAIL() << "expected an InputError containing '" << needle << "'";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseSop(text, "bad.sop"); }, {needle}));
 }
 
 const char* kSop = R"(NAME: tiny
@@ -130,8 +120,8 @@ TEST(ProblemYaml, RoundTripsThroughTheWriter) {
 // Large problems keep their matrix in a binary side file: it reads back bit for bit, and every
 // way the file can be wrong is an InputError naming the file.
 TEST(ProblemYaml, BinaryMatrixSideFileRoundTripsAndIsChecked) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("osp_tt_" + std::to_string(::getpid()))).string();
-  std::filesystem::create_directories(dir);
+  const osp::test::TempDir temp("tt");
+  const std::string dir = temp.path().string();
   std::mt19937 rng(3);
   SearchProblem p = osp::test::randomProblem(rng);
   p.budget = 9.5;
@@ -143,13 +133,7 @@ TEST(ProblemYaml, BinaryMatrixSideFileRoundTripsAndIsChecked) {
   EXPECT_EQ(q.numNodes(), p.numNodes());
   EXPECT_LT(std::filesystem::file_size(yaml), 200u * (p.numNodes() + 2));  // no matrix inline
   auto expectError = [&](const std::string& what) {
-    try {
-      readProblemYaml(yaml);
-      ADD_FAILURE() << "no error, expected '" << what << "'";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("travel_time_file"), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(osp::test::throwsInputError([&] { readProblemYaml(yaml); }, {what, "travel_time_file"}));
   };
   const std::string bin = dir + "/big.travel_time.bin";
   const std::string good = readTextFile(bin);
@@ -214,12 +198,10 @@ TEST(ProblemYaml, MalformedInputsNameTheField) {
 }
 
 TEST(ProblemYaml, ErrorsCarryLineNumbers) {
-  try {
+  const std::string msg = osp::test::inputErrorMessage([] {
     parseProblemYaml("start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - id: a\n    reward: zero\n    viewpoints: []\n", "f.yaml");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("f.yaml:5:", 0), 0u) << e.what();
-  }
+  });
+  EXPECT_EQ(msg.rfind("f.yaml:5:", 0), 0u) << msg;
 }
 
 TEST(ProblemFile, ReadsExamplesAndRejectsUnknownExtensions) {
@@ -257,12 +239,23 @@ TEST(Sop, MalformedFilesNameTheProblem) {
   expectSopError(std::string(kSop).replace(s.find("2 2 4"), 5, "2 2 9"), "node 9 has no coordinates");
   expectSopError(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0"), "expected 'id x y'");
   expectSopError(std::string(kSop).replace(s.find("1 5 2 3"), 7, "1 -5 2 3"), "profit must be > 0");
-  try {
-    parseSop(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0 zz"), "bad.sop");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("bad.sop:10:", 0), 0u) << e.what();
-  }
+  const std::string msg =
+      osp::test::inputErrorMessage([&] { parseSop(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0 zz"), "bad.sop"); });
+  EXPECT_EQ(msg.rfind("bad.sop:10:", 0), 0u) << msg;
+}
+
+TEST(BestKnownCsv, ReadsRowsAndNamesBadOnes) {
+  const std::string header = "file,best_known,bc_upper_bound,bc_time_s,proven_optimal\n";
+  const auto best = parseBestKnownCsv(header + "a.sop,264,,,0\nb.sop,13367.5,13400,12.5,1\r\n\n", "bk.csv");
+  ASSERT_EQ(best.size(), 2u);
+  EXPECT_EQ(best.at("a.sop").reward, 264.0);
+  EXPECT_FALSE(best.at("a.sop").proven);
+  EXPECT_EQ(best.at("b.sop").reward, 13367.5);
+  EXPECT_TRUE(best.at("b.sop").proven);
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,264\n", "bk.csv"); }, {"bk.csv:2:", "5 columns"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,x,,,0\n", "bk.csv"); }, {"bk.csv:2:", "best_known"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,1,,,2\n", "bk.csv"); }, {"proven_optimal"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { readBestKnownCsv("/nonexistent/best_known.csv"); }, {"/nonexistent/best_known.csv"}));
 }
 
 TEST(Sop, ReadsARealBenchmarkFile) {

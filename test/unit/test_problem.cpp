@@ -5,6 +5,7 @@
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/problem.h"
+#include "test_support.h"
 
 using namespace osp;
 
@@ -99,12 +100,7 @@ TEST(Problem, ToleranceSemantics) {
 
 namespace {
 void expectInvalid(SearchProblem p, const std::string& field) {
-  try {
-    validateProblem(p);
-    FAIL() << "expected InputError naming " << field;
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(osp::test::throwsInputError([&] { validateProblem(p); }, {field}));
 }
 }  // namespace
 

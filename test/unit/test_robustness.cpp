@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <set>
 #include <thread>
 
 #include "object_search_planner/core/errors.h"
@@ -110,6 +111,9 @@ TEST_P(CbcFaults, DmdpMilpSaysWhatFailed) {
   EXPECT_NE(r.status, SolveStatus::Optimal);
   EXPECT_NE(r.message.find("CBC"), std::string::npos) << r.message;
   EXPECT_TRUE(evaluatePlan(p, r.plan).valid);
+  // The MILP that failed is recorded as not solved, not as proven infeasible.
+  ASSERT_FALSE(r.iterations.empty());
+  EXPECT_FALSE(r.iterations.back().solved);
 }
 
 INSTANTIATE_TEST_SUITE_P(Faults, CbcFaults, ::testing::Values("abort", "segfault", "hang"));
@@ -120,6 +124,19 @@ TEST(CbcFaultNames, UnknownIsAnInputError) {
   o.budget = 10;
   o.inject_cbc_fault = "explode";
   EXPECT_THROW(CompactMilpSolver().solve(p, o), InputError);
+}
+
+// The registry: every listed solver has a description and makes itself; other names are refused.
+TEST(SolverRegistry, EveryNameMakesThatSolver) {
+  const std::vector<std::string> names = solverNames();
+  EXPECT_GE(names.size(), 6u);
+  for (const std::string& name : names) {
+    EXPECT_FALSE(solverDescription(name).empty()) << name;
+    EXPECT_EQ(makeSolver(name)->name(), name);
+  }
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());  // no duplicates
+  EXPECT_TRUE(solverDescription("magic").empty());
+  EXPECT_TRUE(test::throwsInputError([] { makeSolver("magic"); }, {"unknown solver 'magic'", "heuristic"}));
 }
 
 }  // namespace

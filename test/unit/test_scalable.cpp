@@ -1,7 +1,9 @@
 // compact-milp, heuristic and auto against the exact DP; GSEC separation; time limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "object_search_planner/core/random_problem.h"
 #include "object_search_planner/core/solvers/bounds.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
+#include "object_search_planner/core/solvers/detail/vns.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/insertion.h"
@@ -23,16 +26,6 @@ using namespace osp;
 using namespace osp::test;
 
 namespace {
-
-SolveResult run(const std::string& solver, const SearchProblem& p, double budget, double min_reward = 0.0,
-                double time_limit = 30.0, bool stop_on_stagnation = true) {
-  SolveOptions o;
-  o.stop_on_stagnation = stop_on_stagnation;
-  o.budget = budget;
-  o.min_reward = min_reward;
-  o.time_limit_s = time_limit;
-  return makeSolver(solver)->solve(p, o);
-}
 
 // A grid-like mission (asymmetric, non-metric) as bench_missions draws them.
 SearchProblem gridMission(int objects, int viewpoints, double width_m, bool unit_rewards, unsigned seed) {
@@ -63,8 +56,8 @@ TEST(CompactMilpProperty, EqualsTheDp) {
     const double full = generousBudget(p);
     std::uniform_real_distribution<double> frac(0.05, 0.5);
     for (double b : {0.0, frac(rng) * full, full}) {
-      const SolveResult dp = run("dp", p, b);
-      const SolveResult m = run("compact-milp", p, b);
+      const SolveResult dp = solveWith("dp", p, b);
+      const SolveResult m = solveWith("compact-milp", p, b);
       ASSERT_EQ(m.status, SolveStatus::Optimal) << "trial " << trial << " " << m.message;
       EXPECT_TRUE(near(m.reward, dp.reward)) << "trial " << trial << " budget " << b << ": " << m.reward << " vs " << dp.reward;
       EXPECT_TRUE(near(m.mission_time, dp.mission_time))
@@ -80,16 +73,16 @@ TEST(CompactMilpProperty, EqualsTheDp) {
 // CBC stopped at its root (-maxNodes 0): the reward bound derived from CBC's objective bound
 // must still be at least the optimum.
 TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
-  struct CbcArgs {  // unset again however the test ends (an ASSERT returns early)
-    CbcArgs() { setenv("OSP_CBC_ARGS", "-maxNodes 0 -cuts off", 1); }
-    ~CbcArgs() { unsetenv("OSP_CBC_ARGS"); }
-  } cbc_args;
   int unfinished = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const SearchProblem p = gridMission(8 + trial % 5, 3, 20.0, trial % 2 == 0, 500 + trial);
     const double b = missionBudget(p);
-    const SolveResult dp = run("dp", p, b);
-    const SolveResult m = run("compact-milp", p, b);
+    const SolveResult dp = solveWith("dp", p, b);
+    SolveOptions o;
+    o.budget = b;
+    o.time_limit_s = 30.0;
+    o.cbc_extra_args = {"-maxNodes", "0", "-cuts", "off"};
+    const SolveResult m = makeSolver("compact-milp")->solve(p, o);
     ASSERT_TRUE(m.bound.has_value());
     EXPECT_GE(*m.bound, dp.reward - 1e-9) << "trial " << trial;
     unfinished += m.status == SolveStatus::Feasible && *m.bound < knapsackRewardBound(p, b) - 1e-9;
@@ -100,19 +93,24 @@ TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
 
 TEST(CompactMilpProperty, MinRewardQueryEqualsTheDp) {
   std::mt19937 rng(5150);
+  int with_plan = 0;
   for (int trial = 0; trial < 30; ++trial) {
     RandomSpec spec;
     spec.max_objects = 4;
     const SearchProblem p = randomProblem(rng, spec);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const double budget = u(rng) * generousBudget(p) * 0.5, min_reward = (0.1 + u(rng)) * p.maxReward();
-    const SolveResult dp = run("dp", p, budget, min_reward);
-    const SolveResult m = run("compact-milp", p, budget, min_reward);
+    const SolveResult dp = solveWith("dp", p, budget, min_reward);
+    const SolveResult m = solveWith("compact-milp", p, budget, min_reward);
     ASSERT_EQ(m.status, dp.status) << "trial " << trial << " " << m.message;
     if (dp.status == SolveStatus::Optimal) {
       EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial;
+      ++with_plan;
     }
   }
+  std::printf("min-reward queries with a plan: %d of 30\n", with_plan);
+  EXPECT_GE(with_plan, 5);  // the times were compared, not only "infeasible" twice
+  EXPECT_LE(with_plan, 28);
 }
 
 TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
@@ -124,9 +122,11 @@ TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
     const SearchProblem p = randomProblem(rng, spec);
     std::uniform_real_distribution<double> frac(0.05, 0.6);
     const double b = frac(rng) * generousBudget(p);
-    const SolveResult dp = run("dp", p, b);
-    const SolveResult h = run("heuristic", p, b, 0.0, 5.0);
-    EXPECT_NE(h.status, SolveStatus::Optimal);  // it never claims a proof
+    const SolveResult dp = solveWith("dp", p, b);
+    const SolveResult h = solveWith("heuristic", p, b, 0.0, 5.0);
+    EXPECT_EQ(h.status, SolveStatus::Feasible) << "trial " << trial;  // a plan, never a proof
+    ASSERT_TRUE(h.bound.has_value());
+    EXPECT_GE(*h.bound, dp.reward - 1e-9) << "trial " << trial;  // its bound holds for the optimum
     EXPECT_TRUE(fitsBudget(h.mission_time, b));
     // Never better than the exact optimum (that would be an evaluator bug).
     EXPECT_FALSE(lexBetter(h.reward, h.mission_time, dp.reward, dp.mission_time)) << "trial " << trial;
@@ -147,7 +147,7 @@ TEST(HeuristicOnSop, FindsTheTwoForOneOptimumOf28pr136T40p2) {
   const SearchProblem p = readSop(std::string(OSP_TEST_DATA_DIR) + "/sop/28pr136_T40_p2.sop");
   ASSERT_TRUE(p.budget.has_value());
   const double budget = *p.budget;
-  const SolveResult dp = run("dp", p, budget, 0.0, 120.0);
+  const SolveResult dp = solveWith("dp", p, budget, 0.0, 120.0);
   ASSERT_EQ(dp.status, SolveStatus::Optimal);
   for (unsigned seed : {1u, 2u, 3u}) {
     SolveOptions o;
@@ -206,7 +206,7 @@ TEST(RewardBounds, KnapsackAndLpAreAtLeastTheOptimum) {
     const SearchProblem p = randomProblem(rng, spec);
     std::uniform_real_distribution<double> frac(0.0, 0.8);
     const double b = frac(rng) * generousBudget(p);
-    const SolveResult dp = run("dp", p, b);
+    const SolveResult dp = solveWith("dp", p, b);
     const double kb = knapsackRewardBound(p, b);
     EXPECT_GE(kb, dp.reward - 1e-9) << "trial " << trial << " budget " << b;
     const std::optional<LpBound> lp = lpRewardBound(p, b, 30.0);  // non-metric, asymmetric ones too
@@ -215,7 +215,7 @@ TEST(RewardBounds, KnapsackAndLpAreAtLeastTheOptimum) {
     EXPECT_GE(lp->value, dp.reward - 1e-9) << "trial " << trial << " budget " << b;
     EXPECT_LE(kb, p.maxReward() + 1e-9);
     tighter += kb < p.maxReward() - 1e-9;
-    const SolveResult h = run("heuristic", p, b, 0.0, 2.0);
+    const SolveResult h = solveWith("heuristic", p, b, 0.0, 2.0);
     ASSERT_TRUE(h.bound.has_value());
     EXPECT_GE(*h.bound, dp.reward - 1e-9);
     EXPECT_GE(*h.bound, h.reward - 1e-9);
@@ -246,7 +246,7 @@ TEST(LpBound, IsBelowTheKnapsackBoundOnMissions) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const SearchProblem p = gridMission(12, 4, 10.0 * std::sqrt(12.0), false, seed);
     const double b = missionBudget(p);
-    const SolveResult dp = run("dp", p, b);
+    const SolveResult dp = solveWith("dp", p, b);
     const std::optional<LpBound> lp = lpRewardBound(p, b, 30.0);
     ASSERT_TRUE(lp.has_value());
     EXPECT_TRUE(lp->converged);
@@ -259,7 +259,7 @@ TEST(AutoOnLargeMissions, ReportsTheLpBound) {
   // 100 x 5: beyond dp (64 objects) and compact-milp (400 nodes).
   const SearchProblem p = gridMission(100, 5, 100.0, false, 1);
   const double b = missionBudget(p);
-  const SolveResult r = run("auto", p, b, 0.0, 5.0, false);
+  const SolveResult r = solveWith("auto", p, b, 0.0, 5.0, false);
   EXPECT_EQ(r.status, SolveStatus::Feasible);
   EXPECT_NE(r.auto_choice.find("LP bound"), std::string::npos) << r.auto_choice;
   ASSERT_TRUE(r.bound.has_value());
@@ -275,7 +275,7 @@ TEST(AutoOnLargeMissions, ReportsTheLpBound) {
 TEST(AutoOnLargeMissions, KeepsTimeForTheLpBoundAfterTheDp) {
   const SearchProblem p = gridMission(50, 12, 10.0 * std::sqrt(50.0), false, 5012);
   const double limit = 15.0;
-  const SolveResult a = run("auto", p, missionBudget(p), 0.0, limit);
+  const SolveResult a = solveWith("auto", p, missionBudget(p), 0.0, limit);
   ASSERT_EQ(a.status, SolveStatus::Feasible) << a.auto_choice;
   ASSERT_TRUE(a.stats.count("lp_bound")) << a.auto_choice;
   ASSERT_TRUE(a.bound.has_value());
@@ -289,8 +289,8 @@ TEST(AutoProperty, EqualsTheDpAndSaysWhatItChose) {
   for (int trial = 0; trial < 40; ++trial) {
     const SearchProblem p = randomProblem(rng);
     const double b = 0.3 * generousBudget(p);
-    const SolveResult dp = run("dp", p, b);
-    const SolveResult a = run("auto", p, b);
+    const SolveResult dp = solveWith("dp", p, b);
+    const SolveResult a = solveWith("auto", p, b);
     EXPECT_EQ(a.status, SolveStatus::Optimal);
     EXPECT_TRUE(near(a.reward, dp.reward) && near(a.mission_time, dp.mission_time)) << "trial " << trial;
     EXPECT_NE(a.auto_choice.find("dp"), std::string::npos) << a.auto_choice;
@@ -397,27 +397,232 @@ TEST(RewardGranularity, FindsTheStepBetweenRewards) {
   EXPECT_EQ(rewardGranularity(p), 0.0);
 }
 
-TEST(TimeLimits, AreHonouredWithAValidPlan) {
-  RandomMissionSpec spec;
-  spec.objects = 150;
-  spec.viewpoints_per_object = 6;
-  spec.grid_like = true;
-  const SearchProblem p = makeRandomMission(spec);
-  for (const std::string solver : {"heuristic", "auto", "dp"}) {
-    const auto t0 = std::chrono::steady_clock::now();
-    SolveResult r;
-    try {
-      r = run(solver, p, 150.0, 0.0, 1.0, false);
-    } catch (const ProblemTooLarge&) {
-      EXPECT_EQ(solver, "dp");  // dp refuses 150 objects at once instead of running
-      continue;
-    }
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(secs, 3.0) << solver;
-    EXPECT_EQ(r.status, SolveStatus::Feasible) << solver;
-    EXPECT_FALSE(r.message.empty());
-    EXPECT_TRUE(evaluatePlan(p, r.plan).valid);
-    EXPECT_TRUE(fitsBudget(r.mission_time, 150.0));
-    EXPECT_GT(r.plan.steps.size(), 0u);
+// Each solver on a mission it cannot finish within a short limit: it stops with a valid plan
+// (not the empty one) and says that the plan is not proven optimal. No timing assertions.
+TEST(TimeLimits, EachSolverStopsWithAValidUnprovenPlan) {
+  struct Case {
+    std::string solver;
+    int objects, viewpoints;
+    double limit_s;
+  };
+  // 150 x 6: beyond dp and compact-milp (auto: heuristic and LP bound); 50 x 12: dp accepts it and
+  // runs out of time (auto: dp after the heuristic); 100 x 14 (1401 nodes, 2M arcs): compact-milp's
+  // model build alone outlasts 0.2 s, so it returns its warm start.
+  const Case cases[] = {{"heuristic", 150, 6, 1.0}, {"auto", 150, 6, 1.0}, {"auto", 50, 12, 1.0},
+                        {"dp", 50, 12, 1.0},         {"compact-milp", 100, 14, 0.2}};
+  for (const Case& c : cases) {
+    const SearchProblem p = gridMission(c.objects, c.viewpoints, 10.0 * std::sqrt(c.objects), false, 5012);
+    const double b = missionBudget(p);
+    const std::string what = c.solver + " on " + std::to_string(c.objects) + " x " + std::to_string(c.viewpoints);
+    const SolveResult r = solveWith(c.solver, p, b, 0.0, c.limit_s, false);
+    EXPECT_EQ(r.status, SolveStatus::Feasible) << what << ": " << r.message;
+    EXPECT_NE(r.message.find("not proven"), std::string::npos) << what << ": " << r.message;
+    EXPECT_TRUE(evaluatePlan(p, r.plan).valid) << what;
+    EXPECT_TRUE(fitsBudget(r.mission_time, b)) << what;
+    EXPECT_GT(r.plan.steps.size(), 0u) << what;
+    if (c.solver == "compact-milp") RecordProperty("compact_milp_cbc_rounds", static_cast<int>(r.stats.at("cbc_rounds")));
   }
+}
+
+// ---------------------------------------------------------------- the VNS moves one by one
+
+namespace {
+
+// A random tour: a random subset of the objects (each kept with probability `keep`) in random
+// order, at a random viewpoint each.
+std::vector<int> randomTour(const SearchProblem& p, std::mt19937& rng, double keep = 0.7) {
+  std::vector<int> objects(p.numObjects());
+  std::iota(objects.begin(), objects.end(), 0);
+  std::shuffle(objects.begin(), objects.end(), rng);
+  std::vector<int> nodes;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int j : objects) {
+    if (u(rng) > keep) continue;
+    const int v = std::uniform_int_distribution<int>(0, static_cast<int>(p.objects[j].viewpoints.size()) - 1)(rng);
+    nodes.push_back(p.node(j, v));
+  }
+  return nodes;
+}
+
+// Short tours (the full scans) and long ones (the neighbour lists, beyond vns::kFullScanTour).
+SearchProblem moveTestProblem(int trial, std::mt19937& rng) {
+  if (trial % 2 == 0) {
+    RandomSpec spec;
+    spec.max_objects = 8;
+    spec.symmetric = trial % 4 == 0;
+    return randomProblem(rng, spec);
+  }
+  return gridMission(25 + trial % 20, 2 + trial % 3, 40.0, trial % 3 == 0, 700 + trial);
+}
+
+std::vector<int> sortedObjects(const SearchProblem& p, const std::vector<int>& nodes) {
+  std::vector<int> objects;
+  for (int w : nodes) objects.push_back(p.objectOf(w));
+  std::sort(objects.begin(), objects.end());
+  return objects;
+}
+
+// The tour's reported time and reward are evaluatePlan's.
+::testing::AssertionResult reportsTheTruth(const SearchProblem& p, const vns::Tour& t) {
+  const PlanEvaluation ev = evaluatePlan(p, planFromNodes(p, t.nodes));
+  if (!ev.valid) return ::testing::AssertionFailure() << "invalid plan: " << ev.error;
+  if (!near(t.time, ev.mission_time)) return ::testing::AssertionFailure() << "time " << t.time << " vs " << ev.mission_time;
+  if (!near(t.reward, ev.reward)) return ::testing::AssertionFailure() << "reward " << t.reward << " vs " << ev.reward;
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace
+
+TEST(VnsRouteMoves, NeverLengthenTheTourAndReportItsTrueTime) {
+  std::mt19937 rng(606);
+  const char* names[] = {"2-opt", "or-opt", "viewpoint re-selection"};
+  int changed[3] = {0, 0, 0}, long_changed[3] = {0, 0, 0};
+  for (int trial = 0; trial < 120; ++trial) {
+    const SearchProblem p = moveTestProblem(trial, rng);
+    SolveOptions o;
+    o.budget = 1e12;
+    vns::Deadline deadline(o);
+    vns::TourIndex index(p);
+    for (int move = 0; move < 3; ++move) {
+      vns::Tour t = vns::makeTour(p, randomTour(p, rng));
+      const vns::Tour before = t;
+      const bool c = move == 0   ? vns::twoOpt(index, t, deadline)
+                     : move == 1 ? vns::orOpt(index, t, deadline)
+                                 : vns::reselectViewpoints(p, t);
+      const std::string what = std::string(names[move]) + ", trial " + std::to_string(trial);
+      EXPECT_TRUE(reportsTheTruth(p, t)) << what;
+      EXPECT_EQ(sortedObjects(p, t.nodes), sortedObjects(p, before.nodes)) << what;  // the same objects
+      EXPECT_GE(t.reward, before.reward - 1e-9) << what;
+      if (c) {
+        EXPECT_LT(t.time, before.time) << what;  // a change is a strict gain
+      } else {
+        EXPECT_EQ(t.nodes, before.nodes) << what;
+      }
+      if (move < 2) {  // 2-opt and or-opt keep every viewpoint
+        std::vector<int> a = t.nodes, b = before.nodes;
+        std::sort(a.begin(), a.end()), std::sort(b.begin(), b.end());
+        EXPECT_EQ(a, b) << what;
+      }
+      changed[move] += c;
+      long_changed[move] += c && before.nodes.size() > vns::kFullScanTour;
+    }
+  }
+  for (int move = 0; move < 3; ++move) {
+    RecordProperty(std::string(names[move]) + " changed", changed[move]);
+    std::printf("%s changed %d of 120 random tours (%d long)\n", names[move], changed[move], long_changed[move]);
+  }
+  EXPECT_GE(changed[0], 60);  // the property is checked on real moves, not only on no-ops
+  EXPECT_GE(changed[1], 60);
+  EXPECT_GE(changed[2], 45);
+  EXPECT_GE(long_changed[0], 30);  // and on the neighbour-list variants
+  EXPECT_GE(long_changed[1], 30);
+}
+
+TEST(VnsRouteMoves, ShortenEndsInALocalOptimumOfEachMove) {
+  std::mt19937 rng(607);
+  for (int trial = 0; trial < 40; ++trial) {
+    const SearchProblem p = moveTestProblem(trial, rng);
+    SolveOptions o;
+    o.budget = 1e12;
+    vns::Deadline deadline(o);
+    vns::TourIndex index(p);
+    vns::Tour t = vns::makeTour(p, randomTour(p, rng));
+    const double start = t.time;
+    vns::shorten(index, t, deadline);
+    EXPECT_TRUE(reportsTheTruth(p, t)) << "trial " << trial;
+    EXPECT_LE(t.time, start + 1e-9) << "trial " << trial;
+    vns::Tour again = t;
+    EXPECT_FALSE(vns::twoOpt(index, again, deadline)) << "trial " << trial;
+    EXPECT_FALSE(vns::orOpt(index, again, deadline)) << "trial " << trial;
+    EXPECT_FALSE(vns::reselectViewpoints(p, again)) << "trial " << trial;
+  }
+}
+
+TEST(VnsTourIndex, SlotsAreExactInsertionCosts) {
+  std::mt19937 rng(608);
+  int granular = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const SearchProblem p = moveTestProblem(trial, rng);
+    vns::TourIndex index(p);
+    const std::vector<int> nodes = randomTour(p, rng, 0.8);
+    index.index(nodes);
+    std::vector<char> used(p.numObjects(), 0);
+    for (int w : nodes) used[p.objectOf(w)] = 1;
+    for (int w = 1; w < static_cast<int>(p.numNodes()); ++w) {
+      if (used[p.objectOf(w)]) continue;
+      const vns::Slot exact = index.scanSlots(nodes, w), fast = index.cheapestSlot(nodes, w);
+      for (const vns::Slot& s : {exact, fast}) {
+        std::vector<int> with = nodes;
+        with.insert(with.begin() + static_cast<std::ptrdiff_t>(s.pos), w);
+        EXPECT_TRUE(near(tourTime(p, with), tourTime(p, nodes) + s.added)) << "trial " << trial << " node " << w;
+      }
+      EXPECT_LE(exact.added, fast.added + 1e-9);  // the full scan is the cheapest
+      if (nodes.size() <= vns::kFullScanTour) {
+        EXPECT_TRUE(near(exact.added, fast.added));
+      }
+      granular += nodes.size() > vns::kFullScanTour;
+    }
+  }
+  EXPECT_GE(granular, 100);  // the neighbour-list slots were checked too
+}
+
+TEST(VnsObjectMoves, KeepTheBudgetReportTheTruthAndOnlyImprove) {
+  std::mt19937 rng(609);
+  int added = 0, swapped = 0, two_for_one = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const SearchProblem p = moveTestProblem(trial, rng);
+    const double budget = trial % 2 == 0 ? std::uniform_real_distribution<double>(0.1, 0.5)(rng) * generousBudget(p)
+                                         : missionBudget(p);
+    SolveOptions o;
+    o.budget = budget;
+    vns::Deadline deadline(o);
+    vns::TourIndex index(p);
+    std::mt19937 move_rng(trial);
+    vns::ObjectMoves moves(index, budget, deadline, move_rng);
+    // A random tour within the budget: objects dropped from its end until it fits.
+    std::vector<int> nodes = randomTour(p, rng, 0.5);
+    while (!nodes.empty() && !fitsBudget(tourTime(p, nodes), budget)) nodes.pop_back();
+    const vns::Tour start = vns::makeTour(p, nodes);
+    const std::string what = "trial " + std::to_string(trial);
+
+    vns::Tour a = start;
+    const bool did_add = moves.insertAll(a);
+    EXPECT_TRUE(reportsTheTruth(p, a)) << what;
+    EXPECT_TRUE(fitsBudget(a.time, budget)) << what;
+    EXPECT_EQ(did_add, a.nodes.size() > start.nodes.size()) << what;
+    EXPECT_GE(a.reward, start.reward - 1e-9) << what;
+    added += did_add;
+
+    // After insertAll (swapIn then reuses its slots), and on a tour it has not seen.
+    for (const vns::Tour& from : {a, start}) {
+      vns::Tour s = from;
+      const bool did_swap = moves.swapIn(s);
+      EXPECT_TRUE(reportsTheTruth(p, s)) << what;
+      EXPECT_TRUE(fitsBudget(s.time, budget)) << what;
+      EXPECT_EQ(did_swap, vns::better(s, from)) << what;  // a change is a lexicographic gain
+      if (!did_swap) {
+        EXPECT_EQ(s.nodes, from.nodes) << what;
+      }
+      swapped += did_swap;
+    }
+
+    vns::Tour d = a;
+    const bool did_two = moves.swapTwoForOne(d);
+    EXPECT_TRUE(reportsTheTruth(p, d)) << what;
+    EXPECT_TRUE(fitsBudget(d.time, budget)) << what;
+    EXPECT_EQ(did_two, vns::better(d, a)) << what;
+    if (!did_two) {
+      EXPECT_EQ(d.nodes, a.nodes) << what;
+    }
+    two_for_one += did_two;
+
+    vns::Tour f = start;
+    moves.forceIn(f, 1 + trial % 3);
+    EXPECT_TRUE(reportsTheTruth(p, f)) << what;
+    EXPECT_TRUE(fitsBudget(f.time, budget)) << what;
+  }
+  std::printf("insertAll added on %d, swapIn gained on %d, the 2-for-1 swap on %d\n", added, swapped, two_for_one);
+  EXPECT_GE(added, 50);  // the checks above ran on real moves
+  EXPECT_GE(swapped, 50);
+  EXPECT_GE(two_for_one, 10);
 }

@@ -1,15 +1,28 @@
-// Shared test helpers: random tiny instances and an independent brute-force reference.
+// Shared test helpers, by topic: random instances; the brute-force reference; solving; expected
+// InputErrors; temporary files; the shared benchmark data. Add new helpers under their topic.
 #pragma once
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/solvers/solver.h"
 
 namespace osp::test {
+
+// ---------------------------------------------------------------- random instances
 
 struct RandomSpec {
   int max_objects = 6;
@@ -66,6 +79,8 @@ inline double generousBudget(const SearchProblem& p) {
   return total + 1.0;
 }
 
+// ---------------------------------------------------------------- brute-force reference
+
 struct BruteForceResult {
   bool found = false;
   std::vector<int> nodes;
@@ -106,6 +121,87 @@ inline BruteForceResult bruteForce(const SearchProblem& p, double budget, double
 }
 
 inline bool near(double a, double b) { return std::abs(a - b) <= 1e-7 * (1.0 + std::abs(a) + std::abs(b)); }
+
+// ---------------------------------------------------------------- solving
+
+/// Solves with the named solver; everything not given is SolveOptions' default.
+/// stop_on_stagnation: the heuristic stops on iterations, not the clock (CPU-independent).
+inline SolveResult solveWith(const std::string& solver, const SearchProblem& p, double budget, double min_reward = 0.0,
+                             double time_limit_s = 60.0, bool stop_on_stagnation = true,
+                             const std::string& strategy = "") {
+  SolveOptions o;
+  o.budget = budget;
+  o.min_reward = min_reward;
+  o.time_limit_s = time_limit_s;
+  o.stop_on_stagnation = stop_on_stagnation;
+  o.strategy = strategy;
+  return makeSolver(solver)->solve(p, o);
+}
+
+// ---------------------------------------------------------------- expected InputErrors
+
+/// f() throws an InputError whose message contains every needle; use as
+/// EXPECT_TRUE(throwsInputError([&] { ... }, {"field"})) so a failure points at the caller.
+template <class F>
+::testing::AssertionResult throwsInputError(F&& f, std::initializer_list<std::string> needles) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    for (const std::string& n : needles)
+      if (msg.find(n) == std::string::npos)
+        return ::testing::AssertionFailure() << "InputError '" << msg << "' does not mention '" << n << "'";
+    return ::testing::AssertionSuccess() << msg;
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure() << "expected an InputError, got another exception: " << e.what();
+  }
+  return ::testing::AssertionFailure() << "expected an InputError, nothing was thrown";
+}
+
+/// The message of the InputError f() throws, or "" when it throws none.
+template <class F>
+std::string inputErrorMessage(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// ---------------------------------------------------------------- temporary files
+
+/// A fresh directory under the system's temporary directory, unique to this process and tag,
+/// removed with everything in it when the object goes.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag)
+      : path_(std::filesystem::temp_directory_path() / ("osp_" + tag + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  /// The path of `name` in the directory (not created).
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  /// Writes `text` to `name` in the directory and returns its path.
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string f = file(name);
+    std::ofstream(f, std::ios::binary) << text;
+    return f;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// ---------------------------------------------------------------- shared benchmark data
 
 /// Directory of the shared benchmark data, or "" when it is not beside the repository.
 inline std::string sharedDir() {

@@ -3,6 +3,7 @@
 // whose nodes are its viewpoints in listed order; TMAX is the budget; observation times are 0.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "object_search_planner/core/problem.h"
@@ -12,5 +13,15 @@ namespace osp {
 /// Throws InputError ("source:line: what is wrong") for malformed files.
 SearchProblem parseSop(const std::string& text, const std::string& source);
 SearchProblem readSop(const std::string& path);
+
+/// One row of the benchmark's best_known.csv (file,best_known,bc_upper_bound,bc_time_s,proven_optimal).
+struct BestKnown {
+  double reward = 0.0;   ///< best known reward
+  bool proven = false;   ///< proven optimal by the branch-and-cut of the benchmark's authors
+};
+/// Reads best_known.csv, keyed by file name; throws InputError ("path:line: ...") when it cannot
+/// be read or a row is malformed.
+std::map<std::string, BestKnown> parseBestKnownCsv(const std::string& text, const std::string& source);
+std::map<std::string, BestKnown> readBestKnownCsv(const std::string& path);
 
 }  // namespace osp
