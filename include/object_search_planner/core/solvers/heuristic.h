@@ -5,7 +5,8 @@
 // each object is a shortest path through the sequence of viewpoint sets; it never lowers an
 // object's reward). On tours of more than 16 nodes, insertion slots, 2-opt and or-opt are tried
 // only next to each node's nearest tour objects (neighbour lists), not at every position.
-// Deterministic for a given seed; stops at the time limit.
+// Deterministic for a given seed; stops at the time limit. The moves, each testable on its own,
+// are in detail/vns.h.
 #pragma once
 
 #include "object_search_planner/core/solvers/solver.h"
