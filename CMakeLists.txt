@@ -72,6 +72,7 @@ add_library(${PROJECT_NAME}_core
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp
   src/mapping/viewpoint_generator.cpp
+  src/mapping/sensor_model.cpp
   src/perception/colour_histogram.cpp
   src/perception/sift_identifier.cpp
   src/perception/candidate_fusion.cpp
@@ -82,7 +83,8 @@ add_library(${PROJECT_NAME}_core
   src/io/planner_params.cpp
   src/sim/sim_world.cpp
   src/sim/scene_renderer.cpp
-  src/sim/mission_report.cpp)
+  src/sim/mission_report.cpp
+  src/sim/map_image.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC
   PkgConfig::CBC ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)

@@ -133,13 +133,13 @@ std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& point
     if (cells[i] < 0) continue;
     Point2 c;
     coarse_.cellCenter(cells[i] % coarse_.width, cells[i] / coarse_.width, c.x, c.y);
-    offset[i] = std::hypot(points[i].x - c.x, points[i].y - c.y);
+    offset[i] = distance(points[i], c);
     Cell own;
     snapped[i] = !coarse_.worldToCell(points[i].x, points[i].y, own) || own.y * coarse_.width + own.x != cells[i];
   }
   auto leg = [&](std::size_t i, std::size_t j, double grid) {
     if (!std::isfinite(grid)) return grid;
-    const double straight = std::hypot(points[i].x - points[j].x, points[i].y - points[j].y);
+    const double straight = distance(points[i], points[j]);
     if (cells[i] == cells[j] && !snapped[i] && !snapped[j]) return straight;
     return std::max(straight, grid + offset[i] + offset[j]);
   };
@@ -221,8 +221,6 @@ std::size_t GridPlanner::fillCache(const std::vector<int>& cells, CellDistanceCa
     cache.cells_.resize(keep);
     cache.rows_.resize(keep);
   }
-  cache.bytes_ = 0;
-  for (const auto& r : cache.rows_) cache.bytes_ += r.capacity() * sizeof(double);
   std::size_t covered = 0;
   while (covered < cells.size() && (cells[covered] < 0 || cache.slot_.count(cells[covered]))) ++covered;
   return covered;

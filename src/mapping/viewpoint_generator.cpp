@@ -12,7 +12,6 @@ namespace osp {
 namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-double angleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
 }  // namespace
 
 namespace {
@@ -33,6 +32,27 @@ double turnAngle(const Point2& from, double from_yaw, const Point2& to, std::opt
   if (dx * dx + dy * dy < 1e-18) return to_yaw ? wrappedDiff(from_yaw, normalized(*to_yaw)) : 0.0;
   const double heading = std::atan2(dy, dx);
   return wrappedDiff(from_yaw, heading) + (to_yaw ? wrappedDiff(heading, normalized(*to_yaw)) : 0.0);
+}
+
+std::shared_ptr<const IdentificationModel> identificationModel(const ViewpointParams& p) {
+  if (p.identification) return p.identification;
+  return std::make_shared<RangeElevationModel>(
+      RangeElevationModel::Params{p.p_max, p.optimal_range, p.range_sigma, p.use_detection_score});
+}
+
+std::vector<PoseSample> sampleViewPoses(double cx, double cy, const ViewpointParams& P) {
+  std::vector<PoseSample> out;
+  for (double r = std::max(P.min_range, 1e-3); r <= P.max_range + 1e-9; r += P.range_step)
+    for (double a = 0; a < 360.0 - 1e-9; a += P.angle_step_deg) {
+      const double th = a * M_PI / 180.0;
+      out.push_back({cx + r * std::cos(th), cy + r * std::sin(th), th, r});
+    }
+  return out;
+}
+
+bool isVisible(const OctomapWorld& world, const ViewGeometry& view, const ViewpointParams& P) {
+  const double max_elev = P.max_elevation_deg * M_PI / 180.0;
+  return view.elevation <= max_elev && world.lineOfSight(view.eye, view.target, P.object_radius, P.ignore_unknown);
 }
 
 void validateBuildOptions(const ProblemBuildOptions& o) {
@@ -64,7 +84,11 @@ void validateBuildOptions(const ProblemBuildOptions& o) {
 
 ProblemBuilder::ProblemBuilder(const OccupancyGrid& grid, std::shared_ptr<const OctomapWorld> world,
                                const ProblemBuildOptions& options)
-    : shared_(std::make_shared<Shared>()), world_(std::move(world)), poses_(std::make_shared<PoseCache>()), options_(options) {
+    : shared_(std::make_shared<Shared>()),
+      world_(std::move(world)),
+      identification_(identificationModel(options.viewpoints)),
+      poses_(std::make_shared<PoseCache>()),
+      options_(options) {
   validateBuildOptions(options_);
   if (!world_) throw InputError("problem builder: no OcTree");
   auto t0 = Clock::now();
@@ -84,11 +108,6 @@ ProblemBuilder ProblemBuilder::withWorld(std::shared_ptr<const OctomapWorld> wor
   return b;
 }
 
-std::size_t ProblemBuilder::cachedCandidates() const {
-  std::lock_guard<std::mutex> l(poses_->mutex);
-  return poses_->by_candidate.size();
-}
-
 // Every pose of a candidate that is free, in line of sight and likely enough, best first;
 // independent of the start (reachability is checked per build).
 std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candidate& c, bool& cached) const {
@@ -104,7 +123,6 @@ std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candi
   auto out = std::make_shared<Poses>();
   const OccupancyGrid& grid = shared_->grid;
   const ViewpointParams& P = options_.viewpoints;
-  const double max_elev = P.max_elevation_deg * M_PI / 180.0;
   Cell cell;
   if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) {
     out->skip = "non-finite position";
@@ -113,41 +131,37 @@ std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candi
   } else if (P.skip_candidates_in_obstacles && grid.at(cell.x, cell.y) >= options_.traversability.occupied_value) {
     out->skip = "inside an obstacle of the map";
   } else {
-    for (double r = std::max(P.min_range, 1e-3); r <= P.max_range + 1e-9; r += P.range_step)
-      for (double a = 0; a < 360.0 - 1e-9; a += P.angle_step_deg) {
-        const double th = a * M_PI / 180.0;
-        const double x = c.x + r * std::cos(th), y = c.y + r * std::sin(th);
-        ++out->sampled;
-        Cell pc;
-        if (!grid.worldToCell(x, y, pc) || !shared_->traversable[static_cast<std::size_t>(pc.y) * grid.width + pc.x]) {
-          ++out->blocked;
-          continue;
-        }
-        const int planning_cell = shared_->planner->cellOf({x, y});
-        if (planning_cell < 0) {
-          ++out->blocked;
-          continue;
-        }
-        const Point3 eye{x, y, P.sensor_height}, target{c.x, c.y, c.z};
-        const double horizontal = r, vertical = c.z - P.sensor_height;
-        const double elevation = std::atan2(std::abs(vertical), horizontal);
-        if (elevation > max_elev || !world_->lineOfSight(eye, target, P.object_radius, P.ignore_unknown)) {
-          ++out->occluded;
-          continue;
-        }
-        const double d = std::hypot(horizontal, vertical);
-        double p = P.p_max * std::exp(-0.5 * std::pow((d - P.optimal_range) / P.range_sigma, 2)) * std::cos(elevation);
-        if (P.use_detection_score) p *= std::clamp(c.score, 0.0, 1.0);
-        if (p < P.min_p_success || !(p > 0)) continue;
-        ScoredPose sp;
-        sp.viewpoint.pose = {x, y, std::atan2(c.y - y, c.x - x)};
-        sp.viewpoint.observe_time = P.observe_time;
-        sp.viewpoint.p_success = std::min(1.0, p);
-        sp.bearing = th;
-        sp.eye = eye;
-        sp.cell = planning_cell;
-        out->valid.push_back(sp);
+    for (const PoseSample& s : sampleViewPoses(c.x, c.y, P)) {
+      const double x = s.x, y = s.y;
+      ++out->sampled;
+      Cell pc;
+      if (!grid.worldToCell(x, y, pc) || !shared_->traversable[static_cast<std::size_t>(pc.y) * grid.width + pc.x]) {
+        ++out->blocked;
+        continue;
       }
+      const int planning_cell = shared_->planner->cellOf({x, y});
+      if (planning_cell < 0) {
+        ++out->blocked;
+        continue;
+      }
+      ViewGeometry view = viewGeometry({x, y, P.sensor_height}, {c.x, c.y, c.z}, s.ring, s.bearing);
+      view.detection_score = c.score;
+      view.label = c.label;
+      if (!isVisible(*world_, view, P)) {
+        ++out->occluded;
+        continue;
+      }
+      const double p = identification_->successProbability(view);
+      if (p < P.min_p_success || !(p > 0)) continue;
+      ScoredPose sp;
+      sp.viewpoint.pose = {x, y, std::atan2(c.y - y, c.x - x)};
+      sp.viewpoint.observe_time = P.observe_time;
+      sp.viewpoint.p_success = std::min(1.0, p);
+      sp.bearing = s.bearing;
+      sp.eye = view.eye;
+      sp.cell = planning_cell;
+      out->valid.push_back(sp);
+    }
     std::stable_sort(out->valid.begin(), out->valid.end(),
                      [](const ScoredPose& a, const ScoredPose& b) { return a.viewpoint.p_success > b.viewpoint.p_success; });
   }
@@ -203,7 +217,7 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
       }
       if (static_cast<int>(kept[i].size()) >= P.max_viewpoints_per_object) break;
       bool far = true;
-      for (const ScoredPose* k : kept[i]) far = far && angleDiff(k->bearing, v.bearing) >= sep - 1e-9;
+      for (const ScoredPose* k : kept[i]) far = far && angleDistance(k->bearing, v.bearing) >= sep - 1e-9;
       if (far) kept[i].push_back(&v);
     }
     if (kept[i].empty()) report.skipped.push_back({candidates[i].id, "no valid viewpoint (free, reachable, in line of sight)"});
@@ -313,7 +327,7 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
   p.travelMatrix().resize(n * n);
   std::vector<double>& T = p.travelMatrix();
   const double inv_speed = 1.0 / options_.speed, inv_turn = 1.0 / options_.angular_speed;
-  for (double& y : yaw) y = std::remainder(y, 2 * M_PI);
+  for (double& y : yaw) y = wrapAngle(y);
   // Legs out of and into node 0 (into it: home when set, no final yaw).
   for (std::size_t k = 0; k < n; ++k) {
     const Point2& end = home ? points[n] : points[0];

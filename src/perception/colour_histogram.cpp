@@ -84,12 +84,6 @@ ColourHistogramDetector::ColourHistogramDetector(std::vector<ColourModel> models
   }
 }
 
-cv::Mat ColourHistogramDetector::backProject(const cv::Mat& bgr, std::size_t k) const {
-  cv::Mat hsv;
-  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
-  return backProjectHsv(hsv, k);
-}
-
 cv::Mat ColourHistogramDetector::backProjectHsv(const cv::Mat& hsv, std::size_t k) const {
   const ColourModel& m = models_[k];
   cv::Mat bp;

@@ -8,6 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "object_search_planner/sim/map_image.h"
+
 namespace osp {
 
 namespace {
@@ -236,13 +238,7 @@ cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimW
   const double scale = std::max(1.0, 900.0 / std::max(w, h));
   const int legend = 150;
   cv::Mat img(static_cast<int>(h * scale), static_cast<int>(w * scale) + legend, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      const int v = grid.at(x, y);
-      const cv::Scalar c = v < 0 ? cv::Scalar(205, 205, 205) : v >= 65 ? cv::Scalar(40, 40, 40) : cv::Scalar(250, 250, 250);
-      const int px = static_cast<int>((x - x0) * scale), py = static_cast<int>((y1 - y) * scale);
-      cv::rectangle(img, cv::Rect(px, py, static_cast<int>(std::ceil(scale)), static_cast<int>(std::ceil(scale))), c, cv::FILLED);
-    }
+  drawGridCells(img, grid, x0, y0, x1, y1, scale);
   const double cy = std::cos(grid.origin.yaw), sy = std::sin(grid.origin.yaw);
   auto toPx = [&](double wx, double wy) {
     const double gx = (cy * (wx - grid.origin.x) + sy * (wy - grid.origin.y)) / grid.resolution;

@@ -10,36 +10,26 @@
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/io/planner_params.h"
 #include "object_search_planner/io/problem_yaml.h"
+#include "object_search_planner/sim/map_image.h"
 
 namespace {
 
-cv::Scalar objectColour(int i) {
-  static const cv::Scalar palette[] = {{40, 40, 220}, {40, 160, 40}, {220, 120, 30}, {200, 40, 200}, {30, 200, 220},
-                                       {120, 60, 160}, {0, 140, 255}, {160, 160, 0}, {90, 90, 255}, {60, 200, 120}};
-  return palette[i % 10];
-}
-
 void drawProblem(const osp::OccupancyGrid& g, const osp::SearchProblem& p, const std::vector<osp::Candidate>& cands,
-                 const std::vector<osp::GeneratedViewpoint>& vps, const std::string& out) {
+                 const std::vector<osp::GeneratedViewpoint>& vps, int occupied_value, const std::string& out) {
   const int scale = g.width < 400 ? 2 : 1;
   cv::Mat img(g.height * scale, g.width * scale, CV_8UC3);
-  for (int y = 0; y < g.height; ++y)
-    for (int x = 0; x < g.width; ++x) {
-      const int v = g.at(x, y);
-      const cv::Vec3b c = v < 0 ? cv::Vec3b(200, 200, 200) : v >= 65 ? cv::Vec3b(30, 30, 30) : cv::Vec3b(255, 255, 255);
-      cv::rectangle(img, cv::Rect(x * scale, (g.height - 1 - y) * scale, scale, scale), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
-    }
+  osp::drawGridCells(img, g, 0, 0, g.width - 1, g.height - 1, scale, occupied_value);
   auto px = [&](double wx, double wy) {
     osp::Cell c;
     g.worldToCell(wx, wy, c);
     return cv::Point(c.x * scale + scale / 2, (g.height - 1 - c.y) * scale + scale / 2);
   };
   for (const auto& v : vps) {
-    const cv::Scalar col = objectColour(v.object);
+    const cv::Scalar col = osp::objectColour(v.object);
     cv::line(img, px(v.eye.x, v.eye.y), px(v.target.x, v.target.y), col * 0.5 + cv::Scalar(127, 127, 127), 1, cv::LINE_AA);
     cv::circle(img, px(v.viewpoint.pose.x, v.viewpoint.pose.y), 3 * scale, col, 2, cv::LINE_AA);
   }
-  for (std::size_t i = 0; i < cands.size(); ++i) cv::drawMarker(img, px(cands[i].x, cands[i].y), objectColour(static_cast<int>(i)), cv::MARKER_CROSS, 8 * scale, 2);
+  for (std::size_t i = 0; i < cands.size(); ++i) cv::drawMarker(img, px(cands[i].x, cands[i].y), osp::objectColour(static_cast<int>(i)), cv::MARKER_CROSS, 8 * scale, 2);
   cv::drawMarker(img, px(p.start.x, p.start.y), cv::Scalar(0, 0, 0), cv::MARKER_SQUARE, 10 * scale, 2);
   if (!cv::imwrite(out, img)) throw osp::InputError(out + ": cannot write image");
 }
@@ -80,7 +70,7 @@ int main(int argc, char** argv) {
     } else {
       osp::writeProblemYamlFile(p, out_path);
     }
-    if (!image_path.empty()) drawProblem(grid, p, cands.candidates, vps, image_path);
+    if (!image_path.empty()) drawProblem(grid, p, cands.candidates, vps, opts.traversability.occupied_value, image_path);
     return 0;
   });
 }

@@ -532,6 +532,121 @@ TEST(ProblemBuilder, ADeadlineStopsSamplingAndGridSearchesWithTheBestFirst) {
   EXPECT_DOUBLE_EQ(p.objects[0].viewpoints[0].p_success, q.objects[0].viewpoints[0].p_success);  // its best
 }
 
+// Identification models: the default is the formula of viewpoint_generator.h on the view's
+// geometry; any other drops in through ViewpointParams::identification.
+namespace {
+struct ConstantModel : IdentificationModel {
+  double p;
+  explicit ConstantModel(double p) : p(p) {}
+  double successProbability(const ViewGeometry&) const override { return p; }
+};
+struct NotTooCloseModel : IdentificationModel {  // nothing closer than min_range, nothing of label "box"
+  double min_range;
+  explicit NotTooCloseModel(double r) : min_range(r) {}
+  double successProbability(const ViewGeometry& v) const override { return v.range < min_range || v.label == "box" ? 0.0 : 0.8; }
+};
+
+ProblemBuildOptions twoRoomsOptions() {
+  ProblemBuildOptions o;
+  o.traversability.robot_radius = 0.1;
+  o.viewpoints.min_range = 0.4;
+  o.viewpoints.max_range = 1.0;
+  o.viewpoints.range_step = 0.3;
+  o.octomap_resolution = 0.05;
+  return o;
+}
+
+double rangeOf(const GeneratedViewpoint& g) {
+  return std::sqrt(std::pow(g.target.x - g.eye.x, 2) + std::pow(g.target.y - g.eye.y, 2) + std::pow(g.target.z - g.eye.z, 2));
+}
+}  // namespace
+
+TEST(IdentificationModel, TheDefaultIsTheRangeElevationFormula) {
+  const RangeElevationModel::Params params{0.9, 1.0, 0.6, true};
+  const RangeElevationModel m(params);
+  ViewGeometry best = viewGeometry({0, 0, 1.0}, {1.0, 0, 1.0}, 1.0, M_PI);
+  EXPECT_DOUBLE_EQ(best.range, 1.0);
+  EXPECT_DOUBLE_EQ(best.elevation, 0.0);
+  EXPECT_DOUBLE_EQ(m.successProbability(best), 0.9);  // level, at the optimal range, score 1
+  best.detection_score = 0.5;
+  EXPECT_DOUBLE_EQ(m.successProbability(best), 0.45);
+  best.detection_score = 1.7;  // clamped
+  EXPECT_DOUBLE_EQ(m.successProbability(best), 0.9);
+  EXPECT_DOUBLE_EQ(RangeElevationModel({0.9, 1.0, 0.6, false}).successProbability(ViewGeometry{best}), 0.9);
+  // 45 degrees down at 1 m ground distance: range sqrt(2), cos 45.
+  const ViewGeometry down = viewGeometry({0, 0, 1.0}, {1.0, 0, 0.0}, 1.0, M_PI);
+  EXPECT_NEAR(down.elevation, M_PI / 4, 1e-15);
+  EXPECT_NEAR(down.range, std::sqrt(2.0), 1e-15);
+  EXPECT_NEAR(m.successProbability(down), 0.9 * std::exp(-std::pow(std::sqrt(2.0) - 1.0, 2) / 0.72) * std::sqrt(0.5), 1e-15);
+
+  // Every built viewpoint carries the default model's number for its own geometry.
+  const OccupancyGrid rooms = twoRooms(true);
+  const ProblemBuildOptions o = twoRoomsOptions();
+  const OctomapWorld world = OctomapWorld::fromGrid(rooms, o.obstacle_height, o.octomap_resolution);
+  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.0, 0.8, 0.9, 1.0}, {"b", "box", 3.0, 0.5, 0.5, 1.0, 2.0}};
+  ProblemBuildReport report;
+  std::vector<GeneratedViewpoint> gen;
+  buildSearchProblem(rooms, world, {0.5, 1.0, 0.0}, cands, o, report, &gen);
+  ASSERT_GE(gen.size(), 4u);
+  const ViewpointParams& P = o.viewpoints;
+  for (const GeneratedViewpoint& g : gen) {
+    const double d = rangeOf(g), elevation = std::asin(std::abs(g.target.z - g.eye.z) / d);
+    const double expected = P.p_max * std::exp(-std::pow(d - P.optimal_range, 2) / (2 * P.range_sigma * P.range_sigma)) *
+                            std::cos(elevation) * cands[g.object].score;
+    EXPECT_NEAR(g.viewpoint.p_success, expected, 1e-12);
+  }
+}
+
+TEST(IdentificationModel, ACustomModelDropsIn) {
+  const OccupancyGrid rooms = twoRooms(true);
+  ProblemBuildOptions o = twoRoomsOptions();
+  const OctomapWorld world = OctomapWorld::fromGrid(rooms, o.obstacle_height, o.octomap_resolution);
+  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.0, 0.8, 0.9, 1.0}, {"b", "box", 3.0, 0.5, 0.5, 1.0, 2.0},
+                                     {"c", "mug", 3.2, 1.5, 0.5, 0.7, 1.0}};
+  o.viewpoints.identification = std::make_shared<ConstantModel>(0.5);
+  ProblemBuildReport constant_report;
+  std::vector<GeneratedViewpoint> constant;
+  const SearchProblem p = buildSearchProblem(rooms, world, {0.5, 1.0, 0.0}, cands, o, constant_report, &constant);
+  ASSERT_EQ(p.numObjects(), 3u);
+  for (const SearchObject& obj : p.objects)
+    for (const Viewpoint& v : obj.viewpoints) EXPECT_EQ(v.p_success, 0.5) << obj.id;
+  // Probability 0 drops the viewpoint: none closer than 0.7 m, none of the box.
+  o.viewpoints.identification = std::make_shared<NotTooCloseModel>(0.7);
+  ProblemBuildReport report;
+  std::vector<GeneratedViewpoint> far;
+  const SearchProblem q = buildSearchProblem(rooms, world, {0.5, 1.0, 0.0}, cands, o, report, &far);
+  ASSERT_EQ(q.numObjects(), 2u);
+  EXPECT_EQ(q.objects[0].id, "a");
+  EXPECT_EQ(q.objects[1].id, "c");
+  ASSERT_EQ(report.skipped.size(), 1u);
+  EXPECT_EQ(report.skipped[0].first, "b");
+  for (const GeneratedViewpoint& g : far) {
+    EXPECT_GE(rangeOf(g), 0.7 - 1e-12);
+    EXPECT_EQ(g.viewpoint.p_success, 0.8);
+  }
+  std::size_t constant_close = 0;
+  for (const GeneratedViewpoint& g : constant) constant_close += rangeOf(g) < 0.7;
+  EXPECT_GT(constant_close, 0u) << "the constant model kept close viewpoints the other one must drop";
+}
+
+TEST(ViewpointSampling, RingsAroundTheCandidateAndVisibility) {
+  ViewpointParams P;
+  P.min_range = 0.5, P.max_range = 1.2, P.range_step = 0.35, P.angle_step_deg = 30;
+  const std::vector<PoseSample> s = sampleViewPoses(2.0, 3.0, P);
+  ASSERT_EQ(s.size(), 3u * 12u);  // rings 0.5, 0.85, 1.2
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    EXPECT_NEAR(std::hypot(s[k].x - 2.0, s[k].y - 3.0), s[k].ring, 1e-12);
+    EXPECT_NEAR(angleDistance(std::atan2(s[k].y - 3.0, s[k].x - 2.0), s[k].bearing), 0.0, 1e-12);
+    EXPECT_NEAR(s[k].ring, 0.5 + 0.35 * static_cast<double>(k / 12), 1e-12);
+  }
+  const OccupancyGrid rooms = twoRooms(false);
+  const OctomapWorld world = OctomapWorld::fromGrid(rooms, 2.0, 0.05);
+  P.max_elevation_deg = 60;
+  EXPECT_TRUE(isVisible(world, viewGeometry({1.0, 1.0, 1.0}, {1.8, 1.0, 0.5}, 0.8, M_PI), P));
+  EXPECT_FALSE(isVisible(world, viewGeometry({1.0, 1.0, 1.0}, {2.8, 1.0, 0.5}, 1.8, M_PI), P)) << "through the wall";
+  EXPECT_FALSE(isVisible(world, viewGeometry({1.0, 1.0, 1.0}, {1.2, 1.0, 0.1}, 0.2, M_PI), P)) << "steeper than 60 degrees";
+}
+
 TEST(ProblemBuilder, BadStartIsAClearError) {
   const OccupancyGrid rooms = twoRooms(true);
   const OctomapWorld world = OctomapWorld::fromGrid(rooms, 2.0, 0.1);

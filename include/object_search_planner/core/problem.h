@@ -10,13 +10,9 @@
 #include <string>
 #include <vector>
 
-namespace osp {
+#include "object_search_planner/core/geometry.h"
 
-struct Pose2D {
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;
-};
+namespace osp {
 
 struct Viewpoint {
   Pose2D pose;

@@ -13,14 +13,10 @@
 #include <unordered_map>
 #include <vector>
 
+#include "object_search_planner/core/geometry.h"
 #include "object_search_planner/mapping/occupancy_grid.h"
 
 namespace osp {
-
-struct Point2 {
-  double x = 0.0;
-  double y = 0.0;
-};
 
 struct GridPathOptions {
   double planning_resolution = 0.0;       ///< m; 0 = automatic (see above)
@@ -40,10 +36,6 @@ class CellDistanceCache {
     std::lock_guard<std::mutex> l(mutex_);
     return cells_.size();
   }
-  std::size_t bytes() const {
-    std::lock_guard<std::mutex> l(mutex_);
-    return bytes_;
-  }
 
  private:
   friend class GridPlanner;
@@ -51,7 +43,6 @@ class CellDistanceCache {
   std::vector<int> cells_;                 // slot -> planning cell
   std::unordered_map<int, int> slot_;      // planning cell -> slot
   std::vector<std::vector<double>> rows_;  // rows_[s][t], t < s: distance between slots s and t
-  std::size_t bytes_ = 0;
   std::size_t max_cells_;
 };
 

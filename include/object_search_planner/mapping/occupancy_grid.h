@@ -5,14 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/geometry.h"
 
 namespace osp {
 
-struct Cell {
-  int x = 0;
-  int y = 0;
-};
+/// Cells with a value >= this are obstacles: map_server's default occupied_thresh 0.65 on the
+/// 0..100 scale of nav_msgs/OccupancyGrid (its trinary mode writes 100).
+constexpr int kOccupiedValue = 65;
 
 /// Row-major cells, (0, 0) at `origin`, rows going up (+y of the grid frame) as in nav_msgs:
 /// -1 unknown, 0 free .. 100 occupied.
@@ -45,7 +44,7 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
 struct TraversabilityOptions {
   double robot_radius = 0.2;   ///< m
   bool allow_unknown = false;
-  int occupied_value = 65;     ///< cells >= this are obstacles (map_server trinary writes 100)
+  int occupied_value = kOccupiedValue;  ///< cells >= this are obstacles
 };
 std::vector<std::uint8_t> traversableMask(const OccupancyGrid& grid, const TraversabilityOptions& options);
 

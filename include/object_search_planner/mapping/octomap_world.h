@@ -8,20 +8,17 @@
 #include <memory>
 #include <string>
 
+#include "object_search_planner/core/geometry.h"
 #include "object_search_planner/mapping/occupancy_grid.h"
 
 namespace osp {
-
-struct Point3 {
-  double x = 0.0, y = 0.0, z = 0.0;
-};
 
 class OctomapWorld {
  public:
   explicit OctomapWorld(double resolution);
   /// Every occupied grid cell (and, by default, every unknown cell bordering free space)
   /// becomes a column of occupied voxels from 0 to obstacle_height.
-  static OctomapWorld fromGrid(const OccupancyGrid& grid, double obstacle_height, double resolution, int occupied_value = 65,
+  static OctomapWorld fromGrid(const OccupancyGrid& grid, double obstacle_height, double resolution, int occupied_value = kOccupiedValue,
                                bool unknown_boundary_blocks = true);
   /// Reads a binary (.bt) or full (.ot) OcTree; throws InputError naming the file.
   static OctomapWorld fromFile(const std::string& path);
@@ -36,9 +33,6 @@ class OctomapWorld {
 
   /// A deep copy (copies of OctomapWorld share their tree).
   OctomapWorld clone() const;
-
-  const octomap::OcTree& tree() const { return *tree_; }
-  octomap::OcTree& tree() { return *tree_; }
 
  private:
   std::shared_ptr<octomap::OcTree> tree_;

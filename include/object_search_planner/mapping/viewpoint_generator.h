@@ -1,16 +1,17 @@
 // Candidate objects -> viewpoints -> a SearchProblem with grid travel times.
 //
 // For each candidate, poses are sampled on rings between min_range and max_range (every
-// range_step) at angle_step, facing the candidate; a pose is kept when it is traversable in the
-// inflated grid, reachable from the start, sees the candidate (OcTree ray cast from the camera at
-// sensor_height, voxels within object_radius of the candidate ignored) and its identification
-// probability is at least min_p_success:
+// range_step) at angle_step, facing the candidate (sampleViewPoses); a pose is kept when it is
+// traversable in the inflated grid, reachable from the start, sees the candidate (isVisible:
+// not steeper than max_elevation, OcTree ray cast from the camera at sensor_height, voxels
+// within object_radius of the candidate ignored) and its identification probability is at
+// least min_p_success. The probability comes from ViewpointParams::identification, by default
 //
 //   p_success = p_max * exp(-(d - optimal_range)^2 / (2 range_sigma^2)) * cos(elevation)
 //               [* detection score when use_detection_score]
 //
 // with d the camera-to-candidate distance and elevation the angle of that ray above or below
-// the horizontal (views steeper than max_elevation are rejected). The best poses are kept, at
+// the horizontal (RangeElevationModel, mapping/sensor_model.h). The best poses are kept, at
 // most max_viewpoints_per_object, at least min_separation apart in bearing around the candidate.
 #pragma once
 
@@ -26,6 +27,7 @@
 #include "object_search_planner/core/problem.h"
 #include "object_search_planner/mapping/grid_paths.h"
 #include "object_search_planner/mapping/octomap_world.h"
+#include "object_search_planner/mapping/sensor_model.h"
 
 namespace osp {
 
@@ -45,6 +47,9 @@ struct ViewpointParams {
   double sensor_height = 1.0;      ///< m, camera above the floor
   double object_radius = 0.15;     ///< m, voxels this close to the candidate are the object
   bool ignore_unknown = true;      ///< unknown voxels do not block the view
+  /// Identification probability of a view; null = RangeElevationModel from p_max,
+  /// optimal_range, range_sigma and use_detection_score below.
+  std::shared_ptr<const IdentificationModel> identification;
   double optimal_range = 1.0;      ///< m, best recognition distance
   double range_sigma = 0.6;        ///< m, fall-off of p with distance
   double max_elevation_deg = 60.0; ///< deg
@@ -97,6 +102,23 @@ struct ProblemBuildReport {
   bool cut_by_deadline = false;       ///< candidates or viewpoints left out because time ran out
 };
 
+/// The model ViewpointParams selects: `identification`, or the default built from its fields.
+std::shared_ptr<const IdentificationModel> identificationModel(const ViewpointParams& params);
+
+/// A camera position sampled around a candidate.
+struct PoseSample {
+  double x = 0.0, y = 0.0;  ///< m, map frame
+  double bearing = 0.0;     ///< rad, direction candidate -> pose
+  double ring = 0.0;        ///< m, ground distance to the candidate
+};
+/// Poses on rings around (cx, cy): ring radii from max(min_range, 1 mm) to max_range every
+/// range_step, angle_step apart on each ring starting at bearing 0; rings inner first.
+std::vector<PoseSample> sampleViewPoses(double cx, double cy, const ViewpointParams& params);
+
+/// The view is usable: not steeper than max_elevation and in line of sight (voxels within
+/// object_radius of the target ignored; unknown ones too when ignore_unknown).
+bool isVisible(const OctomapWorld& world, const ViewGeometry& view, const ViewpointParams& params);
+
 /// A viewpoint with its ray, for drawing.
 struct GeneratedViewpoint {
   int object = 0;
@@ -137,8 +159,6 @@ class ProblemBuilder {
   const GridPlanner& planner() const { return *shared_->planner; }
   const OctomapWorld& world() const { return *world_; }
   const ProblemBuildOptions& options() const { return options_; }
-  std::size_t cachedCandidates() const;
-  std::size_t cachedCells() const { return shared_->distances.cells(); }
 
   struct ScoredPose {
     Viewpoint viewpoint;
@@ -168,6 +188,7 @@ class ProblemBuilder {
 
   std::shared_ptr<Shared> shared_;
   std::shared_ptr<const OctomapWorld> world_;
+  std::shared_ptr<const IdentificationModel> identification_;
   std::shared_ptr<PoseCache> poses_;
   ProblemBuildOptions options_;
 };

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "object_search_planner/mapping/octomap_world.h"
+#include "object_search_planner/core/geometry.h"
 
 namespace osp {
 
@@ -25,7 +25,6 @@ class CandidateFusion {
   std::string add(const std::string& label, const Point3& position, double score);
   /// Candidates seen at least min_hits times.
   std::vector<FusedCandidate> stable(int min_hits) const;
-  const std::vector<FusedCandidate>& all() const { return candidates_; }
 
  private:
   double radius_;

@@ -57,9 +57,6 @@ class ColourHistogramDetector {
   std::vector<ColourDetection> detect(const cv::Mat& bgr, const cv::Mat* depth = nullptr,
                                       const PinholeIntrinsics* intrinsics = nullptr) const;
 
-  /// The normalised back-projection of one model (for debugging), CV_8U.
-  cv::Mat backProject(const cv::Mat& bgr, std::size_t model) const;
-
   const std::vector<ColourModel>& models() const { return models_; }
 
  private:

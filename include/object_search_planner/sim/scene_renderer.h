@@ -43,7 +43,7 @@ struct RayHit {
 class SceneRenderer {
  public:
   /// Cells >= occupied_value or unknown are walls.
-  explicit SceneRenderer(const SimWorld& world, int occupied_value = 65);
+  explicit SceneRenderer(const SimWorld& world, int occupied_value = kOccupiedValue);
 
   /// Renders the camera of a robot at `robot`; `rng` null = no noise.
   RgbdFrame render(const Pose2D& robot, const CameraModel& camera, std::mt19937* rng = nullptr) const;
