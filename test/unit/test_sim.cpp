@@ -13,6 +13,7 @@
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/perception/colour_histogram.h"
 #include "object_search_planner/perception/sift_identifier.h"
+#include "object_search_planner/sim/map_image.h"
 #include "object_search_planner/sim/mission_report.h"
 #include "object_search_planner/sim/scene_renderer.h"
 
@@ -347,4 +348,41 @@ TEST(MissionReport, ComparesPlannedAndExecutedTimes) {
   EXPECT_NE(text.find("executed 25.0 s (19.5 s without the 1 leg(s) with no planned time): error +3.5 s (+21.9%); OVER the 20.0 s budget by 5.0 s"),
             std::string::npos) << text;
   EXPECT_NE(text.find("? = no planned time"), std::string::npos) << text;
+}
+
+// The one map rasteriser: rows going up, unknown / free / occupied greys at kOccupiedValue.
+TEST(MapImage, CellsAreDrawnRowsUpWithTheThresholdOfTheMap) {
+  OccupancyGrid g;
+  g.width = 3, g.height = 2;
+  g.data = {-1, 0, kOccupiedValue - 1, kOccupiedValue, 100, 0};  // row 0: unknown free free; row 1: occupied occupied free
+  cv::Mat img(4, 6, CV_8UC3, cv::Scalar(1, 2, 3));
+  drawGridCells(img, g, 0, 0, 2, 1, 2.0);
+  auto grey = [&](int cx, int cy) {  // every pixel of cell (cx, cy) has one colour: return it
+    const cv::Vec3b c = img.at<cv::Vec3b>((1 - cy) * 2, cx * 2);
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx) EXPECT_EQ(img.at<cv::Vec3b>((1 - cy) * 2 + dy, cx * 2 + dx), c) << cx << "," << cy;
+    return c;
+  };
+  const cv::Vec3b unknown = grey(0, 0), free = grey(1, 0), occupied = grey(0, 1);
+  EXPECT_EQ(grey(2, 0), free);
+  EXPECT_EQ(grey(1, 1), occupied);
+  EXPECT_EQ(grey(2, 1), free);
+  EXPECT_GT(free[0], unknown[0]);
+  EXPECT_GT(unknown[0], occupied[0]);
+  for (const cv::Vec3b c : {unknown, free, occupied}) EXPECT_TRUE(c[0] == c[1] && c[1] == c[2]);
+  EXPECT_EQ(cv::Scalar(occupied[0], occupied[1], occupied[2]), mapCellColour(kOccupiedValue));
+  // Another threshold; a window of the grid starts at the image's corner.
+  cv::Mat part(2, 2, CV_8UC3, cv::Scalar(1, 2, 3));
+  drawGridCells(part, g, 1, 1, 2, 1, 1.0, 101);
+  EXPECT_EQ(part.at<cv::Vec3b>(0, 0), free);  // 100 < 101
+  EXPECT_EQ(part.at<cv::Vec3b>(0, 1), free);
+  EXPECT_EQ(part.at<cv::Vec3b>(1, 0), cv::Vec3b(1, 2, 3));  // untouched
+}
+
+TEST(MapImage, ObjectColoursAreTenDistinctCycled) {
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_EQ(objectColour(i), objectColour(i + 10));
+    EXPECT_EQ(objectColour(i), objectColour(i - 10));
+    for (int j = 0; j < i; ++j) EXPECT_NE(objectColour(i), objectColour(j)) << i << " " << j;
+  }
 }
