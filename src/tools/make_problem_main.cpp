@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
     if (cands.frame_id != "map")
       throw osp::InputError(cands_path + ": frame_id: '" + cands.frame_id + "' (the CLI works in the map frame only; the node transforms with tf2)");
     const osp::OctomapWorld world = octomap_path.empty()
-                                        ? osp::OctomapWorld::fromGrid(grid, opts.obstacle_height, opts.octomap_resolution)
+                                        ? osp::OctomapWorld::fromGrid(grid, opts.obstacle_height, opts.octomap_resolution,
+                                                                      opts.traversability.occupied_value)
                                         : osp::OctomapWorld::fromFile(octomap_path);
     osp::ProblemBuildReport report;
     std::vector<osp::GeneratedViewpoint> vps;
