@@ -161,7 +161,8 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_robustness test/unit/test_robustness.cpp)
   osp_unit_test(test_policy test/unit/test_policy.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
-  add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view)
+  add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view object_search_detect
+    object_search_identify)
 endif()
 
 # ---------------------------------------------------------------- rostests (nodes, topics, bags)
