@@ -82,7 +82,8 @@ add_library(${PROJECT_NAME}_core
   src/io/planner_params.cpp
   src/sim/sim_world.cpp
   src/sim/scene_renderer.cpp
-  src/sim/mission_report.cpp)
+  src/sim/mission_report.cpp
+  src/sim/mission_state_machine.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC
   PkgConfig::CBC ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
@@ -101,7 +102,10 @@ target_link_libraries(object_search_make_problem ${PROJECT_NAME}_core)
 
 # ---------------------------------------------------------------- ROS library and nodes
 if(NOT OSP_CORE_ONLY)
-  add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp src/ros/planner_node.cpp)
+  # Every node's class; the src/nodes/*_main.cpp only construct and spin them.
+  add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp src/ros/planner_node.cpp
+    src/ros/executor_node.cpp src/ros/identifier_node.cpp src/ros/detector_node.cpp src/ros/sim_node.cpp
+    src/ros/scenario_publisher_node.cpp)
   target_include_directories(${PROJECT_NAME}_ros PUBLIC include ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
@@ -156,6 +160,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_sim test/unit/test_sim.cpp)
   osp_unit_test(test_robustness test/unit/test_robustness.cpp)
   osp_unit_test(test_policy test/unit/test_policy.cpp)
+  osp_unit_test(test_mission_state_machine test/unit/test_mission_state_machine.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view)
 endif()
@@ -220,13 +225,16 @@ if(OSP_BENCH)
   target_link_libraries(bench_paper ${PROJECT_NAME}_core)
 endif()
 
+# Everything a user runs or loads: every node and CLI, the launch files and the configs with
+# the data they name (data/: never test/data), the rviz setup and the interface definitions.
 if(NOT OSP_CORE_ONLY)
-  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_make_problem
-    object_search_planner_node object_search_scenario_publisher object_search_detect object_search_identify
-    object_search_detector_node object_search_identifier_node
+  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+    object_search_solve object_search_make_problem object_search_detect object_search_identify object_search_sim_view
+    object_search_planner_node object_search_scenario_publisher object_search_detector_node
+    object_search_identifier_node object_search_sim_node object_search_executor_node
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-  install(DIRECTORY launch config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  install(DIRECTORY launch config rviz data msg srv action DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 endif()

@@ -83,4 +83,22 @@ Candidate fromCandidateMsg(const object_search_planner::CandidateObject& c) {
   return k;
 }
 
+object_search_planner::CandidateObject toCandidateMsg(const Candidate& c) {
+  object_search_planner::CandidateObject m;
+  m.id = c.id;
+  m.label = c.label;
+  m.position.x = c.x, m.position.y = c.y, m.position.z = c.z;
+  m.score = static_cast<float>(c.score);
+  m.reward = static_cast<float>(c.reward);
+  return m;
+}
+
+ObservationOutcome fromObservationResult(std::uint8_t result) {
+  if (result == object_search_planner::ObservationResult::IDENTIFIED) return ObservationOutcome::Identified;
+  if (result == object_search_planner::ObservationResult::REJECTED) return ObservationOutcome::Rejected;
+  return ObservationOutcome::Failed;
+}
+
+const char* observationResultToString(std::uint8_t result) { return toString(fromObservationResult(result)); }
+
 }  // namespace osp

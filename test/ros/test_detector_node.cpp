@@ -11,9 +11,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "object_search_planner/perception/colour_histogram.h"
+#include "ros_test_support.h"
 
 namespace {
-object_search_planner::CandidateObjectArray::ConstPtr g_last;
+osp_test::Shared<object_search_planner::CandidateObjectArray::ConstPtr> g_last;  // written by the spinner
 }
 
 TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
@@ -21,7 +22,7 @@ TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
   ros::Publisher img_pub = nh.advertise<sensor_msgs::Image>("image", 5), depth_pub = nh.advertise<sensor_msgs::Image>("depth", 5);
   ros::Publisher info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera_info", 5);
   const boost::function<void(const object_search_planner::CandidateObjectArray::ConstPtr&)> keep =
-      [](const object_search_planner::CandidateObjectArray::ConstPtr& m) { g_last = m; };
+      [](const object_search_planner::CandidateObjectArray::ConstPtr& m) { g_last.set(m); };
   ros::Subscriber sub = nh.subscribe<object_search_planner::CandidateObjectArray>("candidates", 5, keep);
   const std::string pkg = ros::package::getPath("object_search_planner");
   const cv::Mat img = cv::imread(pkg + "/test/data/images/coffee.png", cv::IMREAD_COLOR);
@@ -30,7 +31,7 @@ TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
   sensor_msgs::CameraInfo info;
   info.width = img.cols, info.height = img.rows;
   info.K = {500, 0, 300, 0, 500, 200, 0, 0, 1};
-  for (int i = 0; i < 50 && (img_pub.getNumSubscribers() == 0 || depth_pub.getNumSubscribers() == 0); ++i) ros::Duration(0.1).sleep();
+  ASSERT_TRUE(osp_test::waitFor([&] { return img_pub.getNumSubscribers() > 0 && depth_pub.getNumSubscribers() > 0; }, 30.0));
   for (int frame = 0; frame < 12; ++frame) {
     std_msgs::Header h;
     h.stamp = ros::Time::now();
@@ -50,11 +51,13 @@ TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
     }
     ros::Duration(0.2).sleep();
   }
-  for (int i = 0; i < 50 && (!g_last || g_last->candidates.empty()); ++i) ros::Duration(0.1).sleep();
-  ASSERT_TRUE(g_last);
-  ASSERT_FALSE(g_last->candidates.empty());
-  EXPECT_EQ(g_last->header.frame_id, "map");
-  const auto& c = g_last->candidates.front();
+  ASSERT_TRUE(osp_test::waitFor([] {
+    const auto m = g_last.get();
+    return m && !m->candidates.empty();
+  }, 30.0)) << "no candidates";
+  const auto last = g_last.get();
+  EXPECT_EQ(last->header.frame_id, "map");
+  const auto& c = last->candidates.front();
   EXPECT_EQ(c.label, "red_cup");
   EXPECT_EQ(c.id, "red_cup_1");
   // Expected: the core's blob centroid at 0.4 m, camera at (2, 3, 1) in the map, axes aligned.

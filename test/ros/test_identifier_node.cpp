@@ -9,6 +9,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "ros_test_support.h"
+
 using object_search_planner::Identify;
 using object_search_planner::ObservationResult;
 
@@ -26,7 +28,7 @@ Identify::Response identify(const std::string& id, const std::string& label) {
 }
 
 void publishFor(ros::Publisher& pub, const cv::Mat& img, double seconds) {
-  for (int i = 0; i < 50 && pub.getNumSubscribers() == 0; ++i) ros::Duration(0.1).sleep();
+  EXPECT_TRUE(osp_test::waitFor([&] { return pub.getNumSubscribers() > 0; }, 30.0));
   for (double t = 0; t < seconds; t += 0.1) {
     std_msgs::Header h;
     h.stamp = ros::Time::now();
@@ -40,10 +42,12 @@ void publishFor(ros::Publisher& pub, const cv::Mat& img, double seconds) {
 
 TEST(IdentifierNode, IdentifiesRejectsAndFails) {
   ros::NodeHandle nh;
-  std::vector<ObservationResult> results;
-  const boost::function<void(const ObservationResult::ConstPtr&)> keep = [&](const ObservationResult::ConstPtr& m) { results.push_back(*m); };
+  osp_test::Shared<std::vector<ObservationResult>> results;  // appended by the spinner
+  const boost::function<void(const ObservationResult::ConstPtr&)> keep = [&](const ObservationResult::ConstPtr& m) {
+    results.update([&](std::vector<ObservationResult>& r) { r.push_back(*m); });
+  };
   ros::Subscriber sub = nh.subscribe<ObservationResult>("/observation_results", 10, keep);
-  for (int i = 0; i < 100 && sub.getNumPublishers() == 0; ++i) ros::Duration(0.1).sleep();  // connected first
+  ASSERT_TRUE(osp_test::waitFor([&] { return sub.getNumPublishers() > 0; }, 30.0));  // connected first
   // No image yet: FAILED.
   const Identify::Response none = identify("box_1", "box");
   EXPECT_EQ(none.result, ObservationResult::FAILED) << none.message;
@@ -59,10 +63,11 @@ TEST(IdentifierNode, IdentifiesRejectsAndFails) {
   const Identify::Response unknown = identify("vase_1", "");
   EXPECT_EQ(unknown.result, ObservationResult::FAILED);
   EXPECT_NE(unknown.message.find("no identifier model"), std::string::npos);
-  for (int i = 0; i < 20 && results.size() < 4; ++i) ros::Duration(0.1).sleep();
-  ASSERT_EQ(results.size(), 4u);  // every answer is also published
-  EXPECT_EQ(results[1].object_id, "box_1");
-  EXPECT_EQ(results[1].result, ObservationResult::IDENTIFIED);
+  osp_test::waitFor([&] { return results.get().size() >= 4; }, 30.0);
+  const std::vector<ObservationResult> published = results.get();
+  ASSERT_EQ(published.size(), 4u);  // every answer is also published
+  EXPECT_EQ(published[1].object_id, "box_1");
+  EXPECT_EQ(published[1].result, ObservationResult::IDENTIFIED);
 }
 
 int main(int argc, char** argv) {

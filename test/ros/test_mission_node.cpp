@@ -11,31 +11,27 @@
 #include <object_search_planner/ObservationResult.h>
 #include <object_search_planner/PlanSearch.h>
 #include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Image.h>
 #include <std_msgs/String.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "object_search_planner/sim/scene_renderer.h"
+#include "ros_test_support.h"
 
 namespace {
 
 namespace msgs = ::object_search_planner;
+using osp_test::waitFor;
 
-std::string g_world, g_package;
+std::string g_world, g_package, g_bag;
 double g_budget = 0, g_timeout = 180, g_sensor_height = 0.3;
-
-template <typename Pred>
-bool waitFor(Pred pred, double seconds) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
-  while (ros::ok() && ros::WallTime::now() < end) {
-    if (pred()) return true;
-    ros::WallDuration(0.05).sleep();
-  }
-  return pred();
-}
 
 nlohmann::json waitForReport() {
   ros::NodeHandle nh;
@@ -73,13 +69,27 @@ TEST(Mission, BagDrivenCandidatesAndPlan) {
     last = *c;
   });
   ros::Subscriber sub = nh.subscribe<msgs::CandidateObjectArray>("/candidates", 1, cb);
-  // The whole bag plays in about 11 s; by then the look-around has shown every object in view.
-  waitFor([] { return false; }, 16.0);
+  // By the bag's last camera frame the look-around has shown every object in view: wait until
+  // the detector has answered a frame of the bag's last 1.5 s (the detector stamps candidates
+  // with their frame's stamp; the synchroniser may drop a final frame or two).
+  ros::Time last_frame;
+  {
+    rosbag::Bag bag(g_bag);
+    for (const rosbag::MessageInstance& mi : rosbag::View(bag, rosbag::TopicQuery("/camera/rgb/image_raw")))
+      if (const auto img = mi.instantiate<sensor_msgs::Image>()) last_frame = std::max(last_frame, img->header.stamp);
+  }
+  ASSERT_FALSE(last_frame.isZero()) << g_bag << " has no /camera/rgb/image_raw";
+  const bool bag_done = waitFor([&] {
+    std::lock_guard<std::mutex> l(m);
+    return !last.header.stamp.isZero() && last.header.stamp >= last_frame - ros::Duration(1.5);
+  }, 90.0);
   msgs::CandidateObjectArray cands;
   {
     std::lock_guard<std::mutex> l(m);
     cands = last;
   }
+  // Not an assertion of its own: a detector that skipped the last frames is judged by what it found.
+  if (!bag_done) ADD_FAILURE() << "no candidates from the bag's last frames within 90 s (last at " << cands.header.stamp << ")";
   ASSERT_GE(cands.candidates.size(), 4u) << "too few candidates from the bag";
   std::map<std::string, const osp::SimObject*> truth_of;
   for (const auto& c : cands.candidates) {
@@ -179,6 +189,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle pnh("~");
   pnh.param<std::string>("world", g_world, "");
   pnh.param<std::string>("package", g_package, "");
+  pnh.param<std::string>("bag", g_bag, "");
   pnh.param("budget", g_budget, 120.0);
   pnh.param("timeout", g_timeout, 180.0);
   pnh.param("sensor_height", g_sensor_height, 0.3);

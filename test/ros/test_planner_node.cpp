@@ -24,9 +24,11 @@
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/io/planner_params.h"
 #include "object_search_planner/io/problem_yaml.h"
+#include "ros_test_support.h"
 
 namespace fs = std::filesystem;
 using object_search_planner::PlanSearch;
+using osp_test::waitFor;
 
 namespace {
 
@@ -53,14 +55,13 @@ PlanSearch::Response call(const std::string& node, double budget, const std::str
 
 // The nodes start in any order: wait until a planner has its map (and candidates when asked).
 void waitUntilReady(const std::string& node, bool need_candidates) {
-  for (int i = 0; i < 120; ++i) {
+  const bool ready = waitFor([&] {
     const PlanSearch::Response r = call(node, 1.0);
     const bool no_map = r.message.find("no map") != std::string::npos;
     const bool no_cands = r.message.find("no candidates") != std::string::npos;
-    if (!no_map && (!need_candidates || !no_cands)) return;
-    ros::Duration(0.25).sleep();
-  }
-  ADD_FAILURE() << node << " never received its map/candidates";
+    return !no_map && (!need_candidates || !no_cands);
+  }, 60.0);
+  if (!ready) ADD_FAILURE() << node << " never received its map/candidates";
 }
 
 // The newest problem dump and its plan.
@@ -94,7 +95,7 @@ osp::Plan planFromMsg(const osp::SearchProblem& p, const object_search_planner::
 }
 
 template <typename M>
-boost::shared_ptr<const M> waitFor(const std::string& topic, double timeout = 10.0) {
+boost::shared_ptr<const M> waitForMessage(const std::string& topic, double timeout = 10.0) {
   return ros::topic::waitForMessage<M>(topic, ros::Duration(timeout));
 }
 
@@ -122,10 +123,10 @@ TEST(PlannerNode, PlansWithinTheBudgetAndMatchesTheOfflineOptimum) {
   EXPECT_NEAR(dp.reward, r.plan.expected_reward, 1e-6);
   EXPECT_NEAR(dp.mission_time, r.plan.mission_time, 1e-6);
   // The latched outputs.
-  const auto plan = waitFor<object_search_planner::ViewpointPlan>(g_planner + "/plan");
+  const auto plan = waitForMessage<object_search_planner::ViewpointPlan>(g_planner + "/plan");
   ASSERT_TRUE(plan);
   EXPECT_EQ(plan->viewpoints.size(), r.plan.viewpoints.size());
-  const auto path = waitFor<nav_msgs::Path>(g_planner + "/plan_path");
+  const auto path = waitForMessage<nav_msgs::Path>(g_planner + "/plan_path");
   ASSERT_TRUE(path);
   EXPECT_GT(path->poses.size(), r.plan.viewpoints.size() + 2);  // through the grid, not straight lines
   double length = 0;
@@ -151,7 +152,7 @@ TEST(PlannerNode, PlansWithinTheBudgetAndMatchesTheOfflineOptimum) {
   }
   travel -= turns / 1.5;
   EXPECT_NEAR(length / 0.5, travel, 0.1 * travel + 1.0);  // speed 0.5 m/s; path = grid cells
-  const auto markers = waitFor<visualization_msgs::MarkerArray>(g_planner + "/markers");
+  const auto markers = waitForMessage<visualization_msgs::MarkerArray>(g_planner + "/markers");
   ASSERT_TRUE(markers);
   int chosen = 0;
   for (const auto& m : markers->markers) chosen += m.ns == "chosen_viewpoints";
@@ -225,14 +226,20 @@ TEST(PlannerNode, NoMapNoCandidatesOutsideAndUnknownFrames) {
   c.position.y = 500;
   outside.candidates.push_back(c);
   pub.publish(outside);
-  ros::Duration(1.0).sleep();
-  const PlanSearch::Response out = call("/planner_isolated", 60.0);
+  PlanSearch::Response out;
+  waitFor([&] {
+    out = call("/planner_isolated", 60.0);
+    return out.message.find("no candidates") == std::string::npos;  // until the message is in
+  }, 30.0);
   EXPECT_FALSE(out.success);
   EXPECT_NE(out.message.find("outside the map"), std::string::npos) << out.message;
   outside.header.frame_id = "no_such_frame";
   pub.publish(outside);
-  ros::Duration(1.5).sleep();
-  const PlanSearch::Response frame = call("/planner_isolated", 60.0);
+  PlanSearch::Response frame;
+  waitFor([&] {
+    frame = call("/planner_isolated", 60.0);
+    return frame.message.find("outside the map") == std::string::npos;  // until the new frame is in
+  }, 30.0);
   EXPECT_FALSE(frame.success);
   EXPECT_NE(frame.message.find("dropped"), std::string::npos) << frame.message;
   EXPECT_NE(frame.message.find("no_such_frame"), std::string::npos) << frame.message;
@@ -246,8 +253,11 @@ TEST(PlannerNode, NoMapNoCandidatesOutsideAndUnknownFrames) {
   c.score = 0.8;
   good.candidates.push_back(c);
   pub.publish(good);
-  ros::Duration(1.0).sleep();
-  const PlanSearch::Response fine = call("/planner_isolated", 60.0);
+  PlanSearch::Response fine;
+  waitFor([&] {
+    fine = call("/planner_isolated", 60.0);
+    return fine.message.find("dropped") == std::string::npos;  // until the good set is in
+  }, 30.0);
   EXPECT_TRUE(fine.success) << fine.message;
   EXPECT_EQ(fine.plan.objects, 1u);
 }
@@ -258,24 +268,25 @@ TEST(PlannerNode, AnIdentifiedObjectLeavesAndTheReplanUsesTheRemainingBudget) {
   ASSERT_FALSE(r.plan.viewpoints.empty());
   const std::string first = r.plan.viewpoints.front().object_id;
   ros::NodeHandle nh;
-  boost::shared_ptr<const object_search_planner::ViewpointPlan> replanned;
+  osp_test::Shared<boost::shared_ptr<const object_search_planner::ViewpointPlan>> replan;  // set by the spinner
   ros::Subscriber sub = nh.subscribe<object_search_planner::ViewpointPlan>(
       g_planner + "/plan", 5, [&](const object_search_planner::ViewpointPlan::ConstPtr& m) {
-        if (m->time_budget < 150.0) replanned = m;
+        if (m->time_budget < 150.0) replan.set(m);
       });
   ros::Publisher pub = nh.advertise<object_search_planner::ObservationResult>("/observation_results", 1);
-  for (int i = 0; i < 50 && pub.getNumSubscribers() == 0; ++i) ros::Duration(0.1).sleep();
+  waitFor([&] { return pub.getNumSubscribers() > 0; }, 30.0);
   object_search_planner::ObservationResult res;
   res.object_id = first;
   res.result = object_search_planner::ObservationResult::IDENTIFIED;
   // Two planners listen on /observation_results (this one and planner_nomap): a subscriber count
   // above 0 does not say this one is connected yet, so the result is sent again until the
   // replan comes (IDENTIFIED twice is the same as once).
-  for (int i = 0; i < 200 && !replanned; ++i) {
-    if (i % 10 == 0) pub.publish(res);
-    ros::spinOnce();
-    ros::Duration(0.05).sleep();
-  }
+  ros::WallTime next_send;
+  waitFor([&] {
+    if (ros::WallTime::now() >= next_send) pub.publish(res), next_send = ros::WallTime::now() + ros::WallDuration(0.5);
+    return static_cast<bool>(replan.get());
+  }, 30.0);
+  const auto replanned = replan.get();
   ASSERT_TRUE(replanned) << "no replanned plan published";
   EXPECT_LT(replanned->time_budget, 150.0);
   EXPECT_GT(replanned->time_budget, 100.0);
@@ -361,7 +372,7 @@ TEST(PlannerNode, AFailedWhatIfQueryKeepsThePublishedPlan) {
   const PlanSearch::Response whatif = call("/planner_isolated", 60.0, "dp", 1e6);
   EXPECT_FALSE(whatif.success);
   EXPECT_NE(whatif.message.find("unchanged"), std::string::npos) << whatif.message;
-  const auto latched = waitFor<object_search_planner::ViewpointPlan>("/planner_isolated/plan");
+  const auto latched = waitForMessage<object_search_planner::ViewpointPlan>("/planner_isolated/plan");
   ASSERT_TRUE(latched);
   EXPECT_EQ(latched->header.stamp, base.plan.header.stamp);
   EXPECT_EQ(latched->viewpoints.size(), base.plan.viewpoints.size());
@@ -374,17 +385,16 @@ TEST(PlannerNode, ResetForgetsIdentifiedObjects) {
   ASSERT_FALSE(base.plan.viewpoints.empty());
   ros::NodeHandle nh;
   ros::Publisher pub = nh.advertise<object_search_planner::ObservationResult>("/isolated_results", 1);
-  for (int i = 0; i < 50 && pub.getNumSubscribers() == 0; ++i) ros::Duration(0.1).sleep();
+  waitFor([&] { return pub.getNumSubscribers() > 0; }, 30.0);
   object_search_planner::ObservationResult res;
   res.object_id = base.plan.viewpoints.front().object_id;
   res.result = object_search_planner::ObservationResult::IDENTIFIED;
   pub.publish(res);
   PlanSearch::Response after;
-  for (int i = 0; i < 50; ++i) {
-    ros::Duration(0.1).sleep();
+  waitFor([&] {
     after = call("/planner_isolated", 60.0);
-    if (!after.success) break;
-  }
+    return !after.success;
+  }, 30.0);
   EXPECT_FALSE(after.success);
   EXPECT_NE(after.message.find("already identified"), std::string::npos) << after.message;
   ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>("/planner_isolated/reset");
@@ -409,11 +419,10 @@ TEST(PlannerNode, ARejectedMapIsReported) {
   bad.data.assign(7, 0);  // not width x height
   pub.publish(bad);
   PlanSearch::Response r;
-  for (int i = 0; i < 50; ++i) {
-    ros::Duration(0.1).sleep();
+  waitFor([&] {
     r = call("/planner_nomap", 60.0);
-    if (r.message.find("rejected") != std::string::npos) break;
-  }
+    return r.message.find("rejected") != std::string::npos;
+  }, 30.0);
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("rejected"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("/no_map_here"), std::string::npos) << r.message;
@@ -434,7 +443,7 @@ TEST(PlannerNode, ActionFeedbackAndValidationDuringASolve) {
                     ++feedback;
                     EXPECT_GE(fb->elapsed, 0.0);
                   });
-  for (int i = 0; i < 100 && client.getState() != actionlib::SimpleClientGoalState::ACTIVE; ++i) ros::Duration(0.02).sleep();
+  waitFor([&] { return client.getState() == actionlib::SimpleClientGoalState::ACTIVE; }, 10.0);
   const PlanSearch::Response bad = call(g_planner, 0.0);
   EXPECT_FALSE(bad.success);
   EXPECT_NE(bad.message.find("time_budget"), std::string::npos) << bad.message;
@@ -462,7 +471,7 @@ TEST(PlannerNode, CancelReturnsTheBestPlanSoFar) {
                   [&](const object_search_planner::PlanSearchFeedbackConstPtr& fb) {
                     if (fb->incumbent_reward > 0) progress = true;
                   });
-  for (int i = 0; i < 600 && !progress; ++i) ros::Duration(0.05).sleep();
+  waitFor([&] { return progress.load(); }, 30.0);
   ASSERT_TRUE(progress) << "no feedback with an incumbent";
   client.cancelGoal();
   // 120 s of planning_timeout against a generous 20 s: the answer came from the cancel.
@@ -482,9 +491,9 @@ TEST(PlannerStress, ConcurrentInputsAndCalls) {
   double seconds = 20.0;
   pnh.param("stress_seconds", seconds, seconds);
   ros::NodeHandle nh;
-  const auto good_map = waitFor<nav_msgs::OccupancyGrid>("/map", 30.0);
+  const auto good_map = waitForMessage<nav_msgs::OccupancyGrid>("/map", 30.0);
   ASSERT_TRUE(good_map);
-  const auto cands = waitFor<object_search_planner::CandidateObjectArray>("/candidates", 30.0);
+  const auto cands = waitForMessage<object_search_planner::CandidateObjectArray>("/candidates", 30.0);
   ASSERT_TRUE(cands);
   ros::Publisher map_pub = nh.advertise<nav_msgs::OccupancyGrid>("/stress/map", 1, true);
   ros::Publisher cand_pub = nh.advertise<object_search_planner::CandidateObjectArray>("/stress/candidates", 1, true);
@@ -573,11 +582,15 @@ TEST(PlannerStress, ConcurrentInputsAndCalls) {
   // Alive and consistent afterwards.
   map_pub.publish(*good_map);
   cand_pub.publish(*cands);
-  ros::WallDuration(1.0).sleep();
+  // Until the good map and candidates are in (and observations still queued are forgotten).
   ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>("/planner_stress/reset");
-  std_srvs::Trigger t;
-  ASSERT_TRUE(reset.call(t));
-  const PlanSearch::Response fine = call("/planner_stress", 60.0, "dp");
+  PlanSearch::Response fine;
+  waitFor([&] {
+    std_srvs::Trigger t;
+    EXPECT_TRUE(reset.call(t));
+    fine = call("/planner_stress", 60.0, "dp");
+    return fine.success;
+  }, 30.0);
   EXPECT_TRUE(fine.success) << fine.message;
 }
 

@@ -3,6 +3,7 @@
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <object_search_planner/CandidateObject.h>
+#include <object_search_planner/ObservationResult.h>
 #include <object_search_planner/ViewpointPlan.h>
 
 #include "object_search_planner/mapping/occupancy_grid.h"
@@ -10,6 +11,7 @@
 #include "object_search_planner/core/problem.h"
 #include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/mapping/viewpoint_generator.h"
+#include "object_search_planner/sim/mission_state_machine.h"
 
 namespace osp {
 
@@ -23,6 +25,13 @@ object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& problem, con
 /// A candidate message in its own frame: score clamped to [0, 1] (0 when not finite), reward 1
 /// when not a finite number > 0. The caller transforms the position.
 Candidate fromCandidateMsg(const object_search_planner::CandidateObject& msg);
+/// The core candidate as a message (position as is, in the caller's frame).
+object_search_planner::CandidateObject toCandidateMsg(const Candidate& candidate);
+
+/// ObservationResult::result as the core's outcome; anything but IDENTIFIED or REJECTED is Failed.
+ObservationOutcome fromObservationResult(std::uint8_t result);
+/// ObservationResult::result in the mission report's words: "identified" | "rejected" | "failed".
+const char* observationResultToString(std::uint8_t result);
 
 /// nav_msgs/OccupancyGrid <-> the core grid (throws InputError naming the topic's fields).
 OccupancyGrid fromGridMsg(const nav_msgs::OccupancyGrid& msg);

@@ -1,0 +1,412 @@
+// object_search_executor_node: runs a mission. Looks around (turns on the spot through
+// move_base), asks ~plan_search for a plan within the budget, drives to the first viewpoint
+// through a move_base_msgs/MoveBaseAction client, asks the identifier, replans with what is
+// left of the budget (excluding what it has finished, ending at home), and repeats until the
+// plan is empty or the budget is spent; then drives home, prints the mission report and writes
+// mission.json / mission.png. It owns the mission's state, so a planner that restarts mid-mission
+// loses nothing: the executor waits for plan_search to come back and goes on.
+// What to do next is MissionStateMachine's decision; this file carries its commands out.
+#include "object_search_planner/ros/executor_node.h"
+
+#include <actionlib/client/simple_action_client.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <object_search_planner/CandidateObjectArray.h>
+#include <object_search_planner/Identify.h>
+#include <object_search_planner/ObservationResult.h>
+#include <object_search_planner/PlanSearch.h>
+#include <ros/package.h>
+#include <std_msgs/String.h>
+#include <tf2/utils.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <optional>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/ros/conversions.h"
+#include "object_search_planner/sim/mission_report.h"
+#include "object_search_planner/sim/mission_state_machine.h"
+
+namespace osp {
+namespace {
+
+namespace msgs = ::object_search_planner;
+using MoveBaseClient = actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>;
+using Command = MissionCommand::Type;
+
+MissionPlan toMissionPlan(const msgs::ViewpointPlan& plan) {
+  MissionPlan p;
+  p.mission_time = plan.mission_time;
+  for (const auto& v : plan.viewpoints) p.viewpoints.push_back({v.object_id, v.arrival_time, v.departure_time});
+  return p;
+}
+
+}  // namespace
+
+class ExecutorNode::Impl {
+ public:
+  Impl(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), tf_listener_(tf_), move_base_("move_base", true) {
+    pnh.param("budget", budget_, 300.0);
+    pnh.param("look_around", look_around_, true);
+    pnh.param("plan", plan_, true);  // false: look around and stop (for recording bags)
+    pnh.param("look_around_steps", look_around_steps_, 4);
+    pnh.param("settle_time", settle_time_, 1.0);
+    pnh.param("observe_settle_time", observe_settle_, 0.8);
+    pnh.param("planning_timeout", planning_timeout_, 5.0);
+    pnh.param("planner_wait", planner_wait_, 120.0);
+    int max_failures = 2;
+    pnh.param("max_failures_per_object", max_failures, 2);
+    mission_ = MissionStateMachine(max_failures);
+    pnh.param<std::string>("plan_service", plan_service_, "/object_search_planner/plan_search");
+    pnh.param<std::string>("identify_service", identify_service_, "/object_search_identifier/identify");
+    pnh.param<std::string>("map_frame", map_frame_, "map");
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    pnh.param<std::string>("world_file", world_file_, "");
+    pnh.param<std::string>("output_dir", output_dir_, "");
+    pnh.param("shutdown_when_done", shutdown_when_done_, true);
+    if (!std::isfinite(budget_) || budget_ < 0) throw InputError("~budget must be a finite number >= 0 (s)");
+    if (!world_file_.empty()) world_ = readSimWorld(world_file_, ros::package::getPath("object_search_planner"));
+    report_pub_ = pnh.advertise<std_msgs::String>("report", 1, true);
+    cand_sub_ = nh_.subscribe("candidates", 1, &Impl::onCandidates, this);
+    map_sub_ = nh_.subscribe("map", 1, &Impl::onMap, this);
+    traj_timer_ = nh_.createTimer(ros::Duration(0.5), &Impl::onTrajectoryTimer, this);
+  }
+
+  bool shutdownWhenDone() const { return shutdown_when_done_; }
+
+  void run() {
+    log_.world = world_ ? world_->name : "robot";
+    log_.budget = budget_;
+    ROS_INFO("executor: waiting for move_base and %s", plan_service_.c_str());
+    while (ros::ok() && !move_base_.waitForServer(ros::Duration(1.0))) {
+    }
+    if (!waitForPose(log_.start)) return;
+    home_ = log_.start;
+    recordPose(log_.start);
+    const ros::Time look_start = ros::Time::now();
+    if (look_around_ && budget_ > 0) {
+      ROS_INFO("executor: looking around (%d turns)", look_around_steps_);
+      for (int k = 1; k <= look_around_steps_ && ros::ok(); ++k)
+        drive({home_.x, home_.y, home_.yaw + 2 * M_PI * k / look_around_steps_}, 60.0);
+    }
+    ros::Duration(settle_time_).sleep();
+    log_.look_around_time = (ros::Time::now() - look_start).toSec();
+    mission_start_ = ros::Time::now();
+    if (!plan_) {
+      log_.end_reason = "look-around only (~plan false)";
+      finish();
+      return;
+    }
+    leg_end_ = mission_start_;
+    MissionCommand cmd = withMission([&](MissionStateMachine& m) { return m.start(budgetLeft()); });
+    while (ros::ok() && cmd.type != Command::Finish && cmd.type != Command::None) {
+      switch (cmd.type) {
+        case Command::RequestPlan: cmd = requestPlan(cmd); break;
+        case Command::DriveToViewpoint: cmd = runLeg(cmd); break;
+        case Command::DriveHome: cmd = driveHome(cmd); break;
+        default: cmd = MissionCommand(); break;  // Observe comes only inside a leg
+      }
+    }
+    log_.time_used = (ros::Time::now() - mission_start_).toSec();
+    Pose2D last;
+    if (currentPose(last)) recordPose(last);
+    finish();
+  }
+
+ private:
+  // Every call into the state machine under mutex_: the candidates callback feeds it too.
+  template <typename F>
+  MissionCommand withMission(F f) {
+    std::lock_guard<std::mutex> l(mutex_);
+    return f(mission_);
+  }
+
+  // One leg: drive to the plan's first viewpoint, observe it; the state machine then says what next.
+  MissionCommand runLeg(const MissionCommand& drive_cmd) {
+    const msgs::Viewpoint v = current_plan_.viewpoints.front();
+    ROS_INFO("executor: -> %s at (%.2f, %.2f), %.1f s of budget left", v.object_id.c_str(), v.pose.position.x,
+             v.pose.position.y, budgetLeft());
+    const double d0 = distanceDriven();
+    MissionLog::Leg leg = startLeg(v.object_id, v.arrival_time, v.departure_time - v.arrival_time);
+    leg.plan = drive_cmd.plan_index;
+    const bool arrived = drive(fromPoseMsg(v.pose), 5 * v.arrival_time + 60.0);
+    const ros::Time arrived_at = ros::Time::now();
+    leg.drive = (arrived_at - leg_start_).toSec();
+    leg.reached = arrived;
+    if (!arrived) {
+      ROS_WARN("executor: could not reach the viewpoint of %s; leaving it out", v.object_id.c_str());
+      endLeg(leg, d0);
+      return withMission([&](MissionStateMachine& m) { return m.onDriveFailed(budgetLeft()); });
+    }
+    const MissionCommand observe_cmd = withMission([](MissionStateMachine& m) { return m.onArrived(); });
+    ros::Duration(observe_settle_).sleep();  // a frame from the final pose
+    const ObservationOutcome outcome = observe(observe_cmd.object_id);
+    leg.observe = (ros::Time::now() - arrived_at).toSec();
+    endLeg(leg, d0);
+    return withMission([&](MissionStateMachine& m) { return m.onObservation(observe_cmd.object_id, outcome, budgetLeft()); });
+  }
+
+  MissionCommand driveHome(const MissionCommand& cmd) {
+    log_.end_reason = cmd.reason;
+    ROS_INFO("executor: going home (%s)", log_.end_reason.c_str());
+    const double d0 = distanceDriven();
+    MissionLog::Leg home = startLeg("", cmd.planned_home_drive.value_or(std::numeric_limits<double>::quiet_NaN()), 0.0);
+    home.plan = cmd.plan_index;
+    // Home at the start's yaw: the final turn sweeps the camera over the start's view, where new
+    // candidates (the office's hall tin) are often first seen, for another round. The planner does
+    // not plan that turn (PlanSearch's home has no yaw): 1-2 s the report shows as drive error.
+    log_.returned_home = drive(home_, 300.0);
+    home.drive = (ros::Time::now() - leg_start_).toSec();
+    home.reached = log_.returned_home;
+    endLeg(home, d0);
+    const MissionCommand next =
+        withMission([&](MissionStateMachine& m) { return m.onHomeDriveDone(log_.returned_home, budgetLeft()); });
+    if (next.type == Command::RequestPlan) {
+      ROS_INFO("executor: new candidates since the last plan; round %d", mission_.round());
+      log_.end_reason.clear();
+    }
+    return next;
+  }
+
+  // A leg starts when its drive does; the mission time since the last leg ended went to planning.
+  MissionLog::Leg startLeg(const std::string& object_id, double planned_drive, double planned_observe) {
+    MissionLog::Leg leg;
+    leg_start_ = ros::Time::now();
+    leg.object_id = object_id;
+    leg.start = (leg_start_ - mission_start_).toSec();
+    leg.replan = (leg_start_ - leg_end_).toSec();
+    leg.planned_drive = planned_drive;
+    leg.planned_observe = planned_observe;
+    return leg;
+  }
+
+  void endLeg(MissionLog::Leg& leg, double distance_at_start) {
+    leg_end_ = ros::Time::now();
+    Pose2D p;
+    if (currentPose(p)) recordPose(p, 0.05);
+    std::lock_guard<std::mutex> l(mutex_);
+    leg.distance = log_.distance - distance_at_start;
+    log_.legs.push_back(leg);
+  }
+
+  double distanceDriven() {
+    Pose2D p;
+    if (currentPose(p)) recordPose(p, 0.05);
+    std::lock_guard<std::mutex> l(mutex_);
+    return log_.distance;
+  }
+
+  double budgetLeft() const { return budget_ - (ros::Time::now() - mission_start_).toSec(); }
+
+  void onCandidates(const msgs::CandidateObjectArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    log_.candidates.clear();
+    std::vector<std::string> ids;
+    for (const auto& msg : m->candidates) {
+      const Candidate c = fromCandidateMsg(msg);
+      log_.candidates.push_back({c.id, c.label, {c.x, c.y, c.z}});
+      ids.push_back(c.id);
+    }
+    mission_.setCandidates(std::move(ids));
+  }
+
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& m) {
+    try {
+      OccupancyGrid g = fromGridMsg(*m);
+      std::lock_guard<std::mutex> l(mutex_);
+      grid_ = std::move(g);
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(10, "executor: map dropped: %s", e.what());
+    }
+  }
+
+  bool currentPose(Pose2D& p) {
+    try {
+      const auto t = tf_.lookupTransform(map_frame_, base_frame_, ros::Time(0), ros::Duration(0.5));
+      p = {t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
+      return true;
+    } catch (const tf2::TransformException&) {
+      return false;
+    }
+  }
+
+  bool waitForPose(Pose2D& p) {
+    while (ros::ok()) {
+      if (currentPose(p)) return true;
+      ROS_WARN_THROTTLE(5, "executor: waiting for tf %s -> %s", map_frame_.c_str(), base_frame_.c_str());
+      ros::WallDuration(0.1).sleep();
+    }
+    return false;
+  }
+
+  // Appends to the trajectory unless closer than min_step to its last pose.
+  void recordPose(const Pose2D& p, double min_step = 0.0) {
+    std::lock_guard<std::mutex> l(mutex_);
+    const double step = log_.trajectory.empty() ? 0.0 : std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y);
+    if (!log_.trajectory.empty() && step < min_step) return;
+    log_.distance += step;
+    log_.trajectory.push_back(p);
+  }
+
+  void onTrajectoryTimer(const ros::TimerEvent&) {
+    Pose2D p;
+    if (started_ && currentPose(p)) recordPose(p, 0.05);
+  }
+
+  // false when move_base aborts, rejects or times out (the goal is cancelled then).
+  bool drive(const Pose2D& target, double timeout) {
+    started_ = true;
+    move_base_msgs::MoveBaseGoal goal;
+    goal.target_pose.header.frame_id = map_frame_;
+    goal.target_pose.header.stamp = ros::Time::now();
+    goal.target_pose.pose = toPoseMsg(target);
+    move_base_.sendGoal(goal);
+    if (!move_base_.waitForResult(ros::Duration(timeout))) {
+      move_base_.cancelGoal();
+      ROS_WARN("executor: move_base timed out after %.0f s", timeout);
+      return false;
+    }
+    const auto state = move_base_.getState();
+    if (state != actionlib::SimpleClientGoalState::SUCCEEDED) {
+      ROS_WARN("executor: move_base: %s (%s)", state.toString().c_str(), state.getText().c_str());
+      return false;
+    }
+    return true;
+  }
+
+  // Asks the identifier; an unavailable identifier is a failed observation. Logged in the report.
+  ObservationOutcome observe(const std::string& object_id) {
+    msgs::Identify srv;
+    srv.request.object_id = object_id;
+    ObservationOutcome outcome = ObservationOutcome::Failed;
+    if (ros::service::waitForService(identify_service_, ros::Duration(10.0)) && ros::service::call(identify_service_, srv)) {
+      outcome = fromObservationResult(srv.response.result);
+      ROS_INFO("executor: %s %s (%s)", object_id.c_str(), toString(outcome), srv.response.message.c_str());
+    } else {
+      ROS_WARN("executor: %s: identifier %s unavailable", object_id.c_str(), identify_service_.c_str());
+    }
+    Pose2D where;
+    currentPose(where);
+    std::lock_guard<std::mutex> l(mutex_);
+    log_.observations.push_back({object_id, toString(outcome), (ros::Time::now() - mission_start_).toSec(), where});
+    return outcome;
+  }
+
+  // Carries out RequestPlan: waits (counted in the report) while plan_search is away; the plan
+  // (an unsuccessful call is an empty plan) or its absence goes to the state machine.
+  MissionCommand requestPlan(const MissionCommand& cmd) {
+    msgs::PlanSearch srv;
+    srv.request.time_budget = cmd.budget_left;
+    srv.request.planning_timeout = planning_timeout_;
+    srv.request.return_home = true;
+    srv.request.home.x = home_.x;
+    srv.request.home.y = home_.y;
+    srv.request.exclude_objects = cmd.exclude;
+    const ros::WallTime wait_start = ros::WallTime::now();
+    bool waited = false;
+    for (;;) {
+      if (!ros::ok()) return withMission([](MissionStateMachine& m) { return m.onNoPlan("no plan"); });
+      if (ros::service::exists(plan_service_, false)) {
+        const ros::WallTime t0 = ros::WallTime::now();
+        if (ros::service::call(plan_service_, srv)) {
+          record(srv, (ros::WallTime::now() - t0).toSec(), cmd.budget_left);
+          if (!srv.response.success) {
+            ROS_INFO("executor: no plan: %s", srv.response.message.c_str());
+            current_plan_ = msgs::ViewpointPlan();
+          } else {
+            current_plan_ = srv.response.plan;
+          }
+          return withMission([&](MissionStateMachine& m) { return m.onPlan(toMissionPlan(current_plan_), budgetLeft()); });
+        }
+      }
+      if (!waited) {
+        waited = true;
+        ++log_.planner_restarts_waited;
+        ROS_WARN("executor: %s is not answering; waiting up to %.0f s", plan_service_.c_str(), planner_wait_);
+      }
+      if ((ros::WallTime::now() - wait_start).toSec() > planner_wait_)
+        return withMission([](MissionStateMachine& m) { return m.onNoPlan("planner unavailable"); });
+      ros::WallDuration(0.5).sleep();
+    }
+  }
+
+  void record(const msgs::PlanSearch& srv, double seconds, double left) {
+    MissionLog::PlanRecord r;
+    r.time = (ros::Time::now() - mission_start_).toSec();
+    r.budget_left = left;
+    r.viewpoints = static_cast<int>(srv.response.plan.viewpoints.size());
+    r.mission_time = srv.response.plan.mission_time;
+    r.expected_reward = srv.response.plan.expected_reward;
+    r.call_seconds = seconds;
+    r.status = srv.response.success ? srv.response.plan.status : "no plan";
+    r.solver = srv.response.plan.solver;
+    r.message = srv.response.message;
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      r.candidates_open = mission_.openCandidates();
+      log_.plans.push_back(r);
+    }
+    ROS_INFO("executor: plan %zu: %d viewpoints, %.1f of %.1f s, %s, %.3f s", log_.plans.size(), r.viewpoints, r.mission_time, left,
+             r.status.c_str(), seconds);
+  }
+
+  void finish() {
+    std::lock_guard<std::mutex> l(mutex_);
+    const SimWorld* w = world_ ? &*world_ : nullptr;
+    const std::string text = formatMissionReport(log_, w);
+    std::cout << "\n" << text << std::flush;
+    const nlohmann::json j = missionToJson(log_, w);
+    if (!output_dir_.empty()) {
+      try {
+        std::filesystem::create_directories(output_dir_);
+        std::ofstream(output_dir_ + "/mission.json") << j.dump(2) << "\n";
+        std::ofstream(output_dir_ + "/mission_report.txt") << text;
+        if (grid_.width > 0) cv::imwrite(output_dir_ + "/mission.png", drawMission(grid_, log_, w));
+        else ROS_WARN("executor: no map received; mission.png not written");
+        ROS_INFO("executor: wrote %s/mission.json, mission.png, mission_report.txt", output_dir_.c_str());
+      } catch (const std::exception& e) {
+        ROS_ERROR("executor: output_dir %s: %s", output_dir_.c_str(), e.what());
+      }
+    }
+    std_msgs::String s;
+    s.data = j.dump();
+    report_pub_.publish(s);
+  }
+
+  ros::NodeHandle nh_;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener tf_listener_;
+  MoveBaseClient move_base_;
+  ros::Publisher report_pub_;
+  ros::Subscriber cand_sub_, map_sub_;
+  ros::Timer traj_timer_;
+  double budget_ = 300, settle_time_ = 1, observe_settle_ = 0.8, planning_timeout_ = 5, planner_wait_ = 120;
+  bool look_around_ = true, shutdown_when_done_ = true, plan_ = true;
+  int look_around_steps_ = 4;
+  std::string plan_service_, identify_service_, map_frame_, base_frame_, world_file_, output_dir_;
+  std::optional<SimWorld> world_;
+
+  std::mutex mutex_;  // log_, grid_, mission_
+  MissionLog log_;
+  OccupancyGrid grid_;
+  MissionStateMachine mission_;
+  Pose2D home_;
+  msgs::ViewpointPlan current_plan_;  // the plan last received (mission thread only)
+  ros::Time mission_start_, leg_start_, leg_end_;  // leg_*: the mission thread's current leg
+  std::atomic<bool> started_{false};  // set by the mission thread, read by the timer
+};
+
+ExecutorNode::ExecutorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : impl_(std::make_unique<Impl>(nh, pnh)) {}
+ExecutorNode::~ExecutorNode() = default;
+void ExecutorNode::run() { impl_->run(); }
+bool ExecutorNode::shutdownWhenDone() const { return impl_->shutdownWhenDone(); }
+
+}  // namespace osp

@@ -1,0 +1,310 @@
+// The executor's mission decisions (MissionStateMachine): every transition, including events
+// that arrive at the wrong moment.
+#include <gtest/gtest.h>
+
+#include "object_search_planner/sim/mission_state_machine.h"
+
+using namespace osp;
+using Type = MissionCommand::Type;
+using State = MissionStateMachine::State;
+
+namespace {
+
+MissionPlan plan(std::vector<std::string> ids, double mission_time = 100) {
+  MissionPlan p;
+  double t = 0;
+  for (auto& id : ids) {
+    p.viewpoints.push_back({id, t + 10, t + 15});
+    t += 15;
+  }
+  p.mission_time = mission_time;
+  return p;
+}
+
+// Drives a fresh machine to Observing `id` (first plan: `ids`).
+MissionStateMachine observing(const std::vector<std::string>& ids, int max_failures = 2) {
+  MissionStateMachine m(max_failures);
+  m.start(100);
+  m.onPlan(plan(ids), 90);
+  m.onArrived();
+  return m;
+}
+
+}  // namespace
+
+TEST(MissionStateMachine, StartRequestsAPlanWithTheBudgetLeft) {
+  MissionStateMachine m;
+  EXPECT_EQ(m.state(), State::Idle);
+  const MissionCommand c = m.start(120);
+  EXPECT_EQ(c.type, Type::RequestPlan);
+  EXPECT_DOUBLE_EQ(c.budget_left, 120);
+  EXPECT_TRUE(c.exclude.empty());
+  EXPECT_EQ(m.state(), State::Planning);
+  EXPECT_EQ(m.round(), 1);
+  EXPECT_EQ(m.start(120).type, Type::None) << "a second start changes nothing";
+}
+
+TEST(MissionStateMachine, StartWithoutBudgetGoesHome) {
+  MissionStateMachine m;
+  const MissionCommand c = m.start(0);
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_EQ(c.reason, "budget spent");
+  EXPECT_FALSE(c.planned_home_drive.has_value());
+  EXPECT_EQ(m.state(), State::GoingHome);
+}
+
+TEST(MissionStateMachine, FirstPlanEmptyGoesHomeWithItsMissionTime) {
+  MissionStateMachine m;
+  m.start(100);
+  const MissionCommand c = m.onPlan(plan({}, 3.5), 99);
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_EQ(c.reason, "plan empty");
+  ASSERT_TRUE(c.planned_home_drive.has_value());
+  EXPECT_DOUBLE_EQ(*c.planned_home_drive, 3.5);
+  EXPECT_EQ(c.plan_index, 0);
+  const MissionCommand f = m.onHomeDriveDone(true, 90);
+  EXPECT_EQ(f.type, Type::Finish);
+  EXPECT_EQ(f.reason, "plan empty");
+  EXPECT_TRUE(m.returnedHome());
+  EXPECT_EQ(m.state(), State::Done);
+}
+
+TEST(MissionStateMachine, PlanDrivesToItsFirstViewpoint) {
+  MissionStateMachine m;
+  m.start(100);
+  const MissionCommand c = m.onPlan(plan({"cup_1", "box_1"}), 95);
+  EXPECT_EQ(c.type, Type::DriveToViewpoint);
+  EXPECT_EQ(c.object_id, "cup_1");
+  EXPECT_EQ(c.plan_index, 0);
+  EXPECT_EQ(m.state(), State::Driving);
+  const MissionCommand o = m.onArrived();
+  EXPECT_EQ(o.type, Type::Observe);
+  EXPECT_EQ(o.object_id, "cup_1");
+  EXPECT_EQ(m.state(), State::Observing);
+}
+
+TEST(MissionStateMachine, PlanArrivingWhenTheBudgetIsSpentGoesHome) {
+  MissionStateMachine m;
+  m.start(100);
+  const MissionCommand c = m.onPlan(plan({"cup_1"}), 0);
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_EQ(c.reason, "budget spent");
+}
+
+TEST(MissionStateMachine, IdentifiedAndRejectedAreExcludedFromTheNextPlan) {
+  for (const ObservationOutcome o : {ObservationOutcome::Identified, ObservationOutcome::Rejected}) {
+    MissionStateMachine m = observing({"cup_1", "box_1"});
+    const MissionCommand c = m.onObservation("cup_1", o, 80);
+    EXPECT_EQ(c.type, Type::RequestPlan) << toString(o);
+    EXPECT_DOUBLE_EQ(c.budget_left, 80);
+    EXPECT_EQ(c.exclude, std::vector<std::string>{"cup_1"}) << toString(o);
+    EXPECT_EQ(m.state(), State::Planning);
+  }
+}
+
+TEST(MissionStateMachine, FailedObservationIsRetriedUntilTheLimit) {
+  MissionStateMachine m = observing({"cup_1"}, 2);
+  MissionCommand c = m.onObservation("cup_1", ObservationOutcome::Failed, 80);
+  EXPECT_EQ(c.type, Type::RequestPlan);
+  EXPECT_TRUE(c.exclude.empty()) << "one failure of two allowed: still open";
+  m.onPlan(plan({"cup_1"}), 70);
+  m.onArrived();
+  c = m.onObservation("cup_1", ObservationOutcome::Failed, 60);
+  EXPECT_EQ(c.exclude, std::vector<std::string>{"cup_1"}) << "second failure: finished";
+}
+
+TEST(MissionStateMachine, ObservationOfAnotherObjectChangesNothing) {
+  MissionStateMachine m = observing({"cup_1", "box_1"});
+  EXPECT_EQ(m.onObservation("box_1", ObservationOutcome::Identified, 80).type, Type::None);
+  EXPECT_EQ(m.onObservation("vase_7", ObservationOutcome::Identified, 80).type, Type::None);
+  EXPECT_EQ(m.state(), State::Observing);
+  EXPECT_TRUE(m.finished().empty());
+  EXPECT_EQ(m.onObservation("cup_1", ObservationOutcome::Identified, 80).type, Type::RequestPlan);
+}
+
+TEST(MissionStateMachine, ObservationWhileDrivingChangesNothing) {
+  MissionStateMachine m;
+  m.start(100);
+  m.onPlan(plan({"cup_1"}), 90);
+  EXPECT_EQ(m.onObservation("cup_1", ObservationOutcome::Identified, 80).type, Type::None);
+  EXPECT_EQ(m.state(), State::Driving);
+  EXPECT_TRUE(m.finished().empty());
+}
+
+TEST(MissionStateMachine, PlanArrivingMidLegChangesNothing) {
+  MissionStateMachine m;
+  m.start(100);
+  m.onPlan(plan({"cup_1", "box_1"}), 90);
+  EXPECT_EQ(m.onPlan(plan({"box_1"}), 85).type, Type::None);
+  EXPECT_EQ(m.state(), State::Driving);
+  EXPECT_EQ(m.onArrived().object_id, "cup_1") << "the leg goes on to the first plan's viewpoint";
+  EXPECT_EQ(m.onPlan(plan({"box_1"}), 85).type, Type::None);
+  EXPECT_EQ(m.state(), State::Observing);
+  // The ignored plans are not counted: the next one is plan 1.
+  m.onObservation("cup_1", ObservationOutcome::Identified, 80);
+  EXPECT_EQ(m.onPlan(plan({"box_1"}), 80).plan_index, 1);
+}
+
+TEST(MissionStateMachine, BudgetSpentMidLegFinishesTheLegThenGoesHome) {
+  MissionStateMachine m;
+  m.start(100);
+  m.onPlan(plan({"cup_1", "box_1"}), 90);
+  // The budget runs out while driving: the leg still ends with its observation.
+  EXPECT_EQ(m.onArrived().type, Type::Observe);
+  const MissionCommand c = m.onObservation("cup_1", ObservationOutcome::Identified, -2);
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_EQ(c.reason, "budget spent");
+  EXPECT_FALSE(c.planned_home_drive.has_value()) << "the plan had a second viewpoint: home time unknown";
+  EXPECT_EQ(m.onHomeDriveDone(true, -5).type, Type::Finish);
+  EXPECT_EQ(m.endReason(), "budget spent");
+}
+
+TEST(MissionStateMachine, LastViewpointOfAPlanGivesThePlannedHomeDrive) {
+  MissionStateMachine m;
+  m.start(100);
+  MissionPlan p = plan({"cup_1"}, 40);  // arrival 10, departure 15
+  m.onPlan(p, 90);
+  m.onArrived();
+  const MissionCommand r = m.onObservation("cup_1", ObservationOutcome::Identified, 60);
+  ASSERT_EQ(r.type, Type::RequestPlan);
+  // An empty plan after it: home, planned 40 - 15 from plan 0 (not the empty plan's own time).
+  const MissionCommand c = m.onPlan(plan({}, 7), 55);
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_EQ(c.reason, "plan empty");
+  ASSERT_TRUE(c.planned_home_drive.has_value());
+  EXPECT_DOUBLE_EQ(*c.planned_home_drive, 25);
+  EXPECT_EQ(c.plan_index, 0);
+}
+
+TEST(MissionStateMachine, EmptyPlanAfterALongerPlanHasNoPlannedHomeDrive) {
+  MissionStateMachine m = observing({"cup_1", "box_1"});
+  m.onObservation("cup_1", ObservationOutcome::Identified, 60);
+  const MissionCommand c = m.onPlan(plan({}, 7), 55);
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_FALSE(c.planned_home_drive.has_value());
+  EXPECT_EQ(c.plan_index, -1);
+}
+
+TEST(MissionStateMachine, FailedDriveLeavesTheObjectOut) {
+  MissionStateMachine m;
+  m.start(100);
+  m.onPlan(plan({"cup_1", "box_1"}), 90);
+  const MissionCommand c = m.onDriveFailed(70);
+  EXPECT_EQ(c.type, Type::RequestPlan);
+  EXPECT_EQ(c.exclude, std::vector<std::string>{"cup_1"});
+  EXPECT_EQ(m.onDriveFailed(70).type, Type::None) << "not driving any more";
+}
+
+TEST(MissionStateMachine, FailedDriveWithTheBudgetSpentGoesHome) {
+  MissionStateMachine m;
+  m.start(100);
+  m.onPlan(plan({"cup_1"}), 90);
+  const MissionCommand c = m.onDriveFailed(0);
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_EQ(c.reason, "budget spent");
+}
+
+TEST(MissionStateMachine, NoPlanGoesHomeWithTheCallersReason) {
+  MissionStateMachine m;
+  EXPECT_EQ(m.onNoPlan("planner unavailable").type, Type::None) << "not planning yet";
+  m.start(100);
+  const MissionCommand c = m.onNoPlan("planner unavailable");
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_EQ(c.reason, "planner unavailable");
+  EXPECT_EQ(m.onHomeDriveDone(true, 50).type, Type::Finish) << "only an empty plan starts another round";
+}
+
+TEST(MissionStateMachine, NewCandidatesAfterAnEmptyPlanStartAnotherRound) {
+  MissionStateMachine m;
+  m.setCandidates({"cup_1"});
+  m.start(100);
+  m.onPlan(plan({"cup_1"}), 90);
+  m.onArrived();
+  m.onObservation("cup_1", ObservationOutcome::Identified, 80);
+  m.onPlan(plan({}), 75);
+  m.setCandidates({"cup_1", "tin_1"});  // seen on the way home
+  const MissionCommand c = m.onHomeDriveDone(true, 60);
+  EXPECT_EQ(c.type, Type::RequestPlan);
+  EXPECT_EQ(c.exclude, std::vector<std::string>{"cup_1"});
+  EXPECT_EQ(m.round(), 2);
+  EXPECT_TRUE(m.endReason().empty());
+  // Round 2: tin_1 is now known at the plan request; an empty plan ends the mission.
+  const MissionCommand h = m.onPlan(plan({}, 4), 58);
+  EXPECT_EQ(h.type, Type::DriveHome);
+  ASSERT_TRUE(h.planned_home_drive.has_value()) << "the round's first plan was empty";
+  EXPECT_EQ(h.plan_index, 2);
+  EXPECT_EQ(m.onHomeDriveDone(true, 50).type, Type::Finish);
+}
+
+TEST(MissionStateMachine, NoNewRoundForFinishedOrKnownCandidatesOrWithoutBudget) {
+  {  // the new candidate is already finished
+    MissionStateMachine m;
+    m.start(100);
+    m.onPlan(plan({"cup_1"}), 90);
+    m.onDriveFailed(80);
+    m.onPlan(plan({}), 75);
+    m.setCandidates({"cup_1"});
+    EXPECT_EQ(m.onHomeDriveDone(true, 60).type, Type::Finish);
+  }
+  {  // known at the last plan request
+    MissionStateMachine m;
+    m.setCandidates({"cup_1"});
+    m.start(100);
+    m.onPlan(plan({}), 90);
+    EXPECT_EQ(m.onHomeDriveDone(true, 60).type, Type::Finish);
+  }
+  {  // new, but no budget left
+    MissionStateMachine m;
+    m.start(100);
+    m.onPlan(plan({}), 90);
+    m.setCandidates({"tin_1"});
+    EXPECT_EQ(m.onHomeDriveDone(true, 0).type, Type::Finish);
+  }
+  {  // new, but the round ended on the budget, not an empty plan
+    MissionStateMachine m = observing({"cup_1"});
+    m.onObservation("cup_1", ObservationOutcome::Identified, 0);
+    m.setCandidates({"tin_1"});
+    EXPECT_EQ(m.onHomeDriveDone(true, 10).type, Type::Finish);
+  }
+}
+
+TEST(MissionStateMachine, FailureOnTheWayHome) {
+  MissionStateMachine m;
+  m.start(100);
+  m.onPlan(plan({}), 90);
+  const MissionCommand f = m.onHomeDriveDone(false, 80);
+  EXPECT_EQ(f.type, Type::Finish);
+  EXPECT_FALSE(m.returnedHome());
+  EXPECT_EQ(m.onHomeDriveDone(true, 80).type, Type::None) << "done: nothing more";
+  EXPECT_FALSE(m.returnedHome());
+  // With new candidates a failed drive home still starts another round (the robot is somewhere).
+  MissionStateMachine n;
+  n.start(100);
+  n.onPlan(plan({}), 90);
+  n.setCandidates({"tin_1"});
+  EXPECT_EQ(n.onHomeDriveDone(false, 80).type, Type::RequestPlan);
+  EXPECT_FALSE(n.returnedHome());
+}
+
+TEST(MissionStateMachine, EventsOutOfOrderChangeNothing) {
+  MissionStateMachine m;
+  EXPECT_EQ(m.onPlan(plan({"cup_1"}), 90).type, Type::None);
+  EXPECT_EQ(m.onArrived().type, Type::None);
+  EXPECT_EQ(m.onHomeDriveDone(true, 90).type, Type::None);
+  EXPECT_EQ(m.state(), State::Idle);
+  m.start(100);
+  EXPECT_EQ(m.onArrived().type, Type::None);
+  EXPECT_EQ(m.onHomeDriveDone(true, 90).type, Type::None);
+  EXPECT_EQ(m.state(), State::Planning);
+}
+
+TEST(MissionStateMachine, OpenCandidatesCountsTheUnfinished) {
+  MissionStateMachine m;
+  m.setCandidates({"cup_1", "box_1", "tin_1"});
+  m.start(100);
+  m.onPlan(plan({"cup_1"}), 90);
+  m.onArrived();
+  m.onObservation("cup_1", ObservationOutcome::Rejected, 80);
+  EXPECT_EQ(m.openCandidates(), 2);
+  EXPECT_STREQ(toString(ObservationOutcome::Failed), "failed");
+}
