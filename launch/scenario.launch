@@ -1,7 +1,7 @@
 <launch>
   <!-- A saved map and a candidates file published as a SLAM stack and a detector would, with the
        robot's start as a static map -> base_link transform; plus the planner. -->
-  <arg name="map_yaml" default="$(find object_search_planner)/test/data/maps/turtlebot3_office_real/map_office_raw.yaml"/>
+  <arg name="map_yaml" default="$(find object_search_planner)/data/maps/turtlebot3_office_real/map_office_raw.yaml"/>
   <arg name="candidates_file" default="$(find object_search_planner)/config/candidates/office.yaml"/>
   <arg name="dump_dir" default=""/>
   <arg name="planner" default="true"/>

@@ -1,5 +1,5 @@
 # Candidates seen by the colour-histogram detector on the TurtleBot3 office map
-# (test/data/maps/turtlebot3_office_real). Positions in the map frame, z = object height (m).
+# (data/maps/turtlebot3_office_real). Positions in the map frame, z = object height (m).
 frame_id: map
 start: {x: -0.38, y: 0.98, yaw: 0.0}
 candidates:
