@@ -80,6 +80,7 @@ add_library(${PROJECT_NAME}_core
   src/io/plan_json.cpp
   src/io/problem_file.cpp
   src/io/planner_params.cpp
+  src/io/parameter_table.cpp
   src/sim/sim_world.cpp
   src/sim/scene_renderer.cpp
   src/sim/mission_report.cpp)
@@ -98,6 +99,8 @@ add_executable(object_search_make_problem src/tools/make_problem_main.cpp)
 add_executable(object_search_sim_view src/tools/sim_view_main.cpp)
 target_link_libraries(object_search_sim_view ${PROJECT_NAME}_core)
 target_link_libraries(object_search_make_problem ${PROJECT_NAME}_core)
+add_executable(object_search_params src/tools/params_main.cpp)
+target_link_libraries(object_search_params ${PROJECT_NAME}_core)
 
 # ---------------------------------------------------------------- ROS library and nodes
 if(NOT OSP_CORE_ONLY)
@@ -157,6 +160,10 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_robustness test/unit/test_robustness.cpp)
   osp_unit_test(test_policy test/unit/test_policy.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
+  osp_unit_test(test_params test/unit/test_params.cpp)
+  target_compile_definitions(test_params PRIVATE OSP_README="${OSP_SOURCE_DIR}/README.md"
+    OSP_PARAMS_CLI="$<TARGET_FILE:object_search_params>")
+  add_dependencies(test_params object_search_params)
   add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view)
 endif()
 
@@ -221,7 +228,7 @@ if(OSP_BENCH)
 endif()
 
 if(NOT OSP_CORE_ONLY)
-  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_make_problem
+  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_make_problem object_search_params
     object_search_planner_node object_search_scenario_publisher object_search_detect object_search_identify
     object_search_detector_node object_search_identifier_node
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

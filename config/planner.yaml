@@ -1,5 +1,8 @@
 # object_search_planner parameters: the private namespace of object_search_planner_node, and the
 # --params file of object_search_make_problem. Units in brackets; defaults as written here.
+# Every key is a row of the parameter table (include/object_search_planner/io/parameter_table.h;
+# `object_search_params --markdown` prints it, `--check FILE` checks a file); test_params checks
+# that this file names only table parameters, with their defaults.
 
 # --- frames and solving (node) ---
 map_frame: map                 # frame of the map, candidates are transformed into it
@@ -7,7 +10,10 @@ base_frame: base_link          # robot frame; map -> base_frame from tf2 is the 
 start_from_tf: true            # false: use ~start (or the map origin)
 solver: auto                   # auto | dp | compact-milp | heuristic | dmdp-milp
 planning_timeout: 10.0         # [s] solver wall-clock limit per plan
+candidate_tf_timeout: 0.05     # [s] how long a candidates message waits for its transform
 replan_on_result: true         # replan with the remaining budget on every ObservationResult
+dump_dir: ""                   # write problem YAML + plan JSON of every plan here ("" = off)
+inject_cbc_fault: ""           # tests only: abort | segfault | hang in every CBC child
 
 # --- robot and map ---
 speed: 0.5                     # [m/s] travel time = grid path length / speed + turn / angular_speed

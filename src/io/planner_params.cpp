@@ -34,49 +34,58 @@ void get(const YAML::Node& root, const char* key, T& value, const std::string& p
     if (!std::isfinite(value)) throw InputError(path + ": " + key + ": must be finite");
 }
 
+/// One table entry's YAML value as the table's type (YAML scalars carry no type of their own).
+ParamValue yamlValue(const YAML::Node& n, const ParamSpec& spec) {
+  switch (spec.type) {
+    case ParamType::Bool: return n.as<bool>();
+    case ParamType::Int:
+      try {
+        return n.as<long long>();
+      } catch (const YAML::Exception&) {
+        return n.as<double>();  // 1.5e5; setParam refuses a fraction
+      }
+    case ParamType::Double: return n.as<double>();
+    case ParamType::String: return n.as<std::string>();
+  }
+  throw InputError(std::string(spec.name) + ": unknown type");
+}
+
 }  // namespace
 
-ProblemBuildOptions readBuildOptions(const std::string& path) {
+PlannerParams readPlannerParams(const std::string& path, std::vector<std::string>* unknown_keys) {
   const YAML::Node r = load(path);
   if (!r.IsMap()) throw InputError(path + ": expected a mapping of parameters");
-  ProblemBuildOptions o;
-  get(r, "speed", o.speed, path);
-  get(r, "angular_speed", o.angular_speed, path);
-  get(r, "robot_radius", o.traversability.robot_radius, path);
-  get(r, "allow_unknown", o.traversability.allow_unknown, path);
-  get(r, "planning_resolution", o.paths.planning_resolution, path);
-  double cells = static_cast<double>(o.paths.max_planning_cells);
-  get(r, "max_planning_cells", cells, path);
-  if (!(cells >= 1)) throw InputError(path + ": max_planning_cells: must be >= 1");
-  o.paths.max_planning_cells = static_cast<std::size_t>(cells);
-  get(r, "obstacle_height", o.obstacle_height, path);
-  get(r, "octomap_resolution", o.octomap_resolution, path);
-  ViewpointParams& v = o.viewpoints;
-  get(r, "min_range", v.min_range, path);
-  get(r, "max_range", v.max_range, path);
-  get(r, "range_step", v.range_step, path);
-  get(r, "angle_step", v.angle_step_deg, path);
-  get(r, "sensor_height", v.sensor_height, path);
-  get(r, "object_radius", v.object_radius, path);
-  get(r, "ignore_unknown", v.ignore_unknown, path);
-  get(r, "optimal_range", v.optimal_range, path);
-  get(r, "range_sigma", v.range_sigma, path);
-  get(r, "max_elevation", v.max_elevation_deg, path);
-  get(r, "p_max", v.p_max, path);
-  get(r, "min_p_success", v.min_p_success, path);
-  get(r, "use_detection_score", v.use_detection_score, path);
-  get(r, "observe_time", v.observe_time, path);
-  get(r, "max_viewpoints_per_object", v.max_viewpoints_per_object, path);
-  get(r, "max_viewpoints_total", v.max_viewpoints_total, path);
-  get(r, "min_separation", v.min_separation_deg, path);
-  get(r, "skip_candidates_in_obstacles", v.skip_candidates_in_obstacles, path);
+  PlannerParams params;
+  for (const ParamSpec& spec : plannerParamTable()) {
+    const YAML::Node n = r[spec.name];
+    if (!n) continue;
+    const std::string where = path + ":" + std::to_string(n.Mark().line + 1) + ": ";
+    ParamValue value;
+    try {
+      value = yamlValue(n, spec);
+    } catch (const YAML::Exception&) {
+      throw InputError(where + spec.name + ": wrong type");
+    }
+    try {
+      setParam(params, spec, value);
+    } catch (const InputError& e) {
+      throw InputError(where + e.what());
+    }
+  }
+  if (unknown_keys)
+    for (const auto& kv : r) {
+      const std::string key = kv.first.as<std::string>();
+      if (!findParam(key)) unknown_keys->push_back(key);
+    }
   try {
-    validateBuildOptions(o);
+    validatePlannerParams(params);
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   }
-  return o;
+  return params;
 }
+
+ProblemBuildOptions readBuildOptions(const std::string& path) { return readPlannerParams(path).build; }
 
 CandidatesFile readCandidatesFile(const std::string& path) {
   const YAML::Node r = load(path);

@@ -5,6 +5,7 @@
 #include <tf2/utils.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/bounds.h"
+#include "object_search_planner/io/parameter_table.h"
 #include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/problem_yaml.h"
 #include "object_search_planner/ros/conversions.h"
@@ -33,72 +35,42 @@ std_msgs::ColorRGBA colour(int i, float alpha = 1.0f) {
   return c;
 }
 
-template <typename T>
-T param(ros::NodeHandle& nh, const std::string& name, T fallback) {
-  T v;
-  nh.param(name, v, fallback);
-  return v;
+// The table's parameters (parameter_table.h) from the private namespace: a value of the wrong
+// type or out of range names the parameter and stops the node.
+PlannerParams readParams(const ros::NodeHandle& pnh) {
+  PlannerParams params;
+  for (const ParamSpec& spec : plannerParamTable()) {
+    XmlRpc::XmlRpcValue v;
+    if (!pnh.getParam(spec.name, v)) continue;
+    ParamValue value;
+    switch (v.getType()) {
+      case XmlRpc::XmlRpcValue::TypeBoolean: value = static_cast<bool>(v); break;
+      case XmlRpc::XmlRpcValue::TypeInt: value = static_cast<long long>(static_cast<int>(v)); break;
+      case XmlRpc::XmlRpcValue::TypeDouble: value = static_cast<double>(v); break;
+      case XmlRpc::XmlRpcValue::TypeString: value = static_cast<std::string>(v); break;
+      default: throw InputError(std::string(spec.name) + ": wrong type");
+    }
+    setParam(params, spec, value);
+  }
+  validatePlannerParams(params);
+  return params;
 }
 
 }  // namespace
 
 PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
-  map_frame_ = param<std::string>(pnh_, "map_frame", "map");
-  base_frame_ = param<std::string>(pnh_, "base_frame", "base_link");
-  start_from_tf_ = param(pnh_, "start_from_tf", true);
-  solver_ = param<std::string>(pnh_, "solver", "auto");
-  planning_timeout_ = param(pnh_, "planning_timeout", 10.0);
-  replan_on_result_ = param(pnh_, "replan_on_result", true);
-  dump_dir_ = param<std::string>(pnh_, "dump_dir", "");
-  candidate_tf_timeout_ = param(pnh_, "candidate_tf_timeout", candidate_tf_timeout_);
-  inject_cbc_fault_ = param<std::string>(pnh_, "inject_cbc_fault", "");
-  std::vector<double> start;
-  if (pnh_.getParam("start", start)) {
-    if (start.size() < 2) ROS_WARN("~start: expected [x, y] or [x, y, yaw]; ignored");
-    else start_param_ = {start[0], start[1], start.size() > 2 ? start[2] : 0.0}, have_start_param_ = true;
-  }
-  ProblemBuildOptions& b = build_;
-  b.speed = param(pnh_, "speed", b.speed);
-  b.angular_speed = param(pnh_, "angular_speed", b.angular_speed);
-  b.traversability.robot_radius = param(pnh_, "robot_radius", b.traversability.robot_radius);
-  b.traversability.allow_unknown = param(pnh_, "allow_unknown", b.traversability.allow_unknown);
-  b.paths.planning_resolution = param(pnh_, "planning_resolution", b.paths.planning_resolution);
-  b.paths.max_planning_cells = static_cast<std::size_t>(param(pnh_, "max_planning_cells", static_cast<int>(b.paths.max_planning_cells)));
-  b.obstacle_height = param(pnh_, "obstacle_height", b.obstacle_height);
-  b.octomap_resolution = param(pnh_, "octomap_resolution", b.octomap_resolution);
-  ViewpointParams& v = b.viewpoints;
-  v.min_range = param(pnh_, "min_range", v.min_range);
-  v.max_range = param(pnh_, "max_range", v.max_range);
-  v.range_step = param(pnh_, "range_step", v.range_step);
-  v.angle_step_deg = param(pnh_, "angle_step", v.angle_step_deg);
-  v.sensor_height = param(pnh_, "sensor_height", v.sensor_height);
-  v.object_radius = param(pnh_, "object_radius", v.object_radius);
-  v.ignore_unknown = param(pnh_, "ignore_unknown", v.ignore_unknown);
-  v.optimal_range = param(pnh_, "optimal_range", v.optimal_range);
-  v.range_sigma = param(pnh_, "range_sigma", v.range_sigma);
-  v.max_elevation_deg = param(pnh_, "max_elevation", v.max_elevation_deg);
-  v.p_max = param(pnh_, "p_max", v.p_max);
-  v.min_p_success = param(pnh_, "min_p_success", v.min_p_success);
-  v.use_detection_score = param(pnh_, "use_detection_score", v.use_detection_score);
-  v.observe_time = param(pnh_, "observe_time", v.observe_time);
-  v.max_viewpoints_per_object = param(pnh_, "max_viewpoints_per_object", v.max_viewpoints_per_object);
-  v.max_viewpoints_total = param(pnh_, "max_viewpoints_total", v.max_viewpoints_total);
-  v.min_separation_deg = param(pnh_, "min_separation", v.min_separation_deg);
-  v.skip_candidates_in_obstacles = param(pnh_, "skip_candidates_in_obstacles", v.skip_candidates_in_obstacles);
   try {
-    validateBuildOptions(b);
-    makeSolver(solver_);
-    if (!std::isfinite(planning_timeout_) || !(planning_timeout_ > 0)) throw InputError("planning_timeout: must be a finite number > 0");
-    if (!std::isfinite(candidate_tf_timeout_) || candidate_tf_timeout_ < 0)
-      throw InputError("candidate_tf_timeout: must be a finite number >= 0");
-    SolveOptions fault;
-    fault.inject_cbc_fault = inject_cbc_fault_;
-    validateOptions(fault);
+    params_ = readParams(pnh_);
   } catch (const InputError& e) {
     ROS_FATAL("object_search_planner: bad parameter: %s", e.what());
     throw;
   }
-  if (!inject_cbc_fault_.empty()) ROS_WARN("object_search_planner: ~inject_cbc_fault=%s: every CBC solve will fail (tests only)", inject_cbc_fault_.c_str());
+  std::vector<double> start;  // a list: not in the parameter table
+  if (pnh_.getParam("start", start)) {
+    if (start.size() < 2) ROS_WARN("~start: expected [x, y] or [x, y, yaw]; ignored");
+    else start_param_ = {start[0], start[1], start.size() > 2 ? start[2] : 0.0}, have_start_param_ = true;
+  }
+  if (!params_.inject_cbc_fault.empty()) ROS_WARN("object_search_planner: ~inject_cbc_fault=%s: every CBC solve will fail (tests only)", params_.inject_cbc_fault.c_str());
 
   plan_pub_ = pnh_.advertise<msgs::ViewpointPlan>("plan", 1, true);
   path_pub_ = pnh_.advertise<nav_msgs::Path>("plan_path", 1, true);
@@ -113,8 +85,8 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       pnh_, "search", [this](const msgs::PlanSearchGoalConstPtr& g) { onSearchGoal(g); }, false);
   action_->start();
   replan_thread_ = std::thread(&PlannerNode::replanLoop, this);
-  ROS_INFO("object_search_planner: ready (solver %s, map frame %s, base frame %s)", solver_.c_str(), map_frame_.c_str(),
-           base_frame_.c_str());
+  ROS_INFO("object_search_planner: ready (solver %s, map frame %s, base frame %s)", params_.solver.c_str(), params_.map_frame.c_str(),
+           params_.base_frame.c_str());
 }
 
 PlannerNode::~PlannerNode() {
@@ -131,10 +103,10 @@ void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   try {
     auto w = std::make_shared<World>();
     const OccupancyGrid grid = fromGridMsg(*msg);
-    if (!msg->header.frame_id.empty() && msg->header.frame_id != map_frame_)
-      ROS_WARN_THROTTLE(10, "map: frame '%s' differs from map_frame '%s'", msg->header.frame_id.c_str(), map_frame_.c_str());
-    w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, build_.obstacle_height, build_.octomap_resolution));
-    w->builder = std::make_shared<ProblemBuilder>(grid, w->octomap, build_);
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != params_.map_frame)
+      ROS_WARN_THROTTLE(10, "map: frame '%s' differs from map_frame '%s'", msg->header.frame_id.c_str(), params_.map_frame.c_str());
+    w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, params_.build.obstacle_height, params_.build.octomap_resolution));
+    w->builder = std::make_shared<ProblemBuilder>(grid, w->octomap, params_.build);
     std::lock_guard<std::mutex> l(state_mutex_);
     w->version = ++state_.map_versions;
     state_.world = w;  // a solve in progress keeps its own snapshot
@@ -153,19 +125,19 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
   std::vector<Candidate> out;
   std::vector<std::string> dropped;
   std::string reason;
-  const std::string frame = msg->header.frame_id.empty() ? map_frame_ : msg->header.frame_id;
+  const std::string frame = msg->header.frame_id.empty() ? params_.map_frame : msg->header.frame_id;
   // One lookup per message, with a short wait: the callback must not stall the spinner threads.
   std::optional<geometry_msgs::TransformStamped> tf;
-  if (frame != map_frame_) {
+  if (frame != params_.map_frame) {
     try {
-      tf = tf_buffer_.lookupTransform(map_frame_, frame, msg->header.stamp, ros::Duration(candidate_tf_timeout_));
+      tf = tf_buffer_.lookupTransform(params_.map_frame, frame, msg->header.stamp, ros::Duration(params_.candidate_tf_timeout));
     } catch (const tf2::TransformException& e) {
-      reason = "no transform " + frame + " -> " + map_frame_ + ": " + e.what();
+      reason = "no transform " + frame + " -> " + params_.map_frame + ": " + e.what();
     }
   }
   for (const auto& c : msg->candidates) {
     const std::string id = c.id.empty() ? c.label + "_" + std::to_string(out.size() + dropped.size()) : c.id;
-    if (frame != map_frame_ && !tf) {
+    if (frame != params_.map_frame && !tf) {
       dropped.push_back(id);
       continue;
     }
@@ -189,6 +161,13 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
 void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
   {
     std::lock_guard<std::mutex> l(state_mutex_);
+    // A result for an id the planner does not know (not in the last candidates message) says
+    // nothing about its plan: no replan, nothing for ~reset to forget.
+    if (std::none_of(state_.candidates.begin(), state_.candidates.end(),
+                     [&](const Candidate& c) { return c.id == msg->object_id; })) {
+      ROS_WARN("observation_results: unknown candidate id '%s' ignored", msg->object_id.c_str());
+      return;
+    }
     if (msg->result == msgs::ObservationResult::IDENTIFIED || msg->result == msgs::ObservationResult::REJECTED) {
       state_.finished_objects.insert(msg->object_id);
     } else if (msg->result == msgs::ObservationResult::FAILED) {
@@ -204,7 +183,7 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
            msg->result == msgs::ObservationResult::IDENTIFIED ? "identified"
            : msg->result == msgs::ObservationResult::REJECTED ? "rejected"
                                                               : "observation failed");
-  if (replan_on_result_) {
+  if (params_.replan_on_result) {
     std::lock_guard<std::mutex> l(replan_mutex_);
     replan_pending_ = true;
     replan_cv_.notify_one();
@@ -219,7 +198,7 @@ void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   }
   if (!w) return;
   try {
-    const auto tf = tf_buffer_.lookupTransform(map_frame_, msg->header.frame_id, msg->header.stamp, ros::Duration(0.2));
+    const auto tf = tf_buffer_.lookupTransform(params_.map_frame, msg->header.frame_id, msg->header.stamp, ros::Duration(0.2));
     std::vector<Point3> pts;
     sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z");
     for (; x != x.end(); ++x, ++y, ++z) {
@@ -232,7 +211,7 @@ void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     // The OcTree is shared with solves in progress only through const access; insertion replaces it.
     auto copy = std::make_shared<World>(*w);
     auto octomap = std::make_shared<OctomapWorld>(w->octomap->clone());
-    octomap->insertCloud(pts, {t.x, t.y, t.z}, build_.viewpoints.max_range * 3);
+    octomap->insertCloud(pts, {t.x, t.y, t.z}, params_.build.viewpoints.max_range * 3);
     copy->octomap = octomap;
     copy->builder = std::make_shared<ProblemBuilder>(w->builder->withWorld(octomap));
     std::lock_guard<std::mutex> l(state_mutex_);
@@ -255,13 +234,13 @@ bool PlannerNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Respon
 }
 
 bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& error) {
-  if (start_from_tf_) {
+  if (params_.start_from_tf) {
     try {
-      const auto tf = tf_buffer_.lookupTransform(map_frame_, base_frame_, ros::Time(0), ros::Duration(0.5));
+      const auto tf = tf_buffer_.lookupTransform(params_.map_frame, params_.base_frame, ros::Time(0), ros::Duration(0.5));
       start = {tf.transform.translation.x, tf.transform.translation.y, tf2::getYaw(tf.transform.rotation)};
       return true;
     } catch (const tf2::TransformException& e) {
-      error = "cannot look up the robot pose " + map_frame_ + " -> " + base_frame_ + ": " + e.what();
+      error = "cannot look up the robot pose " + params_.map_frame + " -> " + params_.base_frame + ": " + e.what();
       return false;
     }
   }
@@ -269,14 +248,11 @@ bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& erro
   return true;
 }
 
-// Share of a call's time left that building the problem may use (the solver gets the rest).
-constexpr double kBuildShare = 0.5;
-
 std::string PlannerNode::validate(const PlanRequest& r) const {
   if (!std::isfinite(r.budget) || !(r.budget > 0)) return "time_budget must be a finite number > 0 (got " + std::to_string(r.budget) + ")";
   if (!std::isfinite(r.min_reward) || r.min_reward < 0) return "min_reward must be a finite number >= 0";
   if (!std::isfinite(r.timeout) || r.timeout < 0) return "planning_timeout must be a finite number >= 0";
-  const std::string solver = r.solver.empty() ? solver_ : r.solver;
+  const std::string solver = r.solver.empty() ? params_.solver : r.solver;
   if (solver == "dmdp-lp")
     return "solver dmdp-lp is an offline diagnostic of the LP relaxation (its plan may break the budget); use it with "
            "object_search_solve on a dumped problem (~dump_dir), not for a robot";
@@ -289,7 +265,9 @@ std::string PlannerNode::validate(const PlanRequest& r) const {
   return "";
 }
 
-PlannerNode::PlanRequest PlannerNode::requestOf(const msgs::PlanSearchGoal& g) {
+// PlanSearch::Request and PlanSearchGoal carry the same fields: both become one PlanRequest.
+template <typename Request>
+PlannerNode::PlanRequest PlannerNode::requestOf(const Request& g) {
   PlanRequest r{g.time_budget, g.min_reward, g.solver, g.planning_timeout, {}, {}};
   if (g.return_home) r.home = Point2{g.home.x, g.home.y};  // checked by buildSearchProblem
   r.exclude.insert(g.exclude_objects.begin(), g.exclude_objects.end());
@@ -307,11 +285,7 @@ void PlannerNode::remember(const PlanRequest& r, const PlanOutcome& out) {
 
 bool PlannerNode::onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch::Response& res) {
   const auto t0 = Clock::now();
-  msgs::PlanSearchGoal g;
-  g.time_budget = req.time_budget, g.min_reward = req.min_reward, g.solver = req.solver;
-  g.planning_timeout = req.planning_timeout, g.return_home = req.return_home, g.home = req.home;
-  g.exclude_objects = req.exclude_objects;
-  const PlanRequest r = requestOf(g);
+  const PlanRequest r = requestOf(req);
   const std::string bad = validate(r);
   if (!bad.empty()) {
     res.success = false;
@@ -394,107 +368,136 @@ void PlannerNode::replanLoop() {
   }
 }
 
+// One call: wait for the solver, snapshot the state, build the problem, solve, publish. A step
+// that cannot go on throws Refusal with the answer's message.
 PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_point deadline, const std::atomic<bool>* cancel) {
   PlanOutcome out;
   out.plan.status = "infeasible";
-  auto fail = [&](const std::string& why) {
+  try {
+    const std::unique_lock<std::timed_mutex> serial = waitForSolver(deadline, cancel);
+    const auto t_call = Clock::now();
+    const ProgressScope in_progress(progress_);
+    Snapshot snap = snapshotState(req);
+    BuiltProblem built = buildProblem(req, snap, deadline);
+    out.home = built.home;
+    const double build_s = std::chrono::duration<double>(Clock::now() - t_call).count();
+    Solved solved = solve(req, built.problem, snap.notes, deadline, cancel);
+    publishOutcome(snap, built, solved, t_call, build_s, out);
+  } catch (const Refusal& r) {
     out.success = false;
-    out.message = why;
-    ROS_WARN("object_search_planner: plan_search: %s", why.c_str());
-    return out;
-  };
-  // Waiting for a solve in progress counts against this call's deadline.
+    out.message = r.what();
+    ROS_WARN("object_search_planner: plan_search: %s", r.what());
+  }
+  return out;
+}
+
+PlannerNode::ProgressScope::ProgressScope(Progress& progress) : progress_(progress) {
+  std::lock_guard<std::mutex> l(progress_.mutex);
+  progress_.latest = SolveProgress{"building the problem", 0.0, 0.0, std::nullopt};
+  progress_.solving = true;
+}
+
+PlannerNode::ProgressScope::~ProgressScope() {
+  std::lock_guard<std::mutex> l(progress_.mutex);
+  progress_.solving = false;
+}
+
+// Solves are serialised; waiting for the one in progress counts against this call's deadline.
+std::unique_lock<std::timed_mutex> PlannerNode::waitForSolver(Clock::time_point deadline, const std::atomic<bool>* cancel) {
   std::unique_lock<std::timed_mutex> serial(solve_mutex_, std::defer_lock);
   while (!serial.try_lock_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(50)))) {
-    if (Clock::now() >= deadline) return fail("another solve was still running when this call's planning_timeout ran out");
-    if (cancel && cancel->load()) return fail("cancelled while waiting for another solve");
+    if (Clock::now() >= deadline) throw Refusal("another solve was still running when this call's planning_timeout ran out");
+    if (cancel && cancel->load()) throw Refusal("cancelled while waiting for another solve");
   }
-  const auto seconds_left = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
-  const auto t_call = Clock::now();
-  {
-    std::lock_guard<std::mutex> l(progress_.mutex);
-    progress_.latest = SolveProgress{"building the problem", 0.0, 0.0, std::nullopt};
-    progress_.solving = true;
-  }
-  struct Done {
-    Progress& p;
-    ~Done() {
-      std::lock_guard<std::mutex> l(p.mutex);
-      p.solving = false;
-    }
-  } done{progress_};
+  return serial;
+}
 
-  const std::string solver_name = req.solver.empty() ? solver_ : req.solver;
-  std::unique_ptr<Solver> solver = makeSolver(solver_name);  // validated before
-  State snap;
+// A copy of what the callbacks share (under state_mutex_ for as short as possible), the open
+// candidates and the start pose; no map or no candidate refuses the call.
+PlannerNode::Snapshot PlannerNode::snapshotState(const PlanRequest& req) {
+  Snapshot snap;
+  std::vector<Candidate> candidates;
+  std::vector<std::string> dropped;
+  std::string dropped_reason, map_error;
+  std::set<std::string> finished;
   {
     std::lock_guard<std::mutex> l(state_mutex_);
     snap.world = state_.world;
-    snap.map_error = state_.map_error;
-    snap.candidates = state_.candidates;
-    snap.dropped_candidates = state_.dropped_candidates;
-    snap.dropped_reason = state_.dropped_reason;
-    snap.finished_objects = state_.finished_objects;
+    map_error = state_.map_error;
+    candidates = state_.candidates;
+    dropped = state_.dropped_candidates;
+    dropped_reason = state_.dropped_reason;
+    finished = state_.finished_objects;
     snap.failed_views = state_.failed_views;
   }
-  std::string notes;  // said with every answer of this call
-  if (!snap.map_error.empty()) notes += " [" + snap.map_error + "]";
-  if (!snap.world) return fail("no map received yet on " + map_sub_.getTopic() + notes);
-  if (!snap.dropped_candidates.empty())
-    notes += " [" + std::to_string(snap.dropped_candidates.size()) + " candidate(s) dropped: " + snap.dropped_reason + "]";
-  if (snap.candidates.empty())
-    return fail((snap.dropped_candidates.empty() ? "no candidates received yet on " + cand_sub_.getTopic()
-                                                 : "every candidate on " + cand_sub_.getTopic() + " was dropped") + notes);
-  std::vector<Candidate> open;
-  for (const auto& c : snap.candidates)
-    if (!snap.finished_objects.count(c.id) && !req.exclude.count(c.id)) open.push_back(c);
-  const World& world = *snap.world;
-  Pose2D start;
+  if (!map_error.empty()) snap.notes += " [" + map_error + "]";
+  if (!snap.world) throw Refusal("no map received yet on " + map_sub_.getTopic() + snap.notes);
+  if (!dropped.empty()) snap.notes += " [" + std::to_string(dropped.size()) + " candidate(s) dropped: " + dropped_reason + "]";
+  if (candidates.empty())
+    throw Refusal((dropped.empty() ? "no candidates received yet on " + cand_sub_.getTopic()
+                                   : "every candidate on " + cand_sub_.getTopic() + " was dropped") + snap.notes);
+  for (const auto& c : candidates)
+    if (!finished.count(c.id) && !req.exclude.count(c.id)) snap.open.push_back(c);
   std::string error;
-  if (!startPose(world, start, error)) return fail(error + notes);
+  if (!startPose(*snap.world, snap.start, error)) throw Refusal(error + snap.notes);
+  return snap;
+}
 
-  SearchProblem problem;
-  ProblemBuildReport report;
+// Share of a call's time left that building the problem may use (the solver gets the rest).
+constexpr double kBuildShare = 0.5;
+
+// The problem of the open candidates on the snapshot's world, less the viewpoints whose
+// observation failed; skipped candidates and build warnings go into snap.notes.
+PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snapshot& snap, Clock::time_point deadline) {
+  BuiltProblem b;
   // Replans keep the first call's destination, so the robot still ends the mission at home.
-  const Point2 home = req.home ? *req.home : Point2{start.x, start.y};
-  out.home = home;
+  b.home = req.home ? *req.home : Point2{snap.start.x, snap.start.y};
   try {
     // Half of what is left for building at the most (sampling and grid searches stop there,
     // keeping every object's best viewpoints first); the solver gets the rest.
+    const double seconds_left = std::chrono::duration<double>(deadline - Clock::now()).count();
     const auto build_deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kBuildShare * seconds_left()));
-    problem = world.builder->build(start, open, home, report, nullptr, build_deadline);
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kBuildShare * seconds_left));
+    b.problem = snap.world->builder->build(snap.start, snap.open, b.home, b.report, nullptr, build_deadline);
   } catch (const std::exception& e) {
-    return fail(std::string("cannot build the problem: ") + e.what() + notes);
+    throw Refusal(std::string("cannot build the problem: ") + e.what() + snap.notes);
   }
   // Viewpoints whose observation failed are used up.
   if (!snap.failed_views.empty())
-    problem = withoutViewpoints(problem, [&](int obj, const Viewpoint& v) {
+    b.problem = withoutViewpoints(b.problem, [&](int obj, const Viewpoint& v) {
       for (const auto& [id, pose] : snap.failed_views)
-        if (id == problem.objects[obj].id && std::hypot(pose.x - v.pose.x, pose.y - v.pose.y) < 0.05) return true;
+        if (id == b.problem.objects[obj].id && std::hypot(pose.x - v.pose.x, pose.y - v.pose.y) < 0.05) return true;
       return false;
     });
-  const double build_s = std::chrono::duration<double>(Clock::now() - t_call).count();
   std::string skipped;
-  for (const auto& [id, why] : report.skipped) skipped += (skipped.empty() ? "" : "; ") + id + ": " + why;
+  for (const auto& [id, why] : b.report.skipped) skipped += (skipped.empty() ? "" : "; ") + id + ": " + why;
   if (!skipped.empty()) ROS_WARN_THROTTLE(5, "candidates skipped: %s", skipped.c_str());
-  if (!skipped.empty()) notes += " (skipped: " + skipped + ")";
-  for (const auto& w : report.warnings) notes += " [" + w + "]";
-  if (problem.numObjects() == 0) {
-    return fail((open.empty() ? std::string("every candidate is already identified or rejected")
-                              : "no candidate has a valid viewpoint") + notes);
+  if (!skipped.empty()) snap.notes += " (skipped: " + skipped + ")";
+  for (const auto& w : b.report.warnings) snap.notes += " [" + w + "]";
+  if (b.problem.numObjects() == 0) {
+    throw Refusal((snap.open.empty() ? std::string("every candidate is already identified or rejected")
+                                     : "no candidate has a valid viewpoint") + snap.notes);
   }
-  problem.name = "plan_search";
-  problem.budget = req.budget;
+  b.problem.name = "plan_search";
+  b.problem.budget = req.budget;
+  return b;
+}
 
-  SolveOptions so;
+// The request's solver (or ~solver) on the problem, with what is left of the deadline; its
+// progress goes to progress_ for the action's feedback and the throttled log.
+PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProblem& problem, const std::string& notes,
+                                       Clock::time_point deadline, const std::atomic<bool>* cancel) {
+  Solved s;
+  const std::string solver_name = req.solver.empty() ? params_.solver : req.solver;
+  std::unique_ptr<Solver> solver = makeSolver(solver_name);  // validated before
+  SolveOptions& so = s.options;
   so.budget = req.budget;
   so.min_reward = req.min_reward;
   so.cancel = cancel;
-  so.inject_cbc_fault = inject_cbc_fault_;
+  so.inject_cbc_fault = params_.inject_cbc_fault;
   // What is left of the deadline, less a reserve for publishing the plan and its path.
   constexpr double kPublishReserve = 0.3;
-  so.time_limit_s = std::max(0.05, seconds_left() - kPublishReserve);
+  so.time_limit_s = std::max(0.05, std::chrono::duration<double>(deadline - Clock::now()).count() - kPublishReserve);
   const auto t_solve = Clock::now();
   so.on_progress = [this, t_solve](const SolveProgress& p) {
     std::lock_guard<std::mutex> l(progress_.mutex);
@@ -511,37 +514,46 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
     progress_.latest.solver = solver_name;
     if (so.min_reward <= 0) progress_.latest.bound = knapsackRewardBound(problem, so.budget);  // until a solver says better
   }
-  SolveResult result;
   try {
-    result = solver->solve(problem, so);
+    s.result = solver->solve(problem, so);
   } catch (const std::exception& e) {
-    return fail(std::string("solver ") + solver_name + ": " + e.what() + notes);
+    throw Refusal(std::string("solver ") + solver_name + ": " + e.what() + notes);
   }
+  return s;
+}
+
+// The answer: the plan message, then (when there is a plan) ~plan, its path and markers, the
+// dump and one log line. A what-if query without a plan leaves ~plan as it was.
+void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved, Clock::time_point t_call,
+                                 double build_s, PlanOutcome& out) {
+  const SearchProblem& problem = built.problem;
+  const SolveOptions& so = solved.options;
+  SolveResult& result = solved.result;
   const ros::Time stamp = ros::Time::now();
   out.plan = toPlanMsg(problem, so, result);
-  out.plan.header.frame_id = map_frame_;
+  out.plan.header.frame_id = params_.map_frame;
   out.plan.header.stamp = stamp;
   out.success = result.status != SolveStatus::Infeasible;
-  if (report.cut_by_deadline && result.status == SolveStatus::Optimal) {
+  if (built.report.cut_by_deadline && result.status == SolveStatus::Optimal) {
     // Optimal for what was measured in time, not for every candidate: say so.
     result.status = SolveStatus::Feasible;
     result.message = "optimal for the candidates and viewpoints measured before the deadline, not proven optimal for all";
     out.plan.status = toString(result.status);
   }
-  out.message = (result.status == SolveStatus::Optimal ? std::string("optimal") : result.message) + notes;
+  out.message = (result.status == SolveStatus::Optimal ? std::string("optimal") : result.message) + snap.notes;
   if (!out.success) {
     // A what-if query without a plan (infeasible min_reward) leaves ~plan and the plan the
     // identifier follows as they were.
     out.message = "no plan: " + out.message + "; ~plan unchanged";
     ROS_WARN("object_search_planner: plan_search: %s", out.message.c_str());
-    return out;
+    return;
   }
   {
     std::lock_guard<std::mutex> l(state_mutex_);
     state_.last_plan = out.plan.viewpoints;
   }
-  publish(world, problem, result, out.plan, out.home);
-  if (!dump_dir_.empty()) dump(problem, so, result);
+  publish(*snap.world, problem, result, out.plan, out.home);
+  if (!params_.dump_dir.empty()) dump(problem, so, result);
   std::string proof = "proven optimal";
   if (result.status != SolveStatus::Optimal) {
     proof = "not proven optimal: " + result.message;
@@ -551,8 +563,8 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
   ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, built in %.3f s (%zu of %zu candidates "
            "cached, %zu grid searches), solved in %.3f s, answered in %.3f s, %s",
            result.plan.steps.size(), problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), build_s,
-           report.candidates_cached, open.size(), report.cells_searched, result.solve_time_s, call_s, proof.c_str());
-  return out;
+           built.report.candidates_cached, snap.open.size(), built.report.cells_searched, result.solve_time_s, call_s,
+           proof.c_str());
 }
 
 void PlannerNode::publish(const World& world, const SearchProblem& p, const SolveResult& r, const msgs::ViewpointPlan& plan,
@@ -616,11 +628,11 @@ void PlannerNode::publish(const World& world, const SearchProblem& p, const Solv
 
 void PlannerNode::dump(const SearchProblem& p, const SolveOptions& so, const SolveResult& r) {
   try {
-    std::filesystem::create_directories(dump_dir_);
+    std::filesystem::create_directories(params_.dump_dir);
     const auto stamp = std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
                                           std::chrono::system_clock::now().time_since_epoch()).count());
-    writeProblemYamlFile(p, dump_dir_ + "/problem_" + stamp + ".yaml");
-    std::ofstream(dump_dir_ + "/plan_" + stamp + ".json") << planToJson(p, so, r).dump(2) << "\n";
+    writeProblemYamlFile(p, params_.dump_dir + "/problem_" + stamp + ".yaml");
+    std::ofstream(params_.dump_dir + "/plan_" + stamp + ".json") << planToJson(p, so, r).dump(2) << "\n";
   } catch (const std::exception& e) {
     ROS_WARN_THROTTLE(10, "dump_dir: %s", e.what());
   }

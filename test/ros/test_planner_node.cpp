@@ -373,11 +373,15 @@ TEST(PlannerNode, ResetForgetsIdentifiedObjects) {
   ASSERT_TRUE(base.success) << base.message;
   ASSERT_FALSE(base.plan.viewpoints.empty());
   ros::NodeHandle nh;
-  ros::Publisher pub = nh.advertise<object_search_planner::ObservationResult>("/isolated_results", 1);
+  ros::Publisher pub = nh.advertise<object_search_planner::ObservationResult>("/isolated_results", 10);
   for (int i = 0; i < 50 && pub.getNumSubscribers() == 0; ++i) ros::Duration(0.1).sleep();
   object_search_planner::ObservationResult res;
-  res.object_id = base.plan.viewpoints.front().object_id;
+  // An id that is no candidate is ignored (a warning): not one of the objects ~reset forgets.
+  // Sent first on the same connection, so it is handled before the known one.
+  res.object_id = "no_such_candidate";
   res.result = object_search_planner::ObservationResult::IDENTIFIED;
+  pub.publish(res);
+  res.object_id = base.plan.viewpoints.front().object_id;
   pub.publish(res);
   PlanSearch::Response after;
   for (int i = 0; i < 50; ++i) {
@@ -392,6 +396,7 @@ TEST(PlannerNode, ResetForgetsIdentifiedObjects) {
   std_srvs::Trigger t;
   ASSERT_TRUE(reset.call(t));
   EXPECT_TRUE(t.response.success);
+  EXPECT_NE(t.response.message.find("forgot 1 identified/rejected objects"), std::string::npos) << t.response.message;
   const PlanSearch::Response again = call("/planner_isolated", 60.0);
   EXPECT_TRUE(again.success) << again.message;
   EXPECT_EQ(again.plan.objects, base.plan.objects);

@@ -4,12 +4,17 @@
 #include <string>
 #include <vector>
 
+#include "object_search_planner/io/parameter_table.h"
 #include "object_search_planner/mapping/viewpoint_generator.h"
 
 namespace osp {
 
-/// Reads the problem-building parameters from a planner.yaml; absent keys keep their defaults,
-/// unknown keys are allowed (the node's other parameters), bad values name the key.
+/// Reads the parameters of plannerParamTable() from a planner.yaml; absent keys keep their
+/// defaults, bad values name the key (and line), the result is validated. Keys not in the table
+/// are allowed (other nodes' parameters) and listed in `unknown_keys` when given.
+PlannerParams readPlannerParams(const std::string& path, std::vector<std::string>* unknown_keys = nullptr);
+
+/// readPlannerParams(path).build: the problem-building parameters.
 ProblemBuildOptions readBuildOptions(const std::string& path);
 
 struct CandidatesFile {

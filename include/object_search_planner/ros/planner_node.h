@@ -24,9 +24,11 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 #include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/io/parameter_table.h"
 #include "object_search_planner/mapping/viewpoint_generator.h"
 
 namespace osp {
@@ -100,16 +102,60 @@ class PlannerNode {
 
   /// "" when the request is well formed (checked before waiting for a solve in progress).
   std::string validate(const PlanRequest& request) const;
-  /// Snapshot, build, solve, publish, all within `deadline`; a what-if query that finds no plan
-  /// (infeasible min_reward) leaves ~plan as it was.
+
+  // One plan call, in steps. A step that cannot go on throws Refusal: its what() is the answer.
+  struct Refusal : std::runtime_error {
+    using std::runtime_error::runtime_error;
+  };
+  /// What one call works on, copied from state_ so the solve runs without state_mutex_.
+  struct Snapshot {
+    std::shared_ptr<const World> world;
+    std::vector<Candidate> open;  ///< neither identified, rejected nor excluded by the request
+    std::vector<std::pair<std::string, Pose2D>> failed_views;
+    Pose2D start;
+    std::string notes;            ///< said with every answer of this call
+  };
+  struct BuiltProblem {
+    SearchProblem problem;
+    ProblemBuildReport report;
+    Point2 home;
+  };
+  struct Solved {
+    SolveOptions options;
+    SolveResult result;
+  };
+  /// progress_.solving while alive.
+  class ProgressScope {
+   public:
+    explicit ProgressScope(Progress& progress);
+    ~ProgressScope();
+    ProgressScope(const ProgressScope&) = delete;
+    ProgressScope& operator=(const ProgressScope&) = delete;
+
+   private:
+    Progress& progress_;
+  };
+
+  /// Wait, snapshot, build, solve, publish, all within `deadline`; a what-if query that finds no
+  /// plan (infeasible min_reward) leaves ~plan as it was.
   PlanOutcome plan(const PlanRequest& request, Clock::time_point deadline, const std::atomic<bool>* cancel = nullptr);
+  std::unique_lock<std::timed_mutex> waitForSolver(Clock::time_point deadline, const std::atomic<bool>* cancel);
+  Snapshot snapshotState(const PlanRequest& request);
+  BuiltProblem buildProblem(const PlanRequest& request, Snapshot& snap, Clock::time_point deadline);
+  Solved solve(const PlanRequest& request, const SearchProblem& problem, const std::string& notes, Clock::time_point deadline,
+               const std::atomic<bool>* cancel);
+  void publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved, Clock::time_point t_call, double build_s,
+                      PlanOutcome& out);
+
   bool startPose(const World& world, Pose2D& start, std::string& error);
   void publish(const World& world, const SearchProblem& problem, const SolveResult& result, const msgs::ViewpointPlan& plan,
                const Point2& home);
   void dump(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
   void remember(const PlanRequest& request, const PlanOutcome& outcome);
-  double timeoutOf(const PlanRequest& request) const { return request.timeout > 0 ? request.timeout : planning_timeout_; }
-  static PlanRequest requestOf(const msgs::PlanSearchGoal& goal);
+  double timeoutOf(const PlanRequest& request) const { return request.timeout > 0 ? request.timeout : params_.planning_timeout; }
+  /// From a PlanSearch::Request or a PlanSearchGoal (the same fields).
+  template <typename Request>
+  static PlanRequest requestOf(const Request& request);
 
   ros::NodeHandle nh_, pnh_;
   tf2_ros::Buffer tf_buffer_;
@@ -119,15 +165,10 @@ class PlannerNode {
   ros::ServiceServer plan_srv_, reset_srv_;
   std::unique_ptr<actionlib::SimpleActionServer<msgs::PlanSearchAction>> action_;
 
-  // Parameters (read once in the constructor, then constant).
-  std::string map_frame_, base_frame_, solver_, dump_dir_;
-  bool start_from_tf_ = true, replan_on_result_ = true;
-  double planning_timeout_ = 10.0;
-  double candidate_tf_timeout_ = 0.05;
-  Pose2D start_param_;
+  // Parameters (read once in the constructor from the table in io/parameter_table.h, then constant).
+  PlannerParams params_;
+  Pose2D start_param_;  ///< ~start, a list, outside the table
   bool have_start_param_ = false;
-  ProblemBuildOptions build_;
-  std::string inject_cbc_fault_;  // tests only (~inject_cbc_fault)
 
   mutable std::mutex state_mutex_;
   State state_;
