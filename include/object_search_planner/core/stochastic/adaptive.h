@@ -1,0 +1,34 @@
+// The exact optimal adaptive policy for stochastic identification (core/stochastic/policy.h):
+// dynamic programming over the history, memoised per state = (position, the viewpoints still
+// usable; an identified object or one out of looks has all of its viewpoints marked used), packed
+// in one 64-bit word. The value of a state is a step function of the time left (more time is
+// never worse): each stored piece is the exact optimum on an interval [lo, hi) of remaining time,
+// found by intersecting the intervals on which every option keeps its value or its
+// infeasibility. Options whose upper bound (sum of r_i (1 - prod (1 - p_v)) over the unused
+// viewpoints still reachable and back home, per shortest paths) cannot reach the best value are
+// pruned without being expanded. Exact for any real-valued times (no grid): the intervals'
+// ends are sums of the problem's times, so integer times give integer ends and few pieces.
+#pragma once
+
+#include <cstddef>
+
+#include "object_search_planner/core/solvers/solver.h"
+
+namespace osp {
+
+/// Value pieces stored at most (about 40 bytes each plus the hash table): about 1 GB.
+constexpr std::size_t kDefaultAdaptiveMaxStates = 20'000'000;
+
+/// `adaptive`: maximises the expected reward with every outcome branch home within the budget,
+/// then minimises the expected mission time. SolveResult::policy is the policy DAG, `plan` its
+/// all-success branch; stats hold expected_reward, expected_mission_time, worst_mission_time,
+/// expected_looks, states, value_pieces, memory_mb. Throws ProblemTooLarge above
+/// options.max_states value pieces (default kDefaultAdaptiveMaxStates) or 58 viewpoints; at the
+/// time limit or on cancel returns the heuristic's one-look plan as a policy (Feasible).
+class AdaptiveSolver : public Solver {
+ public:
+  std::string name() const override { return "adaptive"; }
+  SolveResult solve(const SearchProblem& problem, const SolveOptions& options) override;
+};
+
+}  // namespace osp
