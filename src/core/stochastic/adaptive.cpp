@@ -156,6 +156,8 @@ class AdaptiveDp {
   struct Option {
     int w;
     double c, need, bound;
+    double bound_any;        // the bound with unlimited time: below the best, never a rival
+    double bound_next = kInf;  // remaining time at which `bound` next grows
     bool evaluated = false;  // children solved (else pruned by its bound, or no way home)
     Value value;             // when evaluated: its value, feasibility and interval
   };
@@ -166,6 +168,7 @@ class AdaptiveDp {
   // reach, with the time each would need, and `miss` the objects' miss probabilities.
   struct BoundParts {
     double others = 0.0, own_fail = 0.0;
+    double next = kInf;  // the least time a viewpoint out of reach needs
   };
   BoundParts boundParts(std::uint64_t used, int w, double left, double* miss, std::pair<double, int>* excluded,
                         int* n_excluded) const {
@@ -185,8 +188,12 @@ class AdaptiveDp {
       const int obj = p_.objectOf(v);
       if (obj != object) flush(), object = obj, miss[obj] = 1.0;
       const double d = through_[w * n_ + v];
-      if (d <= left) miss[obj] *= 1.0 - p_.viewpointAt(v).p_success;
-      else if (excluded) excluded[(*n_excluded)++] = {d, v};
+      if (d <= left) {
+        miss[obj] *= 1.0 - p_.viewpointAt(v).p_success;
+      } else {
+        b.next = std::min(b.next, d);
+        if (excluded) excluded[(*n_excluded)++] = {d, v};
+      }
     }
     flush();
     return b;
@@ -233,12 +240,34 @@ class AdaptiveDp {
     Option options[kMaxViewpoints];
     int count = 0;
     double miss[kMaxViewpoints];
-    for (std::uint64_t free = ~used & all_mask_; free; free &= free - 1) {
+    // Every object's chance to be identified by its unused viewpoints, time aside.
+    double miss_any[kMaxViewpoints];
+    double total_any = 0.0;
+    const std::uint64_t free_all = ~used & all_mask_;
+    for (std::size_t i = 0; i < object_mask_.size(); ++i) {
+      miss_any[i] = 1.0;
+      for (std::uint64_t f = free_all & object_mask_[i]; f; f &= f - 1)
+        miss_any[i] *= 1.0 - p_.viewpointAt(__builtin_ctzll(f) + 1).p_success;
+      total_any += p_.objects[i].reward * (1.0 - miss_any[i]);
+    }
+    for (std::uint64_t free = free_all; free; free &= free - 1) {
       Option& opt = options[count++];
-      opt.w = __builtin_ctzll(free) + 1;
-      opt.c = cost(pos, opt.w);
-      opt.need = opt.c + back_[opt.w];  // no branch gets home sooner
-      opt.bound = opt.need <= rem ? combine(opt.w, boundParts(used, opt.w, rem - opt.c, miss, nullptr, nullptr)) : -1.0;
+      const int w = __builtin_ctzll(free) + 1;
+      opt.w = w;
+      opt.c = cost(pos, w);
+      opt.need = opt.c + back_[w];  // no branch gets home sooner
+      const int own = p_.objectOf(w);
+      const double r = p_.objects[own].reward, q = p_.viewpointAt(w).p_success;
+      double own_miss = 1.0;
+      for (std::uint64_t f = ~afterFailure(used, w) & object_mask_[own]; f; f &= f - 1)
+        own_miss *= 1.0 - p_.viewpointAt(__builtin_ctzll(f) + 1).p_success;
+      opt.bound_any = total_any - r * (1.0 - miss_any[own]) + q * r + (1.0 - q) * r * (1.0 - own_miss);
+      opt.bound = -1.0;
+      if (opt.need <= rem) {
+        const BoundParts b = boundParts(used, w, rem - opt.c, miss, nullptr, nullptr);
+        opt.bound = combine(w, b);
+        opt.bound_next = opt.c + b.next;
+      }
     }
     std::sort(options, options + count, [](const Option& a, const Option& b) { return a.bound > b.bound; });
     int chosen = -1;
@@ -290,12 +319,28 @@ class AdaptiveDp {
         lo = home;
       }
       if (rem < home && target <= 0.0) hi = std::min(hi, home);
+      // Rivals by a cheap lower estimate of where they could matter; the exact point (the
+      // bound's growth replayed) only for those that may end the interval.
+      struct Rival {
+        double estimate, own_hi;
+        int k;
+        bool exact;
+      };
+      Rival rivals[kMaxViewpoints];
+      int n_rivals = 0;
       for (int k = 0; k < count; ++k) {
-        if (k == chosen) continue;
         const Option& opt = options[k];
-        double own_hi = opt.evaluated ? opt.value.hi : (opt.need > rem ? opt.need : rem);
-        if (own_hi >= hi) continue;
-        hi = std::min(hi, std::max(own_hi, boundReaches(used, opt.w, opt.c, rem, target)));
+        if (k == chosen || opt.bound_any < target) continue;
+        const double own_hi = opt.evaluated ? opt.value.hi : (opt.need > rem ? opt.need : rem);
+        const bool exact = opt.bound >= target;  // the bound matters no longer: own_hi is the point
+        const double estimate = exact ? own_hi : std::max(own_hi, opt.need > rem ? opt.need : opt.bound_next);
+        if (estimate < hi) rivals[n_rivals++] = {estimate, own_hi, k, exact};
+      }
+      std::sort(rivals, rivals + n_rivals, [](const Rival& a, const Rival& b) { return a.estimate < b.estimate; });
+      for (int i = 0; i < n_rivals && rivals[i].estimate < hi; ++i) {
+        const Rival& rv = rivals[i];
+        const Option& opt = options[rv.k];
+        hi = std::min(hi, rv.exact ? rv.own_hi : std::max(rv.own_hi, boundReaches(used, opt.w, opt.c, rem, target)));
       }
     } else {
       hi = home;
