@@ -1,9 +1,85 @@
 #include "object_search_planner/io/plan_json.h"
 
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 namespace osp {
+
+namespace {
+
+// Policies are DAGs whose unfolded tree doubles per level; printing stops at the deepest level
+// whose unfolded tree has at most this many nodes.
+constexpr std::size_t kMaxPrintedPolicyNodes = 5000;
+
+// Nodes of the unfolded tree per depth (saturating), and the deepest depth that fits `cap`
+// nodes in total (-1: the whole tree fits).
+int printedDepth(const Policy& pol, std::size_t cap, std::size_t& printed, std::size_t& unfolded) {
+  std::map<int, double> level;  // DAG node -> paths into it at this depth
+  if (pol.root >= 0) level[pol.root] = 1.0;
+  double total = 0.0, kept = 0.0;
+  int depth = -1;
+  for (int d = 0; !level.empty(); ++d) {
+    double here = 0.0;
+    std::map<int, double> next;
+    for (const auto& [i, paths] : level) {
+      here += paths;
+      for (int c : {pol.nodes[i].on_success, pol.nodes[i].on_failure})
+        if (c >= 0) next[c] += paths;
+    }
+    total += here;
+    if (depth < 0 && total > static_cast<double>(cap)) depth = d - 1;
+    if (depth < 0) kept = total;
+    level.swap(next);
+  }
+  printed = static_cast<std::size_t>(kept);
+  unfolded = total > 1e18 ? static_cast<std::size_t>(1e18) : static_cast<std::size_t>(total);
+  return depth;
+}
+
+nlohmann::json policyNodeJson(const SearchProblem& p, const Policy& pol, int index, int depth, int max_depth) {
+  if (index < 0) return nullptr;  // go home
+  if (max_depth >= 0 && depth > max_depth) return {{"truncated", true}};
+  const PolicyNode& n = pol.nodes[index];
+  const Viewpoint& v = p.objects[n.object].viewpoints[n.viewpoint];
+  return {{"object", p.objects[n.object].id},
+          {"viewpoint", n.viewpoint},
+          {"x", v.pose.x},
+          {"y", v.pose.y},
+          {"yaw", v.pose.yaw},
+          {"p_success", v.p_success},
+          {"arrival", n.arrival},
+          {"on_success", policyNodeJson(p, pol, n.on_success, depth + 1, max_depth)},
+          {"on_failure", policyNodeJson(p, pol, n.on_failure, depth + 1, max_depth)}};
+}
+
+double statOr(const SolveResult& r, const std::string& key, double fallback) {
+  const auto it = r.stats.find(key);
+  return it == r.stats.end() ? fallback : it->second;
+}
+
+void policyLines(const SearchProblem& p, const Policy& pol, int index, int depth, int max_depth, const std::string& label,
+                 std::ostringstream& os) {
+  const std::string indent(2 * static_cast<std::size_t>(depth), ' ');
+  if (index < 0) {
+    os << indent << label << "home\n";
+    return;
+  }
+  if (max_depth >= 0 && depth > max_depth) {
+    os << indent << label << "...\n";
+    return;
+  }
+  const PolicyNode& n = pol.nodes[index];
+  const Viewpoint& v = p.objects[n.object].viewpoints[n.viewpoint];
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s[%d] at %.2f s (p %.2f, x %.2f y %.2f yaw %.2f)", p.objects[n.object].id.c_str(),
+                n.viewpoint, n.arrival, v.p_success, v.pose.x, v.pose.y, v.pose.yaw);
+  os << indent << label << buf << "\n";
+  policyLines(p, pol, n.on_success, depth + 1, max_depth, "found -> ", os);
+  policyLines(p, pol, n.on_failure, depth + 1, max_depth, "missed -> ", os);
+}
+
+}  // namespace
 
 nlohmann::json planToJson(const SearchProblem& p, const SolveOptions& o, const SolveResult& r) {
   using nlohmann::json;
@@ -46,6 +122,21 @@ nlohmann::json planToJson(const SearchProblem& p, const SolveOptions& o, const S
     j["iterations"] = its;
   }
   if (!r.stats.empty()) j["stats"] = r.stats;
+  if (r.policy) {
+    j["expected_reward"] = statOr(r, "expected_reward", 0.0);
+    j["expected_mission_time"] = statOr(r, "expected_mission_time", 0.0);
+    j["worst_mission_time"] = statOr(r, "worst_mission_time", 0.0);
+    j["expected_looks"] = statOr(r, "expected_looks", 0.0);
+    if (o.max_looks != kUnlimitedLooks) j["max_looks"] = o.max_looks;
+    std::size_t printed = 0, unfolded = 0;
+    const int max_depth = printedDepth(*r.policy, kMaxPrintedPolicyNodes, printed, unfolded);
+    j["policy"] = policyNodeJson(p, *r.policy, r.policy->root, 0, max_depth);
+    j["policy_nodes"] = unfolded;  // of the unfolded tree
+    if (max_depth >= 0) {
+      j["policy_truncated"] = "printed to depth " + std::to_string(max_depth) + " (" + std::to_string(printed) + " of " +
+                              std::to_string(unfolded) + " nodes); deeper decisions are {\"truncated\": true}";
+    }
+  }
   return j;
 }
 
@@ -70,6 +161,18 @@ std::string planToTable(const SearchProblem& p, const SolveOptions& o, const Sol
                 toString(r.status).c_str(), r.reward, r.plan.steps.size(), p.numObjects(), r.mission_time, o.budget,
                 r.solver.c_str(), r.solve_time_s);
   os << buf;
+  if (r.policy) {
+    std::snprintf(buf, sizeof buf,
+                  "policy: expected reward %.4g | expected mission %.2f s | worst branch %.2f / %.2f s | %.2f looks\n",
+                  statOr(r, "expected_reward", 0.0), statOr(r, "expected_mission_time", 0.0),
+                  statOr(r, "worst_mission_time", 0.0), o.budget, statOr(r, "expected_looks", 0.0));
+    os << buf;
+    std::size_t printed = 0, unfolded = 0;
+    const int max_depth = printedDepth(*r.policy, kMaxPrintedPolicyNodes / 10, printed, unfolded);
+    policyLines(p, *r.policy, r.policy->root, 0, max_depth, "", os);
+    if (max_depth >= 0)
+      os << "(policy printed to depth " << max_depth << ": " << printed << " of " << unfolded << " decisions)\n";
+  }
   if (!r.message.empty()) os << "note: " << r.message << "\n";
   return os.str();
 }

@@ -14,7 +14,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"Plans the viewpoint order that identifies the most objects within a time budget."};
   std::string path, out_path, solver_name = "auto", format = "json";
-  std::string budget_text, min_reward_text, time_limit_text = "60";
+  std::string budget_text, min_reward_text, time_limit_text = "60", max_looks_text;
   osp::SolveOptions opts;
   app.add_option("problem", path, "problem file (.yaml, .yml, .json or .sop)")->required()->check(osp::inputFile());
   app.add_option("--budget", budget_text, "mission-time budget in s (overrides the file's budget)");
@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", opts.seed, "seed of randomised solvers")->check(osp::integerIn(0, 4294967295LL))->capture_default_str();
   app.add_option("--max-states", opts.max_states, "size cap: DP labels (default 30M) or DMDP states (default 200k); 0: default")
       ->check(osp::integerIn(0, 1000000000000LL));
+  app.add_option("--max-looks", max_looks_text, "adaptive solvers: observations of one object at most (default: no cap)");
   app.add_option("--format", format, "output: json or table")->check(CLI::IsMember({"json", "table"}))->capture_default_str();
   app.add_option("--out", out_path, "write the output here instead of stdout");
   app.add_flag("--verbose", opts.verbose, "solver log on stderr");
@@ -61,6 +62,14 @@ int main(int argc, char** argv) {
     }
     opts.time_limit_s = number(time_limit_text, "--time-limit");
     if (!(opts.time_limit_s > 0)) throw osp::InputError("--time-limit: must be > 0");
+    if (!max_looks_text.empty()) {
+      if (solver_name != "adaptive" && solver_name != "adaptive-milp")
+        throw osp::InputError("--max-looks: only for the adaptive solvers (adaptive, adaptive-milp), not '" + solver_name + "'");
+      const bool digits = max_looks_text.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits || max_looks_text.size() > 9 || std::stoi(max_looks_text) < 1)
+        throw osp::InputError("--max-looks: expected a positive integer, got '" + max_looks_text + "'");
+      opts.max_looks = std::stoi(max_looks_text);
+    }
 
     auto solver = osp::makeSolver(solver_name);
     const osp::SolveResult result = solver->solve(problem, opts);

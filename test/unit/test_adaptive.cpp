@@ -11,6 +11,7 @@
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/stochastic/adaptive.h"
+#include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/sop_format.h"
 #include "stochastic_reference.h"
 #include "test_support.h"
@@ -283,6 +284,40 @@ TEST(Adaptive, IntegerTimeSopInstance) {
   const SolveResult one_look = DpSolver().solve(p, o);
   EXPECT_GE(r.stats.at("expected_reward"), one_look.reward - 1e-9);
   EXPECT_LE(r.stats.at("worst_mission_time"), budget);
+}
+
+}  // namespace
+}  // namespace osp
+
+namespace osp {
+namespace {
+
+// A DAG whose unfolded tree has 2^20 leaves (both outcomes share the next decision): the JSON
+// stops at a depth that fits and says so, instead of printing a million nodes.
+TEST(AdaptiveJson, AHugeUnfoldedTreeIsCappedAndSaysSo) {
+  SearchProblem p;
+  for (int i = 0; i < 20; ++i) p.objects.push_back({"o" + std::to_string(i), 1.0, {{{1.0 * i, 0, 0}, 0.0, 0.5}}});
+  p.finalize();
+  SolveResult r;
+  r.solver = "adaptive";
+  r.status = SolveStatus::Optimal;
+  Plan plan;
+  for (int i = 0; i < 20; ++i) plan.steps.push_back({i, 0});
+  r.policy = std::make_shared<const Policy>(policyFromPlan(p, plan));
+  r.plan = plan;
+  SolveOptions o;
+  o.budget = 1000;
+  const nlohmann::json j = planToJson(p, o, r);
+  ASSERT_TRUE(j.contains("policy_truncated"));
+  EXPECT_EQ(j["policy_nodes"].get<std::size_t>(), (1u << 20) - 1);
+  EXPECT_LT(j.dump().size(), 5'000'000u);
+  std::size_t depth = 0;
+  for (auto node = j["policy"]; node.is_object() && !node.contains("truncated"); node = node["on_failure"]) ++depth;
+  EXPECT_GT(depth, 5u);
+  EXPECT_LT(depth, 20u);
+  const std::string table = planToTable(p, o, r);
+  EXPECT_NE(table.find("policy printed to depth"), std::string::npos);
+  EXPECT_LT(table.size(), 1'000'000u);
 }
 
 }  // namespace

@@ -119,6 +119,43 @@ TEST(Cli, BadInputsExitTwoWithOneLine) {
   expectBadInput(std::string(OSP_CONFIG_DIR) + "/examples/kitchen.yaml --max-states 3 --solver dp", "max_states");
 }
 
+// The adaptive solver's output: the policy tree, its expectations, the all-success branch as the
+// plan; --max-looks only for the adaptive solvers and only a positive integer.
+TEST(Cli, AdaptivePolicyJsonTableAndMaxLooks) {
+  for (const std::string looks : {"", " --max-looks 1", " --max-looks 2"}) {
+    const CliRun r = runCli(kExample + " --solver adaptive" + looks);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "optimal");
+    const double budget = j["budget"].get<double>();
+    EXPECT_LE(j["worst_mission_time"].get<double>(), budget + 1e-6);
+    EXPECT_LE(j["expected_mission_time"].get<double>(), j["worst_mission_time"].get<double>() + 1e-9);
+    EXPECT_GE(j["expected_reward"].get<double>(), 0.0);
+    ASSERT_TRUE(j["policy"].is_object()) << looks;
+    // Walk the tree: every decision has its fields, and its found-branch is the plan.
+    std::size_t step = 0;
+    for (auto node = j["policy"]; !node.is_null(); node = node["on_success"], ++step) {
+      for (const char* key : {"object", "viewpoint", "x", "y", "yaw", "p_success", "arrival", "on_success", "on_failure"})
+        EXPECT_TRUE(node.contains(key)) << key;
+      ASSERT_LT(step, j["plan"].size());
+      EXPECT_EQ(node["object"], j["plan"][step]["object"]);
+      EXPECT_EQ(node["viewpoint"], j["plan"][step]["viewpoint"]);
+      EXPECT_DOUBLE_EQ(node["arrival"].get<double>(), j["plan"][step]["arrival"].get<double>());
+    }
+    EXPECT_EQ(step, j["plan"].size());
+  }
+  const CliRun t = runCli(kExample + " --solver adaptive --format table");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("found -> "), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("missed -> "), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("worst branch"), std::string::npos) << t.out;
+  expectBadInput(kExample + " --solver adaptive --max-looks 0", "--max-looks");
+  expectBadInput(kExample + " --solver adaptive --max-looks -1", "--max-looks");
+  expectBadInput(kExample + " --solver adaptive --max-looks 1.5", "--max-looks");
+  expectBadInput(kExample + " --solver adaptive --max-looks x", "--max-looks");
+  expectBadInput(kExample + " --solver dp --max-looks 2", "--max-looks");
+}
+
 // A tool run that must exit 2 with a one-line error containing `needle`.
 void expectBadInput(const std::string& tool, const std::string& args, const std::string& needle) {
   const std::string err = writeTemp("cli_err.txt", "");
