@@ -26,5 +26,11 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   cat bench/results/perception.md
   echo
+  echo "## Stochastic identification: the adaptive policy (bench_adaptive)"
+  echo
+  cat bench/README.adaptive.md
+  echo
+  cat bench/results/adaptive.md
+  echo
   cat bench/README.notes.md
 } > bench/README.md
