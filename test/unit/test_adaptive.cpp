@@ -245,6 +245,23 @@ TEST(Adaptive, CancelledReturnsAValidOneLookPolicy) {
   expectConsistent(p, r, o.budget, kUnlimitedLooks, "cancelled");
 }
 
+// A limit far below one clock check's worth of work (1024 expansions): the one-look fallback.
+TEST(Adaptive, TimeLimitReturnsAValidOneLookPolicy) {
+  std::mt19937 rng(18);
+  test::RandomSpec spec;
+  spec.max_objects = 6;
+  SearchProblem p = test::randomProblem(rng, spec);
+  while (p.numViewpoints() < 12) p = test::randomProblem(rng, spec);
+  SolveOptions o;
+  o.budget = 0.5 * test::generousBudget(p);
+  o.time_limit_s = 1e-6;
+  const SolveResult r = AdaptiveSolver().solve(p, o);
+  EXPECT_EQ(r.status, SolveStatus::Feasible);
+  EXPECT_NE(r.message.find("time limit"), std::string::npos) << r.message;
+  expectConsistent(p, r, o.budget, kUnlimitedLooks, "time limit");
+  EXPECT_GT(r.stats.at("expected_reward"), 0.0);
+}
+
 // The first `objects` objects of an SOP file (integer CEIL_2D times) with their first two
 // viewpoints, identification probabilities 0.4-0.9.
 SearchProblem sopExcerpt(const SearchProblem& full, int objects) {
@@ -273,7 +290,7 @@ TEST(Adaptive, IntegerTimeSopInstance) {
   const std::string file = test::sharedDir() + "/benchmarks/sop/instances/11berlin52_T40_p1.sop";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "no " << file << " (../shared absent)";
   const SearchProblem full = readSop(file);
-  const SearchProblem p = sopExcerpt(full, 6);
+  const SearchProblem p = sopExcerpt(full, static_cast<int>(full.numObjects()));
   validateProblem(p);
   const double budget = *full.budget;
   const SolveResult r = runAdaptive(p, budget);
