@@ -70,6 +70,7 @@ add_library(${PROJECT_NAME}_core
   src/core/random_problem.cpp
   src/core/stochastic/policy.cpp
   src/core/stochastic/policy_follower.cpp
+  src/core/stochastic/adaptive.cpp
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp
@@ -168,6 +169,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_robustness test/unit/test_robustness.cpp)
   osp_unit_test(test_policy test/unit/test_policy.cpp)
   osp_unit_test(test_mission_state_machine test/unit/test_mission_state_machine.cpp)
+  osp_unit_test(test_adaptive test/unit/test_adaptive.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   osp_unit_test(test_params test/unit/test_params.cpp)
   target_compile_definitions(test_params PRIVATE OSP_README="${OSP_SOURCE_DIR}/README.md"
@@ -235,6 +237,14 @@ if(OSP_BENCH)
   target_link_libraries(bench_perception ${PROJECT_NAME}_core)
   add_executable(bench_paper bench/bench_paper.cpp)
   target_link_libraries(bench_paper ${PROJECT_NAME}_core)
+  # Google Benchmark (libbenchmark-dev, from scripts/setup); without it only bench_adaptive is skipped.
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(bench_adaptive bench/bench_adaptive.cpp)
+    target_link_libraries(bench_adaptive ${PROJECT_NAME}_core benchmark::benchmark)
+  else()
+    message(WARNING "Google Benchmark not found (apt install libbenchmark-dev): bench_adaptive is not built")
+  endif()
 endif()
 
 # Everything a user runs or loads: every node and CLI, the launch files and the configs with

@@ -11,6 +11,7 @@
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
+#include "object_search_planner/core/stochastic/adaptive.h"
 
 namespace osp {
 
@@ -183,6 +184,8 @@ const SolverEntry kSolvers[] = {
     {"heuristic", "anytime variable neighbourhood search", make<HeuristicSolver>},
     {"dmdp-milp", "the paper's Alg. 1: iterated MILP.7 over the DMDP (CBC)", make<DmdpMilpSolver>},
     {"dmdp-lp", "diagnostic: the LP relaxation of MILP.7; its plan follows the most probable actions", make<DmdpLpSolver>},
+    {"adaptive", "stochastic identification: the exact optimal policy that may look again (DP over the history)",
+     make<AdaptiveSolver>},
 };
 
 }  // namespace
