@@ -68,6 +68,7 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/bounds.cpp
   src/core/random_problem.cpp
   src/core/stochastic/policy.cpp
+  src/core/stochastic/adaptive_milp.cpp
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp
@@ -156,6 +157,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_sim test/unit/test_sim.cpp)
   osp_unit_test(test_robustness test/unit/test_robustness.cpp)
   osp_unit_test(test_policy test/unit/test_policy.cpp)
+  osp_unit_test(test_adaptive_milp test/unit/test_adaptive_milp.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view)
 endif()

@@ -11,6 +11,7 @@
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
+#include "object_search_planner/core/stochastic/adaptive_milp.h"
 
 namespace osp {
 
@@ -166,7 +167,7 @@ class AutoSolver : public Solver {
 
 }  // namespace
 
-std::vector<std::string> solverNames() { return {"auto", "dp", "compact-milp", "heuristic", "dmdp-milp", "dmdp-lp"}; }
+std::vector<std::string> solverNames() { return {"auto", "dp", "compact-milp", "heuristic", "dmdp-milp", "dmdp-lp", "adaptive-milp"}; }
 
 std::unique_ptr<Solver> makeSolver(const std::string& name) {
   if (name == "auto") return std::make_unique<AutoSolver>();
@@ -175,6 +176,7 @@ std::unique_ptr<Solver> makeSolver(const std::string& name) {
   if (name == "dmdp-lp") return std::make_unique<DmdpLpSolver>();
   if (name == "heuristic") return std::make_unique<HeuristicSolver>();
   if (name == "compact-milp") return std::make_unique<CompactMilpSolver>();
+  if (name == "adaptive-milp") return std::make_unique<AdaptiveMilpSolver>();
   std::string known;
   for (const auto& n : solverNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("solver: unknown solver '" + name + "' (known: " + known + ")");

@@ -1,0 +1,446 @@
+#include "object_search_planner/core/stochastic/adaptive_milp.h"
+
+#include <coin/CoinPackedMatrix.hpp>
+#include <coin/OsiClpSolverInterface.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <limits>
+#include <unordered_map>
+
+#include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/cbc_milp.h"
+
+namespace osp {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct MdpAction {
+  int node = 0;         // viewpoint observed; 0 = go home (terminal)
+  double cost = 0.0;    // travel + observe (home: travel home)
+  double reward = 0.0;  // p_v r_i
+  double p = 1.0;       // success probability
+  int on_success = -1;  // state ids; -1: none (home, or a failure of probability 0 not enumerated)
+  int on_failure = -1;
+};
+
+struct MdpState {
+  int position = 0;
+  double time = 0.0;  // departure time from `position` (0 at the start)
+  int first_action = 0;
+  int num_actions = 0;
+  int fallback = -1;  // action index taken where the MILP decides nothing (unreached states)
+};
+
+struct Stopped {};  // the time limit or the cancel flag stopped the enumeration
+
+// Enumerates the reachable history states depth-first. Every-branch mode keeps only states from
+// which some policy gets home within the budget on every branch ("viable"), and only actions
+// whose both outcomes are viable; expected mode keeps every history.
+class HistoryMdp {
+ public:
+  HistoryMdp(const SearchProblem& p, const SolveOptions& o, bool every_branch, std::size_t max_states,
+             std::function<bool()> stop)
+      : p_(p), budget_(o.budget), max_looks_(o.max_looks), every_branch_(every_branch), max_states_(max_states),
+        stop_(std::move(stop)), identified_(p.numObjects(), 0), used_(p.numNodes(), 0), looks_(p.numObjects(), 0) {
+    root_ = explore(0, 0.0);
+  }
+
+  int root() const { return root_; }
+  const std::vector<MdpState>& states() const { return states_; }
+  const std::vector<MdpAction>& actions() const { return actions_; }
+  std::size_t visited() const { return memo_.size(); }
+
+ private:
+  std::string key(int position, double time) const {
+    std::string k(sizeof(int) + sizeof(double) + (identified_.size() + used_.size() + 7) / 8, '\0');
+    std::memcpy(&k[0], &position, sizeof(int));
+    std::memcpy(&k[sizeof(int)], &time, sizeof(double));
+    std::size_t bit = 0;
+    char* bits = &k[sizeof(int) + sizeof(double)];
+    for (char c : identified_) bits[bit / 8] |= static_cast<char>((c ? 1 : 0) << (bit % 8)), ++bit;
+    for (char c : used_) bits[bit / 8] |= static_cast<char>((c ? 1 : 0) << (bit % 8)), ++bit;
+    return k;
+  }
+
+  // The state's id, or -1 when (every-branch mode) no policy from it gets home within the budget.
+  int explore(int position, double time) {
+    std::string k = key(position, time);
+    if (auto it = memo_.find(k); it != memo_.end()) return it->second;
+    if (memo_.size() >= max_states_)
+      throw ProblemTooLarge("adaptive-milp: more than max_states = " + std::to_string(max_states_) +
+                            " history states (position, time, identified, used viewpoints); a smaller instance or "
+                            "a larger --max-states");
+    if ((memo_.size() & 1023) == 0 && stop_()) throw Stopped{};
+    std::vector<MdpAction> local;
+    const double home_time = position == 0 ? time : time + p_.travel(position, 0);
+    if (!every_branch_ || fitsBudget(home_time, budget_)) local.push_back({0, home_time - time, 0.0, 1.0, -1, -1});
+    for (int w = 1; w < static_cast<int>(p_.numNodes()); ++w) {
+      const int o = p_.objectOf(w);
+      if (identified_[o] || used_[w] || looks_[o] >= max_looks_) continue;
+      const double leave = time + p_.travel(position, w) + p_.observeTime(w);
+      if (every_branch_ && !fitsBudget(leave, budget_)) continue;
+      const double q = p_.viewpointAt(w).p_success;
+      used_[w] = 1;
+      ++looks_[o];
+      identified_[o] = 1;
+      const int succ = explore(w, leave);
+      identified_[o] = 0;
+      // A failure of probability 0 still needs a way home for the policy to be valid on every
+      // branch; in expected mode that branch simply goes home (it carries no mass).
+      const int fail = (every_branch_ ? succ >= 0 : q < 1.0) ? explore(w, leave) : -1;
+      --looks_[o];
+      used_[w] = 0;
+      if (every_branch_ && (succ < 0 || fail < 0)) continue;
+      local.push_back({w, leave - time, q * p_.objects[o].reward, q, succ, fail});
+    }
+    int id = -1;
+    if (!local.empty()) {
+      id = static_cast<int>(states_.size());
+      MdpState s;
+      s.position = position;
+      s.time = time;
+      s.first_action = static_cast<int>(actions_.size());
+      s.num_actions = static_cast<int>(local.size());
+      s.fallback = s.first_action;  // home when it fits (it comes first), else the first viable action
+      states_.push_back(s);
+      actions_.insert(actions_.end(), local.begin(), local.end());
+    }
+    memo_.emplace(std::move(k), id);
+    return id;
+  }
+
+  const SearchProblem& p_;
+  double budget_;
+  int max_looks_;
+  bool every_branch_;
+  std::size_t max_states_;
+  std::function<bool()> stop_;
+  std::vector<char> identified_, used_;
+  std::vector<int> looks_;
+  std::unordered_map<std::string, int> memo_;
+  std::vector<MdpState> states_;
+  std::vector<MdpAction> actions_;
+  int root_ = -1;
+};
+
+// The MILP over the states reachable with positive probability (the others carry no mass).
+class OccupationMilp {
+ public:
+  OccupationMilp(const HistoryMdp& mdp, bool expected_mode, double budget) : mdp_(mdp) {
+    const auto& states = mdp.states();
+    const auto& actions = mdp.actions();
+    row_of_state_.assign(states.size(), -1);
+    std::vector<int> stack{mdp.root()};
+    row_of_state_[mdp.root()] = 0;
+    lp_states_.push_back(mdp.root());
+    while (!stack.empty()) {
+      const int s = stack.back();
+      stack.pop_back();
+      for (int a = states[s].first_action; a < states[s].first_action + states[s].num_actions; ++a) {
+        lp_actions_.push_back(a);
+        for (int child : {actions[a].on_success, actions[a].p < 1.0 ? actions[a].on_failure : -1})
+          if (child >= 0 && row_of_state_[child] < 0) {
+            row_of_state_[child] = static_cast<int>(lp_states_.size());
+            lp_states_.push_back(child);
+            stack.push_back(child);
+          }
+      }
+    }
+    const int n_states = static_cast<int>(lp_states_.size());
+    const int n_actions = static_cast<int>(lp_actions_.size());
+    // Rows: flow per state, x <= d per action, sum d <= 1 per state, reward, expected time.
+    const int link0 = n_states, choice0 = n_states + n_actions;
+    reward_row_ = choice0 + n_states;
+    time_row_ = reward_row_ + 1;
+    const int rows = time_row_ + 1;
+    std::vector<CoinBigIndex> starts{0};
+    std::vector<int> index;
+    std::vector<double> value;
+    index.reserve(8 * static_cast<std::size_t>(n_actions));
+    value.reserve(8 * static_cast<std::size_t>(n_actions));
+    std::vector<int> state_of_action(n_actions);
+    for (int c = 0; c < n_actions; ++c) {  // x columns
+      const MdpAction& act = actions[lp_actions_[c]];
+      const int s = owner(lp_actions_[c]);
+      state_of_action[c] = s;
+      index.push_back(row_of_state_[s]), value.push_back(1.0);
+      if (act.on_success >= 0) index.push_back(row_of_state_[act.on_success]), value.push_back(-act.p);
+      if (act.on_failure >= 0 && act.p < 1.0) index.push_back(row_of_state_[act.on_failure]), value.push_back(-(1.0 - act.p));
+      index.push_back(link0 + c), value.push_back(1.0);
+      // No explicit zeros in the matrix (CBC's cut generators may take them for entries).
+      if (act.reward != 0.0) index.push_back(reward_row_), value.push_back(act.reward);
+      if (act.cost != 0.0) index.push_back(time_row_), value.push_back(act.cost);
+      starts.push_back(static_cast<CoinBigIndex>(index.size()));
+    }
+    for (int c = 0; c < n_actions; ++c) {  // d columns
+      index.push_back(link0 + c), value.push_back(-1.0);
+      index.push_back(choice0 + row_of_state_[state_of_action[c]]), value.push_back(1.0);
+      starts.push_back(static_cast<CoinBigIndex>(index.size()));
+    }
+    const int cols = 2 * n_actions;
+    CoinPackedMatrix matrix(true, rows, cols, static_cast<CoinBigIndex>(index.size()), value.data(), index.data(),
+                            starts.data(), nullptr);
+    std::vector<double> col_lb(cols, 0.0), col_ub(cols, 1.0), obj(cols, 0.0);
+    std::vector<double> row_lb(rows, 0.0), row_ub(rows, 0.0);
+    row_lb[0] = row_ub[0] = 1.0;  // the root's row: initial mass 1
+    for (int r = link0; r < choice0; ++r) row_lb[r] = -kInf;
+    for (int r = choice0; r < reward_row_; ++r) row_lb[r] = -kInf, row_ub[r] = 1.0;
+    // Both sums are >= 0 anyway; a free row (-inf, inf) instead made CBC stop at a worse
+    // solution and call it optimal (seed 2 of the tests: 0.71 for 1.10).
+    row_lb[reward_row_] = 0.0, row_ub[reward_row_] = kInf;
+    row_lb[time_row_] = 0.0;
+    row_ub[time_row_] = expected_mode ? budget + toleranceFor(budget) : kInf;
+    model_.loadProblem(matrix, col_lb.data(), col_ub.data(), obj.data(), row_lb.data(), row_ub.data());
+    for (int c = n_actions; c < cols; ++c) model_.setInteger(c);
+    model_.setObjSense(1.0);
+    nameColumns(model_);
+  }
+
+  /// The expected reward of a solution, sum r(s,a) x(s,a).
+  double rewardOf(const std::vector<double>& sol) const {
+    double r = 0.0;
+    for (std::size_t c = 0; c < lp_actions_.size(); ++c) r += mdp_.actions()[lp_actions_[c]].reward * sol[c];
+    return r;
+  }
+
+  int numStates() const { return static_cast<int>(lp_states_.size()); }
+  int numColumns() const { return model_.getNumCols(); }
+
+  /// Objective: minimise -expected reward (maximise it) or the expected mission time.
+  void maximiseReward() {
+    for (int c = 0; c < static_cast<int>(lp_actions_.size()); ++c) model_.setObjCoeff(c, -mdp_.actions()[lp_actions_[c]].reward);
+  }
+  void minimiseTime() {
+    for (int c = 0; c < static_cast<int>(lp_actions_.size()); ++c) model_.setObjCoeff(c, mdp_.actions()[lp_actions_[c]].cost);
+  }
+  void setMinReward(double r) { model_.setRowLower(reward_row_, r > 0 ? r - toleranceFor(r) : 0.0); }
+
+  /// The column vector of "stay home": the root's home action (every-branch mode: it always fits).
+  std::vector<double> stayHome() const {
+    std::vector<double> x(model_.getNumCols(), 0.0);
+    const MdpState& root = mdp_.states()[mdp_.root()];
+    for (int c = 0; c < static_cast<int>(lp_actions_.size()); ++c)
+      if (lp_actions_[c] == root.first_action && mdp_.actions()[root.first_action].node == 0)
+        x[c] = x[lp_actions_.size() + c] = 1.0;
+    return x;
+  }
+
+  CbcOutcome solve(const CbcSettings& settings) const { return solveWithCbc(model_, settings); }
+
+  /// The action of every MDP state: the one d(s,a) picks (the largest x among them), else the
+  /// state's fallback (states without mass, or outside the MILP).
+  std::vector<int> chosenActions(const std::vector<double>& sol) const {
+    const auto& states = mdp_.states();
+    std::vector<int> chosen(states.size());
+    for (std::size_t s = 0; s < states.size(); ++s) chosen[s] = states[s].fallback;
+    std::vector<double> best_x(states.size(), -1.0);
+    const int n = static_cast<int>(lp_actions_.size());
+    for (int c = 0; c < n; ++c) {
+      if (sol[n + c] < 0.5) continue;
+      const int s = owner(lp_actions_[c]);
+      if (sol[c] > best_x[s]) best_x[s] = sol[c], chosen[s] = lp_actions_[c];
+    }
+    return chosen;
+  }
+
+ private:
+  int owner(int action) const {
+    // States own contiguous action ranges in increasing order: binary search on first_action.
+    const auto& states = mdp_.states();
+    int lo = 0, hi = static_cast<int>(states.size()) - 1;
+    while (lo < hi) {
+      const int mid = (lo + hi + 1) / 2;
+      if (states[mid].first_action <= action) lo = mid; else hi = mid - 1;
+    }
+    return lo;
+  }
+
+  const HistoryMdp& mdp_;
+  OsiClpSolverInterface model_;
+  std::vector<int> row_of_state_;  // MDP state -> flow row (-1: not reachable with mass)
+  std::vector<int> lp_states_;     // flow row -> MDP state
+  std::vector<int> lp_actions_;    // x column -> MDP action
+  int reward_row_ = 0, time_row_ = 0;
+};
+
+Policy policyOf(const SearchProblem& p, const HistoryMdp& mdp, const std::vector<int>& chosen) {
+  Policy pol;
+  std::vector<int> node_of_state(mdp.states().size(), -2);  // -2: not built yet
+  std::function<int(int)> build = [&](int s) -> int {
+    if (s < 0) return -1;
+    if (node_of_state[s] != -2) return node_of_state[s];
+    const MdpState& st = mdp.states()[s];
+    const MdpAction& a = mdp.actions()[chosen[s]];
+    if (a.node == 0) return node_of_state[s] = -1;
+    const int index = static_cast<int>(pol.nodes.size());
+    pol.nodes.push_back({p.objectOf(a.node), p.viewpointIndexOf(a.node), st.time + p.travel(st.position, a.node), -1, -1});
+    const int succ = build(a.on_success);
+    const int fail = build(a.on_failure);
+    pol.nodes[index].on_success = succ;
+    pol.nodes[index].on_failure = fail;
+    return node_of_state[s] = index;
+  };
+  pol.root = build(mdp.root());
+  return pol;
+}
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", s);
+  return buf;
+}
+
+}  // namespace
+
+SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveOptions& o) {
+  validateOptions(o);
+  if (o.max_looks < 1) throw InputError("max_looks: must be >= 1");
+  validateProblem(problem);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const bool expected_mode = o.expected_time_constraint;
+  const std::string mode = expected_mode ? "expected mission time <= budget (branches may overrun)"
+                                         : "every branch home within the budget";
+  SolveResult res;
+  res.solver = name();
+  res.strategy = expected_mode ? "expected-time" : "every-branch";
+  auto finish = [&](const Policy& policy, SolveStatus status, std::string message) {
+    const PolicyEvaluation ev = evaluatePolicy(problem, policy, expected_mode ? kInf : o.budget, o.max_looks);
+    if (!ev.valid) throw SolverError("adaptive-milp produced an invalid policy: " + ev.error);
+    if (expected_mode && !fitsBudget(ev.expected_mission_time, o.budget + 1e-6 * (1.0 + o.budget)))
+      throw SolverError("adaptive-milp: the policy's expected mission time " + std::to_string(ev.expected_mission_time) +
+                        " s is over the budget");
+    if (o.min_reward > 0 && status != SolveStatus::Infeasible && !rewardReaches(ev.expected_reward, o.min_reward - 1e-6 * (1.0 + o.min_reward)))
+      throw SolverError("adaptive-milp: the policy's expected reward is below min_reward");
+    res.status = status;
+    res.policy = std::make_shared<const Policy>(policy);
+    res.plan = allSuccessBranch(policy);
+    res.reward = ev.expected_reward;
+    res.mission_time = ev.expected_mission_time;
+    res.stats["expected_reward"] = ev.expected_reward;
+    res.stats["expected_mission_time"] = ev.expected_mission_time;
+    res.stats["worst_mission_time"] = ev.worst_mission_time;
+    res.stats["expected_looks"] = ev.expected_looks;
+    res.stats["policy_nodes"] = static_cast<double>(policy.nodes.size());
+    res.stats["branches"] = static_cast<double>(ev.branches);
+    if (expected_mode)
+      message += "; worst branch " + seconds(ev.worst_mission_time) + " s" +
+                 (fitsBudget(ev.worst_mission_time, o.budget) ? " (within the budget)" : " (over the budget)");
+    res.message = "adaptive-milp (" + mode + "): " + message;
+    if (status == SolveStatus::Optimal && o.min_reward <= 0) res.bound = ev.expected_reward;
+    res.solve_time_s = elapsed();
+    if (o.on_progress) o.on_progress({name(), res.solve_time_s, res.reward, res.bound});
+    return res;
+  };
+  const Policy stay_home;
+
+  const std::size_t max_states = o.max_states ? o.max_states : kDefaultDmdpMaxStates;
+  auto out_of_time = [&] { return cancelled(o) || elapsed() >= o.time_limit_s; };
+  std::unique_ptr<HistoryMdp> mdp;
+  try {
+    mdp = std::make_unique<HistoryMdp>(problem, o, !expected_mode, max_states, out_of_time);
+  } catch (const Stopped&) {
+    return finish(stay_home, SolveStatus::Feasible,
+                  std::string(cancelled(o) ? "cancelled" : "the time limit stopped") +
+                      " the enumeration of the history states; staying home, not proven optimal");
+  }
+  res.stats["enumerated_states"] = static_cast<double>(mdp->visited());
+  res.stats["mdp_states"] = static_cast<double>(mdp->states().size());
+  res.stats["mdp_actions"] = static_cast<double>(mdp->actions().size());
+  if (o.on_progress) o.on_progress({name(), elapsed(), 0.0, std::nullopt});
+
+  OccupationMilp milp(*mdp, expected_mode, o.budget);
+  res.stats["states"] = milp.numStates();
+  res.stats["columns"] = milp.numColumns();
+
+  CbcSettings settings;
+  settings.verbose = o.verbose;
+  settings.cancel = o.cancel;
+  settings.fault = cbcFault(o);
+  settings.preprocess = false;  // as for MILP.7: the probing of many flow binaries costs more than it saves
+  auto remaining = [&] { return o.time_limit_s - elapsed(); };
+  auto stopReason = [&](const CbcOutcome& out) {
+    if (!out.failure.empty()) return "CBC: " + out.failure;
+    return std::string(cancelled(o) ? "cancelled" : "the time limit stopped CBC");
+  };
+  // The policy d(s,a) picks; its exact value must be the MILP's (a modelling bug otherwise).
+  auto policyFrom = [&](const std::vector<double>& x) {
+    Policy pol = policyOf(problem, *mdp, milp.chosenActions(x));
+    const double exact = evaluatePolicy(problem, pol, kInf, o.max_looks).expected_reward, milp_value = milp.rewardOf(x);
+    if (std::abs(exact - milp_value) > 1e-6 * (1.0 + std::abs(exact)))
+      throw SolverError("adaptive-milp: the policy's expected reward " + std::to_string(exact) +
+                        " differs from the MILP's occupation measures' " + std::to_string(milp_value));
+    return pol;
+  };
+
+  // Stage 1: the best expected reward (or, with min_reward, directly the fastest policy reaching it).
+  const bool min_reward_mode = o.min_reward > 0;
+  if (min_reward_mode) {
+    milp.setMinReward(o.min_reward);
+    milp.minimiseTime();
+  } else {
+    milp.maximiseReward();
+    settings.start = milp.stayHome();  // stay home: always valid in every-branch mode, cost 0 in expected mode
+  }
+  if (remaining() <= 0 || cancelled(o))
+    return finish(stay_home, min_reward_mode ? SolveStatus::Infeasible : SolveStatus::Feasible,
+                  "no time left for the MILP after the enumeration; staying home, not proven optimal");
+  settings.time_limit_s = remaining();
+  const CbcOutcome first = milp.solve(settings);
+  res.stats["cbc_nodes"] = first.nodes;
+  res.stats["cbc_seconds"] = first.seconds;
+  res.iterations.push_back({o.min_reward, first.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal
+                                          : first.status == CbcOutcome::Status::Feasible ? SolveStatus::Feasible
+                                                                                         : SolveStatus::Infeasible,
+                            0.0, first.seconds});
+  if (first.status == CbcOutcome::Status::Infeasible) {
+    if (!min_reward_mode) throw SolverError("adaptive-milp: the MILP is infeasible although staying home is a policy");
+    return finish(stay_home, SolveStatus::Infeasible, "no policy reaches min_reward " + std::to_string(o.min_reward));
+  }
+  if (first.status == CbcOutcome::Status::NoSolution)
+    return finish(stay_home, min_reward_mode ? SolveStatus::Infeasible : SolveStatus::Feasible,
+                  stopReason(first) + " before a solution; staying home, not proven optimal");
+  const Policy first_policy = policyFrom(first.x);
+  if (first.status == CbcOutcome::Status::Feasible) {
+    if (!min_reward_mode) res.bound = -first.best_bound;
+    return finish(first_policy, SolveStatus::Feasible,
+                  stopReason(first) + "; the best policy found, not proven optimal (bound " + std::to_string(-first.best_bound) + ")");
+  }
+  if (min_reward_mode) return finish(first_policy, SolveStatus::Optimal, "the fastest policy reaching min_reward in expectation");
+
+  // Stage 2: the reward held at its optimum, the expected mission time minimised.
+  const double best_reward = -first.objective;
+  if (!(best_reward > 0)) return finish(stay_home, SolveStatus::Optimal, "no policy collects any reward; staying home");
+  milp.setMinReward(best_reward);
+  milp.minimiseTime();
+  settings.start = first.x;
+  if (remaining() <= 0 || cancelled(o))
+    return finish(first_policy, SolveStatus::Feasible, "the best expected reward; no time left to minimise the expected time");
+  settings.time_limit_s = remaining();
+  const CbcOutcome second = milp.solve(settings);
+  res.stats["cbc_nodes"] += second.nodes;
+  res.stats["cbc_seconds"] += second.seconds;
+  res.iterations.push_back({best_reward, second.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal
+                                         : second.status == CbcOutcome::Status::Feasible ? SolveStatus::Feasible
+                                                                                         : SolveStatus::Infeasible,
+                            second.objective, second.seconds});
+  if (second.status == CbcOutcome::Status::Optimal)
+    return finish(policyFrom(second.x), SolveStatus::Optimal, "optimal (the best expected reward, then the least expected time)");
+  if (second.status == CbcOutcome::Status::Feasible)
+    return finish(policyFrom(second.x), SolveStatus::Feasible,
+                  "the best expected reward; " + stopReason(second) + " while minimising the expected time");
+  return finish(first_policy, SolveStatus::Feasible,
+                "the best expected reward; " + (second.status == CbcOutcome::Status::Infeasible
+                                                    ? std::string("the time-minimising MILP failed numerically")
+                                                    : stopReason(second)) +
+                    ", its expected time not minimised");
+}
+
+}  // namespace osp
