@@ -30,6 +30,13 @@ int main(int argc, char** argv) {
   app.add_option("--format", format, "output: json or table")->check(CLI::IsMember({"json", "table"}))->capture_default_str();
   app.add_option("--out", out_path, "write the output here instead of stdout");
   app.add_flag("--verbose", opts.verbose, "solver log on stderr");
+  std::string time_constraint = "every-branch";
+  app.add_option("--time-constraint", time_constraint,
+                 "adaptive-milp: every outcome branch home within the budget (every-branch), or only the expected "
+                 "mission time within it (expected: the paper's CMDP, some branches may overrun)")
+      ->check(CLI::IsMember({"every-branch", "expected"}))
+      ->each([&](const std::string& v) { opts.expected_time_constraint = v == "expected"; })
+      ->capture_default_str();
 
   // Numbers are parsed here, not by CLI11, so that 'nan', 'inf' and garbage get one clear message.
   auto number = [](const std::string& text, const char* flag) {
@@ -62,6 +69,8 @@ int main(int argc, char** argv) {
     opts.time_limit_s = number(time_limit_text, "--time-limit");
     if (!(opts.time_limit_s > 0)) throw osp::InputError("--time-limit: must be > 0");
 
+    if (opts.expected_time_constraint && solver_name != "adaptive-milp")
+      throw osp::InputError("--time-constraint: 'expected' is for --solver adaptive-milp only");
     auto solver = osp::makeSolver(solver_name);
     const osp::SolveResult result = solver->solve(problem, opts);
 
