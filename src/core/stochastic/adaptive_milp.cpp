@@ -3,6 +3,7 @@
 #include <coin/CoinPackedMatrix.hpp>
 #include <coin/OsiClpSolverInterface.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,20 +37,42 @@ struct MdpState {
   int first_action = 0;
   int num_actions = 0;
   int fallback = -1;  // action index taken where the MILP decides nothing (unreached states)
+  double max_mass = 0.0;  // the most probability any policy can put on this state (X_max)
 };
 
 struct Stopped {};  // the time limit or the cancel flag stopped the enumeration
 
 // Enumerates the reachable history states depth-first. Every-branch mode keeps only states from
 // which some policy gets home within the budget on every branch ("viable"), and only actions
-// whose both outcomes are viable; expected mode keeps every history.
+// whose both outcomes are viable. Expected mode keeps every action some policy within the
+// budget in expectation may take: a history of probability q that leaves viewpoint w at time t
+// adds at least q (t + the shortest travel home from w) to the expected mission time, so q is
+// part of its state there.
 class HistoryMdp {
  public:
   HistoryMdp(const SearchProblem& p, const SolveOptions& o, bool every_branch, std::size_t max_states,
              std::function<bool()> stop)
       : p_(p), budget_(o.budget), max_looks_(o.max_looks), every_branch_(every_branch), max_states_(max_states),
         stop_(std::move(stop)), identified_(p.numObjects(), 0), used_(p.numNodes(), 0), looks_(p.numObjects(), 0) {
-    root_ = explore(0, 0.0);
+    // Shortest travel home from every node (Floyd-Warshall; the matrix may be non-metric).
+    const int n = static_cast<int>(p.numNodes());
+    std::vector<double> d = p.travelMatrix();
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) d[i * n + j] = std::min(d[i * n + j], d[i * n + k] + d[k * n + j]);
+    shortest_home_.resize(n);
+    for (int i = 0; i < n; ++i) shortest_home_[i] = d[i * n];
+    root_ = explore(0, 0.0, 1.0);
+    // X_max per state: the mass of its parents times the transition's probability, summed
+    // (parents have higher ids: states are stored in post-order).
+    states_[root_].max_mass = 1.0;
+    for (int s = root_; s >= 0; --s)
+      for (int a = states_[s].first_action; a < states_[s].first_action + states_[s].num_actions; ++a) {
+        const MdpAction& act = actions_[a];
+        if (act.on_success >= 0) states_[act.on_success].max_mass += states_[s].max_mass * act.p;
+        if (act.on_failure >= 0) states_[act.on_failure].max_mass += states_[s].max_mass * (1.0 - act.p);
+      }
+    for (auto& st : states_) st.max_mass = std::min(1.0, st.max_mass);
   }
 
   int root() const { return root_; }
@@ -58,20 +81,23 @@ class HistoryMdp {
   std::size_t visited() const { return memo_.size(); }
 
  private:
-  std::string key(int position, double time) const {
-    std::string k(sizeof(int) + sizeof(double) + (identified_.size() + used_.size() + 7) / 8, '\0');
+  std::string key(int position, double time, double reach) const {
+    const std::size_t head = sizeof(int) + sizeof(double) + (every_branch_ ? 0 : sizeof(double));
+    std::string k(head + (identified_.size() + used_.size() + 7) / 8, '\0');
     std::memcpy(&k[0], &position, sizeof(int));
     std::memcpy(&k[sizeof(int)], &time, sizeof(double));
+    if (!every_branch_) std::memcpy(&k[sizeof(int) + sizeof(double)], &reach, sizeof(double));
     std::size_t bit = 0;
-    char* bits = &k[sizeof(int) + sizeof(double)];
+    char* bits = &k[head];
     for (char c : identified_) bits[bit / 8] |= static_cast<char>((c ? 1 : 0) << (bit % 8)), ++bit;
     for (char c : used_) bits[bit / 8] |= static_cast<char>((c ? 1 : 0) << (bit % 8)), ++bit;
     return k;
   }
 
   // The state's id, or -1 when (every-branch mode) no policy from it gets home within the budget.
-  int explore(int position, double time) {
-    std::string k = key(position, time);
+  // `reach`: the probability of the history that got here (expected mode only).
+  int explore(int position, double time, double reach) {
+    std::string k = key(position, time, reach);
     if (auto it = memo_.find(k); it != memo_.end()) return it->second;
     if (memo_.size() >= max_states_)
       throw ProblemTooLarge("adaptive-milp: more than max_states = " + std::to_string(max_states_) +
@@ -85,16 +111,16 @@ class HistoryMdp {
       const int o = p_.objectOf(w);
       if (identified_[o] || used_[w] || looks_[o] >= max_looks_) continue;
       const double leave = time + p_.travel(position, w) + p_.observeTime(w);
-      if (every_branch_ && !fitsBudget(leave, budget_)) continue;
       const double q = p_.viewpointAt(w).p_success;
+      if (!fitsBudget((every_branch_ ? 1.0 : reach) * (leave + shortest_home_[w]), budget_)) continue;
       used_[w] = 1;
       ++looks_[o];
       identified_[o] = 1;
-      const int succ = explore(w, leave);
+      const int succ = explore(w, leave, reach * q);
       identified_[o] = 0;
       // A failure of probability 0 still needs a way home for the policy to be valid on every
       // branch; in expected mode that branch simply goes home (it carries no mass).
-      const int fail = (every_branch_ ? succ >= 0 : q < 1.0) ? explore(w, leave) : -1;
+      const int fail = (every_branch_ ? succ >= 0 : q < 1.0) ? explore(w, leave, reach * (1.0 - q)) : -1;
       --looks_[o];
       used_[w] = 0;
       if (every_branch_ && (succ < 0 || fail < 0)) continue;
@@ -124,6 +150,7 @@ class HistoryMdp {
   std::function<bool()> stop_;
   std::vector<char> identified_, used_;
   std::vector<int> looks_;
+  std::vector<double> shortest_home_;
   std::unordered_map<std::string, int> memo_;
   std::vector<MdpState> states_;
   std::vector<MdpAction> actions_;
@@ -155,9 +182,20 @@ class OccupationMilp {
     }
     const int n_states = static_cast<int>(lp_states_.size());
     const int n_actions = static_cast<int>(lp_actions_.size());
-    // Rows: flow per state, x <= d per action, sum d <= 1 per state, reward, expected time.
-    const int link0 = n_states, choice0 = n_states + n_actions;
-    reward_row_ = choice0 + n_states;
+    // A binary d only where there is a choice: a state with one action passes its mass on.
+    d_col_.assign(n_actions, -1);
+    std::vector<int> state_of_action(n_actions), choice_row_of_state(states.size(), -1);
+    int n_d = 0, n_choice = 0;
+    for (int c = 0; c < n_actions; ++c) {
+      const int s = state_of_action[c] = owner(lp_actions_[c]);
+      if (states[s].num_actions < 2) continue;
+      d_col_[c] = n_actions + n_d++;
+      if (choice_row_of_state[s] < 0) choice_row_of_state[s] = n_choice++;
+    }
+    // Rows: flow per state, x <= X_max d per binary, sum d <= 1 per state with a choice, reward,
+    // expected time.
+    const int link0 = n_states, choice0 = n_states + n_d;
+    reward_row_ = choice0 + n_choice;
     time_row_ = reward_row_ + 1;
     const int rows = time_row_ + 1;
     std::vector<CoinBigIndex> starts{0};
@@ -165,26 +203,27 @@ class OccupationMilp {
     std::vector<double> value;
     index.reserve(8 * static_cast<std::size_t>(n_actions));
     value.reserve(8 * static_cast<std::size_t>(n_actions));
-    std::vector<int> state_of_action(n_actions);
     for (int c = 0; c < n_actions; ++c) {  // x columns
       const MdpAction& act = actions[lp_actions_[c]];
-      const int s = owner(lp_actions_[c]);
-      state_of_action[c] = s;
-      index.push_back(row_of_state_[s]), value.push_back(1.0);
+      index.push_back(row_of_state_[state_of_action[c]]), value.push_back(1.0);
       if (act.on_success >= 0) index.push_back(row_of_state_[act.on_success]), value.push_back(-act.p);
       if (act.on_failure >= 0 && act.p < 1.0) index.push_back(row_of_state_[act.on_failure]), value.push_back(-(1.0 - act.p));
-      index.push_back(link0 + c), value.push_back(1.0);
+      if (d_col_[c] >= 0) index.push_back(link0 + d_col_[c] - n_actions), value.push_back(1.0);
       // No explicit zeros in the matrix (CBC's cut generators may take them for entries).
       if (act.reward != 0.0) index.push_back(reward_row_), value.push_back(act.reward);
       if (act.cost != 0.0) index.push_back(time_row_), value.push_back(act.cost);
       starts.push_back(static_cast<CoinBigIndex>(index.size()));
     }
+    // x(s,a) <= X_max(s) d(s,a) with X_max(s) the state's largest possible mass, not 1: a policy
+    // that reaches a state without merged histories puts exactly that mass on it, so the LP's d
+    // is integral there (with X_max = 1, d = x < 1 made CBC branch on every state).
     for (int c = 0; c < n_actions; ++c) {  // d columns
-      index.push_back(link0 + c), value.push_back(-1.0);
-      index.push_back(choice0 + row_of_state_[state_of_action[c]]), value.push_back(1.0);
+      if (d_col_[c] < 0) continue;
+      index.push_back(link0 + d_col_[c] - n_actions), value.push_back(-states[state_of_action[c]].max_mass);
+      index.push_back(choice0 + choice_row_of_state[state_of_action[c]]), value.push_back(1.0);
       starts.push_back(static_cast<CoinBigIndex>(index.size()));
     }
-    const int cols = 2 * n_actions;
+    const int cols = n_actions + n_d;
     CoinPackedMatrix matrix(true, rows, cols, static_cast<CoinBigIndex>(index.size()), value.data(), index.data(),
                             starts.data(), nullptr);
     std::vector<double> col_lb(cols, 0.0), col_ub(cols, 1.0), obj(cols, 0.0);
@@ -228,7 +267,7 @@ class OccupationMilp {
     const MdpState& root = mdp_.states()[mdp_.root()];
     for (int c = 0; c < static_cast<int>(lp_actions_.size()); ++c)
       if (lp_actions_[c] == root.first_action && mdp_.actions()[root.first_action].node == 0)
-        x[c] = x[lp_actions_.size() + c] = 1.0;
+        x[c] = 1.0, x[d_col_[c] >= 0 ? d_col_[c] : c] = 1.0;  // d too, when the root has a choice
     return x;
   }
 
@@ -243,7 +282,7 @@ class OccupationMilp {
     std::vector<double> best_x(states.size(), -1.0);
     const int n = static_cast<int>(lp_actions_.size());
     for (int c = 0; c < n; ++c) {
-      if (sol[n + c] < 0.5) continue;
+      if (d_col_[c] < 0 || sol[d_col_[c]] < 0.5) continue;  // one action: the fallback is it
       const int s = owner(lp_actions_[c]);
       if (sol[c] > best_x[s]) best_x[s] = sol[c], chosen[s] = lp_actions_[c];
     }
@@ -267,6 +306,7 @@ class OccupationMilp {
   std::vector<int> row_of_state_;  // MDP state -> flow row (-1: not reachable with mass)
   std::vector<int> lp_states_;     // flow row -> MDP state
   std::vector<int> lp_actions_;    // x column -> MDP action
+  std::vector<int> d_col_;         // x column -> its d column (-1: the state's only action)
   int reward_row_ = 0, time_row_ = 0;
 };
 
