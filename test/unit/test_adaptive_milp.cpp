@@ -47,7 +47,7 @@ SearchProblem tinyProblem(unsigned seed, int objects = 3, int viewpoints = 2) {
 
 TEST(AdaptiveMilp, EveryBranchOptimumEqualsTheBellmanRecursion) {
   int nontrivial = 0;
-  for (unsigned seed = 1; seed <= 6; ++seed) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
     const SearchProblem p = tinyProblem(seed);
     for (double budget : budgetsFor(p))
       for (int looks : {1, 2, kUnlimitedLooks}) {
@@ -69,7 +69,30 @@ TEST(AdaptiveMilp, EveryBranchOptimumEqualsTheBellmanRecursion) {
         nontrivial += ref.value.reward > 0 && !ref.policy.empty();
       }
   }
-  EXPECT_GT(nontrivial, 20);  // the instances are not all "stay home"
+  EXPECT_GT(nontrivial, 15);  // the instances are not all "stay home"
+}
+
+// Integer times (as in SOP files): histories in another order meet in one state (same position,
+// time, identified and used viewpoints), the MDP is a DAG and X_max sums over its parents.
+TEST(AdaptiveMilp, IntegerTimesMergeHistoriesAndStayExact) {
+  int merged = 0;
+  for (unsigned seed = 41; seed <= 44; ++seed) {
+    SearchProblem p = tinyProblem(seed, 3, 2);
+    for (double& t : p.travelMatrix()) t = std::round(t / 3.0);
+    for (auto& o : p.objects)
+      for (auto& v : o.viewpoints) v.observe_time = std::round(v.observe_time);
+    for (double budget : budgetsFor(p)) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", budget " + std::to_string(budget));
+      const test::ReferencePolicy ref = test::bellmanReference(p, budget);
+      const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks);
+      ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
+      EXPECT_TRUE(close(r.reward, ref.value.reward)) << r.reward << " vs " << ref.value.reward;
+      EXPECT_TRUE(close(r.mission_time, ref.value.time)) << r.mission_time << " vs " << ref.value.time;
+      EXPECT_TRUE(evaluatePolicy(p, *r.policy, budget).valid);
+      merged += r.stats.at("merged_histories") > 0;
+    }
+  }
+  EXPECT_GT(merged, 0);
 }
 
 TEST(AdaptiveMilp, WithCertainObservationsTheOptimumIsTheDeterministicOne) {

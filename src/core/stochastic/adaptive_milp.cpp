@@ -79,6 +79,7 @@ class HistoryMdp {
   const std::vector<MdpState>& states() const { return states_; }
   const std::vector<MdpAction>& actions() const { return actions_; }
   std::size_t visited() const { return memo_.size(); }
+  std::size_t merged() const { return merged_; }
 
  private:
   std::string key(int position, double time, double reach) const {
@@ -98,7 +99,10 @@ class HistoryMdp {
   // `reach`: the probability of the history that got here (expected mode only).
   int explore(int position, double time, double reach) {
     std::string k = key(position, time, reach);
-    if (auto it = memo_.find(k); it != memo_.end()) return it->second;
+    if (auto it = memo_.find(k); it != memo_.end()) {
+      ++merged_;  // another history (another order) reached the same state
+      return it->second;
+    }
     if (memo_.size() >= max_states_)
       throw ProblemTooLarge("adaptive-milp: more than max_states = " + std::to_string(max_states_) +
                             " history states (position, time, identified, used viewpoints); a smaller instance or "
@@ -152,6 +156,7 @@ class HistoryMdp {
   std::vector<int> looks_;
   std::vector<double> shortest_home_;
   std::unordered_map<std::string, int> memo_;
+  std::size_t merged_ = 0;
   std::vector<MdpState> states_;
   std::vector<MdpAction> actions_;
   int root_ = -1;
@@ -387,12 +392,13 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   try {
     mdp = std::make_unique<HistoryMdp>(problem, o, !expected_mode, max_states, out_of_time);
   } catch (const Stopped&) {
-    return finish(stay_home, SolveStatus::Feasible,
+    return finish(stay_home, o.min_reward > 0 ? SolveStatus::Infeasible : SolveStatus::Feasible,
                   std::string(cancelled(o) ? "cancelled" : "the time limit stopped") +
                       " the enumeration of the history states; staying home, not proven optimal");
   }
   res.stats["enumerated_states"] = static_cast<double>(mdp->visited());
   res.stats["mdp_states"] = static_cast<double>(mdp->states().size());
+  res.stats["merged_histories"] = static_cast<double>(mdp->merged());
   res.stats["mdp_actions"] = static_cast<double>(mdp->actions().size());
   if (o.on_progress) o.on_progress({name(), elapsed(), 0.0, std::nullopt});
 
