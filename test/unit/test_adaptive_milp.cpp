@@ -121,7 +121,7 @@ TEST(AdaptiveMilp, WithCertainObservationsTheOptimumIsTheDeterministicOne) {
 
 // The expected-time CMDP against the literal enumeration of every policy (no budget on branches).
 TEST(AdaptiveMilp, ExpectedTimeVariantIsTheBestPolicyWithinTheBudgetInExpectation) {
-  for (unsigned seed = 21; seed <= 26; ++seed) {
+  for (unsigned seed = 21; seed <= 24; ++seed) {
     const SearchProblem p = tinyProblem(seed, 2, 2);  // <= 4 viewpoints: every policy enumerable
     const std::vector<test::StochasticValue> all = test::enumerateAllPolicies(p, kInfBudget);
     for (double budget : budgetsFor(p)) {

@@ -276,7 +276,12 @@ class OccupationMilp {
     return x;
   }
 
-  CbcOutcome solve(const CbcSettings& settings) const { return solveWithCbc(model_, settings); }
+  /// CBC stops itself at `share` of the time limit: its feasibility pump ran seconds past CBC's
+  /// own limit on the expected-time MILP, and the child, killed at the limit, lost its incumbent.
+  CbcOutcome solve(CbcSettings settings, double share = 0.75) const {
+    settings.extra_args.insert(settings.extra_args.begin(), {"-seconds", std::to_string(std::max(0.01, share * settings.time_limit_s))});
+    return solveWithCbc(model_, settings);
+  }
 
   /// The action of every MDP state: the one d(s,a) picks (the largest x among them), else the
   /// state's fallback (states without mass, or outside the MILP).
@@ -412,6 +417,8 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   settings.fault = cbcFault(o);
   settings.preprocess = false;  // as for MILP.7: the probing of many flow binaries costs more than it saves
   auto remaining = [&] { return o.time_limit_s - elapsed(); };
+  // The expected-time MILP branches, and CBC's heuristics overran its limit by half of it there.
+  const double cbc_share = expected_mode ? 0.5 : 0.75;
   auto stopReason = [&](const CbcOutcome& out) {
     if (!out.failure.empty()) return "CBC: " + out.failure;
     return std::string(cancelled(o) ? "cancelled" : "the time limit stopped CBC");
@@ -439,7 +446,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     return finish(stay_home, min_reward_mode ? SolveStatus::Infeasible : SolveStatus::Feasible,
                   "no time left for the MILP after the enumeration; staying home, not proven optimal");
   settings.time_limit_s = remaining();
-  const CbcOutcome first = milp.solve(settings);
+  const CbcOutcome first = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] = first.nodes;
   res.stats["cbc_seconds"] = first.seconds;
   res.iterations.push_back({o.min_reward, first.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal
@@ -470,7 +477,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   if (remaining() <= 0 || cancelled(o))
     return finish(first_policy, SolveStatus::Feasible, "the best expected reward; no time left to minimise the expected time");
   settings.time_limit_s = remaining();
-  const CbcOutcome second = milp.solve(settings);
+  const CbcOutcome second = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] += second.nodes;
   res.stats["cbc_seconds"] += second.seconds;
   res.iterations.push_back({best_reward, second.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal
