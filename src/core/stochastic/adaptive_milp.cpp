@@ -484,8 +484,16 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
                                          : second.status == CbcOutcome::Status::Feasible ? SolveStatus::Feasible
                                                                                          : SolveStatus::Infeasible,
                             second.objective, second.seconds});
-  if (second.status == CbcOutcome::Status::Optimal)
-    return finish(policyFrom(second.x), SolveStatus::Optimal, "optimal (the best expected reward, then the least expected time)");
+  if (second.status == CbcOutcome::Status::Optimal) {
+    // CBC's row tolerance (1e-7) may trade a sliver of reward for time: keep the better of the two
+    // in the lexicographic order, by their exact values.
+    const Policy second_policy = policyFrom(second.x);
+    const PolicyEvaluation a = evaluatePolicy(problem, first_policy, kInf, o.max_looks);
+    const PolicyEvaluation b = evaluatePolicy(problem, second_policy, kInf, o.max_looks);
+    const bool keep_first = lexBetter(a.expected_reward, a.expected_mission_time, b.expected_reward, b.expected_mission_time);
+    return finish(keep_first ? first_policy : second_policy, SolveStatus::Optimal,
+                  "optimal (the best expected reward, then the least expected time)");
+  }
   if (second.status == CbcOutcome::Status::Feasible)
     return finish(policyFrom(second.x), SolveStatus::Feasible,
                   "the best expected reward; " + stopReason(second) + " while minimising the expected time");
