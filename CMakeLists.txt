@@ -71,6 +71,7 @@ add_library(${PROJECT_NAME}_core
   src/core/stochastic/policy.cpp
   src/core/stochastic/policy_follower.cpp
   src/core/stochastic/adaptive.cpp
+  src/core/stochastic/adaptive_milp.cpp
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp
@@ -170,6 +171,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_policy test/unit/test_policy.cpp)
   osp_unit_test(test_mission_state_machine test/unit/test_mission_state_machine.cpp)
   osp_unit_test(test_adaptive test/unit/test_adaptive.cpp)
+  osp_unit_test(test_adaptive_milp test/unit/test_adaptive_milp.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   osp_unit_test(test_params test/unit/test_params.cpp)
   target_compile_definitions(test_params PRIVATE OSP_README="${OSP_SOURCE_DIR}/README.md"

@@ -12,6 +12,7 @@
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/stochastic/adaptive.h"
+#include "object_search_planner/core/stochastic/adaptive_milp.h"
 
 namespace osp {
 
@@ -186,6 +187,8 @@ const SolverEntry kSolvers[] = {
     {"dmdp-lp", "diagnostic: the LP relaxation of MILP.7; its plan follows the most probable actions", make<DmdpLpSolver>},
     {"adaptive", "stochastic identification: the exact optimal policy that may look again (DP over the history)",
      make<AdaptiveSolver>},
+    {"adaptive-milp", "stochastic identification: the paper's CMDP over the history MDP as a MILP (CBC), small instances",
+     make<AdaptiveMilpSolver>},
 };
 
 }  // namespace
