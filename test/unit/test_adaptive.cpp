@@ -228,6 +228,17 @@ TEST(Adaptive, RefusesAboveTheStateCap) {
   o.budget = test::generousBudget(p);
   o.max_states = 50;
   EXPECT_THROW(AdaptiveSolver().solve(p, o), ProblemTooLarge);
+
+  SearchProblem wide;  // 59 viewpoints: more than a state key holds
+  for (int i = 0; i < 59; ++i) wide.objects.push_back({"o" + std::to_string(i), 1.0, {{{1.0 * i, 0, 0}, 0.0, 0.5}}});
+  wide.finalize();
+  o.max_states = 0;
+  try {
+    AdaptiveSolver().solve(wide, o);
+    ADD_FAILURE() << "59 viewpoints accepted";
+  } catch (const ProblemTooLarge& e) {
+    EXPECT_NE(std::string(e.what()).find("58 viewpoints"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Adaptive, CancelledReturnsAValidOneLookPolicy) {
