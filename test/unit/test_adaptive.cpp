@@ -133,6 +133,25 @@ TEST(Adaptive, CertainIdentificationIsTheDeterministicOptimum) {
   }
 }
 
+// With one look per object both outcomes leave the same state (the object is done), so no policy
+// can adapt: the optimum is the deterministic one on rewards r p, and the DAG is a chain.
+TEST(Adaptive, OneLookIsTheDeterministicOptimumAsAChain) {
+  std::mt19937 rng(19);
+  test::RandomSpec spec;
+  spec.max_objects = 5;
+  spec.max_viewpoints = 3;
+  for (int trial = 0; trial < 40; ++trial) {
+    const SearchProblem p = test::randomProblem(rng, spec);
+    const double budget = 0.3 * test::generousBudget(p) * (trial % 4) / 3.0;
+    const test::BruteForceResult bf = test::bruteForce(p, budget);
+    const SolveResult r = runAdaptive(p, budget, 1);
+    expectConsistent(p, r, budget, 1, "trial " + std::to_string(trial));
+    EXPECT_TRUE(near(r.stats.at("expected_reward"), bf.reward)) << trial;
+    EXPECT_TRUE(near(r.stats.at("expected_mission_time"), bf.time)) << trial;
+    EXPECT_EQ(r.policy->nodes.size(), r.plan.steps.size()) << trial;
+  }
+}
+
 TEST(Adaptive, NeverBelowTheDeterministicOptimumAndLooksOnlyHelp) {
   std::mt19937 rng(14);
   test::RandomSpec spec;
