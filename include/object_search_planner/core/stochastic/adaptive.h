@@ -2,9 +2,10 @@
 // dynamic programming over the history, memoised per state = (position, the viewpoints still
 // usable; an identified object or one out of looks has all of its viewpoints marked used), packed
 // in one 64-bit word. The value of a state is a step function of the time left (more time is
-// never worse): each stored piece is the exact optimum on an interval [lo, hi) of remaining time,
-// found by intersecting the intervals on which every option keeps its value or its
-// infeasibility. Options whose upper bound (sum of r_i (1 - prod (1 - p_v)) over the unused
+// never worse): each stored piece is the exact optimum on an interval [lo, hi) of remaining time:
+// lo is where the chosen option's value starts (values only grow with time, so no rival gains
+// below it), hi the first point above where the chosen option changes or a rival could win (its
+// own value changes and its upper bound reaches the best). Options whose upper bound (sum of r_i (1 - prod (1 - p_v)) over the unused
 // viewpoints still reachable and back home, per shortest paths) cannot reach the best value are
 // pruned without being expanded. Exact for any real-valued times (no grid): the intervals'
 // ends are sums of the problem's times, so integer times give integer ends and few pieces.
@@ -16,13 +17,16 @@
 
 namespace osp {
 
-/// Value pieces stored at most (about 40 bytes each plus the hash table): about 1 GB.
+/// Value pieces stored at most (40 bytes each plus the hash table): 1-1.5 GB at the cap.
 constexpr std::size_t kDefaultAdaptiveMaxStates = 20'000'000;
 
 /// `adaptive`: maximises the expected reward with every outcome branch home within the budget,
 /// then minimises the expected mission time. SolveResult::policy is the policy DAG, `plan` its
-/// all-success branch; stats hold expected_reward, expected_mission_time, worst_mission_time,
-/// expected_looks, states, value_pieces, memory_mb. Throws ProblemTooLarge above
+/// all-success branch (a sub-policy reached again with the same state and times is shared, e.g.
+/// after "found" and "out of looks"); stats hold expected_reward, expected_mission_time,
+/// worst_mission_time, expected_looks, branches (all from evaluatePolicy, which re-checks every
+/// branch: a violation is a SolverError), policy_nodes, states, value_pieces, expansions,
+/// memo_hits, pruned_options, memory_mb. Throws ProblemTooLarge above
 /// options.max_states value pieces (default kDefaultAdaptiveMaxStates) or 58 viewpoints; at the
 /// time limit or on cancel returns the heuristic's one-look plan as a policy (Feasible).
 class AdaptiveSolver : public Solver {
