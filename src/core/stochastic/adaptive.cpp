@@ -96,7 +96,7 @@ class AdaptiveDp {
  public:
   AdaptiveDp(const SearchProblem& p, const SolveOptions& o, std::size_t max_pieces, Clock::time_point t0)
       : p_(p), o_(o), n_(static_cast<int>(p.numNodes())), max_pieces_(max_pieces),
-        deadline_(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
+        deadline_(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(o.time_limit_s, 1e9)))) {
     const std::vector<double> sp = shortestPathClosure(p);
     const std::vector<double> back = returnTimeLowerBounds(p);
     cost_.assign(static_cast<std::size_t>(n_) * n_, 0.0);
@@ -432,7 +432,9 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
                           std::to_string(problem.numViewpoints()) + ")");
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  const std::size_t max_pieces = options.max_states ? options.max_states : kDefaultAdaptiveMaxStates;
+  // Piece indices are 32-bit.
+  const std::size_t max_pieces = std::min<std::size_t>(options.max_states ? options.max_states : kDefaultAdaptiveMaxStates,
+                                                       std::numeric_limits<std::uint32_t>::max() - 1);
 
   SolveResult r;
   r.solver = name();
