@@ -23,7 +23,7 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DEVEL = os.path.join(ROOT, "build/catkin_ws", "devel")
+DEVEL = os.path.join(ROOT, "build/.catkin_ws", "devel")
 BIN = os.path.join(DEVEL, "lib", "object_search_planner")
 
 SIZE_M, RES = 60.0, 0.05

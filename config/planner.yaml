@@ -8,11 +8,13 @@
 map_frame: map                 # frame of the map, candidates are transformed into it
 base_frame: base_link          # robot frame; map -> base_frame from tf2 is the start
 start_from_tf: true            # false: use ~start (or the map origin)
-solver: auto                   # auto | dp | compact-milp | heuristic | dmdp-milp
+solver: auto                   # auto | dp | compact-milp | heuristic | dmdp-milp | adaptive | adaptive-milp
 planning_timeout: 10.0         # [s] solver wall-clock limit per plan
 candidate_tf_timeout: 0.05     # [s] how long a candidates message waits for its transform
 replan_on_result: true         # replan with the remaining budget on every ObservationResult
 dump_dir: ""                   # write problem YAML + plan JSON of every plan here ("" = off)
+adaptive_viewpoints_per_object: 3  # adaptive / adaptive-milp keep each object's most probable viewpoints
+max_looks: 0                   # adaptive / adaptive-milp: observations of one object at most (0 = no cap)
 inject_cbc_fault: ""           # tests only: abort | segfault | hang in every CBC child
 
 # --- robot and map ---

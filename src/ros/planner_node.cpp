@@ -18,19 +18,21 @@
 #include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/problem_yaml.h"
 #include "object_search_planner/ros/conversions.h"
+#include "object_search_planner/sim/map_image.h"
 
 namespace osp {
 
 namespace {
 
+bool isAdaptive(const std::string& solver) { return solver == "adaptive" || solver == "adaptive-milp"; }
+
+// The same colour per object as the mission drawings (sim/map_image.h).
 std_msgs::ColorRGBA colour(int i, float alpha = 1.0f) {
-  static const float palette[][3] = {{0.86f, 0.16f, 0.16f}, {0.16f, 0.63f, 0.16f}, {0.12f, 0.47f, 0.86f}, {0.78f, 0.16f, 0.78f},
-                                     {0.86f, 0.78f, 0.12f}, {0.63f, 0.24f, 0.47f}, {1.0f, 0.55f, 0.0f}, {0.0f, 0.63f, 0.63f},
-                                     {0.55f, 0.35f, 0.2f}, {0.47f, 0.47f, 1.0f}};
+  const cv::Scalar bgr = objectColour(i);
   std_msgs::ColorRGBA c;
-  c.r = palette[i % 10][0];
-  c.g = palette[i % 10][1];
-  c.b = palette[i % 10][2];
+  c.r = static_cast<float>(bgr[2] / 255.0);
+  c.g = static_cast<float>(bgr[1] / 255.0);
+  c.b = static_cast<float>(bgr[0] / 255.0);
   c.a = alpha;
   return c;
 }
@@ -159,6 +161,8 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
 }
 
 void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
+  std::optional<ServedPolicy> served;  // the policy foresaw this outcome: publish its next plan
+  double budget_left = 0.0;
   {
     std::lock_guard<std::mutex> l(state_mutex_);
     // A result for an id the planner does not know (not in the last candidates message) says
@@ -178,11 +182,38 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
       ROS_WARN_THROTTLE(5, "observation_results: unknown result %d for '%s' ignored", msg->result, msg->object_id.c_str());
       return;
     }
+    if (state_.policy) {
+      ServedPolicy& sp = *state_.policy;
+      const bool left = msg->result != msgs::ObservationResult::FAILED;
+      const int observed = sp.follower->current();
+      const PolicyFollower::Decision d = sp.follower->observe(msg->object_id, left, (ros::Time::now() - sp.origin).toSec());
+      if (d.followed) {
+        sp.advanced = true;
+        sp.observed = observed;
+        sp.last = d;
+        served = sp;
+        budget_left = state_.last_request.budget - (ros::Time::now() - state_.last_call).toSec();
+        ROS_INFO("object_search_planner: adaptive policy: %s", d.reason.c_str());
+      } else {
+        ROS_INFO("object_search_planner: adaptive policy dropped (%s); the next call solves again", d.reason.c_str());
+        state_.policy.reset();
+      }
+    }
   }
+  policy_cv_.notify_all();
   ROS_INFO("object_search_planner: %s %s", msg->object_id.c_str(),
            msg->result == msgs::ObservationResult::IDENTIFIED ? "identified"
            : msg->result == msgs::ObservationResult::REJECTED ? "rejected"
                                                               : "observation failed");
+  if (served) {
+    // The outcome is in the policy: its next decisions go out at once, no replan.
+    const msgs::ViewpointPlan next = policyPlanMsg(*served, budget_left);
+    const SearchProblem& p = served->follower->problem();
+    const PolicyNode& observed = served->follower->policy().nodes[served->observed];
+    publish(*served->world, p, served->last.remaining, p.objects[observed.object].viewpoints[observed.viewpoint].pose, next,
+            served->home);
+    return;
+  }
   if (params_.replan_on_result) {
     std::lock_guard<std::mutex> l(replan_mutex_);
     replan_pending_ = true;
@@ -228,6 +259,7 @@ bool PlannerNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Respon
   state_.finished_objects.clear();
   state_.failed_views.clear();
   state_.have_last_request = false;
+  state_.policy.reset();
   res.success = true;
   ROS_INFO("object_search_planner: reset: %s", res.message.c_str());
   return true;
@@ -373,6 +405,8 @@ void PlannerNode::replanLoop() {
 PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_point deadline, const std::atomic<bool>* cancel) {
   PlanOutcome out;
   out.plan.status = "infeasible";
+  if (isAdaptive(req.solver.empty() ? params_.solver : req.solver) && req.min_reward <= 0)
+    if (std::optional<PlanOutcome> served = answerFromPolicy(req, deadline)) return *served;
   try {
     const std::unique_lock<std::timed_mutex> serial = waitForSolver(deadline, cancel);
     const auto t_call = Clock::now();
@@ -469,6 +503,23 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
         if (id == b.problem.objects[obj].id && std::hypot(pose.x - v.pose.x, pose.y - v.pose.y) < 0.05) return true;
       return false;
     });
+  // The adaptive solvers' state space grows ~2^viewpoints: each object keeps its most probable.
+  if (isAdaptive(req.solver.empty() ? params_.solver : req.solver)) {
+    const std::size_t keep = static_cast<std::size_t>(params_.adaptive_viewpoints_per_object);
+    std::set<const Viewpoint*> kept;
+    for (const SearchObject& o : b.problem.objects) {
+      std::vector<const Viewpoint*> best;
+      for (const Viewpoint& v : o.viewpoints) best.push_back(&v);
+      std::stable_sort(best.begin(), best.end(), [](const Viewpoint* a, const Viewpoint* c) { return a->p_success > c->p_success; });
+      best.resize(std::min(best.size(), keep));
+      kept.insert(best.begin(), best.end());
+    }
+    const std::size_t before = b.problem.numViewpoints();
+    b.problem = withoutViewpoints(b.problem, [&](int, const Viewpoint& v) { return !kept.count(&v); });
+    if (b.problem.numViewpoints() < before)
+      snap.notes += " [adaptive: the " + std::to_string(keep) + " most probable viewpoints per object, " +
+                    std::to_string(b.problem.numViewpoints()) + " of " + std::to_string(before) + "]";
+  }
   std::string skipped;
   for (const auto& [id, why] : b.report.skipped) skipped += (skipped.empty() ? "" : "; ") + id + ": " + why;
   if (!skipped.empty()) ROS_WARN_THROTTLE(5, "candidates skipped: %s", skipped.c_str());
@@ -495,6 +546,7 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
   so.min_reward = req.min_reward;
   so.cancel = cancel;
   so.inject_cbc_fault = params_.inject_cbc_fault;
+  if (params_.max_looks > 0) so.max_looks = params_.max_looks;
   // What is left of the deadline, less a reserve for publishing the plan and its path.
   constexpr double kPublishReserve = 0.3;
   so.time_limit_s = std::max(0.05, std::chrono::duration<double>(deadline - Clock::now()).count() - kPublishReserve);
@@ -552,7 +604,21 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
     std::lock_guard<std::mutex> l(state_mutex_);
     state_.last_plan = out.plan.viewpoints;
   }
-  publish(*snap.world, problem, result, out.plan, out.home);
+  publish(*snap.world, problem, result.plan, problem.start, out.plan, out.home);
+  {
+    // Serve an exact policy; a fallback (not proven) is a one-look plan: replanning does better.
+    std::lock_guard<std::mutex> l(state_mutex_);
+    state_.policy.reset();
+    if (result.policy && !result.policy->empty() && result.status == SolveStatus::Optimal && so.min_reward <= 0) {
+      ServedPolicy sp;
+      sp.follower = std::make_shared<PolicyFollower>(std::make_shared<const SearchProblem>(problem), result.policy, so.budget);
+      sp.world = snap.world;
+      sp.origin = stamp;
+      sp.solver = result.solver;
+      sp.home = out.home;
+      state_.policy = std::move(sp);
+    }
+  }
   if (!params_.dump_dir.empty()) dump(problem, so, result);
   std::string proof = "proven optimal";
   if (result.status != SolveStatus::Optimal) {
@@ -567,14 +633,14 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
            proof.c_str());
 }
 
-void PlannerNode::publish(const World& world, const SearchProblem& p, const SolveResult& r, const msgs::ViewpointPlan& plan,
-                          const Point2& home) {
+void PlannerNode::publish(const World& world, const SearchProblem& p, const Plan& steps, const Pose2D& from,
+                          const msgs::ViewpointPlan& plan, const Point2& home) {
   plan_pub_.publish(plan);
-  // The path through the grid, start -> viewpoints -> start.
+  // The path through the grid, from -> viewpoints -> home.
   nav_msgs::Path path;
   path.header = plan.header;
-  std::vector<Point2> stops{{p.start.x, p.start.y}};
-  for (const auto& s : r.plan.steps) {
+  std::vector<Point2> stops{{from.x, from.y}};
+  for (const auto& s : steps.steps) {
     const Pose2D& v = p.objects[s.object].viewpoints[s.viewpoint].pose;
     stops.push_back({v.x, v.y});
   }
@@ -596,7 +662,7 @@ void PlannerNode::publish(const World& world, const SearchProblem& p, const Solv
   markers.markers.push_back(clear);
   int id = 0;
   std::map<std::pair<int, int>, int> order;
-  for (std::size_t k = 0; k < r.plan.steps.size(); ++k) order[{r.plan.steps[k].object, r.plan.steps[k].viewpoint}] = static_cast<int>(k) + 1;
+  for (std::size_t k = 0; k < steps.steps.size(); ++k) order[{steps.steps[k].object, steps.steps[k].viewpoint}] = static_cast<int>(k) + 1;
   for (std::size_t i = 0; i < p.numObjects(); ++i)
     for (std::size_t v = 0; v < p.objects[i].viewpoints.size(); ++v) {
       const auto it = order.find({static_cast<int>(i), static_cast<int>(v)});
@@ -624,6 +690,90 @@ void PlannerNode::publish(const World& world, const SearchProblem& p, const Solv
       }
     }
   marker_pub_.publish(markers);
+}
+
+// How long a call waits for the result of the observation the policy is waiting for: the
+// identifier's ObservationResult may trail the executor's call by a few messages.
+constexpr double kPolicyResultWait = 1.0;
+
+std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const PlanRequest& req, Clock::time_point deadline) {
+  std::unique_lock<std::mutex> l(state_mutex_);
+  if (!state_.policy) return std::nullopt;
+  const auto wait_end = std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                               std::chrono::duration<double>(kPolicyResultWait)));
+  policy_cv_.wait_until(l, wait_end, [&] { return !state_.policy || state_.policy->advanced; });
+  if (!state_.policy) return std::nullopt;
+  ServedPolicy& sp = *state_.policy;
+  std::string why;
+  if (!sp.advanced) {
+    why = "no result for '" + sp.follower->expectedObject() + "' since the last plan";
+  } else if (sp.world != state_.world) {
+    why = "a new map arrived";
+  } else if (!fitsBudget(sp.last.planned_return - sp.last.planned_now, req.budget)) {
+    why = "its longest branch needs " + std::to_string(sp.last.planned_return - sp.last.planned_now) + " s, the call gives " +
+          std::to_string(req.budget) + " s";
+  } else {
+    for (const PlanStep& s : sp.last.remaining.steps) {
+      const std::string& id = sp.follower->problem().objects[s.object].id;
+      if (req.exclude.count(id) || state_.finished_objects.count(id)) why = "'" + id + "' is finished";
+    }
+  }
+  if (!why.empty()) {
+    ROS_INFO("object_search_planner: adaptive policy dropped (%s): solving again", why.c_str());
+    state_.policy.reset();
+    return std::nullopt;
+  }
+  sp.advanced = false;
+  const ServedPolicy served = sp;
+  l.unlock();
+  PlanOutcome out;
+  out.plan = policyPlanMsg(served, req.budget);
+  out.plan.header.frame_id = params_.map_frame;
+  out.plan.header.stamp = ros::Time::now();
+  out.home = req.home ? *req.home : served.home;
+  out.success = true;
+  out.message = "optimal: from the adaptive policy, no re-solve (" + served.last.reason + ")";
+  {
+    std::lock_guard<std::mutex> sl(state_mutex_);
+    state_.last_plan = out.plan.viewpoints;
+  }
+  const SearchProblem& p = served.follower->problem();
+  const PolicyNode& observed = served.follower->policy().nodes[served.observed];
+  publish(*served.world, p, served.last.remaining, p.objects[observed.object].viewpoints[observed.viewpoint].pose, out.plan,
+          out.home);
+  ROS_INFO("object_search_planner: plan: %zu objects from the adaptive policy, %.1f / %.1f s (longest branch %.1f s)",
+           out.plan.viewpoints.size(), out.plan.mission_time, req.budget, served.last.planned_return - served.last.planned_now);
+  return out;
+}
+
+msgs::ViewpointPlan PlannerNode::policyPlanMsg(const ServedPolicy& served, double budget_left) {
+  const SearchProblem& p = served.follower->problem();
+  const Policy& pol = served.follower->policy();
+  const double now = served.last.planned_now;
+  msgs::ViewpointPlan msg;
+  int here = p.node(pol.nodes[served.observed].object, pol.nodes[served.observed].viewpoint);
+  double end = now;
+  for (int i = served.follower->current(); i >= 0; i = pol.nodes[i].on_success) {
+    const PolicyNode& n = pol.nodes[i];
+    const Viewpoint& v = p.objects[n.object].viewpoints[n.viewpoint];
+    msgs::Viewpoint vm;
+    vm.object_id = p.objects[n.object].id;
+    vm.pose = toPoseMsg(v.pose);
+    vm.observe_time = v.observe_time;
+    vm.p_success = v.p_success;
+    vm.arrival_time = n.arrival - now;
+    vm.departure_time = vm.arrival_time + v.observe_time;
+    msg.viewpoints.push_back(vm);
+    msg.expected_reward += p.objects[n.object].reward * v.p_success;
+    here = p.node(n.object, n.viewpoint);
+    end = n.arrival + v.observe_time;
+  }
+  msg.mission_time = msg.viewpoints.empty() ? 0.0 : end + p.travel(here, 0) - now;
+  msg.time_budget = budget_left;
+  msg.objects = static_cast<std::uint32_t>(msg.viewpoints.size());
+  msg.solver = served.solver;
+  msg.status = "optimal";
+  return msg;
 }
 
 void PlannerNode::dump(const SearchProblem& p, const SolveOptions& so, const SolveResult& r) {

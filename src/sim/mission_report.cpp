@@ -1,6 +1,7 @@
 #include "object_search_planner/sim/mission_report.h"
 
 #include <algorithm>
+#include <set>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -25,6 +26,25 @@ int countResults(const MissionLog& log, const std::string& result) {
   return static_cast<int>(std::count_if(log.observations.begin(), log.observations.end(),
                                         [&](const MissionLog::Observation& o) { return o.result == result; }));
 }
+
+}  // namespace
+
+SecondLooks secondLooks(const MissionLog& log) {
+  SecondLooks s;
+  std::set<std::string> missed;
+  for (const auto& o : log.observations) {
+    if (missed.count(o.object_id)) {
+      ++s.taken;
+      if (o.result == "identified") ++s.identified;
+      else if (o.result == "rejected") ++s.rejected;
+      else ++s.failed;
+    }
+    if (o.result == "failed") missed.insert(o.object_id);
+  }
+  return s;
+}
+
+namespace {
 
 nlohmann::json poseJson(const Pose2D& p) { return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
 
@@ -116,6 +136,8 @@ nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
   j["observations"] = nlohmann::json::array();
   for (const auto& o : log.observations)
     j["observations"].push_back({{"object_id", o.object_id}, {"result", o.result}, {"time", o.time}, {"where", poseJson(o.where)}});
+  const SecondLooks again = secondLooks(log);
+  j["second_looks"] = {{"taken", again.taken}, {"identified", again.identified}, {"rejected", again.rejected}, {"failed", again.failed}};
   j["identified"] = countResults(log, "identified");
   j["rejected"] = countResults(log, "rejected");
   j["failed"] = countResults(log, "failed");
@@ -168,6 +190,9 @@ std::string formatMissionReport(const MissionLog& log, const SimWorld* world) {
   s << "driven         " << log.distance << " m, " << (log.returned_home ? "back home" : "NOT back home") << " (" << log.end_reason << ")\n";
   s << "candidates     " << log.candidates.size() << " proposed; " << log.observations.size() << " observed: " << identified
     << " identified, " << rejected << " rejected, " << failed << " failed\n";
+  const SecondLooks again = secondLooks(log);
+  s << "second looks   " << again.taken << " (at objects a look had missed): " << again.identified << " identified, "
+    << again.rejected << " rejected, " << again.failed << " failed\n";
   if (log.planner_restarts_waited) s << "planner        waited " << log.planner_restarts_waited << " time(s) for plan_search to come back\n";
   s << "\nplans (" << log.plans.size() << "):\n";
   s << "     t [s]  budget left  open  viewpoints  planned [s]  call [s]  status\n";

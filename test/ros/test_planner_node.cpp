@@ -412,6 +412,80 @@ TEST(PlannerNode, ResetForgetsIdentifiedObjects) {
   EXPECT_EQ(again.plan.objects, base.plan.objects);
 }
 
+// With solver adaptive the node keeps the policy: a result the policy foresaw gets the next plan
+// at once, on ~plan and from the next call, without a solve; a result it did not foresee makes
+// the next call solve again.
+TEST(PlannerNode, AnAdaptivePolicyAnswersForeseenOutcomesWithoutASolve) {
+  const std::string node = "/planner_adaptive";
+  ros::NodeHandle nh;
+  ros::Publisher cands = nh.advertise<object_search_planner::CandidateObjectArray>("/adaptive_candidates", 1, true);
+  object_search_planner::CandidateObjectArray set;
+  set.header.frame_id = "map";
+  const double where[3][3] = {{0.62, 2.03, 0.75}, {-2.02, -2.97, 0.4}, {0.88, -3.88, 0.9}};
+  for (int i = 0; i < 3; ++i) {
+    object_search_planner::CandidateObject c;
+    c.id = "thing_" + std::to_string(i);
+    c.position.x = where[i][0];
+    c.position.y = where[i][1];
+    c.position.z = where[i][2];
+    c.score = 0.6;
+    set.candidates.push_back(c);
+  }
+  cands.publish(set);
+  waitUntilReady(node, true);
+  const PlanSearch::Response first = call(node, 120.0);
+  ASSERT_TRUE(first.success) << first.message;
+  ASSERT_EQ(first.plan.status, "optimal") << first.message;
+  ASSERT_FALSE(first.plan.viewpoints.empty());
+  EXPECT_EQ(first.plan.solver, "adaptive");
+
+  osp_test::Shared<boost::shared_ptr<const object_search_planner::ViewpointPlan>> next;  // set by the spinner
+  ros::Subscriber sub = nh.subscribe<object_search_planner::ViewpointPlan>(
+      node + "/plan", 5, [&](const object_search_planner::ViewpointPlan::ConstPtr& m) { next.set(m); });
+  ros::Publisher results = nh.advertise<object_search_planner::ObservationResult>("/adaptive_results", 10);
+  // Only planner_adaptive listens here, so one subscriber means it is connected; the result is
+  // sent once (a repeated "missed" would be a second look).
+  ASSERT_TRUE(waitFor([&] { return results.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; }, 30.0));
+  ros::Duration(0.5).sleep();  // the latched first plan arrives before the result is sent
+  next.set(nullptr);
+  object_search_planner::ObservationResult missed;
+  missed.object_id = first.plan.viewpoints.front().object_id;
+  missed.result = object_search_planner::ObservationResult::FAILED;
+  results.publish(missed);
+  ASSERT_TRUE(waitFor([&] { return static_cast<bool>(next.get()); }, 30.0)) << "no plan from the policy on ~plan";
+  const auto published = next.get();
+  EXPECT_EQ(published->solver, "adaptive");
+  // A second look at the missed object, if any, is from another viewpoint.
+  for (const auto& v : published->viewpoints)
+    if (v.object_id == missed.object_id) {
+      const auto& was = first.plan.viewpoints.front().pose.position;
+      EXPECT_GT(std::hypot(v.pose.position.x - was.x, v.pose.position.y - was.y), 1e-6);
+    }
+  const PlanSearch::Response served = call(node, 110.0);
+  ASSERT_TRUE(served.success) << served.message;
+  EXPECT_NE(served.message.find("from the adaptive policy"), std::string::npos) << served.message;
+  ASSERT_EQ(served.plan.viewpoints.size(), published->viewpoints.size());
+  for (std::size_t k = 0; k < served.plan.viewpoints.size(); ++k)
+    EXPECT_EQ(served.plan.viewpoints[k].object_id, published->viewpoints[k].object_id);
+  EXPECT_LE(served.plan.mission_time, 110.0);
+
+  // A result for an object the policy was not looking at: the next call solves again.
+  std::string other;
+  for (const auto& c : set.candidates)
+    if (served.plan.viewpoints.empty() || c.id != served.plan.viewpoints.front().object_id) other = c.id;
+  object_search_planner::ObservationResult surprise;
+  surprise.object_id = other;
+  surprise.result = object_search_planner::ObservationResult::IDENTIFIED;
+  next.set(nullptr);
+  results.publish(surprise);
+  PlanSearch::Response resolved;
+  ASSERT_TRUE(waitFor([&] {
+    resolved = call(node, 100.0);
+    return resolved.success && resolved.message.find("from the adaptive policy") == std::string::npos;
+  }, 30.0)) << resolved.message;
+  for (const auto& v : resolved.plan.viewpoints) EXPECT_NE(v.object_id, other);
+}
+
 // A map that cannot be used shows in the next answer instead of being dropped silently.
 TEST(PlannerNode, ARejectedMapIsReported) {
   ros::NodeHandle nh;

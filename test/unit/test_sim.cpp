@@ -386,3 +386,24 @@ TEST(MapImage, ObjectColoursAreTenDistinctCycled) {
     for (int j = 0; j < i; ++j) EXPECT_NE(objectColour(i), objectColour(j)) << i << " " << j;
   }
 }
+
+namespace osp {
+namespace {
+
+// A second look is a look at an object an earlier look missed; the report counts what it found.
+TEST(MissionReport, CountsSecondLooksAndWhatTheyFound) {
+  MissionLog log;
+  log.observations = {{"a", "failed", 1, {}}, {"b", "identified", 2, {}}, {"a", "identified", 3, {}},
+                      {"c", "failed", 4, {}}, {"c", "failed", 5, {}},     {"c", "rejected", 6, {}}};
+  const SecondLooks s = secondLooks(log);
+  EXPECT_EQ(s.taken, 3);  // a once, c twice; b's only look is a first look
+  EXPECT_EQ(s.identified, 1);
+  EXPECT_EQ(s.failed, 1);
+  EXPECT_EQ(s.rejected, 1);
+  const nlohmann::json j = missionToJson(log, nullptr);
+  EXPECT_EQ(j["second_looks"]["taken"], 3);
+  EXPECT_NE(formatMissionReport(log, nullptr).find("second looks   3"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace osp

@@ -24,6 +24,8 @@ struct PlannerParams {
   std::string inject_cbc_fault;       ///< tests only
   bool replan_on_result = true;
   std::string dump_dir;
+  int adaptive_viewpoints_per_object = 3;  ///< adaptive solvers keep each object's best ones
+  int max_looks = 0;                       ///< adaptive solvers: looks per object, 0 = no cap
   ProblemBuildOptions build;
 };
 

@@ -28,6 +28,7 @@
 #include <thread>
 
 #include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/core/stochastic/policy_follower.h"
 #include "object_search_planner/io/parameter_table.h"
 #include "object_search_planner/mapping/viewpoint_generator.h"
 
@@ -68,6 +69,19 @@ class PlannerNode {
     Point2 home;
   };
 
+  // An exact adaptive policy being served: observations advance it, and the next call answers
+  // from it without a solve while the outcome is one it foresaw (DESIGN.md section 6).
+  struct ServedPolicy {
+    std::shared_ptr<PolicyFollower> follower;
+    std::shared_ptr<const World> world;  ///< the world it was solved on (paths, markers)
+    ros::Time origin;                    ///< policy time 0 (ROS time of the answer)
+    std::string solver;
+    Point2 home;
+    bool advanced = false;               ///< an observation moved it since the last answer
+    int observed = -1;                   ///< the decision that observation ended
+    PolicyFollower::Decision last;       ///< what the policy does next
+  };
+
   // Everything the callbacks share; one owner, one mutex (state_mutex_).
   struct State {
     std::shared_ptr<const World> world;
@@ -82,6 +96,7 @@ class PlannerNode {
     PlanRequest last_request;
     bool have_last_request = false;
     unsigned map_versions = 0;
+    std::optional<ServedPolicy> policy;
   };
 
   /// Progress of the solve in flight, for action feedback and the throttled log.
@@ -147,9 +162,16 @@ class PlannerNode {
   void publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved, Clock::time_point t_call, double build_s,
                       PlanOutcome& out);
 
+  /// The next plan from the served policy, when the last observation was one it foresaw and the
+  /// rest of it fits the request's budget; nullopt = solve (the policy is dropped, said in the log).
+  std::optional<PlanOutcome> answerFromPolicy(const PlanRequest& request, Clock::time_point deadline);
+  /// The served policy's next decisions (its all-success branch) as a plan, times from now on.
+  static msgs::ViewpointPlan policyPlanMsg(const ServedPolicy& served, double budget_left);
+
   bool startPose(const World& world, Pose2D& start, std::string& error);
-  void publish(const World& world, const SearchProblem& problem, const SolveResult& result, const msgs::ViewpointPlan& plan,
-               const Point2& home);
+  /// ~plan, the path from `from` through the plan's viewpoints to `home`, and the markers.
+  void publish(const World& world, const SearchProblem& problem, const Plan& steps, const Pose2D& from,
+               const msgs::ViewpointPlan& plan, const Point2& home);
   void dump(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
   void remember(const PlanRequest& request, const PlanOutcome& outcome);
   double timeoutOf(const PlanRequest& request) const { return request.timeout > 0 ? request.timeout : params_.planning_timeout; }
@@ -172,6 +194,7 @@ class PlannerNode {
 
   mutable std::mutex state_mutex_;
   State state_;
+  std::condition_variable policy_cv_;  // with state_mutex_: an observation advanced the policy
 
   std::timed_mutex solve_mutex_;  // one solve at a time; waiting counts against the deadline
   Progress progress_;

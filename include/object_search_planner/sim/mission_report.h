@@ -83,6 +83,15 @@ struct MissionTiming {
 };
 MissionTiming missionTiming(const MissionLog& log);
 
+/// Looks at an object that an earlier look had failed to identify, and what they found.
+struct SecondLooks {
+  int taken = 0;
+  int identified = 0;
+  int rejected = 0;
+  int failed = 0;
+};
+SecondLooks secondLooks(const MissionLog& log);
+
 /// Per true object: the candidate that found it (nearest within `match_radius` m, each candidate
 /// used once) and what the identifier said of that candidate.
 struct TruthRow {

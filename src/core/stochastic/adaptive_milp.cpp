@@ -349,6 +349,20 @@ std::string seconds(double s) {
 
 }  // namespace
 
+namespace {
+// One MILP of the two solves, as Alg. 1's iterations are recorded; NoSolution = stopped unsolved.
+IterationRecord iterationOf(double min_reward, const CbcOutcome& outcome) {
+  IterationRecord it;
+  it.min_reward = min_reward;
+  it.solved = outcome.status != CbcOutcome::Status::NoSolution;
+  it.status = outcome.status == CbcOutcome::Status::Optimal    ? SolveStatus::Optimal
+              : outcome.status == CbcOutcome::Status::Feasible ? SolveStatus::Feasible
+                                                               : SolveStatus::Infeasible;
+  it.solve_time_s = outcome.seconds;
+  return it;
+}
+}  // namespace
+
 SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveOptions& o) {
   validateOptions(o);
   if (o.max_looks < 1) throw InputError("max_looks: must be >= 1");
@@ -449,10 +463,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   const CbcOutcome first = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] = first.nodes;
   res.stats["cbc_seconds"] = first.seconds;
-  res.iterations.push_back({o.min_reward, first.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal
-                                          : first.status == CbcOutcome::Status::Feasible ? SolveStatus::Feasible
-                                                                                         : SolveStatus::Infeasible,
-                            0.0, first.seconds});
+  res.iterations.push_back(iterationOf(o.min_reward, first));
   if (first.status == CbcOutcome::Status::Infeasible) {
     if (!min_reward_mode) throw SolverError("adaptive-milp: the MILP is infeasible although staying home is a policy");
     return finish(stay_home, SolveStatus::Infeasible, "no policy reaches min_reward " + std::to_string(o.min_reward));
@@ -480,10 +491,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   const CbcOutcome second = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] += second.nodes;
   res.stats["cbc_seconds"] += second.seconds;
-  res.iterations.push_back({best_reward, second.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal
-                                         : second.status == CbcOutcome::Status::Feasible ? SolveStatus::Feasible
-                                                                                         : SolveStatus::Infeasible,
-                            second.objective, second.seconds});
+  res.iterations.push_back(iterationOf(best_reward, second));
   if (second.status == CbcOutcome::Status::Optimal) {
     // CBC's row tolerance (1e-7) may trade a sliver of reward for time: keep the better of the two
     // in the lexicographic order, by their exact values.

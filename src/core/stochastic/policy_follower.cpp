@@ -44,6 +44,7 @@ PolicyFollower::Decision PolicyFollower::observe(const std::string& object_id, b
   d.followed = true;
   d.remaining = allSuccessBranch(subPolicy(*policy_, next));
   d.planned_return = planned_return;
+  d.planned_now = planned_departure;
   d.reason = std::string(object_left ? "found" : "missed") + " '" + object_id + "': " +
              (next < 0 ? "the policy goes home" : "next '" + expectedObject() + "' from the policy");
   return d;

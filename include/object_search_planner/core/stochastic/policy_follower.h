@@ -22,6 +22,7 @@ class PolicyFollower {
     std::string reason;     ///< why not (or what was followed), for the log and the answer
     Plan remaining;         ///< followed: the next decisions on the all-success branch (empty = go home)
     double planned_return = 0.0;  ///< followed: the latest return home of the rest of the policy (s)
+    double planned_now = 0.0;     ///< followed: the policy's time of this decision (the planned departure)
   };
 
   /// An observation of `object_id` ended: identified (or rejected: the object leaves either way)
