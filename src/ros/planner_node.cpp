@@ -186,7 +186,11 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
       ServedPolicy& sp = *state_.policy;
       const bool left = msg->result != msgs::ObservationResult::FAILED;
       const int observed = sp.follower->current();
-      const PolicyFollower::Decision d = sp.follower->observe(msg->object_id, left, (ros::Time::now() - sp.origin).toSec());
+      PolicyFollower::Decision d = sp.follower->observe(msg->object_id, left, (ros::Time::now() - sp.origin).toSec());
+      if (d.followed) {
+        const std::string stale = newCandidateFor(sp, {});
+        if (!stale.empty()) d.followed = false, d.reason = stale;
+      }
       if (d.followed) {
         sp.advanced = true;
         sp.observed = observed;
@@ -696,6 +700,16 @@ void PlannerNode::publish(const World& world, const SearchProblem& p, const Plan
 // identifier's ObservationResult may trail the executor's call by a few messages.
 constexpr double kPolicyResultWait = 1.0;
 
+// The policy knows only the candidates it was solved on: a new one needs a new policy. Under
+// state_mutex_; "" = none.
+std::string PlannerNode::newCandidateFor(const ServedPolicy& sp, const std::set<std::string>& exclude) const {
+  std::set<std::string> known;
+  for (const SearchObject& o : sp.follower->problem().objects) known.insert(o.id);
+  for (const Candidate& c : state_.candidates)
+    if (!known.count(c.id) && !state_.finished_objects.count(c.id) && !exclude.count(c.id)) return "a new candidate '" + c.id + "'";
+  return "";
+}
+
 std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const PlanRequest& req, Clock::time_point deadline) {
   std::unique_lock<std::mutex> l(state_mutex_);
   if (!state_.policy) return std::nullopt;
@@ -717,6 +731,7 @@ std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const Plan
       const std::string& id = sp.follower->problem().objects[s.object].id;
       if (req.exclude.count(id) || state_.finished_objects.count(id)) why = "'" + id + "' is finished";
     }
+    if (why.empty()) why = newCandidateFor(sp, req.exclude);
   }
   if (!why.empty()) {
     ROS_INFO("object_search_planner: adaptive policy dropped (%s): solving again", why.c_str());

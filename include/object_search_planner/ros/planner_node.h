@@ -167,6 +167,7 @@ class PlannerNode {
   std::optional<PlanOutcome> answerFromPolicy(const PlanRequest& request, Clock::time_point deadline);
   /// The served policy's next decisions (its all-success branch) as a plan, times from now on.
   static msgs::ViewpointPlan policyPlanMsg(const ServedPolicy& served, double budget_left);
+  std::string newCandidateFor(const ServedPolicy& served, const std::set<std::string>& exclude) const;
 
   bool startPose(const World& world, Pose2D& start, std::string& error);
   /// ~plan, the path from `from` through the plan's viewpoints to `home`, and the markers.
