@@ -25,21 +25,23 @@ Pose2D fromPoseMsg(const geometry_msgs::Pose& m) {
   return {m.position.x, m.position.y, tf2::getYaw(m.orientation)};
 }
 
+object_search_planner::Viewpoint toViewpointMsg(const SearchProblem& p, int obj, int vp, double arrival) {
+  const Viewpoint& v = p.objects[obj].viewpoints[vp];
+  object_search_planner::Viewpoint vm;
+  vm.object_id = p.objects[obj].id;
+  vm.pose = toPoseMsg(v.pose);
+  vm.observe_time = v.observe_time;
+  vm.p_success = v.p_success;
+  vm.arrival_time = arrival;
+  vm.departure_time = arrival + v.observe_time;
+  return vm;
+}
+
 object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& p, const SolveOptions& o, const SolveResult& r) {
   object_search_planner::ViewpointPlan msg;
   const PlanEvaluation ev = evaluatePlan(p, r.plan);
-  for (std::size_t k = 0; k < r.plan.steps.size(); ++k) {
-    const PlanStep& s = r.plan.steps[k];
-    const Viewpoint& v = p.objects[s.object].viewpoints[s.viewpoint];
-    object_search_planner::Viewpoint vm;
-    vm.object_id = p.objects[s.object].id;
-    vm.pose = toPoseMsg(v.pose);
-    vm.observe_time = v.observe_time;
-    vm.p_success = v.p_success;
-    vm.arrival_time = ev.arrival[k];
-    vm.departure_time = ev.departure[k];
-    msg.viewpoints.push_back(vm);
-  }
+  for (std::size_t k = 0; k < r.plan.steps.size(); ++k)
+    msg.viewpoints.push_back(toViewpointMsg(p, r.plan.steps[k].object, r.plan.steps[k].viewpoint, ev.arrival[k]));
   msg.time_budget = o.budget;
   msg.mission_time = r.mission_time;
   msg.expected_reward = r.reward;

@@ -771,14 +771,7 @@ msgs::ViewpointPlan PlannerNode::policyPlanMsg(const ServedPolicy& served, doubl
   for (int i = served.follower->current(); i >= 0; i = pol.nodes[i].on_success) {
     const PolicyNode& n = pol.nodes[i];
     const Viewpoint& v = p.objects[n.object].viewpoints[n.viewpoint];
-    msgs::Viewpoint vm;
-    vm.object_id = p.objects[n.object].id;
-    vm.pose = toPoseMsg(v.pose);
-    vm.observe_time = v.observe_time;
-    vm.p_success = v.p_success;
-    vm.arrival_time = n.arrival - now;
-    vm.departure_time = vm.arrival_time + v.observe_time;
-    msg.viewpoints.push_back(vm);
+    msg.viewpoints.push_back(toViewpointMsg(p, n.object, n.viewpoint, n.arrival - now));
     msg.expected_reward += p.objects[n.object].reward * v.p_success;
     here = p.node(n.object, n.viewpoint);
     end = n.arrival + v.observe_time;

@@ -1,4 +1,4 @@
-// object_search_solve: solves a problem file and prints the plan JSON (DESIGN.md section 4).
+// object_search_solve: solves a problem file and prints the plan JSON (doc/DESIGN.md section 4).
 // Exit codes: 0 solved (including an infeasible min-reward query), 2 bad input, 1 internal error.
 #include "cli_main.h"
 

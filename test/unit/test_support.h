@@ -89,7 +89,7 @@ struct BruteForceResult {
 };
 
 /// Enumerates every ordered plan (at most one viewpoint per object) and keeps the optimum of
-/// DESIGN.md section 3: with min_reward == 0 the lexicographic (max reward, min time) plan within
+/// doc/DESIGN.md section 3: with min_reward == 0 the lexicographic (max reward, min time) plan within
 /// the budget; otherwise the fastest plan within the budget reaching min_reward.
 inline BruteForceResult bruteForce(const SearchProblem& p, double budget, double min_reward = 0.0) {
   BruteForceResult best;

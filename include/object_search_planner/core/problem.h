@@ -1,4 +1,4 @@
-// The deterministic object-search problem of DESIGN.md section 3: a start, objects with rewards
+// The deterministic object-search problem of doc/DESIGN.md section 3: a start, objects with rewards
 // and viewpoints, a travel-time matrix over {start} + all viewpoints, and plans over it.
 #pragma once
 
@@ -70,7 +70,7 @@ class SearchProblem {
   std::vector<int> first_node_;
 };
 
-/// Throws InputError naming the field when the problem breaks the rules of DESIGN.md section 3
+/// Throws InputError naming the field when the problem breaks the rules of doc/DESIGN.md section 3
 /// (ids, rewards, probabilities, times, matrix size, finite numbers). Expects finalize() done.
 void validateProblem(const SearchProblem& problem);
 
@@ -93,7 +93,7 @@ struct PlanEvaluation {
   std::vector<double> departure;  ///< per step (arrival + observe time)
 };
 
-/// Mission time and reward of any plan, exactly as DESIGN.md section 3 defines them.
+/// Mission time and reward of any plan, exactly as doc/DESIGN.md section 3 defines them.
 PlanEvaluation evaluatePlan(const SearchProblem& problem, const Plan& plan);
 
 /// The problem without the viewpoints `drop` selects (and without objects left with none); the
@@ -112,7 +112,7 @@ constexpr double kRelTolerance = 1e-9;
 inline double toleranceFor(double value) { return kRelTolerance * (value < 0 ? -value : value) + kRelTolerance; }
 inline bool fitsBudget(double mission_time, double budget) { return mission_time <= budget + toleranceFor(budget); }
 inline bool rewardReaches(double reward, double min_reward) { return reward >= min_reward - toleranceFor(min_reward); }
-/// Lexicographic order of DESIGN.md section 3: more reward first, then less time.
+/// Lexicographic order of doc/DESIGN.md section 3: more reward first, then less time.
 bool lexBetter(double reward_a, double time_a, double reward_b, double time_b);
 
 }  // namespace osp

@@ -1,4 +1,4 @@
-// Plan JSON of DESIGN.md section 4 (the CLI's output and the node's plan dumps).
+// Plan JSON of doc/DESIGN.md section 4 (the CLI's output and the node's plan dumps).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-// The problem YAML format of DESIGN.md section 4 (also read from JSON, which is YAML's subset).
+// The problem YAML format of doc/DESIGN.md section 4 (also read from JSON, which is YAML's subset).
 #pragma once
 
 #include <iosfwd>

@@ -1,4 +1,4 @@
-// Set Orienteering Problem files (Archetti, Carrabs, Cerulli 2018; GTSPLIB-based), DESIGN.md 4:
+// Set Orienteering Problem files (Archetti, Carrabs, Cerulli 2018; GTSPLIB-based), doc/DESIGN.md 4:
 // set 0 holds the start node; every other set is an object (id = set id, reward = set profit)
 // whose nodes are its viewpoints in listed order; TMAX is the budget; observation times are 0.
 #pragma once

@@ -4,7 +4,7 @@
 // > 0) is dropped, the rest keep min(1, p) as their Viewpoint::p_success.
 //
 // A new sensor model is a subclass of IdentificationModel set as ViewpointParams::identification
-// (null = RangeElevationModel from the ViewpointParams fields, the model of DESIGN.md).
+// (null = RangeElevationModel from the ViewpointParams fields, today's model, doc/DESIGN.md section 7).
 #pragma once
 
 #include <string_view>

@@ -19,6 +19,8 @@ geometry_msgs::Pose toPoseMsg(const Pose2D& pose, double z = 0.0);
 Pose2D fromPoseMsg(const geometry_msgs::Pose& pose);
 
 /// The solved plan as a ViewpointPlan message (header left to the caller).
+/// Viewpoint `vp` of object `obj` as a plan entry arriving at `arrival` (s after the plan starts).
+object_search_planner::Viewpoint toViewpointMsg(const SearchProblem& problem, int obj, int vp, double arrival);
 object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& problem, const SolveOptions& options,
                                                const SolveResult& result);
 

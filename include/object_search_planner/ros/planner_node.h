@@ -70,7 +70,7 @@ class PlannerNode {
   };
 
   // An exact adaptive policy being served: observations advance it, and the next call answers
-  // from it without a solve while the outcome is one it foresaw (DESIGN.md section 6).
+  // from it without a solve while the outcome is one it foresaw (doc/DESIGN.md section 6).
   struct ServedPolicy {
     std::shared_ptr<PolicyFollower> follower;
     std::shared_ptr<const World> world;  ///< the world it was solved on (paths, markers)

@@ -3,7 +3,7 @@
 // (Eq. 1, gamma = 1) evaluated in topological order (by number of identified objects).
 //
 // Each state keeps the Pareto set of (time, reward) labels, so the result is the exact
-// lexicographic optimum of DESIGN.md section 3 for any non-negative matrix and any p_v, r_i.
+// lexicographic optimum of doc/DESIGN.md section 3 for any non-negative matrix and any p_v, r_i.
 // Pruning: the budget (with a lower bound on the time back to the start), dominance within a
 // state, and a completion bound: a fractional knapsack over the objects not yet identified that
 // are still reachable within the budget (each weighs a lower bound on its added time, is worth

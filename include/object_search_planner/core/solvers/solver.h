@@ -1,4 +1,4 @@
-// One interface and one result type for every planner solver (DESIGN.md section 5).
+// One interface and one result type for every planner solver (doc/DESIGN.md section 5).
 #pragma once
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Adaptive policies for stochastic identification (doc/DESIGN.md, "Stochastic identification").
+// Adaptive policies for stochastic identification (doc/DESIGN.md section 6).
 //
 // Model: observing object i from viewpoint v identifies it with probability p_v, independently of
 // every other observation. Success collects r_i and the object leaves; failure uses v up (at most
