@@ -68,6 +68,8 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/bounds.cpp
   src/core/random_problem.cpp
   src/core/stochastic/policy.cpp
+  src/core/stochastic/online_policies.cpp
+  src/core/stochastic/simulate.cpp
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp
@@ -90,6 +92,8 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC
 # ---------------------------------------------------------------- command-line tools
 add_executable(object_search_solve src/tools/solve_main.cpp)
 target_link_libraries(object_search_solve ${PROJECT_NAME}_core)
+add_executable(object_search_evaluate src/tools/evaluate_main.cpp)
+target_link_libraries(object_search_evaluate ${PROJECT_NAME}_core)
 add_executable(object_search_detect src/tools/detect_main.cpp)
 target_link_libraries(object_search_detect ${PROJECT_NAME}_core)
 add_executable(object_search_identify src/tools/identify_main.cpp)
@@ -128,6 +132,7 @@ set(OSP_TEST_DEFS
   OSP_CONFIG_DIR="${OSP_SOURCE_DIR}/config"
   OSP_SHARED_DIR="${OSP_SHARED_DIR}"
   OSP_SOLVE_CLI="$<TARGET_FILE:object_search_solve>"
+  OSP_EVALUATE_CLI="$<TARGET_FILE:object_search_evaluate>"
   OSP_MAKE_PROBLEM_CLI="$<TARGET_FILE:object_search_make_problem>"
   OSP_SIM_VIEW_CLI="$<TARGET_FILE:object_search_sim_view>")
 
@@ -156,8 +161,9 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_sim test/unit/test_sim.cpp)
   osp_unit_test(test_robustness test/unit/test_robustness.cpp)
   osp_unit_test(test_policy test/unit/test_policy.cpp)
+  osp_unit_test(test_stochastic_sim test/unit/test_stochastic_sim.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
-  add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view)
+  add_dependencies(test_cli object_search_solve object_search_evaluate object_search_make_problem object_search_sim_view)
 endif()
 
 # ---------------------------------------------------------------- rostests (nodes, topics, bags)
@@ -221,7 +227,7 @@ if(OSP_BENCH)
 endif()
 
 if(NOT OSP_CORE_ONLY)
-  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_make_problem
+  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros object_search_solve object_search_evaluate object_search_make_problem
     object_search_planner_node object_search_scenario_publisher object_search_detect object_search_identify
     object_search_detector_node object_search_identifier_node
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -304,3 +304,41 @@ TEST(DemoScript, BadArgumentsExitTwoBeforeTheBuild) {
     EXPECT_TRUE(r.out.empty()) << args << ": " << r.out;
   }
 }
+
+// ---------------------------------------------------------------- object_search_evaluate
+
+TEST(EvaluateCli, PrintsTheStatisticsAndTheExactValueOfATree) {
+  const std::string evaluate = OSP_EVALUATE_CLI;
+  const CliRun r = runTool(evaluate, kExample + " --policy replan --solver dp --runs 30 --seed 4");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* field : {"mean_reward", "std_error", "mean_mission_time", "max_mission_time", "budget_violations",
+                            "identified_fraction", "decision_time_s"})
+    EXPECT_TRUE(j.contains(field)) << field;
+  EXPECT_EQ(j["runs"], 30);
+  EXPECT_EQ(j["budget_violations"], 0);
+  EXPECT_LE(j["max_mission_time"].get<double>(), j["budget"].get<double>() + 1e-9);
+  EXPECT_TRUE(j["decision_time_s"].contains("mean") && j["decision_time_s"].contains("max"));
+  EXPECT_FALSE(j.contains("exact"));
+  // A deterministic plan as a tree: its exact value is the plan's sum r p, beside the Monte-Carlo mean.
+  const CliRun t = runTool(evaluate, kExample + " --policy adaptive --solver dp --runs 400 --budget 40 --max-looks 1");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  const auto k = nlohmann::json::parse(t.out);
+  const CliRun plan = runCli(kExample + " --solver dp --budget 40");
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const double reward = nlohmann::json::parse(plan.out)["reward"].get<double>();
+  EXPECT_NEAR(k["exact"]["expected_reward"].get<double>(), reward, 1e-9);
+  EXPECT_LE(std::abs(k["mean_reward"].get<double>() - reward), 5 * k["std_error"].get<double>() + 1e-9);
+}
+
+TEST(EvaluateCli, BadInputExitsTwoWithOneLine) {
+  const std::string evaluate = OSP_EVALUATE_CLI;
+  expectRejected(evaluate, kExample + " --policy greedy", "--policy");
+  expectRejected(evaluate, kExample, "--policy");
+  expectRejected(evaluate, kExample + " --policy replan --runs 0", "--runs");
+  expectRejected(evaluate, kExample + " --policy replan --budget -1", "--budget");
+  expectRejected(evaluate, kExample + " --policy replan --time-limit 0", "--time-limit");
+  expectRejected(evaluate, kExample + " --policy replan --max-looks 0", "--max-looks");
+  expectRejected(evaluate, kExample + " --policy replan --solver nope", "solver");
+  expectRejected(evaluate, "/nonexistent.yaml --policy replan", "nonexistent");
+}
