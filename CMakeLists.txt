@@ -224,6 +224,9 @@ if(OSP_BENCH)
   target_link_libraries(bench_perception ${PROJECT_NAME}_core)
   add_executable(bench_paper bench/bench_paper.cpp)
   target_link_libraries(bench_paper ${PROJECT_NAME}_core)
+  add_executable(bench_stochastic bench/bench_stochastic.cpp)
+  target_link_libraries(bench_stochastic ${PROJECT_NAME}_core)
+  target_include_directories(bench_stochastic PRIVATE test/unit)  # the exact references of the tests
 endif()
 
 if(NOT OSP_CORE_ONLY)

@@ -48,7 +48,7 @@ const std::vector<std::string> kPlanningPolicies = {"replan", "replan-multi", "o
 TEST(StochasticSim, PolicyTreesMonteCarloMeanAgreesWithTheExactExpectation) {
   std::mt19937 rng(11);
   int compared = 0;
-  for (int trial = 0; trial < 10; ++trial) {
+  for (int trial = 0; trial < 16; ++trial) {
     const SearchProblem p = test::randomProblem(rng, {3, 2});
     const double budget = tinyBudget(rng);
     const int max_looks = trial % 3 == 0 ? 1 : kUnlimitedLooks;
@@ -79,7 +79,7 @@ TEST(StochasticSim, PolicyTreesMonteCarloMeanAgreesWithTheExactExpectation) {
     EXPECT_EQ(mc_plan.budget_violations, 0);
     compared += ev.expected_reward > 0;
   }
-  EXPECT_GE(compared, 5);  // most instances have something within the budget
+  EXPECT_GE(compared, 8);  // most instances have something within the budget
 }
 
 TEST(StochasticSim, MonteCarloIsReproducibleForASeed) {
@@ -97,7 +97,7 @@ TEST(StochasticSim, MonteCarloIsReproducibleForASeed) {
 
 TEST(StochasticSim, NoPolicyEverExceedsTheBudgetOnNonMetricMatrices) {
   std::mt19937 rng(23);
-  for (int trial = 0; trial < 8; ++trial) {
+  for (int trial = 0; trial < 24; ++trial) {
     const SearchProblem p = test::randomProblem(rng, {4, 2});  // asymmetric, zero and long arcs
     const double budget = tinyBudget(rng);
     const int max_looks = trial % 2 ? 1 : kUnlimitedLooks;
@@ -113,10 +113,28 @@ TEST(StochasticSim, NoPolicyEverExceedsTheBudgetOnNonMetricMatrices) {
     const test::ReferencePolicy ref = test::bellmanReference(p, budget, max_looks);
     auto tree = makeOnlinePolicy("adaptive", p, exactOptions(budget, max_looks), &ref.policy);
     EXPECT_EQ(runMonteCarlo(p, *tree, budget, 300, max_looks).budget_violations, 0);
-    // No policy beats the optimal adaptive one.
+  }
+}
+
+TEST(StochasticSim, OnShortestPathTimesNoPolicyBeatsTheOptimalAdaptiveOne) {
+  // Passing a skipped viewpoint is a move a Policy tree does not have; on a matrix closed under
+  // shortest paths it never helps, and every policy here is one of the trees Bellman searches.
+  std::mt19937 rng(29);
+  for (int trial = 0; trial < 24; ++trial) {
+    SearchProblem p = test::randomProblem(rng, {4, 2});
+    closeUnderShortestPaths(p);
+    const int n = static_cast<int>(p.numNodes());
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        for (int c = 0; c < n; ++c) ASSERT_LE(p.travel(a, c), p.travel(a, b) + p.travel(b, c) + 1e-12);
+    const double budget = tinyBudget(rng);
+    const int max_looks = trial % 2 ? 1 : kUnlimitedLooks;
+    const test::ReferencePolicy ref = test::bellmanReference(p, budget, max_looks);
     for (const std::string& name : kPlanningPolicies) {
       auto policy = makeOnlinePolicy(name, p, exactOptions(budget, max_looks));
-      EXPECT_LE(enumerateOutcomes(p, *policy, budget, max_looks).expected_reward, ref.value.reward + 1e-9) << name;
+      const ExactOutcome en = enumerateOutcomes(p, *policy, budget, max_looks);
+      EXPECT_LE(en.expected_reward, ref.value.reward + 1e-9) << name << " trial " << trial;
+      EXPECT_EQ(en.over_budget_probability, 0.0) << name << " trial " << trial;
     }
   }
 }

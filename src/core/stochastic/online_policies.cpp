@@ -18,6 +18,14 @@ MissionState MissionState::start(const SearchProblem& p) {
   return s;
 }
 
+void closeUnderShortestPaths(SearchProblem& p) {
+  const std::size_t n = p.numNodes();
+  auto& t = p.travelMatrix();
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b) t[a * n + b] = std::min(t[a * n + b], t[a * n + k] + t[k * n + b]);
+}
+
 std::vector<std::string> onlinePolicyNames() { return {"adaptive", "replan", "replan-multi", "open-loop"}; }
 
 namespace {

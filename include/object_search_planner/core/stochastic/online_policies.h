@@ -68,6 +68,11 @@ struct OnlinePolicyOptions {
   bool stop_on_stagnation = true;
 };
 
+/// Replaces every travel time by the shortest path through other nodes (Floyd-Warshall). On such
+/// a matrix passing a viewpoint never shortens a leg, so the policies here move exactly as a
+/// Policy tree can (policy.h has no pass-through move): the setting to compare them with it.
+void closeUnderShortestPaths(SearchProblem& problem);
+
 /// Names accepted by makeOnlinePolicy: adaptive, replan, replan-multi, open-loop.
 std::vector<std::string> onlinePolicyNames();
 
