@@ -3,8 +3,11 @@
 // objects (Monte Carlo with common random numbers: every policy sees the same outcome draws).
 //
 //   bench_stochastic small [--csv F] [--seeds N] [--exact adaptive|bellman]
-//   bench_stochastic large [--csv F] [--runs N] [--time-limit S] [--sizes 20,50,100]
+//   bench_stochastic large [--csv F] [--runs N[,N..] (per size)] [--rollout-runs N[,N..]] [--time-limit S]
+//                          [--sizes 20,50,100] [--solver S] [--policies replan,...]
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -54,7 +57,7 @@ bool hasSolver(const std::string& name) {
   return false;
 }
 
-const std::vector<std::string> kPolicies = {"replan", "replan-multi", "open-loop"};
+const std::vector<std::string> kPolicies = {"replan", "replan-multi", "open-loop", "rollout"};
 
 std::string arg(int argc, char** argv, const std::string& flag, const std::string& fallback) {
   for (int i = 2; i + 1 < argc; ++i)
@@ -75,7 +78,9 @@ int small(int argc, char** argv) {
   csv << "\n";
   std::printf("| objects x viewpoints | seed | budget s | exact (%s) | time s |", exact.c_str());
   for (const auto& n : kPolicies) std::printf(" %s %% |", n.c_str());
-  std::printf("\n|---|---|---|---|---|---|---|---|\n");
+  std::printf("\n|---|---|---|---|---|");
+  for (std::size_t k = 0; k < kPolicies.size(); ++k) std::printf("---|");
+  std::printf("\n");
   std::vector<double> pct_sum(kPolicies.size(), 0.0), pct_min(kPolicies.size(), 1e9);
   int instances = 0, violations = 0;
   for (int n : {4, 5, 6, 7, 8})
@@ -140,7 +145,7 @@ std::vector<int> parseSizes(const std::string& text) {
 
 int large(int argc, char** argv) {
   const std::string csv_path = arg(argc, argv, "--csv", "bench/results/stochastic_large.csv");
-  const int runs = std::atoi(arg(argc, argv, "--runs", "100").c_str());
+  const std::vector<int> runs_per_size = parseSizes(arg(argc, argv, "--runs", "100"));  // one, or one per size
   const double limit = std::atof(arg(argc, argv, "--time-limit", "1").c_str());
   const std::string solver = arg(argc, argv, "--solver", "heuristic");
   const int viewpoints = std::atoi(arg(argc, argv, "--viewpoints", "4").c_str());
@@ -148,13 +153,25 @@ int large(int argc, char** argv) {
   const bool metric = arg(argc, argv, "--metric", "1") == "1";
   std::ofstream csv(csv_path);
   csv << "objects,viewpoints,budget,policy,solver,runs,mean_reward,std_error,mean_mission_time,max_mission_time,"
-         "budget_violations,identified_fraction,mean_looks,mean_decision_s,max_decision_s,wall_s\n";
-  std::printf("| objects x viewpoints | budget s | policy | mean reward +- s.e. | identified %% | looks | mission s (max) | over budget | decision s mean (max) |\n"
-              "|---|---|---|---|---|---|---|---|---|\n");
-  for (int n : parseSizes(arg(argc, argv, "--sizes", "20,50,100"))) {
+         "budget_violations,identified_fraction,mean_looks,mean_decision_s,max_decision_s,wall_s,diff_vs_replan,diff_std_error\n";
+  std::printf("| objects x viewpoints | budget s | policy | mean reward +- s.e. | - replan (paired) +- s.e. | identified %% | looks | mission s (max) | over budget | decision s mean (max) |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n");
+  const std::vector<int> sizes = parseSizes(arg(argc, argv, "--sizes", "20,50,100"));
+  std::vector<std::string> policies;  // replan first: the others are compared with it run by run
+  {
+    std::stringstream ss(arg(argc, argv, "--policies", "replan,replan-multi,open-loop,rollout"));
+    for (std::string item; std::getline(ss, item, ',');) policies.push_back(item);
+  }
+  // rollout makes two plans per candidate per decision: fewer runs (the first ones, same draws)
+  const std::vector<int> rollout_runs = parseSizes(arg(argc, argv, "--rollout-runs", arg(argc, argv, "--runs", "100")));
+  for (std::size_t size_index = 0; size_index < sizes.size(); ++size_index) {
+    const int n = sizes[size_index];
+    const int policy_runs = runs_per_size[std::min(size_index, runs_per_size.size() - 1)];
     const SearchProblem p = mission(n, viewpoints, static_cast<unsigned>(100 * n + viewpoints), metric);
     const double budget = budgetFor(p, fraction);
-    for (const auto& name : kPolicies) {
+    std::vector<double> replan_rewards;
+    for (const auto& name : policies) {
+      const int runs = name == "rollout" ? std::min(policy_runs, rollout_runs[std::min(size_index, rollout_runs.size() - 1)]) : policy_runs;
       OnlinePolicyOptions o;
       o.budget = budget;
       o.solver = solver;
@@ -167,14 +184,24 @@ int large(int argc, char** argv) {
       const auto t0 = Clock::now();
       const SimulationResult r = simulate(p, *policy, so);
       const double wall = since(t0);
-      std::printf("| %dx%d | %.0f | %s | %.3f +- %.3f | %.1f | %.1f | %.1f (%.1f) | %d | %.4f (%.3f) |\n", n, viewpoints, budget,
-                  name.c_str(), r.mean_reward, r.std_error, 100.0 * r.identified_fraction, r.mean_looks, r.mean_mission_time,
-                  r.max_mission_time, r.budget_violations, r.mean_decision_time_s, r.max_decision_time_s);
+      // Every policy sees the same draws (same seed): the per-run differences are paired.
+      if (name == "replan") replan_rewards = r.run_rewards;
+      double diff = 0.0, diff_sq = 0.0;
+      for (int k = 0; k < runs && k < static_cast<int>(replan_rewards.size()); ++k) {
+        const double d = r.run_rewards[k] - replan_rewards[k];
+        diff += d;
+        diff_sq += d * d;
+      }
+      diff /= runs;
+      const double diff_se = runs > 1 ? std::sqrt(std::max(0.0, (diff_sq - runs * diff * diff) / (runs - 1)) / runs) : 0.0;
+      std::printf("| %dx%d | %.0f | %s | %.3f +- %.3f | %+.3f +- %.3f | %.1f | %.1f | %.1f (%.1f) | %d | %.4f (%.3f) |\n", n, viewpoints,
+                  budget, name.c_str(), r.mean_reward, r.std_error, diff, diff_se, 100.0 * r.identified_fraction, r.mean_looks,
+                  r.mean_mission_time, r.max_mission_time, r.budget_violations, r.mean_decision_time_s, r.max_decision_time_s);
       std::fflush(stdout);
       csv << n << "," << viewpoints << "," << budget << "," << name << "," << solver << "," << runs << "," << r.mean_reward << ","
           << r.std_error << "," << r.mean_mission_time << "," << r.max_mission_time << "," << r.budget_violations << ","
           << r.identified_fraction << "," << r.mean_looks << "," << r.mean_decision_time_s << "," << r.max_decision_time_s << ","
-          << wall << "\n";
+          << wall << "," << diff << "," << diff_se << "\n";
     }
   }
   return 0;

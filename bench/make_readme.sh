@@ -26,5 +26,17 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   cat bench/results/perception.md
   echo
+  echo "## Stochastic identification (bench_stochastic)"
+  echo
+  cat bench/README.stochastic.md
+  echo
+  echo "### Against the exact adaptive optimum: 4-8 objects x 2-4 viewpoints"
+  echo
+  cat bench/results/stochastic_small.md
+  echo
+  echo "### 20, 50 and 100 objects: the scalable policies against each other"
+  echo
+  cat bench/results/stochastic_large.md
+  echo
   cat bench/README.notes.md
 } > bench/README.md

@@ -43,7 +43,7 @@ void expectAgrees(const SimulationResult& mc, double exact, const std::string& w
 
 double tinyBudget(std::mt19937& rng) { return std::uniform_real_distribution<double>(8.0, 35.0)(rng); }
 
-const std::vector<std::string> kPlanningPolicies = {"replan", "replan-multi", "open-loop"};
+const std::vector<std::string> kPlanningPolicies = {"replan", "replan-multi", "open-loop", "rollout"};
 
 TEST(StochasticSim, PolicyTreesMonteCarloMeanAgreesWithTheExactExpectation) {
   std::mt19937 rng(11);

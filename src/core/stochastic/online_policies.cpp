@@ -26,7 +26,7 @@ void closeUnderShortestPaths(SearchProblem& p) {
       for (std::size_t b = 0; b < n; ++b) t[a * n + b] = std::min(t[a * n + b], t[a * n + k] + t[k * n + b]);
 }
 
-std::vector<std::string> onlinePolicyNames() { return {"adaptive", "replan", "replan-multi", "open-loop"}; }
+std::vector<std::string> onlinePolicyNames() { return {"adaptive", "replan", "replan-multi", "open-loop", "rollout"}; }
 
 namespace {
 
@@ -145,7 +145,7 @@ namespace {
 
 struct PlannedRoute {
   std::vector<int> route;  // original nodes
-  double claimed = 0.0;    // the model's value of the route (one-look: sum r p; multi: pseudo-rewards)
+  double claimed = 0.0;    // the model's value of the route (one-look: sum r p; multi-look: open-loop value)
 };
 
 // The plan of `problem` (a remaining or multi-look problem) visiting the original nodes `route`
@@ -192,6 +192,46 @@ PlannedRoute solveOneLook(const SearchProblem& p, const MissionState& s, const O
   return out;
 }
 
+bool lookable(const SearchProblem& p, int max_looks, const MissionState& s, int node) {
+  const int o = p.objectOf(node);
+  return !s.identified[o] && !s.used[node] && s.looks[o] < max_looks;
+}
+
+// The next move along a committed route (original nodes; `next` is the first not yet done):
+// observe its next look at an object still unidentified, or, when looks are skipped, take the
+// shortest way to that look (or home) through the skipped viewpoints in the planned order, each
+// optional: never longer than the route as planned, so a route that fits keeps fitting.
+Move followRoute(const SearchProblem& p, int max_looks, const std::vector<int>& route, std::size_t& next, const MissionState& s) {
+  std::size_t j = next;
+  while (j < route.size() && !lookable(p, max_looks, s, route[j])) ++j;
+  if (j == next && j < route.size()) {
+    ++next;
+    return {route[j], true};
+  }
+  const int target = j < route.size() ? route[j] : 0;
+  std::vector<int> chain{s.here};
+  chain.insert(chain.end(), route.begin() + static_cast<std::ptrdiff_t>(next), route.begin() + static_cast<std::ptrdiff_t>(j));
+  chain.push_back(target);
+  const std::size_t m = chain.size();
+  std::vector<double> to_target(m, std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> hop(m, m - 1);
+  to_target[m - 1] = 0.0;
+  for (std::size_t a = m - 1; a-- > 0;)
+    for (std::size_t b = m - 1; b > a; --b) {  // ties: the longer jump (the direct arc first)
+      const double c = p.travel(chain[a], chain[b]) + to_target[b];
+      if (c < to_target[a]) {
+        to_target[a] = c;
+        hop[a] = b;
+      }
+    }
+  if (hop[0] == m - 1) {
+    next = j < route.size() ? j + 1 : route.size();
+    return j < route.size() ? Move{target, true} : Move{};
+  }
+  next += hop[0];  // chain[hop[0]] is route[next + hop[0] - 1]
+  return {chain[hop[0]], false};
+}
+
 // Follows a Policy tree.
 class TreePolicy : public OnlinePolicy {
  public:
@@ -235,37 +275,7 @@ class PlanningPolicy : public OnlinePolicy {
       replanFrom(s);
     }
     at_start_ = false;
-    // The next planned look at an object still unidentified.
-    std::size_t j = next_;
-    while (j < route_.size() && !lookable(s, route_[j])) ++j;
-    if (j == next_ && j < route_.size()) {
-      ++next_;
-      return {route_[j], true};
-    }
-    // Looks next_ .. j-1 are skipped: the shortest way to the target (route_[j] or home) through
-    // them in the planned order, each optional; never longer than the planned route.
-    const int target = j < route_.size() ? route_[j] : 0;
-    std::vector<int> chain{s.here};
-    chain.insert(chain.end(), route_.begin() + static_cast<std::ptrdiff_t>(next_), route_.begin() + static_cast<std::ptrdiff_t>(j));
-    chain.push_back(target);
-    const std::size_t m = chain.size();
-    std::vector<double> to_target(m, std::numeric_limits<double>::infinity());
-    std::vector<std::size_t> hop(m, m - 1);
-    to_target[m - 1] = 0.0;
-    for (std::size_t a = m - 1; a-- > 0;)
-      for (std::size_t b = a + 1; b < m; ++b) {
-        const double c = p_.travel(chain[a], chain[b]) + to_target[b];
-        if (c < to_target[a]) {
-          to_target[a] = c;
-          hop[a] = b;
-        }
-      }
-    if (hop[0] == m - 1) {
-      next_ = j < route_.size() ? j + 1 : route_.size();
-      return j < route_.size() ? Move{target, true} : Move{};
-    }
-    next_ += hop[0];  // chain[hop[0]] is route_[next_ + hop[0] - 1]
-    return {chain[hop[0]], false};
+    return followRoute(p_, o_.max_looks, route_, next_, s);
   }
 
   // The plan made from the start, kept across missions (every mission starts in that state).
@@ -275,15 +285,10 @@ class PlanningPolicy : public OnlinePolicy {
   }
 
  private:
-  bool lookable(const MissionState& s, int node) const {
-    const int o = p_.objectOf(node);
-    return !s.identified[o] && !s.used[node] && s.looks[o] < o_.max_looks;
-  }
-
   PlannedRoute plan(const MissionState& s, const std::vector<int>& seed) const {
     if (!multi_look_) return solveOneLook(p_, s, o_, seed);
     const MultiLookPlan m = planMultiLook(p_, s, o_, seed);
-    return {m.route, m.claimed_value};
+    return {m.route, m.open_loop_value};
   }
 
   void replanFrom(const MissionState& s) {
@@ -308,6 +313,117 @@ class PlanningPolicy : public OnlinePolicy {
   std::size_t next_ = 0;
   bool need_plan_ = true, at_start_ = true;
   std::optional<PlannedRoute> root_;
+};
+
+// rollout: one step of lookahead on the multi-look model. Candidates for the next look: the
+// committed route's next look and the nearest other looks; each is worth
+// p (r + V(found)) + (1 - p) V(missed), V the open-loop value of a multi-look plan made from that
+// outcome's state; the best is taken and the plan of the outcome that happens becomes the route.
+class RolloutPolicy : public OnlinePolicy {
+ public:
+  RolloutPolicy(const SearchProblem& p, const OnlinePolicyOptions& o, int candidates)
+      : p_(p), o_(o), candidates_(candidates) {}
+  std::string name() const override { return "rollout"; }
+  void begin() override {
+    route_.clear();
+    next_ = 0;
+    have_choice_ = false;
+  }
+  void observed(int, bool identified) override {
+    if (!have_choice_) return;
+    route_ = identified ? choice_.found_route : choice_.missed_route;
+    next_ = 0;
+    have_choice_ = false;
+  }
+  Move next(const MissionState& s) override {
+    const bool at_start = s.time_used == 0.0 && s.here == 0 && std::none_of(s.used.begin(), s.used.end(), [](char u) { return u; });
+    if (at_start) {  // every mission starts here: its plan and first choice are made once
+      if (!root_) {
+        root_route_ = planMultiLook(p_, s, o_).route;
+        route_ = root_route_;
+        next_ = 0;
+        root_ = choose(s);
+      }
+      route_ = root_route_;
+      next_ = 0;
+      choice_ = *root_;
+    } else {
+      choice_ = choose(s);
+    }
+    if (choice_.node >= 0) {
+      have_choice_ = true;
+      return {choice_.node, true};
+    }
+    return followRoute(p_, o_.max_looks, route_, next_, s);
+  }
+
+ private:
+  struct Choice {
+    int node = -1;  // -1: follow the committed route
+    std::vector<int> found_route, missed_route;
+  };
+
+  Choice choose(const MissionState& s) const {
+    Choice best;
+    // The committed route's next look, if it has one, seeds both outcomes' plans.
+    const Move planned = [&] {
+      std::size_t j = next_;
+      while (j < route_.size() && !lookable(p_, o_.max_looks, s, route_[j])) ++j;
+      return j < route_.size() ? Move{route_[j], true} : Move{};
+    }();
+    std::vector<std::pair<double, int>> near;
+    for (int w = 1; w < static_cast<int>(p_.numNodes()); ++w) {
+      if (w == planned.node || !lookable(p_, o_.max_looks, s, w)) continue;
+      const double leave = p_.travel(s.here, w) + p_.observeTime(w);
+      if (fitsBudget(s.time_used + leave + p_.travel(w, 0), o_.budget)) near.push_back({leave, w});
+    }
+    std::sort(near.begin(), near.end());
+    std::vector<int> candidates;
+    if (!planned.home()) candidates.push_back(planned.node);
+    for (const auto& [leave, w] : near)
+      if (static_cast<int>(candidates.size()) < candidates_) candidates.push_back(w);
+    double best_value = 0.0;
+    std::vector<int> rest;
+    for (int w : candidates) {
+      std::vector<int> seed;
+      if (w == planned.node) {
+        const auto it = std::find(route_.begin() + static_cast<std::ptrdiff_t>(next_), route_.end(), w);
+        seed.assign(it + 1, route_.end());
+      }
+      MissionState after = s;
+      const int o = p_.objectOf(w);
+      after.time_used += p_.travel(s.here, w) + p_.observeTime(w);
+      after.here = w;
+      after.used[w] = 1;
+      ++after.looks[o];
+      const MultiLookPlan missed = planMultiLook(p_, after, o_, seed);
+      after.identified[o] = 1;
+      const MultiLookPlan found = planMultiLook(p_, after, o_, seed);
+      // Both outcomes' routes must get home within the budget (with non-metric times an empty plan may not).
+      const bool fits = fitsBudget(after.time_used + routeTime(p_, w, found.route), o_.budget) &&
+                        fitsBudget(after.time_used + routeTime(p_, w, missed.route), o_.budget);
+      if (!fits) continue;
+      const double q = p_.viewpointAt(w).p_success;
+      const double value = q * (p_.objects[o].reward + found.open_loop_value) + (1.0 - q) * missed.open_loop_value;
+      if (best.node < 0 || value > best_value + toleranceFor(best_value)) {
+        best.node = w;
+        best.found_route = found.route;
+        best.missed_route = missed.route;
+        best_value = value;
+      }
+    }
+    return best;
+  }
+
+  const SearchProblem& p_;
+  OnlinePolicyOptions o_;
+  int candidates_;
+  std::vector<int> route_;
+  std::size_t next_ = 0;
+  Choice choice_;
+  bool have_choice_ = false;
+  std::optional<Choice> root_;
+  std::vector<int> root_route_;
 };
 
 }  // namespace
@@ -361,6 +477,10 @@ std::unique_ptr<OnlinePolicy> makeOnlinePolicy(const std::string& name, const Se
   if (name == "adaptive") {
     if (!tree) throw InputError("policy: adaptive needs a policy tree");
     return std::make_unique<TreePolicy>(problem, *tree);
+  }
+  if (name == "rollout") {
+    makeSolver(o.solver);
+    return std::make_unique<RolloutPolicy>(problem, o, o.rollout_candidates);
   }
   if (name == "replan" || name == "replan-multi" || name == "open-loop") {
     makeSolver(o.solver);  // an unknown solver is bad input now, not at the first decision

@@ -93,6 +93,7 @@ SimulationResult simulate(const SearchProblem& p, OnlinePolicy& policy, const Si
       return draw[node] < p.viewpointAt(node).p_success;
     });
     sum += m.reward;
+    r.run_rewards.push_back(m.reward);
     sum_sq += m.reward * m.reward;
     time_sum += m.mission_time;
     r.max_mission_time = std::max(r.max_mission_time, m.mission_time);

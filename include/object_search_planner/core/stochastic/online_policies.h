@@ -10,7 +10,10 @@
 //                  worth its marginal gain; see multiLookProblem and planMultiLook);
 //  - open-loop:    one multi-look plan at the start, executed without replanning (looks at
 //                  objects identified meanwhile are skipped);
-//  - adaptive:     a Policy tree (SolveResult::policy), followed branch by branch.
+//  - adaptive:     a Policy tree (SolveResult::policy), followed branch by branch;
+//  - rollout:      one step of lookahead on replan-multi: each candidate next look (the plan's and
+//                  the nearest others) is worth p (r + V(found)) + (1 - p) V(missed), V the
+//                  multi-look plan's value from that outcome; 2 plans per candidate per decision.
 //
 // Every planning policy keeps a committed route whose time (from the current node, back home) fits
 // what is left of the budget, and only replaces it by a new plan that fits too. Skipping looks at
@@ -66,6 +69,8 @@ struct OnlinePolicyOptions {
   unsigned seed = 1;
   /// The heuristic stops when it stops improving (a decision within a fraction of the limit).
   bool stop_on_stagnation = true;
+  /// rollout: next looks compared per decision (the committed route's and the nearest others).
+  int rollout_candidates = 4;
 };
 
 /// Replaces every travel time by the shortest path through other nodes (Floyd-Warshall). On such
@@ -73,7 +78,7 @@ struct OnlinePolicyOptions {
 /// Policy tree can (policy.h has no pass-through move): the setting to compare them with it.
 void closeUnderShortestPaths(SearchProblem& problem);
 
-/// Names accepted by makeOnlinePolicy: adaptive, replan, replan-multi, open-loop.
+/// Names accepted by makeOnlinePolicy: adaptive, replan, replan-multi, open-loop, rollout.
 std::vector<std::string> onlinePolicyNames();
 
 /// Throws InputError for an unknown name, an adaptive policy without a tree, or bad options. The

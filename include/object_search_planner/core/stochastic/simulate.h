@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "object_search_planner/core/stochastic/online_policies.h"
 
@@ -30,6 +31,7 @@ struct SimulationResult {
   std::size_t decisions = 0;         ///< calls of OnlinePolicy::next over all runs
   double mean_decision_time_s = 0.0;
   double max_decision_time_s = 0.0;
+  std::vector<double> run_rewards;  ///< per run, in run order (for paired comparisons)
 };
 
 /// Runs `runs` missions. Run k draws one uniform number per node from a std::mt19937_64 seeded
