@@ -2,7 +2,8 @@
 // against the exact adaptive optimum on small random missions, and against each other on 20-100
 // objects (Monte Carlo with common random numbers: every policy sees the same outcome draws).
 //
-//   bench_stochastic small [--csv F] [--seeds N] [--exact adaptive|bellman]
+//   bench_stochastic small [--csv F] [--seeds N] [--exact adaptive|bellman] [--only NxM] [--exact-time-limit S]
+//                          [--budget-fraction F] [--max-viewpoints N (bellman)] [--metric 0|1]
 //   bench_stochastic large [--csv F] [--runs N[,N..] (per size)] [--rollout-runs N[,N..]] [--time-limit S]
 //                          [--sizes 20,50,100] [--solver S] [--policies replan,...]
 #include <algorithm>
@@ -83,9 +84,11 @@ int small(int argc, char** argv) {
   std::printf("\n");
   std::vector<double> pct_sum(kPolicies.size(), 0.0), pct_min(kPolicies.size(), 1e9);
   int instances = 0, violations = 0;
+  const std::string only = arg(argc, argv, "--only", "");  // e.g. 8x4: that size alone
   for (int n : {4, 5, 6, 7, 8})
     for (int m : {2, 3, 4})
       for (int s = 1; s <= seeds; ++s) {
+        if (!only.empty() && only != std::to_string(n) + "x" + std::to_string(m)) continue;
         const unsigned seed = static_cast<unsigned>(1000 * n + 10 * m + s);
         const SearchProblem p = mission(n, m, seed, metric);
         const double budget = budgetFor(p, fraction);
@@ -94,7 +97,7 @@ int small(int argc, char** argv) {
         if (exact == "adaptive") {
           SolveOptions so;
           so.budget = budget;
-          so.time_limit_s = 600;
+          so.time_limit_s = std::atof(arg(argc, argv, "--exact-time-limit", "600").c_str());
           const SolveResult r = makeSolver("adaptive")->solve(p, so);
           if (r.status != SolveStatus::Optimal || !r.policy) {
             std::fprintf(stderr, "%dx%d seed %u: adaptive not optimal (%s), skipped\n", n, m, seed, r.message.c_str());

@@ -237,6 +237,7 @@ class TreePolicy : public OnlinePolicy {
  public:
   TreePolicy(const SearchProblem& p, const Policy& tree) : p_(p), tree_(tree) {}
   std::string name() const override { return "adaptive"; }
+  std::unique_ptr<OnlinePolicy> clone() const override { return std::make_unique<TreePolicy>(*this); }
   void begin() override { at_ = tree_.root; }
   Move next(const MissionState&) override {
     if (at_ < 0) return {};
@@ -261,6 +262,7 @@ class PlanningPolicy : public OnlinePolicy {
   PlanningPolicy(const SearchProblem& p, const OnlinePolicyOptions& o, bool multi_look, bool replan)
       : p_(p), o_(o), multi_look_(multi_look), replan_(replan) {}
   std::string name() const override { return replan_ ? (multi_look_ ? "replan-multi" : "replan") : "open-loop"; }
+  std::unique_ptr<OnlinePolicy> clone() const override { return std::make_unique<PlanningPolicy>(*this); }
   void begin() override {
     route_.clear();
     next_ = 0;
@@ -324,6 +326,7 @@ class RolloutPolicy : public OnlinePolicy {
   RolloutPolicy(const SearchProblem& p, const OnlinePolicyOptions& o, int candidates)
       : p_(p), o_(o), candidates_(candidates) {}
   std::string name() const override { return "rollout"; }
+  std::unique_ptr<OnlinePolicy> clone() const override { return std::make_unique<RolloutPolicy>(*this); }
   void begin() override {
     route_.clear();
     next_ = 0;

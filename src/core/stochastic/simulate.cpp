@@ -20,13 +20,21 @@ struct MissionRecord {
   std::size_t decisions = 0;
   double decision_time_s = 0.0;
   double max_decision_time_s = 0.0;
-  bool stopped = false;     // the outcome source had no outcome for the next look
-  int stopped_at_node = -1;
 };
 
-// One mission; `outcome(look_index, node)` gives the look's result, or nullopt to stop there.
-MissionRecord runMission(const SearchProblem& p, OnlinePolicy& policy, int max_looks,
-                         const std::function<std::optional<bool>(int, int)>& outcome) {
+// Throws SolverError for a move the model forbids.
+void checkMove(const SearchProblem& p, const OnlinePolicy& policy, const MissionState& s, const Move& m, int max_looks) {
+  if (m.node <= 0 || m.node >= static_cast<int>(p.numNodes()))
+    throw SolverError(policy.name() + ": move to node " + std::to_string(m.node) + ", not a viewpoint");
+  if (!m.observe) return;
+  const int o = p.objectOf(m.node);
+  if (s.used[m.node]) throw SolverError(policy.name() + ": viewpoint node " + std::to_string(m.node) + " observed twice");
+  if (s.identified[o]) throw SolverError(policy.name() + ": object " + p.objects[o].id + " observed after it was identified");
+  if (s.looks[o] >= max_looks) throw SolverError(policy.name() + ": more than max_looks looks at " + p.objects[o].id);
+}
+
+// One mission; `found(node)` draws the look's result.
+MissionRecord runMission(const SearchProblem& p, OnlinePolicy& policy, int max_looks, const std::function<bool(int)>& found) {
   using Clock = std::chrono::steady_clock;
   MissionRecord rec;
   MissionState s = MissionState::start(p);
@@ -45,34 +53,25 @@ MissionRecord runMission(const SearchProblem& p, OnlinePolicy& policy, int max_l
       rec.mission_time = s.here == 0 ? s.time_used : s.time_used + p.travel(s.here, 0);
       return rec;
     }
-    if (m.node <= 0 || m.node >= static_cast<int>(p.numNodes()))
-      throw SolverError(policy.name() + ": move to node " + std::to_string(m.node) + ", not a viewpoint");
+    checkMove(p, policy, s, m, max_looks);
     const int o = p.objectOf(m.node);
     if (!m.observe) {  // passing a planned viewpoint without looking
       s.time_used += p.travel(s.here, m.node);
       s.here = m.node;
       continue;
     }
-    if (s.used[m.node]) throw SolverError(policy.name() + ": viewpoint node " + std::to_string(m.node) + " observed twice");
-    if (s.identified[o]) throw SolverError(policy.name() + ": object " + p.objects[o].id + " observed after it was identified");
-    if (s.looks[o] >= max_looks) throw SolverError(policy.name() + ": more than max_looks looks at " + p.objects[o].id);
-    const std::optional<bool> found = outcome(rec.looks, m.node);
-    if (!found) {
-      rec.stopped = true;
-      rec.stopped_at_node = m.node;
-      return rec;
-    }
+    const bool identified = found(m.node);
     s.time_used += p.travel(s.here, m.node) + p.observeTime(m.node);
     s.here = m.node;
     s.used[m.node] = 1;
     ++s.looks[o];
     ++rec.looks;
-    if (*found) {
+    if (identified) {
       s.identified[o] = 1;
       rec.reward += p.objects[o].reward;
       ++rec.identified;
     }
-    policy.observed(m.node, *found);
+    policy.observed(m.node, identified);
   }
 }
 
@@ -89,9 +88,8 @@ SimulationResult simulate(const SearchProblem& p, OnlinePolicy& policy, const Si
   double sum = 0.0, sum_sq = 0.0, time_sum = 0.0, identified_sum = 0.0, looks_sum = 0.0, decision_sum = 0.0;
   for (int run = 0; run < o.runs; ++run) {
     for (double& d : draw) d = u01(rng);
-    const MissionRecord m = runMission(p, policy, o.max_looks, [&](int, int node) -> std::optional<bool> {
-      return draw[node] < p.viewpointAt(node).p_success;
-    });
+    const MissionRecord m =
+        runMission(p, policy, o.max_looks, [&](int node) { return draw[node] < p.viewpointAt(node).p_success; });
     sum += m.reward;
     r.run_rewards.push_back(m.reward);
     sum_sq += m.reward * m.reward;
@@ -119,33 +117,53 @@ ExactOutcome enumerateOutcomes(const SearchProblem& p, OnlinePolicy& policy, dou
                                std::size_t max_branches) {
   ExactOutcome ex;
   bool any = false;
-  // Depth first over outcome prefixes; a prefix is replayed from the mission start.
-  std::function<void(std::vector<bool>&, double)> expand = [&](std::vector<bool>& prefix, double probability) {
-    const MissionRecord m = runMission(p, policy, max_looks, [&](int look, int) -> std::optional<bool> {
-      if (look < static_cast<int>(prefix.size())) return static_cast<bool>(prefix[look]);
-      return std::nullopt;
-    });
-    if (!m.stopped) {
-      if (++ex.branches > max_branches)
-        throw InputError("enumerateOutcomes: more than " + std::to_string(max_branches) + " outcome branches");
-      ex.expected_reward += probability * m.reward;
-      ex.expected_mission_time += probability * m.mission_time;
-      ex.worst_mission_time = any ? std::max(ex.worst_mission_time, m.mission_time) : m.mission_time;
-      any = true;
-      if (!fitsBudget(m.mission_time, budget)) ex.over_budget_probability += probability;
-      return;
-    }
-    const double q = p.viewpointAt(m.stopped_at_node).p_success;
-    for (bool found : {true, false}) {
-      const double branch = probability * (found ? q : 1.0 - q);
-      if (!(branch > 0.0)) continue;
-      prefix.push_back(found);
-      expand(prefix, branch);
-      prefix.pop_back();
+  // Depth first: at every look the policy and the state are copied for the found branch, the
+  // missed branch goes on with the originals; each decision of the tree is made once.
+  std::function<void(OnlinePolicy&, MissionState&, double, double)> expand = [&](OnlinePolicy& pol, MissionState& s,
+                                                                               double probability, double reward) {
+    const std::size_t max_moves = 2 * p.numNodes() + 2;
+    for (std::size_t moves = 0;; ++moves) {
+      if (moves > max_moves) throw SolverError(pol.name() + ": more moves than viewpoints (a loop)");
+      const Move m = pol.next(s);
+      if (m.home()) {
+        const double t = s.here == 0 ? s.time_used : s.time_used + p.travel(s.here, 0);
+        if (++ex.branches > max_branches)
+          throw InputError("enumerateOutcomes: more than " + std::to_string(max_branches) + " outcome branches");
+        ex.expected_reward += probability * reward;
+        ex.expected_mission_time += probability * t;
+        ex.worst_mission_time = any ? std::max(ex.worst_mission_time, t) : t;
+        any = true;
+        if (!fitsBudget(t, budget)) ex.over_budget_probability += probability;
+        return;
+      }
+      checkMove(p, pol, s, m, max_looks);
+      if (!m.observe) {
+        s.time_used += p.travel(s.here, m.node);
+        s.here = m.node;
+        continue;
+      }
+      const int o = p.objectOf(m.node);
+      s.time_used += p.travel(s.here, m.node) + p.observeTime(m.node);
+      s.here = m.node;
+      s.used[m.node] = 1;
+      ++s.looks[o];
+      const double q = p.viewpointAt(m.node).p_success;
+      if (q > 0.0) {
+        std::unique_ptr<OnlinePolicy> found_policy = q < 1.0 ? pol.clone() : nullptr;
+        OnlinePolicy& fp = found_policy ? *found_policy : pol;
+        MissionState found = s;
+        found.identified[o] = 1;
+        fp.observed(m.node, true);
+        expand(fp, found, probability * q, reward + p.objects[o].reward);
+      }
+      if (!(q < 1.0)) return;
+      probability *= 1.0 - q;
+      pol.observed(m.node, false);
     }
   };
-  std::vector<bool> prefix;
-  expand(prefix, 1.0);
+  MissionState s = MissionState::start(p);
+  policy.begin();
+  expand(policy, s, 1.0, 0.0);
   return ex;
 }
 

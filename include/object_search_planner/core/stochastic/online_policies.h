@@ -59,6 +59,8 @@ class OnlinePolicy {
   virtual Move next(const MissionState& state) = 0;
   /// The look at `node` (just returned by next) identified its object or not.
   virtual void observed(int node, bool identified) = 0;
+  /// A copy in the same mission state (to follow both outcomes of a look).
+  virtual std::unique_ptr<OnlinePolicy> clone() const = 0;
 };
 
 struct OnlinePolicyOptions {

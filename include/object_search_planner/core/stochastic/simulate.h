@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <vector>
 
 #include "object_search_planner/core/stochastic/online_policies.h"
@@ -40,9 +39,9 @@ struct SimulationResult {
 /// a move the model forbids (a used viewpoint, an identified object, too many looks).
 SimulationResult simulate(const SearchProblem& problem, OnlinePolicy& policy, const SimulationOptions& options);
 
-/// Exact expectations of a deterministic policy by enumerating every outcome branch (each
-/// mission replayed from the start: for tiny problems and tests). Throws InputError above
-/// `max_branches` branches.
+/// Exact expectations of a deterministic policy by enumerating every outcome branch (a copy of
+/// the policy, OnlinePolicy::clone, follows each found branch; for small problems and tests).
+/// Throws InputError above `max_branches` branches.
 struct ExactOutcome {
   double expected_reward = 0.0;
   double expected_mission_time = 0.0;
