@@ -368,6 +368,18 @@ TEST(EvaluateCli, PrintsTheStatisticsAndTheExactValueOfATree) {
   EXPECT_LE(std::abs(k["mean_reward"].get<double>() - reward), 5 * k["std_error"].get<double>() + 1e-9);
 }
 
+TEST(EvaluateCli, AdaptiveRunsTheAdaptiveSolversTreeByDefault) {
+  const CliRun r = runTool(OSP_EVALUATE_CLI, kExample + " --policy adaptive --runs 2000 --seed 9");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["solver"], "adaptive");
+  EXPECT_EQ(j["tree"], "the solver's policy");
+  EXPECT_EQ(j["budget_violations"], 0);
+  const double exact = j["exact"]["expected_reward"].get<double>();
+  EXPECT_LE(std::abs(j["mean_reward"].get<double>() - exact), 5 * j["std_error"].get<double>() + 1e-9);
+  EXPECT_LE(j["max_mission_time"].get<double>(), j["exact"]["worst_mission_time"].get<double>() + 1e-9);
+}
+
 TEST(EvaluateCli, BadInputExitsTwoWithOneLine) {
   const std::string evaluate = OSP_EVALUATE_CLI;
   expectRejected(evaluate, kExample + " --policy greedy", "--policy");
