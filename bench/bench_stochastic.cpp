@@ -157,8 +157,8 @@ int large(int argc, char** argv) {
   std::ofstream csv(csv_path);
   csv << "objects,viewpoints,budget,policy,solver,runs,mean_reward,std_error,mean_mission_time,max_mission_time,"
          "budget_violations,identified_fraction,mean_looks,mean_decision_s,max_decision_s,wall_s,diff_vs_replan,diff_std_error\n";
-  std::printf("| objects x viewpoints | budget s | policy | mean reward +- s.e. | - replan (paired) +- s.e. | identified %% | looks | mission s (max) | over budget | decision s mean (max) |\n"
-              "|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| objects x viewpoints | budget s | policy | runs | mean reward +- s.e. | - replan (paired) +- s.e. | identified %% | looks | mission s (max) | over budget | decision s mean (max) |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n");
   const std::vector<int> sizes = parseSizes(arg(argc, argv, "--sizes", "20,50,100"));
   std::vector<std::string> policies;  // replan first: the others are compared with it run by run
   {
@@ -197,8 +197,8 @@ int large(int argc, char** argv) {
       }
       diff /= runs;
       const double diff_se = runs > 1 ? std::sqrt(std::max(0.0, (diff_sq - runs * diff * diff) / (runs - 1)) / runs) : 0.0;
-      std::printf("| %dx%d | %.0f | %s | %.3f +- %.3f | %+.3f +- %.3f | %.1f | %.1f | %.1f (%.1f) | %d | %.4f (%.3f) |\n", n, viewpoints,
-                  budget, name.c_str(), r.mean_reward, r.std_error, diff, diff_se, 100.0 * r.identified_fraction, r.mean_looks,
+      std::printf("| %dx%d | %.0f | %s | %d | %.3f +- %.3f | %+.3f +- %.3f | %.1f | %.1f | %.1f (%.1f) | %d | %.4f (%.3f) |\n", n,
+                  viewpoints, budget, name.c_str(), runs, r.mean_reward, r.std_error, diff, diff_se, 100.0 * r.identified_fraction, r.mean_looks,
                   r.mean_mission_time, r.max_mission_time, r.budget_violations, r.mean_decision_time_s, r.max_decision_time_s);
       std::fflush(stdout);
       csv << n << "," << viewpoints << "," << budget << "," << name << "," << solver << "," << runs << "," << r.mean_reward << ","
