@@ -2,7 +2,7 @@
 // against the exact adaptive optimum on small random missions, and against each other on 20-100
 // objects (Monte Carlo with common random numbers: every policy sees the same outcome draws).
 //
-//   bench_stochastic small [--csv F] [--seeds N] [--exact adaptive|bellman] [--only NxM] [--exact-time-limit S]
+//   bench_stochastic small [--csv F] [--seeds N] [--exact adaptive|bellman|none] [--only NxM] [--exact-time-limit S]
 //                          [--budget-fraction F] [--max-viewpoints N (bellman)] [--metric 0|1]
 //   bench_stochastic large [--csv F] [--runs N[,N..] (per size)] [--rollout-runs N[,N..]] [--time-limit S]
 //                          [--sizes 20,50,100] [--solver S] [--policies replan,...]
@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/random_problem.h"
 #include "object_search_planner/core/solvers/insertion.h"
 #include "object_search_planner/core/solvers/solver.h"
@@ -98,12 +99,20 @@ int small(int argc, char** argv) {
           SolveOptions so;
           so.budget = budget;
           so.time_limit_s = std::atof(arg(argc, argv, "--exact-time-limit", "600").c_str());
-          const SolveResult r = makeSolver("adaptive")->solve(p, so);
+          SolveResult r;
+          try {
+            r = makeSolver("adaptive")->solve(p, so);
+          } catch (const ProblemTooLarge& e) {
+            std::fprintf(stderr, "%dx%d seed %u: %s, skipped\n", n, m, seed, e.what());
+            continue;
+          }
           if (r.status != SolveStatus::Optimal || !r.policy) {
             std::fprintf(stderr, "%dx%d seed %u: adaptive not optimal (%s), skipped\n", n, m, seed, r.message.c_str());
             continue;
           }
           exact_reward = evaluatePolicy(p, *r.policy, budget).expected_reward;
+        } else if (exact == "none") {  // the policies alone (their budget check)
+          exact_reward = 0.0;
         } else {
           if (p.numViewpoints() > max_vp) continue;  // beyond the unmemoised recursion
           exact_reward = test::bellmanReference(p, budget).value.reward;
@@ -127,13 +136,13 @@ int small(int argc, char** argv) {
         }
         std::printf("\n");
         std::fflush(stdout);
-        csv << "\n";
+        csv << std::endl;  // flushed: a long run keeps what it measured
         ++instances;
       }
   std::printf("| **mean** (%d instances) | | | | |", instances);
   for (std::size_t k = 0; k < kPolicies.size(); ++k) std::printf(" **%.2f** |", instances ? pct_sum[k] / instances : 0.0);
   std::printf("\n| **min** | | | | |");
-  for (std::size_t k = 0; k < kPolicies.size(); ++k) std::printf(" %.2f |", pct_min[k]);
+  for (std::size_t k = 0; k < kPolicies.size(); ++k) std::printf(instances ? " %.2f |" : " - |", pct_min[k]);
   std::printf("\n\nBranches over the budget: %d (of %d policy-instance pairs, every outcome branch enumerated).\n", violations,
               instances * static_cast<int>(kPolicies.size()));
   return 0;
@@ -204,7 +213,7 @@ int large(int argc, char** argv) {
       csv << n << "," << viewpoints << "," << budget << "," << name << "," << solver << "," << runs << "," << r.mean_reward << ","
           << r.std_error << "," << r.mean_mission_time << "," << r.max_mission_time << "," << r.budget_violations << ","
           << r.identified_fraction << "," << r.mean_looks << "," << r.mean_decision_time_s << "," << r.max_decision_time_s << ","
-          << wall << "," << diff << "," << diff_se << "\n";
+          << wall << "," << diff << "," << diff_se << std::endl;
     }
   }
   return 0;
