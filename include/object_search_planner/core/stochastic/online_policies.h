@@ -108,7 +108,7 @@ RemainingProblem remainingProblem(const SearchProblem& problem, const MissionSta
 /// open-loop value when it keeps every fixed look, and to less otherwise (a lower bound).
 /// planMultiLook solves round after round, fixing the looks each round chose.
 struct MultiLookProblem : RemainingProblem {
-  std::vector<int> source_object;  ///< per object of `problem`: the object of `original`
+  std::vector<int> source_object;  ///< per object of `problem`: the original object it stands for
   std::vector<char> open;          ///< per object of `problem`: the new-look pseudo-object
 };
 MultiLookProblem multiLookProblem(const SearchProblem& problem, const MissionState& state, int max_looks,
