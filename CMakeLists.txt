@@ -72,6 +72,8 @@ add_library(${PROJECT_NAME}_core
   src/core/stochastic/policy_follower.cpp
   src/core/stochastic/adaptive.cpp
   src/core/stochastic/adaptive_milp.cpp
+  src/core/stochastic/online_policies.cpp
+  src/core/stochastic/simulate.cpp
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp
@@ -98,6 +100,8 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC
 # ---------------------------------------------------------------- command-line tools
 add_executable(object_search_solve src/tools/solve_main.cpp)
 target_link_libraries(object_search_solve ${PROJECT_NAME}_core)
+add_executable(object_search_evaluate src/tools/evaluate_main.cpp)
+target_link_libraries(object_search_evaluate ${PROJECT_NAME}_core)
 add_executable(object_search_detect src/tools/detect_main.cpp)
 target_link_libraries(object_search_detect ${PROJECT_NAME}_core)
 add_executable(object_search_identify src/tools/identify_main.cpp)
@@ -141,6 +145,7 @@ set(OSP_TEST_DEFS
   OSP_CONFIG_DIR="${OSP_SOURCE_DIR}/config"
   OSP_SHARED_DIR="${OSP_SHARED_DIR}"
   OSP_SOLVE_CLI="$<TARGET_FILE:object_search_solve>"
+  OSP_EVALUATE_CLI="$<TARGET_FILE:object_search_evaluate>"
   OSP_MAKE_PROBLEM_CLI="$<TARGET_FILE:object_search_make_problem>"
   OSP_SIM_VIEW_CLI="$<TARGET_FILE:object_search_sim_view>")
 
@@ -172,13 +177,14 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_mission_state_machine test/unit/test_mission_state_machine.cpp)
   osp_unit_test(test_adaptive test/unit/test_adaptive.cpp)
   osp_unit_test(test_adaptive_milp test/unit/test_adaptive_milp.cpp)
+  osp_unit_test(test_stochastic_sim test/unit/test_stochastic_sim.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   osp_unit_test(test_params test/unit/test_params.cpp)
   target_compile_definitions(test_params PRIVATE OSP_README="${OSP_SOURCE_DIR}/README.md"
     OSP_PARAMS_CLI="$<TARGET_FILE:object_search_params>")
   add_dependencies(test_params object_search_params)
-  add_dependencies(test_cli object_search_solve object_search_make_problem object_search_sim_view object_search_detect
-    object_search_identify)
+  add_dependencies(test_cli object_search_solve object_search_evaluate object_search_make_problem object_search_sim_view
+    object_search_detect object_search_identify)
 endif()
 
 # ---------------------------------------------------------------- rostests (nodes, topics, bags)
@@ -247,15 +253,18 @@ if(OSP_BENCH)
   else()
     message(WARNING "Google Benchmark not found (apt install libbenchmark-dev): bench_adaptive is not built")
   endif()
+  add_executable(bench_stochastic bench/bench_stochastic.cpp)
+  target_link_libraries(bench_stochastic ${PROJECT_NAME}_core)
+  target_include_directories(bench_stochastic PRIVATE test/unit)  # the exact references of the tests
 endif()
 
 # Everything a user runs or loads: every node and CLI, the launch files and the configs with
 # the data they name (data/: never test/data), the rviz setup and the interface definitions.
 if(NOT OSP_CORE_ONLY)
   install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-    object_search_solve object_search_make_problem object_search_params object_search_detect object_search_identify
-    object_search_sim_view object_search_planner_node object_search_scenario_publisher object_search_detector_node
-    object_search_identifier_node object_search_sim_node object_search_executor_node
+    object_search_solve object_search_evaluate object_search_make_problem object_search_params object_search_detect
+    object_search_identify object_search_sim_view object_search_planner_node object_search_scenario_publisher
+    object_search_detector_node object_search_identifier_node object_search_sim_node object_search_executor_node
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
