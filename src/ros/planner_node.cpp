@@ -205,10 +205,7 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
     }
   }
   policy_cv_.notify_all();
-  ROS_INFO("object_search_planner: %s %s", msg->object_id.c_str(),
-           msg->result == msgs::ObservationResult::IDENTIFIED ? "identified"
-           : msg->result == msgs::ObservationResult::REJECTED ? "rejected"
-                                                              : "observation failed");
+  ROS_INFO("object_search_planner: %s %s", msg->object_id.c_str(), observationResultToString(msg->result));
   if (served) {
     // The outcome is in the policy: its next decisions go out at once, no replan.
     const msgs::ViewpointPlan next = policyPlanMsg(*served, budget_left);

@@ -26,10 +26,13 @@ struct CliRun {
   std::string err;
 };
 
+const osp::test::TempDir& cliDir() {
+  static const osp::test::TempDir dir("cli");
+  return dir;
+}
+
 CliRun runCli(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("osp_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
+  const std::string out = cliDir().file("out.txt"), err = cliDir().file("err.txt");
   const std::string cmd = std::string(OSP_SOLVE_CLI) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   auto slurp = [](const std::string& f) {
@@ -39,13 +42,7 @@ CliRun runCli(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
 }
 
-std::string writeTemp(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / ("osp_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path f = dir / name;
-  std::ofstream(f) << text;
-  return f.string();
-}
+std::string writeTemp(const std::string& name, const std::string& text) { return cliDir().write(name, text); }
 
 void expectBadInput(const std::string& args, const std::string& needle) {
   const CliRun r = runCli(args);
@@ -254,7 +251,7 @@ TEST(CliInputs, ADirectoryAsInputIsBadInputNamingIt) {
   const std::string dir = fs::temp_directory_path().string();
   const std::string solve = OSP_SOLVE_CLI, make = OSP_MAKE_PROBLEM_CLI, view = OSP_SIM_VIEW_CLI;
   const std::string detect = toolPath("object_search_detect"), identify = toolPath("object_search_identify");
-  const std::string yaml_dir = (fs::temp_directory_path() / ("osp_cli_" + std::to_string(::getpid())) / "dir.yaml").string();
+  const std::string yaml_dir = cliDir().file("dir.yaml");
   fs::create_directories(yaml_dir);  // a directory with a problem file's extension
   expectRejected(solve, dir, dir + ": is a directory");
   expectRejected(solve, yaml_dir, "is a directory");

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
+#include "test_support.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/io/planner_params.h"
@@ -55,9 +56,8 @@ std::vector<Point2> randomFreePoints(const OccupancyGrid& g, const std::vector<s
 }
 
 fs::path tempDir() {
-  const fs::path d = fs::temp_directory_path() / ("osp_mapping_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
+  static const test::TempDir dir("mapping");
+  return dir.path();
 }
 
 }  // namespace
@@ -117,12 +117,7 @@ TEST(MapServer, MalformedFilesNameTheField) {
   const fs::path d = tempDir();
   auto expectError = [&](const std::string& text, const std::string& needle) {
     std::ofstream(d / "bad.yaml") << text;
-    try {
-      readMapServerYaml((d / "bad.yaml").string());
-      FAIL() << "expected an error for " << text;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(test::throwsInputError([&] { readMapServerYaml((d / "bad.yaml").string()); }, {needle})) << text;
   };
   cv::imwrite((d / "ok.pgm").string(), cv::Mat(2, 2, CV_8U, cv::Scalar(254)));
   expectError("resolution: 0.1\norigin: [0, 0, 0]\n", "image: missing");
@@ -656,12 +651,7 @@ TEST(ProblemBuilder, BadStartIsAClearError) {
   EXPECT_THROW(buildSearchProblem(rooms, world, {2.05, 0.3, 0.0}, {}, o, r), InputError);
   EXPECT_THROW(buildSearchProblem(rooms, world, {std::nan(""), 1.0, 0.0}, {}, o, r), InputError);
   o.speed = -1;
-  try {
-    buildSearchProblem(rooms, world, {0.5, 1.0, 0.0}, {}, o, r);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("speed"), std::string::npos);
-  }
+  EXPECT_TRUE(test::throwsInputError([&] { buildSearchProblem(rooms, world, {0.5, 1.0, 0.0}, {}, o, r); }, {"speed"}));
 }
 
 TEST(PlannerParams, ReadsTheShippedConfigAndRejectsBadValues) {
@@ -679,12 +669,7 @@ TEST(PlannerParams, ReadsTheShippedConfigAndRejectsBadValues) {
   EXPECT_DOUBLE_EQ(readBuildOptions((d / "w.yaml").string()).angular_speed, 0.7);
   for (const char* bad : {"angular_speed: 0\n", "angular_speed: -1\n", "angular_speed: .inf\n"}) {
     std::ofstream(d / "w.yaml") << bad;
-    try {
-      readBuildOptions((d / "w.yaml").string());
-      ADD_FAILURE() << bad;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("angular_speed"), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(test::throwsInputError([&] { readBuildOptions((d / "w.yaml").string()); }, {"angular_speed"})) << bad;
   }
   const CandidatesFile c = readCandidatesFile(std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml");
   EXPECT_EQ(c.candidates.size(), 6u);

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "test_support.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/perception/colour_histogram.h"
 #include "object_search_planner/perception/sift_identifier.h"
@@ -123,16 +124,7 @@ TEST(ColourHistogram, BadFramesAreClearErrors) {
 
 namespace {
 
-// The InputError message of f(), or "" when it does not throw one.
-template <typename F>
-std::string inputErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::inputErrorMessage;
 
 }  // namespace
 
@@ -155,25 +147,25 @@ TEST(ColourHistogram, ModelParametersOutOfRangeAreInputErrorsNamingTheField) {
            {"size: -1", "size"},
            {"size_tolerance: .inf", "size_tolerance"}}) {
     const std::string f = modelFile(line);
-    const std::string err = inputErrorOf([&] { readColourModels(f, "/"); });
+    const std::string err = inputErrorMessage([&] { readColourModels(f, "/"); });
     EXPECT_NE(err.find(f + ": "), std::string::npos) << line << ": " << err;
     EXPECT_NE(err.find(field + ": "), std::string::npos) << line << ": " << err;
   }
-  EXPECT_EQ(inputErrorOf([&] { readColourModels(modelFile("histogram: {hue_bins: 180, saturation_bins: 256}"), "/"); }), "");
-  EXPECT_EQ(inputErrorOf([&] { readColourModels(dir, "/"); }), dir + ": is a directory");
+  EXPECT_EQ(inputErrorMessage([&] { readColourModels(modelFile("histogram: {hue_bins: 180, saturation_bins: 256}"), "/"); }), "");
+  EXPECT_EQ(inputErrorMessage([&] { readColourModels(dir, "/"); }), dir + ": is a directory");
 
   // Models built in code are checked by the detector itself (the detect CLI's --model path).
   ColourModel m;
   m.label = "cup";
   m.images.push_back(load("red_cup_crop.png"));
   m.params.hue_bins = 1000000000;
-  EXPECT_NE(inputErrorOf([&] { ColourHistogramDetector({m}); }).find("model 'cup': hue_bins"), std::string::npos);
+  EXPECT_NE(inputErrorMessage([&] { ColourHistogramDetector({m}); }).find("model 'cup': hue_bins"), std::string::npos);
   m.params.hue_bins = 30;
   m.params.threshold = -1;  // every pixel above it: the whole image was one detection
-  EXPECT_NE(inputErrorOf([&] { ColourHistogramDetector({m}); }).find("threshold"), std::string::npos);
+  EXPECT_NE(inputErrorMessage([&] { ColourHistogramDetector({m}); }).find("threshold"), std::string::npos);
   m.params.threshold = 0.3;
   m.params.smooth_kernel = -4;
-  EXPECT_NE(inputErrorOf([&] { ColourHistogramDetector({m}); }).find("smooth_kernel"), std::string::npos);
+  EXPECT_NE(inputErrorMessage([&] { ColourHistogramDetector({m}); }).find("smooth_kernel"), std::string::npos);
 }
 
 TEST(SiftIdentifier, FindsTheBoxInClutterAndRejectsOtherScenes) {

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "test_support.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/perception/colour_histogram.h"
 #include "object_search_planner/perception/sift_identifier.h"
@@ -44,9 +45,8 @@ SimWorld room() {
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / name;
-  std::ofstream(p) << text;
-  return p.string();
+  static const test::TempDir dir("sim");
+  return dir.write(name, text);
 }
 
 // A camera point (optical frame: x right, y down, z forward) of a robot at pose -> map frame.
