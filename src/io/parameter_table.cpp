@@ -16,7 +16,11 @@ const NumberRange kPositive{0, kInf, true, false};
 const NumberRange kNonNegative{0, kInf, false, false};
 const NumberRange kAtLeastOne{1, kInf, false, false};
 
-void checkSolver(const std::string& name) { makeSolver(name); }  // "solver: unknown ..."
+// "solver: unknown ..."; the node refuses dmdp-lp (an offline diagnostic), so its default may not be that.
+void checkSolver(const std::string& name) {
+  makeSolver(name);
+  if (name == "dmdp-lp") throw InputError("solver: dmdp-lp is an offline diagnostic (object_search_solve), not a planner node solver");
+}
 
 void checkCbcFault(const std::string& fault) {
   SolveOptions o;

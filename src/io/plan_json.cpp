@@ -12,9 +12,14 @@ namespace {
 // whose unfolded tree has at most this many nodes.
 constexpr std::size_t kMaxPrintedPolicyNodes = 5000;
 
+// A look that cannot fail (p = 1) has no missed branch to print (its stored one is unreachable).
+int missedBranch(const SearchProblem& p, const PolicyNode& n) {
+  return p.objects[n.object].viewpoints[n.viewpoint].p_success >= 1.0 ? -1 : n.on_failure;
+}
+
 // Nodes of the unfolded tree per depth (saturating), and the deepest depth that fits `cap`
 // nodes in total (-1: the whole tree fits).
-int printedDepth(const Policy& pol, std::size_t cap, std::size_t& printed, std::size_t& unfolded) {
+int printedDepth(const SearchProblem& p, const Policy& pol, std::size_t cap, std::size_t& printed, std::size_t& unfolded) {
   std::map<int, double> level;  // DAG node -> paths into it at this depth
   if (pol.root >= 0) level[pol.root] = 1.0;
   double total = 0.0, kept = 0.0;
@@ -24,7 +29,7 @@ int printedDepth(const Policy& pol, std::size_t cap, std::size_t& printed, std::
     std::map<int, double> next;
     for (const auto& [i, paths] : level) {
       here += paths;
-      for (int c : {pol.nodes[i].on_success, pol.nodes[i].on_failure})
+      for (int c : {pol.nodes[i].on_success, missedBranch(p, pol.nodes[i])})
         if (c >= 0) next[c] += paths;
     }
     total += here;
@@ -50,7 +55,7 @@ nlohmann::json policyNodeJson(const SearchProblem& p, const Policy& pol, int ind
           {"p_success", v.p_success},
           {"arrival", n.arrival},
           {"on_success", policyNodeJson(p, pol, n.on_success, depth + 1, max_depth)},
-          {"on_failure", policyNodeJson(p, pol, n.on_failure, depth + 1, max_depth)}};
+          {"on_failure", policyNodeJson(p, pol, missedBranch(p, n), depth + 1, max_depth)}};
 }
 
 double statOr(const SolveResult& r, const std::string& key, double fallback) {
@@ -76,7 +81,7 @@ void policyLines(const SearchProblem& p, const Policy& pol, int index, int depth
                 n.viewpoint, n.arrival, v.p_success, v.pose.x, v.pose.y, v.pose.yaw);
   os << indent << label << buf << "\n";
   policyLines(p, pol, n.on_success, depth + 1, max_depth, "found -> ", os);
-  policyLines(p, pol, n.on_failure, depth + 1, max_depth, "missed -> ", os);
+  policyLines(p, pol, missedBranch(p, n), depth + 1, max_depth, "missed -> ", os);
 }
 
 }  // namespace
@@ -129,7 +134,7 @@ nlohmann::json planToJson(const SearchProblem& p, const SolveOptions& o, const S
     j["expected_looks"] = statOr(r, "expected_looks", 0.0);
     if (o.max_looks != kUnlimitedLooks) j["max_looks"] = o.max_looks;
     std::size_t printed = 0, unfolded = 0;
-    const int max_depth = printedDepth(*r.policy, kMaxPrintedPolicyNodes, printed, unfolded);
+    const int max_depth = printedDepth(p, *r.policy, kMaxPrintedPolicyNodes, printed, unfolded);
     j["policy"] = policyNodeJson(p, *r.policy, r.policy->root, 0, max_depth);
     j["policy_nodes"] = unfolded;  // of the unfolded tree
     if (max_depth >= 0) {
@@ -168,7 +173,7 @@ std::string planToTable(const SearchProblem& p, const SolveOptions& o, const Sol
                   statOr(r, "worst_mission_time", 0.0), o.budget, statOr(r, "expected_looks", 0.0));
     os << buf;
     std::size_t printed = 0, unfolded = 0;
-    const int max_depth = printedDepth(*r.policy, kMaxPrintedPolicyNodes / 10, printed, unfolded);
+    const int max_depth = printedDepth(p, *r.policy, kMaxPrintedPolicyNodes / 10, printed, unfolded);
     policyLines(p, *r.policy, r.policy->root, 0, max_depth, "", os);
     if (max_depth >= 0)
       os << "(policy printed to depth " << max_depth << ": " << printed << " of " << unfolded << " decisions)\n";

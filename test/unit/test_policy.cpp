@@ -168,6 +168,23 @@ TEST(PolicyFollower, RefusesUnforeseenResultsAndLatenessThatCouldOverrun) {
   EXPECT_TRUE(early.observe("a", false, leave_a0 - 3.0).followed);
 }
 
+// Finding an object and missing its only viewpoint lead to the same state, and a plan followed
+// whatever happens shares every sub-policy: the evaluator must walk each node once, not each of
+// the 2^40 histories.
+TEST(Policy, ASharedDagIsEvaluatedOncePerNode) {
+  SearchProblem p;
+  for (int i = 0; i < 40; ++i) p.objects.push_back({"o" + std::to_string(i), 1.0, {{{1.0 * i, 0, 0}, 0.0, 0.5}}});
+  p.finalize();
+  Plan plan;
+  for (int i = 0; i < 40; ++i) plan.steps.push_back({i, 0});
+  const Policy pol = policyFromPlan(p, plan);
+  const PolicyEvaluation ev = evaluatePolicy(p, pol, 1e6);
+  ASSERT_TRUE(ev.valid) << ev.error;
+  EXPECT_TRUE(test::near(ev.expected_reward, 20.0));
+  EXPECT_EQ(ev.branches, std::size_t{1} << 40);
+  EXPECT_FALSE(evaluatePolicy(p, pol, 1e6, 0).valid);  // no look allowed at all
+}
+
 TEST(Policy, StayingHomeIsWorthNothingAndTakesNoTime) {
   const SearchProblem p = twoObjects();
   const PolicyEvaluation ev = evaluatePolicy(p, Policy{}, 0.0);

@@ -15,6 +15,7 @@
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/cbc_milp.h"
+#include "object_search_planner/core/solvers/heuristic.h"
 
 namespace osp {
 
@@ -386,8 +387,11 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     res.status = status;
     res.policy = std::make_shared<const Policy>(policy);
     res.plan = allSuccessBranch(policy);
-    res.reward = ev.expected_reward;
-    res.mission_time = ev.expected_mission_time;
+    // As for `adaptive`: reward and mission_time are the all-success plan's, the policy's
+    // expectations are in stats (in expected mode that plan may be over the budget).
+    const PlanEvaluation plan = evaluatePlan(problem, res.plan);
+    res.reward = plan.reward;
+    res.mission_time = plan.mission_time;
     res.stats["expected_reward"] = ev.expected_reward;
     res.stats["expected_mission_time"] = ev.expected_mission_time;
     res.stats["worst_mission_time"] = ev.worst_mission_time;
@@ -398,12 +402,25 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
       message += "; worst branch " + seconds(ev.worst_mission_time) + " s" +
                  (fitsBudget(ev.worst_mission_time, o.budget) ? " (within the budget)" : " (over the budget)");
     res.message = "adaptive-milp (" + mode + "): " + message;
-    if (status == SolveStatus::Optimal && o.min_reward <= 0) res.bound = ev.expected_reward;
+    if (status == SolveStatus::Optimal && o.min_reward <= 0) res.stats["expected_reward_bound"] = ev.expected_reward;
     res.solve_time_s = elapsed();
-    if (o.on_progress) o.on_progress({name(), res.solve_time_s, res.reward, res.bound});
+    if (o.on_progress) o.on_progress({name(), res.solve_time_s, ev.expected_reward, std::nullopt});
     return res;
   };
   const Policy stay_home;
+  // Stopped before a proven policy: the heuristic's one-look plan followed whatever happens (as
+  // `adaptive` does); a min-reward query has no such answer.
+  auto fallback = [&](const std::string& why) {
+    if (o.min_reward > 0) return finish(stay_home, SolveStatus::Infeasible, why + "; staying home, not proven optimal");
+    SolveOptions ho = o;
+    ho.time_limit_s = std::clamp(0.1 * o.time_limit_s, 0.05, 1.0);
+    ho.stop_on_stagnation = true;
+    ho.cancel = nullptr;
+    ho.expected_time_constraint = false;
+    const SolveResult h = HeuristicSolver().solve(problem, ho);
+    return finish(policyFromPlan(problem, h.plan), SolveStatus::Feasible,
+                  why + "; returned the heuristic's one-look plan as a policy (every outcome follows it), not proven optimal");
+  };
 
   const std::size_t max_states = o.max_states ? o.max_states : kDefaultDmdpMaxStates;
   auto out_of_time = [&] { return cancelled(o) || elapsed() >= o.time_limit_s; };
@@ -411,9 +428,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   try {
     mdp = std::make_unique<HistoryMdp>(problem, o, !expected_mode, max_states, out_of_time);
   } catch (const Stopped&) {
-    return finish(stay_home, o.min_reward > 0 ? SolveStatus::Infeasible : SolveStatus::Feasible,
-                  std::string(cancelled(o) ? "cancelled" : "the time limit stopped") +
-                      " the enumeration of the history states; staying home, not proven optimal");
+    return fallback(std::string(cancelled(o) ? "cancelled" : "the time limit stopped") + " the enumeration of the history states");
   }
   res.stats["enumerated_states"] = static_cast<double>(mdp->visited());
   res.stats["mdp_states"] = static_cast<double>(mdp->states().size());
@@ -457,8 +472,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     settings.start = milp.stayHome();  // stay home: always valid in every-branch mode, cost 0 in expected mode
   }
   if (remaining() <= 0 || cancelled(o))
-    return finish(stay_home, min_reward_mode ? SolveStatus::Infeasible : SolveStatus::Feasible,
-                  "no time left for the MILP after the enumeration; staying home, not proven optimal");
+    return fallback("no time left for the MILP after the enumeration");
   settings.time_limit_s = remaining();
   const CbcOutcome first = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] = first.nodes;
@@ -469,11 +483,10 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     return finish(stay_home, SolveStatus::Infeasible, "no policy reaches min_reward " + std::to_string(o.min_reward));
   }
   if (first.status == CbcOutcome::Status::NoSolution)
-    return finish(stay_home, min_reward_mode ? SolveStatus::Infeasible : SolveStatus::Feasible,
-                  stopReason(first) + " before a solution; staying home, not proven optimal");
+    return fallback(stopReason(first) + " before a solution");
   const Policy first_policy = policyFrom(first.x);
   if (first.status == CbcOutcome::Status::Feasible) {
-    if (!min_reward_mode) res.bound = -first.best_bound;
+    if (!min_reward_mode) res.stats["expected_reward_bound"] = -first.best_bound;
     return finish(first_policy, SolveStatus::Feasible,
                   stopReason(first) + "; the best policy found, not proven optimal (bound " + std::to_string(-first.best_bound) + ")");
   }

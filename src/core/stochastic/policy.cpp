@@ -99,9 +99,20 @@ class PolicyChecker {
   }
 
  private:
+  // What the rest of a branch may still do, which is all its checks and values depend on: the
+  // viewpoints it may not observe (used, or of an identified object, or of an object out of
+  // looks) and, with a finite cap, the looks left at the others. Finding an object and missing
+  // its last viewpoint lead to the same key, so a DAG that shares those sub-policies is walked
+  // once per node, not once per history (which is exponential).
   std::string historyKey() const {
-    std::string k(identified_.begin(), identified_.end());
-    k.append(used_.begin(), used_.end());
+    std::string k(p_.numNodes(), '\0');
+    for (std::size_t w = 1; w < p_.numNodes(); ++w) {
+      const int o = p_.objectOf(static_cast<int>(w));
+      k[w] = used_[w] || identified_[o] || looks_[o] >= max_looks_;
+    }
+    if (max_looks_ != kUnlimitedLooks)
+      for (std::size_t o = 0; o < p_.numObjects(); ++o)
+        k.push_back(identified_[o] || looks_[o] >= max_looks_ ? '\xff' : static_cast<char>(std::min(looks_[o], 254)));
     return k;
   }
   void fail(const std::string& why) {

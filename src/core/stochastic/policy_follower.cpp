@@ -45,7 +45,7 @@ PolicyFollower::Decision PolicyFollower::observe(const std::string& object_id, b
   d.remaining = allSuccessBranch(subPolicy(*policy_, next));
   d.planned_return = planned_return;
   d.planned_now = planned_departure;
-  d.reason = std::string(object_left ? "found" : "missed") + " '" + object_id + "': " +
+  d.reason = (object_left ? "'" + object_id + "' done (identified or rejected)" : "missed '" + object_id + "'") + ": " +
              (next < 0 ? "the policy goes home" : "next '" + expectedObject() + "' from the policy");
   return d;
 }
