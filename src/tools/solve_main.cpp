@@ -69,12 +69,12 @@ int main(int argc, char** argv) {
     }
     opts.time_limit_s = number(time_limit_text, "--time-limit");
     if (!(opts.time_limit_s > 0)) throw osp::InputError("--time-limit: must be > 0");
-    if (!max_looks_text.empty()) {
+    if (app.count("--max-looks")) {
       if (solver_name != "adaptive" && solver_name != "adaptive-milp")
         throw osp::InputError("--max-looks: only for the adaptive solvers (adaptive, adaptive-milp), not '" + solver_name + "'");
       const bool digits = max_looks_text.find_first_not_of("0123456789") == std::string::npos;
-      if (!digits || max_looks_text.size() > 9 || std::stoi(max_looks_text) < 1)
-        throw osp::InputError("--max-looks: expected a positive integer, got '" + max_looks_text + "'");
+      if (!digits || max_looks_text.empty() || max_looks_text.size() > 9 || std::stoi(max_looks_text) < 1)
+        throw osp::InputError("--max-looks: expected an integer in [1, 999999999], got '" + max_looks_text + "'");
       opts.max_looks = std::stoi(max_looks_text);
     }
 

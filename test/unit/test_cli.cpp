@@ -159,6 +159,7 @@ TEST(Cli, AdaptivePolicyJsonTableAndMaxLooks) {
   expectBadInput(kExample + " --solver adaptive --max-looks -1", "--max-looks");
   expectBadInput(kExample + " --solver adaptive --max-looks 1.5", "--max-looks");
   expectBadInput(kExample + " --solver adaptive --max-looks x", "--max-looks");
+  expectBadInput(kExample + " --solver adaptive --max-looks ''", "--max-looks");  // empty is not "no cap"
   expectBadInput(kExample + " --solver dp --max-looks 2", "--max-looks");
 }
 
