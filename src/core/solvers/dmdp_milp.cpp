@@ -44,9 +44,11 @@ DmdpMilp::DmdpMilp(const SearchProblem& problem, std::size_t max_states)
                           value.data(), index.data(), starts.data(), nullptr);
   std::vector<double> row_lb(rows, 0.0), row_ub(rows, 0.0);
   row_lb[dmdp_.initialState()] = row_ub[dmdp_.initialState()] = 1.0;  // alpha_{s0} = 1
-  row_lb[reward_row_] = -kInf;
+  // Reward and time rows are sums of non-negative terms: 0 as their unused lower bound is exact,
+  // and no row is left free (-inf, inf), which CBC was seen to mishandle in adaptive-milp.
+  row_lb[reward_row_] = 0.0;
   row_ub[reward_row_] = kInf;
-  row_lb[budget_row_] = -kInf;
+  row_lb[budget_row_] = 0.0;
   row_ub[budget_row_] = kInf;
   model_->loadProblem(matrix, col_lb.data(), col_ub.data(), obj.data(), row_lb.data(), row_ub.data());
   for (int c = 0; c < model_->getNumCols(); ++c) model_->setInteger(c);
@@ -56,7 +58,7 @@ DmdpMilp::DmdpMilp(const SearchProblem& problem, std::size_t max_states)
 
 DmdpMilp::~DmdpMilp() = default;
 
-void DmdpMilp::setMinReward(double r) { model_->setRowLower(reward_row_, r > 0 ? r - toleranceFor(r) : -kInf); }
+void DmdpMilp::setMinReward(double r) { model_->setRowLower(reward_row_, r > 0 ? r - toleranceFor(r) : 0.0); }
 
 void DmdpMilp::setBudgetRow(std::optional<double> b) { model_->setRowUpper(budget_row_, b ? *b + toleranceFor(*b) : kInf); }
 
