@@ -162,7 +162,7 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
 
 void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
   std::optional<ServedPolicy> served;  // the policy foresaw this outcome: publish its next plan
-  double budget_left = 0.0;
+  msgs::ViewpointPlan next;
   {
     std::lock_guard<std::mutex> l(state_mutex_);
     // A result for an id the planner does not know (not in the last candidates message) says
@@ -194,9 +194,13 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
       if (d.followed) {
         sp.advanced = true;
         sp.observed = observed;
+        sp.next = sp.follower->current();
         sp.last = d;
         served = sp;
-        budget_left = state_.last_request.budget - (ros::Time::now() - state_.last_call).toSec();
+        next = policyPlanMsg(sp, state_.last_request.budget - (ros::Time::now() - state_.last_call).toSec());
+        next.header.frame_id = params_.map_frame;
+        next.header.stamp = ros::Time::now();
+        state_.last_plan = next.viewpoints;  // a FAILED result for it uses its viewpoints up
         ROS_INFO("object_search_planner: adaptive policy: %s", d.reason.c_str());
       } else {
         ROS_INFO("object_search_planner: adaptive policy dropped (%s); the next call solves again", d.reason.c_str());
@@ -208,7 +212,6 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
   ROS_INFO("object_search_planner: %s %s", msg->object_id.c_str(), observationResultToString(msg->result));
   if (served) {
     // The outcome is in the policy: its next decisions go out at once, no replan.
-    const msgs::ViewpointPlan next = policyPlanMsg(*served, budget_left);
     const SearchProblem& p = served->follower->problem();
     const PolicyNode& observed = served->follower->policy().nodes[served->observed];
     publish(*served->world, p, served->last.remaining, p.objects[observed.object].viewpoints[observed.viewpoint].pose, next,
@@ -745,14 +748,7 @@ std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const Plan
   out.home = req.home ? *req.home : served.home;
   out.success = true;
   out.message = "optimal: from the adaptive policy, no re-solve (" + served.last.reason + ")";
-  {
-    std::lock_guard<std::mutex> sl(state_mutex_);
-    state_.last_plan = out.plan.viewpoints;
-  }
-  const SearchProblem& p = served.follower->problem();
-  const PolicyNode& observed = served.follower->policy().nodes[served.observed];
-  publish(*served.world, p, served.last.remaining, p.objects[observed.object].viewpoints[observed.viewpoint].pose, out.plan,
-          out.home);
+  // ~plan, its path and markers went out when the observation advanced the policy.
   ROS_INFO("object_search_planner: plan: %zu objects from the adaptive policy, %.1f / %.1f s (longest branch %.1f s)",
            out.plan.viewpoints.size(), out.plan.mission_time, req.budget, served.last.planned_return - served.last.planned_now);
   return out;
@@ -765,7 +761,7 @@ msgs::ViewpointPlan PlannerNode::policyPlanMsg(const ServedPolicy& served, doubl
   msgs::ViewpointPlan msg;
   int here = p.node(pol.nodes[served.observed].object, pol.nodes[served.observed].viewpoint);
   double end = now;
-  for (int i = served.follower->current(); i >= 0; i = pol.nodes[i].on_success) {
+  for (int i = served.next; i >= 0; i = pol.nodes[i].on_success) {
     const PolicyNode& n = pol.nodes[i];
     const Viewpoint& v = p.objects[n.object].viewpoints[n.viewpoint];
     msg.viewpoints.push_back(toViewpointMsg(p, n.object, n.viewpoint, n.arrival - now));

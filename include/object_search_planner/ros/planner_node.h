@@ -79,6 +79,8 @@ class PlannerNode {
     Point2 home;
     bool advanced = false;               ///< an observation moved it since the last answer
     int observed = -1;                   ///< the decision that observation ended
+    int next = -1;                       ///< the decision the policy takes now (-1 = home); the
+                                         ///< follower itself is read and moved only under state_mutex_
     PolicyFollower::Decision last;       ///< what the policy does next
   };
 
