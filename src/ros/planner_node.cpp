@@ -553,7 +553,10 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
   if (params_.max_looks > 0) so.max_looks = params_.max_looks;
   // What is left of the deadline, less a reserve for publishing the plan and its path.
   constexpr double kPublishReserve = 0.3;
-  so.time_limit_s = std::max(0.05, std::chrono::duration<double>(deadline - Clock::now()).count() - kPublishReserve);
+  const auto time_left = [&] {
+    return std::max(0.05, std::chrono::duration<double>(deadline - Clock::now()).count() - kPublishReserve);
+  };
+  so.time_limit_s = time_left();
   const auto t_solve = Clock::now();
   so.on_progress = [this, t_solve](const SolveProgress& p) {
     std::lock_guard<std::mutex> l(progress_.mutex);
@@ -571,7 +574,19 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
     if (so.min_reward <= 0) progress_.latest.bound = knapsackRewardBound(problem, so.budget);  // until a solver says better
   }
   try {
-    s.result = solver->solve(problem, so);
+    try {
+      s.result = solver->solve(problem, so);
+    } catch (const ProblemTooLarge& e) {
+      // A robot gets a plan: the adaptive solvers' exact state spaces end at a few dozen
+      // viewpoints, so a larger scene is planned one look per object (and replanned after
+      // every result) by auto, in the time left.
+      if (!isAdaptive(solver_name)) throw;
+      so.time_limit_s = time_left();
+      s.result = makeSolver("auto")->solve(problem, so);
+      s.result.message = std::string(solver_name) + " refused the problem (" + e.what() + "); auto's one-look plan instead" +
+                         (s.result.message.empty() ? "" : ": " + s.result.message);
+      if (s.result.status == SolveStatus::Optimal) s.result.status = SolveStatus::Feasible;  // not the adaptive optimum
+    }
   } catch (const std::exception& e) {
     throw Refusal(std::string("solver ") + solver_name + ": " + e.what() + notes);
   }

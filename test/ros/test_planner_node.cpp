@@ -484,6 +484,27 @@ TEST(PlannerNode, AnAdaptivePolicyAnswersForeseenOutcomesWithoutASolve) {
     return resolved.success && resolved.message.find("from the adaptive policy") == std::string::npos;
   }, 30.0)) << resolved.message;
   for (const auto& v : resolved.plan.viewpoints) EXPECT_NE(v.object_id, other);
+
+  // More viewpoints than the exact solver takes (21 objects x 3): the robot still gets a plan,
+  // auto's one-look plan, and the answer says why.
+  object_search_planner::CandidateObjectArray many = set;
+  many.candidates.clear();
+  for (int i = 0; i < 21; ++i) {
+    object_search_planner::CandidateObject c = set.candidates[i % 3];
+    c.id = "many_" + std::to_string(i);
+    c.position.x += 0.05 * (i / 3);
+    many.candidates.push_back(c);
+  }
+  cands.publish(many);
+  PlanSearch::Response big;
+  ASSERT_TRUE(waitFor([&] {
+    big = call(node, 120.0);
+    return big.message.find("refused") != std::string::npos;  // once the 21 candidates are in
+  }, 30.0)) << big.message;
+  EXPECT_TRUE(big.success) << big.message;
+  EXPECT_NE(big.message.find("auto's one-look plan instead"), std::string::npos) << big.message;
+  EXPECT_EQ(big.plan.status, "feasible");
+  EXPECT_FALSE(big.plan.viewpoints.empty());
 }
 
 // A map that cannot be used shows in the next answer instead of being dropped silently.
