@@ -1,14 +1,17 @@
 #include "object_search_planner/core/solvers/bounds.h"
 
+#include <coin/CglCutGenerator.hpp>
 #include <coin/CoinPackedMatrix.hpp>
 #include <coin/CoinPackedVector.hpp>
 #include <coin/OsiClpSolverInterface.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <vector>
 
+#include "object_search_planner/core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
 
 namespace osp {
@@ -205,6 +208,219 @@ bool cutLoop(std::size_t n, const LpColumns& c, OsiClpSolverInterface& lp, Secon
   return have;
 }
 
+
+// The object-level model of objectRewardBound: lpRewardBound's columns (y per object, x per
+// object pair) and, with viewpoint choice, z per viewpoint and the arc ends: out(u, H) is the
+// tour leaving viewpoint u for object H, in(G, v) the tour entering viewpoint v from object G.
+struct ObjectModel {
+  std::size_t n = 0;
+  std::vector<int> y_col, arc_col;
+  int cols = 0;
+  std::vector<double> obj;
+  std::vector<char> integer;
+  std::vector<std::vector<std::pair<int, double>>> rows;
+  std::vector<double> rlb, rub;
+  // For the MIP start: z per node, out / in per (node, group).
+  std::vector<int> z_col;
+  std::vector<std::vector<std::pair<int, int>>> out_cols, in_cols;  // per node: (group, column)
+  int addCol(double objective, bool is_integer) {
+    obj.push_back(objective);
+    integer.push_back(is_integer);
+    return cols++;
+  }
+  void addRow(std::vector<std::pair<int, double>> r, double lb, double ub) {
+    rows.push_back(std::move(r));
+    rlb.push_back(lb);
+    rub.push_back(ub);
+  }
+};
+
+ObjectModel buildObjectModel(const SearchProblem& p, const ObjectGraph& g, const LpColumns& c, double room,
+                             bool viewpoint_choice) {
+  const std::size_t n = g.n;
+  ObjectModel m;
+  m.n = n;
+  m.y_col.assign(n, -1);
+  m.arc_col.assign(n * n, -1);
+  std::vector<std::vector<int>> members(n);
+  members[0] = {0};
+  for (int u = 1; u < static_cast<int>(p.numNodes()); ++u) members[p.objectOf(u) + 1].push_back(u);
+  auto split = [&](std::size_t G) { return viewpoint_choice && G > 0 && members[G].size() > 1; };
+  std::vector<std::pair<int, double>> time_out, time_in;  // the two budget rows (equal without split)
+  for (std::size_t G = 1; G < n; ++G) {
+    if (c.y_col[G] < 0) continue;
+    m.y_col[G] = m.addCol(split(G) ? 0.0 : -g.reward[G], true);
+    if (!split(G) && g.observe[G] > 0) time_out.push_back({m.y_col[G], g.observe[G]}), time_in.push_back({m.y_col[G], g.observe[G]});
+  }
+  for (std::size_t a = 0; a < n * n; ++a)
+    if (c.arc_col[a] >= 0) m.arc_col[a] = m.addCol(0.0, true);
+  // Flow conservation, one departure from the start, y_G <= out(start).
+  std::vector<std::pair<int, double>> out0, balance0;
+  for (std::size_t G = 0; G < n; ++G) {
+    if (G > 0 && m.y_col[G] < 0) continue;
+    std::vector<std::pair<int, double>> out, in;
+    for (std::size_t H = 0; H < n; ++H) {
+      if (m.arc_col[G * n + H] >= 0) out.push_back({m.arc_col[G * n + H], 1.0});
+      if (m.arc_col[H * n + G] >= 0) in.push_back({m.arc_col[H * n + G], 1.0});
+    }
+    if (G == 0) {
+      out0 = out;
+      balance0 = out;
+      for (const auto& e : in) balance0.push_back({e.first, -1.0});
+      continue;
+    }
+    out.push_back({m.y_col[G], -1.0});
+    in.push_back({m.y_col[G], -1.0});
+    m.addRow(out, 0, 0);
+    m.addRow(in, 0, 0);
+  }
+  m.addRow(balance0, 0, 0);
+  m.addRow(out0, 0, 1);
+  for (std::size_t G = 1; G < n; ++G) {
+    if (m.y_col[G] < 0) continue;
+    std::vector<std::pair<int, double>> r{{m.y_col[G], 1.0}};
+    for (const auto& e : out0) r.push_back({e.first, -1.0});
+    m.addRow(r, -kInf, 0);
+  }
+  // Viewpoint choice and arc ends.
+  m.z_col.assign(p.numNodes(), -1);
+  m.out_cols.assign(p.numNodes(), {});
+  m.in_cols.assign(p.numNodes(), {});
+  for (std::size_t G = 1; G < n; ++G) {
+    if (m.y_col[G] < 0 || !split(G)) continue;
+    std::vector<std::pair<int, double>> choice{{m.y_col[G], -1.0}};
+    for (int u : members[G]) {
+      m.z_col[u] = m.addCol(-p.nodeReward(u), true);
+      choice.push_back({m.z_col[u], 1.0});
+      if (p.observeTime(u) > 0) time_out.push_back({m.z_col[u], p.observeTime(u)}), time_in.push_back({m.z_col[u], p.observeTime(u)});
+    }
+    m.addRow(choice, 0, 0);
+  }
+  auto fastest = [&](int u, std::size_t H, bool from_u) {
+    double best = kInf;
+    for (int w : members[H]) best = std::min(best, from_u ? p.travel(u, w) : p.travel(w, u));
+    return best;
+  };
+  for (std::size_t G = 0; G < n; ++G)
+    for (std::size_t H = 0; H < n; ++H) {
+      const int x = m.arc_col[G * n + H];
+      if (x < 0) continue;
+      const double cost = g.cost[G * n + H];
+      // The leaving end: charged per viewpoint of G when G is split, else x itself.
+      if (split(G)) {
+        std::vector<std::pair<int, double>> link{{x, -1.0}};
+        for (int u : members[G]) {
+          const int col = m.addCol(0.0, false);
+          m.out_cols[u].push_back({static_cast<int>(H), col});
+          link.push_back({col, 1.0});
+          const double t = fastest(u, H, true);
+          if (t > 0) time_out.push_back({col, t});
+        }
+        m.addRow(link, 0, 0);
+      } else if (cost > 0) {
+        time_out.push_back({x, cost});
+      }
+      if (split(H)) {
+        std::vector<std::pair<int, double>> link{{x, -1.0}};
+        for (int v : members[H]) {
+          const int col = m.addCol(0.0, false);
+          m.in_cols[v].push_back({static_cast<int>(G), col});
+          link.push_back({col, 1.0});
+          const double t = fastest(v, G, false);
+          if (t > 0) time_in.push_back({col, t});
+        }
+        m.addRow(link, 0, 0);
+      } else if (cost > 0) {
+        time_in.push_back({x, cost});
+      }
+    }
+  // Each viewpoint's arc ends add up to its choice.
+  for (int u = 1; u < static_cast<int>(p.numNodes()); ++u) {
+    if (m.z_col[u] < 0) continue;
+    for (const auto* ends : {&m.out_cols[u], &m.in_cols[u]}) {
+      std::vector<std::pair<int, double>> r{{m.z_col[u], -1.0}};
+      for (const auto& [H, col] : *ends) r.push_back({col, 1.0});
+      m.addRow(r, 0, 0);
+    }
+  }
+  m.addRow(time_out, -kInf, room);
+  if (viewpoint_choice) m.addRow(time_in, -kInf, room);
+  return m;
+}
+
+void loadObjectModel(const ObjectModel& m, OsiClpSolverInterface& lp) {
+  std::vector<CoinBigIndex> starts{0};
+  std::vector<int> idx;
+  std::vector<double> val;
+  for (const auto& r : m.rows) {
+    for (const auto& [col, v] : r) idx.push_back(col), val.push_back(v);
+    starts.push_back(static_cast<CoinBigIndex>(idx.size()));
+  }
+  CoinPackedMatrix matrix(false, m.cols, static_cast<int>(m.rows.size()), static_cast<CoinBigIndex>(idx.size()),
+                          val.data(), idx.data(), starts.data(), nullptr);
+  std::vector<double> clb(m.cols, 0.0), cub(m.cols, 1.0);
+  lp.messageHandler()->setLogLevel(0);
+  lp.getModelPtr()->messageHandler()->setLogLevel(0);
+  lp.loadProblem(matrix, clb.data(), cub.data(), m.obj.data(), m.rlb.data(), m.rub.data());
+}
+
+void objectPoint(const ObjectModel& m, const double* sol, std::vector<double>& y, std::vector<double>& x) {
+  y.assign(m.n, 0.0);
+  x.assign(m.n * m.n, 0.0);
+  for (std::size_t G = 1; G < m.n; ++G) y[G] = m.y_col[G] >= 0 ? sol[m.y_col[G]] : 0.0;
+  for (std::size_t a = 0; a < m.n * m.n; ++a) x[a] = m.arc_col[a] >= 0 ? std::max(0.0, sol[m.arc_col[a]]) : 0.0;
+}
+
+// GSECs over the object graph, for CBC (lazily: on integer solutions too).
+class ObjectSubtourCuts : public CglCutGenerator {
+ public:
+  explicit ObjectSubtourCuts(const ObjectModel& m) : m_(&m) {}
+  CglCutGenerator* clone() const override { return new ObjectSubtourCuts(*this); }
+  bool needsOptimalBasis() const override { return false; }
+  void generateCuts(const OsiSolverInterface& si, OsiCuts& cs, const CglTreeInfo = CglTreeInfo()) override {
+    if (si.getNumCols() != m_->cols) return;  // a sub-MIP heuristic's reduced model
+    std::vector<double> y, x;
+    objectPoint(*m_, si.getColSolution(), y, x);
+    for (const SubtourCut& cut : separateSubtourCuts(m_->n, y, x)) {
+      OsiRowCut rc = subtourRow(m_->n, m_->y_col, m_->arc_col, cut);
+      rc.setGloballyValid(true);
+      cs.insert(rc);
+    }
+  }
+
+ private:
+  const ObjectModel* m_;
+};
+
+// The plan as a point of the model (its objects in order), or empty when a column is missing
+// (the plan is over the budget: the start is then of no use).
+std::vector<double> startPoint(const SearchProblem& p, const ObjectModel& m, const Plan& plan) {
+  std::vector<double> s(m.cols, 0.0);
+  const std::vector<int> nodes = nodesOfPlan(p, plan);
+  auto group = [&](int w) { return w == 0 ? 0 : p.objectOf(w) + 1; };
+  auto set = [&](int col) { return col >= 0 && (s[col] = 1.0, true); };
+  auto setEnd = [&](const std::vector<std::pair<int, int>>& ends, int other) {
+    for (const auto& [H, col] : ends)
+      if (H == other) return set(col);
+    return false;
+  };
+  int here = 0;
+  for (std::size_t k = 0; k <= nodes.size(); ++k) {
+    const int next = k < nodes.size() ? nodes[k] : 0;
+    const int G = group(here), H = group(next);
+    if (!set(m.arc_col[G * m.n + H])) return {};
+    if (m.z_col[here] >= 0 && !setEnd(m.out_cols[here], H)) return {};
+    if (m.z_col[next] >= 0 && !setEnd(m.in_cols[next], G)) return {};
+    if (next > 0) {
+      if (!set(m.y_col[H])) return {};
+      if (m.z_col[next] >= 0) set(m.z_col[next]);
+    }
+    here = next;
+    if (next == 0) break;
+  }
+  return s;
+}
+
 }  // namespace
 
 std::optional<LpBound> lpRewardBound(const SearchProblem& p, double budget, double time_limit_s) {
@@ -225,6 +441,98 @@ std::optional<LpBound> lpRewardBound(const SearchProblem& p, double budget, doub
   if (!cutLoop(g.n, columns, lp, secondsLeft, result)) return std::nullopt;
   // LP optimality tolerances: never report below a value a plan could reach.
   result.value = std::max(0.0, result.value) * (1 + 1e-9) + 1e-7;
+  return result;
+}
+
+std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, double time_limit_s,
+                                         const ObjectBoundSettings& settings) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_limit_s));
+  auto secondsLeft = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  const ObjectGraph g = objectGraph(p);
+  const double room = budget + toleranceFor(budget);
+  const LpColumns columns = reachableColumns(g, room);
+  LpBound result;
+  if (columns.none()) {
+    result.converged = result.proven = true;
+    return result;
+  }
+  const ObjectModel m = buildObjectModel(p, g, columns, room, settings.viewpoint_choice);
+  OsiClpSolverInterface lp;
+  loadObjectModel(m, lp);
+  // The LP cut loop (as lpRewardBound's, over this model's columns).
+  bool have = false;
+  std::vector<double> y, x;
+  for (;;) {
+    const double left = secondsLeft();
+    if (left <= 0) break;
+    lp.getModelPtr()->setMaximumSeconds(left);
+    if (have) lp.resolve(); else lp.initialSolve();
+    if (!lp.isProvenOptimal()) break;
+    const double value = -lp.getObjValue();
+    result.value = have ? std::min(result.value, value) : value;
+    if (have) ++result.cut_rounds;
+    have = true;
+    objectPoint(m, lp.getColSolution(), y, x);
+    const std::vector<SubtourCut> cuts = separateSubtourCuts(m.n, y, x, 1e-6, 100);
+    if (cuts.empty()) {
+      result.converged = true;
+      break;
+    }
+    for (const SubtourCut& cut : cuts) {
+      const OsiRowCut rc = subtourRow(m.n, m.y_col, m.arc_col, cut);
+      lp.addRow(rc.row(), rc.lb(), rc.ub());
+      ++result.cuts;
+    }
+  }
+  if (!have) return std::nullopt;
+  result.lp_value = result.value = std::max(0.0, result.value);
+  // CBC's child is killed 0.5 s after its own limit (cbc_milp.cpp): it must end before ours.
+  constexpr double kCbcMargin = 0.7;
+  if (settings.branch_and_cut && result.converged) {
+    for (int c = 0; c < m.cols; ++c)
+      if (m.integer[c]) lp.setInteger(c);
+    nameColumns(lp);
+    ObjectSubtourCuts gsec(m);
+    const std::vector<double> start = settings.start ? startPoint(p, m, *settings.start) : std::vector<double>{};
+    // CBC's solution may hold a subtour that slipped past the lazy generator (its heuristics):
+    // those cuts become rows and CBC runs again, as compact-milp does.
+    while (secondsLeft() > kCbcMargin + 0.2) {
+      CbcSettings s;
+      s.time_limit_s = secondsLeft() - kCbcMargin;
+      s.preprocess = false;  // the cut generator works on the original columns
+      s.cut_generators.push_back({&gsec, "GSEC", true});
+      s.start = start;
+      const CbcOutcome out = solveWithCbc(lp, s);
+      result.nodes += out.nodes;
+      // CBC's objective bound holds for the model with any subset of the (valid) GSECs, so for
+      // every plan; a run stopped before its root LP reports the incumbent's value: ignored.
+      const bool optimal = out.status == CbcOutcome::Status::Optimal;
+      const bool stopped = out.status == CbcOutcome::Status::Feasible && std::isfinite(out.best_bound) &&
+                           out.best_bound < out.objective - 1e-9;
+      if (!out.failure.empty() || !(optimal || stopped)) break;
+      const double value = std::max(0.0, -(optimal ? std::min(out.objective, out.best_bound) : out.best_bound));
+      result.branched = true;
+      result.value = std::min(result.value, value * (1 + 1e-7) + 1e-7);
+      if (!optimal) break;
+      objectPoint(m, out.x.data(), y, x);
+      for (double& v : x) v = v > 0.5 ? 1.0 : 0.0;
+      for (double& v : y) v = v > 0.5 ? 1.0 : 0.0;
+      const std::vector<SubtourCut> cuts = separateSubtourCuts(m.n, y, x, 0.5);
+      if (cuts.empty()) {
+        result.proven = true;
+        break;
+      }
+      for (const SubtourCut& cut : cuts) {
+        const OsiRowCut rc = subtourRow(m.n, m.y_col, m.arc_col, cut);
+        lp.addRow(rc.row(), rc.lb(), rc.ub());
+        ++result.cuts;
+      }
+    }
+  }
+  // LP optimality tolerances: never report below a value a plan could reach.
+  result.value = result.value * (1 + 1e-9) + 1e-7;
   return result;
 }
 

@@ -38,17 +38,28 @@ constexpr double kAutoBoundShare = 0.2;
 // share of a planning timeout (22-26 s at 200 objects), and its time is better the heuristic's.
 constexpr std::size_t kAutoMaxLpObjects = 300;
 
-// The LP bound runs CLP in a child process (core/isolation.h): a CLP assert or an LP that does not
-// look at the clock (1000+ objects) ends the child, never the caller or the deadline.
-std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds) {
+// The bound runs CLP (and CBC) in a child process (core/isolation.h): a CLP assert or an LP that
+// does not look at the clock (1000+ objects) ends the child, never the caller or the deadline.
+// Up to kAutoMaxViewpointBoundColumns arc-end columns, the object-level model keeps each
+// object's viewpoints and is solved by branch-and-cut from the incumbent (objectRewardBound);
+// beyond, lpRewardBound's LP.
+constexpr std::size_t kAutoMaxViewpointBoundColumns = 150000;
+std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds,
+                                  const std::optional<Plan>& incumbent = std::nullopt) {
   if (o.min_reward > 0 || seconds < 0.05 || cancelled(o) || p.numObjects() > kAutoMaxLpObjects) return std::nullopt;
   constexpr double kGrace = 0.2;
+  const bool strong = 2 * p.numViewpoints() * (p.numObjects() + 1) <= kAutoMaxViewpointBoundColumns;
   const IsolatedRun run = runIsolated(
       [&] {
         ByteWriter w;
-        const std::optional<LpBound> b = lpRewardBound(p, o.budget, seconds);
+        ObjectBoundSettings s;
+        s.start = incumbent;
+        const std::optional<LpBound> b =
+            strong ? objectRewardBound(p, o.budget, seconds, s) : lpRewardBound(p, o.budget, seconds);
         w.put<char>(b.has_value());
-        if (b) w.put(b->value), w.put(b->cut_rounds), w.put(b->cuts), w.put<char>(b->converged);
+        if (b)
+          w.put(b->value), w.put(b->cut_rounds), w.put(b->cuts), w.put<char>(b->converged), w.put(b->lp_value),
+              w.put<char>(b->branched), w.put<char>(b->proven), w.put(b->nodes);
         return w.take();
       },
       seconds + kGrace, o.cancel);
@@ -61,6 +72,10 @@ std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o,
     b.cut_rounds = r.get<int>();
     b.cuts = r.get<int>();
     b.converged = r.get<char>() != 0;
+    b.lp_value = r.get<double>();
+    b.branched = r.get<char>() != 0;
+    b.proven = r.get<char>() != 0;
+    b.nodes = r.get<int>();
     return b;
   } catch (const std::exception&) {
     return std::nullopt;
@@ -73,6 +88,11 @@ void tightenWithLpBound(const std::optional<LpBound>& lp, SolveResult& r) {
   r.stats["lp_bound"] = lp->value;
   r.stats["lp_bound_cuts"] = lp->cuts;
   r.stats["lp_bound_converged"] = lp->converged;
+  if (lp->branched) {
+    r.stats["lp_bound_relaxation"] = lp->lp_value;
+    r.stats["lp_bound_nodes"] = lp->nodes;
+    r.stats["lp_bound_proven"] = lp->proven;
+  }
   const double value = std::max(lp->value, r.reward);
   r.bound = r.bound ? std::min(*r.bound, value) : value;
 }
@@ -143,7 +163,7 @@ class AutoSolver : public Solver {
     // heuristic get the rest.
     const double left = o.time_limit_s - elapsed();
     stage("lp-bound", h.reward, h.bound);
-    const std::optional<LpBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left));
+    const std::optional<LpBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left), h.plan);
     if (lp) stage("lp-bound", h.reward, std::max(lp->value, h.reward));
     if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5 && !cancelled(o)) {
       stage("compact-milp", h.reward, lp ? std::optional<double>(std::max(lp->value, h.reward)) : h.bound);

@@ -26,7 +26,29 @@ struct LpBound {
   int cut_rounds = 0;      ///< LP solves after the first
   int cuts = 0;            ///< GSECs added
   bool converged = false;  ///< no violated GSEC left
+  // objectRewardBound only:
+  double lp_value = 0.0;        ///< the relaxation's value after the cut loop (value <= lp_value)
+  bool branched = false;        ///< CBC's branch-and-cut ran and its bound is in value
+  bool proven = false;          ///< the object-level model was solved to optimality
+  int nodes = 0;                ///< branch-and-cut nodes
 };
 std::optional<LpBound> lpRewardBound(const SearchProblem& problem, double budget, double time_limit_s);
+
+/// A stronger object-level bound. With `viewpoint_choice`, each object keeps its viewpoints as
+/// choice variables (reward r * p_v, observation o_v of the chosen one) and every arc u -> v
+/// between objects I -> J is charged twice, in two budget rows: once as the fastest arc from u
+/// into any viewpoint of J, once as the fastest arc from any viewpoint of I into v (both are at
+/// most t(u, v)), so each row alone bounds a tour's time. Without it, the model is lpRewardBound's.
+/// The LP is solved with GSECs separated until none is violated; with `branch_and_cut`, CBC
+/// (in a child process, cbc_milp.h) then solves the model as a MILP from `start` (a plan, its
+/// objects in order), the GSEC generator completing it lazily; CBC's proven objective bound,
+/// reached or not, bounds every plan. Stops within time_limit_s; nullopt if no LP finished.
+struct ObjectBoundSettings {
+  bool viewpoint_choice = true;
+  bool branch_and_cut = true;
+  std::optional<Plan> start;
+};
+std::optional<LpBound> objectRewardBound(const SearchProblem& problem, double budget, double time_limit_s,
+                                         const ObjectBoundSettings& settings = {});
 
 }  // namespace osp
