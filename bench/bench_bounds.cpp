@@ -1,6 +1,7 @@
 // The reward bounds side by side on bench_missions' random robot missions: how far each lies
 // above the proven optimum (dp, where it finishes) or above the heuristic's reward, and its time.
 //   bench_bounds [--sizes 20x4,50x8,...] [--time-limit S (each bound)] [--dp-limit S] [--seeds K]
+//                [--variants objects-lp,objects-milp,arcends-lp,arcends-milp,viewpoints-lp,viewpoints-milp]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,14 +41,26 @@ int main(int argc, char** argv) {
   std::string sizes = "20x4,20x8,20x12,50x4,50x8,50x12";
   double limit = 60.0, dp_limit = 60.0;
   int seeds = 1;
+  // objects-lp, objects-milp, arcends-lp, arcends-milp, viewpoints-lp, viewpoints-milp
+  std::string variant_list = "objects-milp,arcends-lp,arcends-milp,viewpoints-lp,viewpoints-milp";
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--sizes")) sizes = argv[i + 1];
     else if (!std::strcmp(argv[i], "--time-limit")) limit = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--dp-limit")) dp_limit = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--variants")) variant_list = argv[i + 1];
   }
-  std::printf("| objects x viewpoints | seed | reference | lp (objects) | lp + viewpoints | milp (objects) | milp + viewpoints |\n"
-              "|---|---|---|---|---|---|---|\n");
+  std::vector<std::string> variants;
+  {
+    std::stringstream vs(variant_list);
+    std::string v;
+    while (std::getline(vs, v, ',')) variants.push_back(v);
+  }
+  std::printf("| objects x viewpoints | seed | reference | lpRewardBound |");
+  for (const auto& v : variants) std::printf(" %s |", v.c_str());
+  std::printf("\n|---|---|---|---|");
+  for (std::size_t i = 0; i < variants.size(); ++i) std::printf("---|");
+  std::printf("\n");
   std::stringstream list(sizes);
   std::string item;
   while (std::getline(list, item, ',')) {
@@ -62,7 +75,7 @@ int main(int argc, char** argv) {
       const SolveResult h = makeSolver("heuristic")->solve(p, o);
       double ref = h.reward;
       std::string ref_name = "heuristic";
-      if (n <= 64) {
+      if (n <= 64 && dp_limit > 0) {
         SolveOptions d = o;
         d.time_limit_s = dp_limit;
         d.initial_plan = h.plan;
@@ -79,14 +92,16 @@ int main(int argc, char** argv) {
                     b->branched ? (b->proven ? ", solved" : ", stopped") : (b->converged ? "" : ", unconverged"));
       };
       auto t0 = std::chrono::steady_clock::now();
-      cell(lpRewardBound(p, o.budget, limit), seconds(t0));
-      for (const auto& [vc, bc] : {std::pair{true, false}, {false, true}, {true, true}}) {
+      const std::optional<LpBound> lp = lpRewardBound(p, o.budget, limit);
+      cell(lp, seconds(t0));
+      for (const std::string& v : variants) {
         ObjectBoundSettings s;
-        s.viewpoint_choice = vc;
-        s.branch_and_cut = bc;
+        s.model = v[0] == 'o' ? ObjectBoundModel::Objects : v[0] == 'a' ? ObjectBoundModel::ArcEnds : ObjectBoundModel::Viewpoints;
+        s.branch_and_cut = v.find("milp") != std::string::npos;
         s.start = h.plan;
         t0 = std::chrono::steady_clock::now();
-        cell(objectRewardBound(p, o.budget, limit, s), seconds(t0));
+        const std::optional<LpBound> b = objectRewardBound(p, o.budget, limit, s);
+        cell(b, seconds(t0));
       }
       std::printf("\n");
       std::fflush(stdout);

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
       for (int m : {4, 8, 12}) sizes.push_back({n, m});
   }
   std::ofstream csv(out);
-  csv << "objects,viewpoints,budget,solver,choice,status,reward,bound,gap_pct,time_s,heuristic_reward,heuristic_time_s,lp_bound,lp_bound_relaxation,lp_bound_nodes\n";
+  csv << "objects,viewpoints,budget,solver,choice,status,reward,bound,gap_pct,time_s,heuristic_reward,heuristic_time_s,lp_bound,lp_bound_model\n";
   std::printf("| objects | viewpoints | budget s | auto: status | reward | bound | gap %% | time s | chose | heuristic (10 s) reward |\n"
               "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [n, m] : sizes) {
@@ -62,8 +62,7 @@ int main(int argc, char** argv) {
                 a.reward, bound, gap, ta, choice.c_str(), hr.reward);
     std::fflush(stdout);
     csv << n << "," << m << "," << o.budget << ",auto," << choice << "," << toString(a.status) << "," << a.reward << "," << bound
-        << "," << gap << "," << ta << "," << hr.reward << "," << hr.solve_time_s << "," << stat("lp_bound") << "," << stat("lp_bound_relaxation") << ","
-        << stat("lp_bound_nodes") << "\n";
+        << "," << gap << "," << ta << "," << hr.reward << "," << hr.solve_time_s << "," << stat("lp_bound") << "," << stat("lp_bound_model") << "\n";
   }
   return 0;
 }

@@ -16,10 +16,12 @@ using namespace osp::test;
 
 namespace {
 
+// Variants 0-5: the three models, each as an LP (even) and by branch-and-cut (odd).
+constexpr int kVariants = 6;
 ObjectBoundSettings settingsOf(int variant) {
   ObjectBoundSettings s;
-  s.viewpoint_choice = variant & 1;
-  s.branch_and_cut = variant & 2;
+  s.model = static_cast<ObjectBoundModel>(variant / 2);
+  s.branch_and_cut = variant % 2 == 1;
   return s;
 }
 
@@ -52,13 +54,13 @@ TEST(ObjectBound, AtLeastTheBruteForceOptimum) {
     const double b = frac(rng) * generousBudget(p);
     const BruteForceResult best = bruteForce(p, b);
     const double lp = lpRewardBound(p, b, 30.0)->value;
-    for (int variant = 0; variant < 4; ++variant) {
+    for (int variant = 0; variant < kVariants; ++variant) {
       ObjectBoundSettings s = settingsOf(variant);
       if (trial % 2 == 0 && best.found) s.start = planFromNodes(p, best.nodes);  // the optimum as the start
       const std::optional<LpBound> r = objectRewardBound(p, b, 30.0, s);
       ASSERT_TRUE(r.has_value()) << "trial " << trial << " variant " << variant;
       EXPECT_GE(r->value, best.reward - 1e-9) << "trial " << trial << " variant " << variant << " budget " << b;
-      if (!s.viewpoint_choice && !s.branch_and_cut) EXPECT_LE(r->value, lp + 1e-6) << "trial " << trial;  // y <= out(start) rows
+      if (s.model == ObjectBoundModel::Objects && !s.branch_and_cut) EXPECT_LE(r->value, lp + 1e-6) << "trial " << trial;  // y <= out(start) rows
       branched += r->branched;
       below_lp += r->value < lp - 1e-6;
     }
@@ -79,7 +81,7 @@ TEST(ObjectBound, BranchAndCutIsExactWithOneViewpointPerObject) {
     std::uniform_real_distribution<double> frac(0.05, 0.6);
     const double b = frac(rng) * generousBudget(p);
     const BruteForceResult best = bruteForce(p, b);
-    for (int variant : {2, 3}) {
+    for (int variant : {1, 3, 5}) {
       const std::optional<LpBound> r = objectRewardBound(p, b, 30.0, settingsOf(variant));
       ASSERT_TRUE(r.has_value());
       ASSERT_TRUE(r->proven) << "trial " << trial;
@@ -95,7 +97,7 @@ TEST(ObjectBound, AtLeastTheDpOptimumOnMissions) {
     const double b = missionBudget(p);
     const SolveResult dp = solveWith("dp", p, b);
     ASSERT_EQ(dp.status, SolveStatus::Optimal);
-    for (int variant = 0; variant < 4; ++variant) {
+    for (int variant = 0; variant < kVariants; ++variant) {
       ObjectBoundSettings s = settingsOf(variant);
       s.start = dp.plan;
       const std::optional<LpBound> r = objectRewardBound(p, b, 2.0, s);  // valid wherever it stops

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 #include <vector>
 
 #include "object_search_planner/core/solvers/cbc_milp.h"
@@ -223,6 +224,7 @@ struct ObjectModel {
   // For the MIP start: z per node, out / in per (node, group).
   std::vector<int> z_col;
   std::vector<std::vector<std::pair<int, int>>> out_cols, in_cols;  // per node: (group, column)
+  std::unordered_map<std::size_t, int> pair_col;                     // exact arcs: u * nodes + v
   int addCol(double objective, bool is_integer) {
     obj.push_back(objective);
     integer.push_back(is_integer);
@@ -236,7 +238,10 @@ struct ObjectModel {
 };
 
 ObjectModel buildObjectModel(const SearchProblem& p, const ObjectGraph& g, const LpColumns& c, double room,
-                             bool viewpoint_choice) {
+                             ObjectBoundModel model) {
+  const bool viewpoint_choice = model != ObjectBoundModel::Objects;
+  const bool exact_arcs = model == ObjectBoundModel::Viewpoints;
+  const std::vector<double> from0 = timesFromStart(g, false), to0 = timesFromStart(g, true);
   const std::size_t n = g.n;
   ObjectModel m;
   m.n = n;
@@ -306,6 +311,27 @@ ObjectModel buildObjectModel(const SearchProblem& p, const ObjectGraph& g, const
       const int x = m.arc_col[G * n + H];
       if (x < 0) continue;
       const double cost = g.cost[G * n + H];
+      if (exact_arcs && (split(G) || split(H))) {
+        // Every viewpoint pair's own arc (those no tour within the budget can use left out).
+        std::vector<std::pair<int, double>> link{{x, -1.0}};
+        for (int u : members[G])
+          for (int v : members[H]) {
+            const double t = p.travel(u, v);
+            if (from0[G] + p.observeTime(u) + t + p.observeTime(v) + to0[H] > room) continue;
+            const int col = m.addCol(0.0, false);
+            m.pair_col[static_cast<std::size_t>(u) * p.numNodes() + v] = col;
+            if (m.z_col[u] >= 0) m.out_cols[u].push_back({static_cast<int>(H), col});
+            if (m.z_col[v] >= 0) m.in_cols[v].push_back({static_cast<int>(G), col});
+            link.push_back({col, 1.0});
+            if (t > 0) time_out.push_back({col, t});
+          }
+        m.addRow(link, 0, 0);
+        continue;
+      }
+      if (exact_arcs) {
+        if (cost > 0) time_out.push_back({x, cost});
+        continue;
+      }
       // The leaving end: charged per viewpoint of G when G is split, else x itself.
       if (split(G)) {
         std::vector<std::pair<int, double>> link{{x, -1.0}};
@@ -344,7 +370,7 @@ ObjectModel buildObjectModel(const SearchProblem& p, const ObjectGraph& g, const
     }
   }
   m.addRow(time_out, -kInf, room);
-  if (viewpoint_choice) m.addRow(time_in, -kInf, room);
+  if (viewpoint_choice && !exact_arcs) m.addRow(time_in, -kInf, room);
   return m;
 }
 
@@ -409,8 +435,12 @@ std::vector<double> startPoint(const SearchProblem& p, const ObjectModel& m, con
     const int next = k < nodes.size() ? nodes[k] : 0;
     const int G = group(here), H = group(next);
     if (!set(m.arc_col[G * m.n + H])) return {};
-    if (m.z_col[here] >= 0 && !setEnd(m.out_cols[here], H)) return {};
-    if (m.z_col[next] >= 0 && !setEnd(m.in_cols[next], G)) return {};
+    if (!m.pair_col.empty() && (m.z_col[here] >= 0 || m.z_col[next] >= 0)) {
+      const auto it = m.pair_col.find(static_cast<std::size_t>(here) * p.numNodes() + next);
+      if (it == m.pair_col.end()) return {};
+      set(it->second);
+    } else if (m.z_col[here] >= 0 && !setEnd(m.out_cols[here], H)) return {};
+    if (m.pair_col.empty() && m.z_col[next] >= 0 && !setEnd(m.in_cols[next], G)) return {};
     if (next > 0) {
       if (!set(m.y_col[H])) return {};
       if (m.z_col[next] >= 0) set(m.z_col[next]);
@@ -458,7 +488,7 @@ std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, 
     result.converged = result.proven = true;
     return result;
   }
-  const ObjectModel m = buildObjectModel(p, g, columns, room, settings.viewpoint_choice);
+  const ObjectModel m = buildObjectModel(p, g, columns, room, settings.model);
   OsiClpSolverInterface lp;
   loadObjectModel(m, lp);
   // The LP cut loop (as lpRewardBound's, over this model's columns).

@@ -31,35 +31,55 @@ namespace {
 // seeded with it while its state space fits, then the compact MILP while the arc model is
 // small, else the heuristic's plan. Says what it chose in SolveResult::auto_choice.
 constexpr std::size_t kAutoMaxMilpNodes = 400;  // arc model: ~N^2 binaries
-// Share of the time limit an unproven result spends on the object-level LP bound (it converged
-// in 0.1-6 s on 20-100-object missions, 22-60 s on 200; a round stopped early still bounds).
-constexpr double kAutoBoundShare = 0.2;
+// Share of the time limit an unproven result spends on the bound stage (lpBoundFor): the object
+// LP converged in 0.1-6 s on 20-100-object missions, 22-60 s on 200; the viewpoint model's LP
+// needs 6-12 s at 50 x 4-8 (bench/README.bound.md); a round stopped early still bounds.
+constexpr double kAutoBoundShare = 0.3;
 // Above this many objects the LP (one arc column per object pair) does not converge within any
 // share of a planning timeout (22-26 s at 200 objects), and its time is better the heuristic's.
 constexpr std::size_t kAutoMaxLpObjects = 300;
 
-// The bound runs CLP (and CBC) in a child process (core/isolation.h): a CLP assert or an LP that
-// does not look at the clock (1000+ objects) ends the child, never the caller or the deadline.
-// Up to kAutoMaxViewpointBoundColumns arc-end columns, the object-level model keeps each
-// object's viewpoints and is solved by branch-and-cut from the incumbent (objectRewardBound);
-// beyond, lpRewardBound's LP.
-constexpr std::size_t kAutoMaxViewpointBoundColumns = 150000;
-std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds,
-                                  const std::optional<Plan>& incumbent = std::nullopt) {
+// The bound runs CLP in a child process (core/isolation.h): a CLP assert or an LP that does not
+// look at the clock (1000+ objects) ends the child, never the caller or the deadline. First
+// lpRewardBound's LP over the objects (0.1-0.4 s up to 100 objects), then, in the time left, the
+// LP of the strongest model of objectRewardBound whose columns fit (bench/README.bound.md: at
+// 50 x 8 the viewpoint model's LP bound is 10% above the heuristic's reward in 12 s, the
+// object LP's 26%). CBC's branch-and-cut over those models is not used here: on 20k+ columns its
+// root does not look at the clock (killed at its limit, 20 x 8 and larger).
+constexpr std::size_t kAutoMaxViewpointPairs = 200000;  // Viewpoints: ~one column per viewpoint pair
+constexpr std::size_t kAutoMaxArcEndColumns = 300000;   // ArcEnds: ~2 x viewpoints x objects
+std::optional<ObjectBoundModel> strongBoundModel(const SearchProblem& p) {
+  const std::size_t v = p.numViewpoints();
+  if (v * v <= kAutoMaxViewpointPairs) return ObjectBoundModel::Viewpoints;
+  if (2 * v * (p.numObjects() + 1) <= kAutoMaxArcEndColumns) return ObjectBoundModel::ArcEnds;
+  return std::nullopt;
+}
+
+struct AutoBound : LpBound {
+  ObjectBoundModel model = ObjectBoundModel::Objects;  // the model whose LP gave the value
+};
+
+std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds) {
   if (o.min_reward > 0 || seconds < 0.05 || cancelled(o) || p.numObjects() > kAutoMaxLpObjects) return std::nullopt;
   constexpr double kGrace = 0.2;
-  const bool strong = 2 * p.numViewpoints() * (p.numObjects() + 1) <= kAutoMaxViewpointBoundColumns;
   const IsolatedRun run = runIsolated(
       [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto left = [&] { return seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
         ByteWriter w;
-        ObjectBoundSettings s;
-        s.start = incumbent;
-        const std::optional<LpBound> b =
-            strong ? objectRewardBound(p, o.budget, seconds, s) : lpRewardBound(p, o.budget, seconds);
+        std::optional<LpBound> b = lpRewardBound(p, o.budget, seconds);
+        char which = static_cast<char>(ObjectBoundModel::Objects);
+        const std::optional<ObjectBoundModel> model = strongBoundModel(p);
+        if (model && left() > 0.1) {
+          ObjectBoundSettings s;
+          s.model = *model;
+          s.branch_and_cut = false;
+          const std::optional<LpBound> strong = objectRewardBound(p, o.budget, left(), s);
+          if (strong && (!b || strong->value < b->value)) b = strong, which = static_cast<char>(*model);
+        }
         w.put<char>(b.has_value());
         if (b)
-          w.put(b->value), w.put(b->cut_rounds), w.put(b->cuts), w.put<char>(b->converged), w.put(b->lp_value),
-              w.put<char>(b->branched), w.put<char>(b->proven), w.put(b->nodes);
+          w.put(b->value), w.put(b->cut_rounds), w.put(b->cuts), w.put<char>(b->converged), w.put(which);
         return w.take();
       },
       seconds + kGrace, o.cancel);
@@ -67,15 +87,12 @@ std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o,
   try {
     ByteReader r(run.payload);
     if (!r.get<char>()) return std::nullopt;
-    LpBound b;
+    AutoBound b;
     b.value = r.get<double>();
     b.cut_rounds = r.get<int>();
     b.cuts = r.get<int>();
     b.converged = r.get<char>() != 0;
-    b.lp_value = r.get<double>();
-    b.branched = r.get<char>() != 0;
-    b.proven = r.get<char>() != 0;
-    b.nodes = r.get<int>();
+    b.model = static_cast<ObjectBoundModel>(r.get<char>());
     return b;
   } catch (const std::exception&) {
     return std::nullopt;
@@ -83,16 +100,12 @@ std::optional<LpBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o,
 }
 
 // Tightens an unproven result's bound with an LP bound.
-void tightenWithLpBound(const std::optional<LpBound>& lp, SolveResult& r) {
+void tightenWithLpBound(const std::optional<AutoBound>& lp, SolveResult& r) {
   if (r.status != SolveStatus::Feasible || !lp) return;
   r.stats["lp_bound"] = lp->value;
   r.stats["lp_bound_cuts"] = lp->cuts;
   r.stats["lp_bound_converged"] = lp->converged;
-  if (lp->branched) {
-    r.stats["lp_bound_relaxation"] = lp->lp_value;
-    r.stats["lp_bound_nodes"] = lp->nodes;
-    r.stats["lp_bound_proven"] = lp->proven;
-  }
+  r.stats["lp_bound_model"] = static_cast<double>(lp->model);  // 0 objects, 1 arc ends, 2 viewpoints
   const double value = std::max(lp->value, r.reward);
   r.bound = r.bound ? std::min(*r.bound, value) : value;
 }
@@ -112,7 +125,7 @@ class AutoSolver : public Solver {
     if (!exact_possible) {
       // The LP bound first: it stops within its share, and the heuristic uses all that is left.
       stage("lp-bound", 0.0);
-      const std::optional<LpBound> lp = lpBoundFor(p, o, bound_time);
+      const std::optional<AutoBound> lp = lpBoundFor(p, o, bound_time);
       stage("heuristic", 0.0, lp ? std::optional<double>(lp->value) : std::nullopt);
       SolveOptions ho = o;
       ho.time_limit_s = std::max(0.05, o.time_limit_s - elapsed());
@@ -163,7 +176,7 @@ class AutoSolver : public Solver {
     // heuristic get the rest.
     const double left = o.time_limit_s - elapsed();
     stage("lp-bound", h.reward, h.bound);
-    const std::optional<LpBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left), h.plan);
+    const std::optional<AutoBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left));
     if (lp) stage("lp-bound", h.reward, std::max(lp->value, h.reward));
     if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5 && !cancelled(o)) {
       stage("compact-milp", h.reward, lp ? std::optional<double>(std::max(lp->value, h.reward)) : h.bound);

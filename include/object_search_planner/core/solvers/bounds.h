@@ -34,17 +34,26 @@ struct LpBound {
 };
 std::optional<LpBound> lpRewardBound(const SearchProblem& problem, double budget, double time_limit_s);
 
-/// A stronger object-level bound. With `viewpoint_choice`, each object keeps its viewpoints as
-/// choice variables (reward r * p_v, observation o_v of the chosen one) and every arc u -> v
-/// between objects I -> J is charged twice, in two budget rows: once as the fastest arc from u
-/// into any viewpoint of J, once as the fastest arc from any viewpoint of I into v (both are at
-/// most t(u, v)), so each row alone bounds a tour's time. Without it, the model is lpRewardBound's.
-/// The LP is solved with GSECs separated until none is violated; with `branch_and_cut`, CBC
-/// (in a child process, cbc_milp.h) then solves the model as a MILP from `start` (a plan, its
-/// objects in order), the GSEC generator completing it lazily; CBC's proven objective bound,
-/// reached or not, bounds every plan. Stops within time_limit_s; nullopt if no LP finished.
+/// Stronger object-level bounds: the models of ObjectBoundModel, their LP solved with GSECs (over
+/// the objects) separated until none is violated; with `branch_and_cut`, CBC (in a child process,
+/// cbc_milp.h) then solves the model as a MILP from `start` (a plan), the GSEC generator
+/// completing it lazily (and the cuts an integer solution slipped past added as rows, CBC run
+/// again). CBC's proven objective bound, the search finished or not, bounds every plan: every
+/// plan maps to a point of each model. Stops within time_limit_s; nullopt if no LP finished.
+enum class ObjectBoundModel {
+  /// lpRewardBound's: one node per object, its cheapest arcs, observation and best reward.
+  Objects,
+  /// Each object keeps its viewpoints as choice variables (reward r * p_v, observation o_v of
+  /// the chosen one), and every arc u -> v between objects I -> J is charged in two budget rows:
+  /// as the fastest arc from u into any viewpoint of J, and as the fastest arc from any viewpoint
+  /// of I into v (both at most t(u, v)). ~2 x viewpoints x objects columns.
+  ArcEnds,
+  /// Each object keeps its viewpoints and each viewpoint pair its own arc: the problem itself,
+  /// GSECs over the objects (~viewpoints^2 columns, those no tour in the budget uses left out).
+  Viewpoints,
+};
 struct ObjectBoundSettings {
-  bool viewpoint_choice = true;
+  ObjectBoundModel model = ObjectBoundModel::Viewpoints;
   bool branch_and_cut = true;
   std::optional<Plan> start;
 };
