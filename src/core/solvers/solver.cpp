@@ -70,12 +70,36 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
         std::optional<LpBound> b = lpRewardBound(p, o.budget, seconds);
         char which = static_cast<char>(ObjectBoundModel::Objects);
         const std::optional<ObjectBoundModel> model = strongBoundModel(p);
-        if (model && left() > 0.1) {
+        if (model && left() > 0.3) {
           ObjectBoundSettings s;
           s.model = *model;
           s.branch_and_cut = false;
-          const std::optional<LpBound> strong = objectRewardBound(p, o.budget, left(), s);
-          if (strong && (!b || strong->value < b->value)) b = strong, which = static_cast<char>(*model);
+          // Its own child, killed before ours: its model's build does not look at the clock, and
+          // the object LP's value must come back whatever happens to it.
+          const double strong_s = left() - 0.1;
+          const IsolatedRun strong = runIsolated(
+              [&] {
+                ByteWriter sw;
+                const std::optional<LpBound> sb = objectRewardBound(p, o.budget, strong_s, s);
+                sw.put<char>(sb.has_value());
+                if (sb) sw.put(sb->value), sw.put(sb->cut_rounds), sw.put(sb->cuts), sw.put<char>(sb->converged);
+                return sw.take();
+              },
+              strong_s + 0.05);
+          if (strong.ok() && strong_s > 0) {
+            try {
+              ByteReader r(strong.payload);
+              if (r.get<char>()) {
+                LpBound sb;
+                sb.value = r.get<double>();
+                sb.cut_rounds = r.get<int>();
+                sb.cuts = r.get<int>();
+                sb.converged = r.get<char>() != 0;
+                if (!b || sb.value < b->value) b = sb, which = static_cast<char>(*model);
+              }
+            } catch (const std::exception&) {
+            }
+          }
         }
         w.put<char>(b.has_value());
         if (b)
