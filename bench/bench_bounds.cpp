@@ -1,7 +1,7 @@
 // The reward bounds side by side on bench_missions' random robot missions: how far each lies
 // above the proven optimum (dp, where it finishes) or above the heuristic's reward, and its time.
 //   bench_bounds [--sizes 20x4,50x8,...] [--time-limit S (each bound)] [--dp-limit S] [--seeds K]
-//                [--variants objects-lp,objects-milp,arcends-lp,arcends-milp,viewpoints-lp,viewpoints-milp]
+//                [--cbc-args '-cuts off ...'] [--variants objects-lp,objects-milp,arcends-lp,arcends-milp,viewpoints-lp,viewpoints-milp]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   std::string sizes = "20x4,20x8,20x12,50x4,50x8,50x12";
   double limit = 60.0, dp_limit = 60.0;
   int seeds = 1;
+  std::vector<std::string> cbc_args;
   // objects-lp, objects-milp, arcends-lp, arcends-milp, viewpoints-lp, viewpoints-milp
   std::string variant_list = "objects-milp,arcends-lp,arcends-milp,viewpoints-lp,viewpoints-milp";
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -49,6 +50,11 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--dp-limit")) dp_limit = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--variants")) variant_list = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--cbc-args")) {
+      std::stringstream a(argv[i + 1]);
+      std::string w;
+      while (a >> w) cbc_args.push_back(w);
+    }
   }
   std::vector<std::string> variants;
   {
@@ -99,6 +105,7 @@ int main(int argc, char** argv) {
         s.model = v[0] == 'o' ? ObjectBoundModel::Objects : v[0] == 'a' ? ObjectBoundModel::ArcEnds : ObjectBoundModel::Viewpoints;
         s.branch_and_cut = v.find("milp") != std::string::npos;
         s.start = h.plan;
+        s.cbc_args = cbc_args;
         t0 = std::chrono::steady_clock::now();
         const std::optional<LpBound> b = objectRewardBound(p, o.budget, limit, s);
         cell(b, seconds(t0));

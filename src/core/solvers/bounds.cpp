@@ -185,6 +185,7 @@ bool cutLoop(std::size_t n, const LpColumns& c, OsiClpSolverInterface& lp, Secon
     const double left = secondsLeft();
     if (left <= 0) break;
     lp.getModelPtr()->setMaximumSeconds(left);
+    lp.getModelPtr()->setMaximumWallSeconds(left);  // the first counts CPU time: a loaded machine overshoots it
     if (have) lp.resolve(); else lp.initialSolve();
     if (!lp.isProvenOptimal()) break;  // time out or numerical trouble: keep the last proven value
     const double value = -lp.getObjValue();
@@ -498,6 +499,7 @@ std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, 
     const double left = secondsLeft();
     if (left <= 0) break;
     lp.getModelPtr()->setMaximumSeconds(left);
+    lp.getModelPtr()->setMaximumWallSeconds(left);  // the first counts CPU time: a loaded machine overshoots it
     if (have) lp.resolve(); else lp.initialSolve();
     if (!lp.isProvenOptimal()) break;
     const double value = -lp.getObjValue();
@@ -534,6 +536,7 @@ std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, 
       s.preprocess = false;  // the cut generator works on the original columns
       s.cut_generators.push_back({&gsec, "GSEC", true});
       s.start = start;
+      s.extra_args = settings.cbc_args;
       const CbcOutcome out = solveWithCbc(lp, s);
       result.nodes += out.nodes;
       // CBC's objective bound holds for the model with any subset of the (valid) GSECs, so for

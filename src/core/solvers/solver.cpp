@@ -67,7 +67,8 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
         const auto t0 = std::chrono::steady_clock::now();
         auto left = [&] { return seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
         ByteWriter w;
-        std::optional<LpBound> b = lpRewardBound(p, o.budget, seconds);
+        // 0.1 s of the grace for the answer's way back (the LP stops between rounds).
+        std::optional<LpBound> b = lpRewardBound(p, o.budget, std::max(0.05, seconds - 0.1));
         char which = static_cast<char>(ObjectBoundModel::Objects);
         const std::optional<ObjectBoundModel> model = strongBoundModel(p);
         if (model && left() > 0.3) {

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "object_search_planner/core/problem.h"
 
@@ -56,6 +58,7 @@ struct ObjectBoundSettings {
   ObjectBoundModel model = ObjectBoundModel::Viewpoints;
   bool branch_and_cut = true;
   std::optional<Plan> start;
+  std::vector<std::string> cbc_args;  ///< more CbcMain1 arguments (CbcSettings::extra_args)
 };
 std::optional<LpBound> objectRewardBound(const SearchProblem& problem, double budget, double time_limit_s,
                                          const ObjectBoundSettings& settings = {});
