@@ -33,8 +33,11 @@ namespace {
 constexpr std::size_t kAutoMaxMilpNodes = 400;  // arc model: ~N^2 binaries
 // Share of the time limit an unproven result spends on the bound stage (lpBoundFor): the object
 // LP converged in 0.1-6 s on 20-100-object missions, 22-60 s on 200; the viewpoint model's LP
-// needs 6-12 s at 50 x 4-8 (bench/README.bound.md); a round stopped early still bounds.
+// needs 6-12 s at 50 x 4-8 (bench/README.bound.md); a round stopped early still bounds. Beyond
+// dp and compact-milp (the bound before the heuristic) only the object LP runs: the stronger
+// models did not finish a first LP in 18 s at 100 x 4-12, and the heuristic keeps 80%.
 constexpr double kAutoBoundShare = 0.3;
+constexpr double kAutoLargeBoundShare = 0.2;
 // Above this many objects the LP (one arc column per object pair) does not converge within any
 // share of a planning timeout (22-26 s at 200 objects), and its time is better the heuristic's.
 constexpr std::size_t kAutoMaxLpObjects = 300;
@@ -59,7 +62,7 @@ struct AutoBound : LpBound {
   ObjectBoundModel model = ObjectBoundModel::Objects;  // the model whose LP gave the value
 };
 
-std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds) {
+std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds, bool strong_models) {
   if (o.min_reward > 0 || seconds < 0.05 || cancelled(o) || p.numObjects() > kAutoMaxLpObjects) return std::nullopt;
   constexpr double kGrace = 0.2;
   const IsolatedRun run = runIsolated(
@@ -70,7 +73,7 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
         // 0.1 s of the grace for the answer's way back (the LP stops between rounds).
         std::optional<LpBound> b = lpRewardBound(p, o.budget, std::max(0.05, seconds - 0.1));
         char which = static_cast<char>(ObjectBoundModel::Objects);
-        const std::optional<ObjectBoundModel> model = strongBoundModel(p);
+        const std::optional<ObjectBoundModel> model = strong_models ? strongBoundModel(p) : std::nullopt;
         if (model && left() > 0.3) {
           ObjectBoundSettings s;
           s.model = *model;
@@ -150,7 +153,7 @@ class AutoSolver : public Solver {
     if (!exact_possible) {
       // The LP bound first: it stops within its share, and the heuristic uses all that is left.
       stage("lp-bound", 0.0);
-      const std::optional<AutoBound> lp = lpBoundFor(p, o, bound_time);
+      const std::optional<AutoBound> lp = lpBoundFor(p, o, kAutoLargeBoundShare * o.time_limit_s, false);
       stage("heuristic", 0.0, lp ? std::optional<double>(lp->value) : std::nullopt);
       SolveOptions ho = o;
       ho.time_limit_s = std::max(0.05, o.time_limit_s - elapsed());
@@ -201,7 +204,7 @@ class AutoSolver : public Solver {
     // heuristic get the rest.
     const double left = o.time_limit_s - elapsed();
     stage("lp-bound", h.reward, h.bound);
-    const std::optional<AutoBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left));
+    const std::optional<AutoBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left), true);
     if (lp) stage("lp-bound", h.reward, std::max(lp->value, h.reward));
     if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5 && !cancelled(o)) {
       stage("compact-milp", h.reward, lp ? std::optional<double>(std::max(lp->value, h.reward)) : h.bound);
