@@ -8,11 +8,13 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo "## Summary tables (python3 bench/summarize.py)"
   /usr/bin/python3 bench/summarize.py
   echo
-  echo "## Random robot missions (bench_missions, auto with a 30 s limit)"
+  echo "## Random robot missions (bench_missions, auto with a 60 s limit)"
   echo
   cat bench/results/missions.md
   echo
   echo '![auto on random missions](results/missions.png)'
+  echo
+  cat bench/README.bound.md
   echo
   echo "## The planner node under load (bench/node_latency.py)"
   echo
