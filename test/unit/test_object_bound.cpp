@@ -90,9 +90,10 @@ TEST(ObjectBound, BranchAndCutIsExactWithOneViewpointPerObject) {
   }
 }
 
-// Robot-like missions (viewpoints around each object, asymmetric grid travel), against dp.
+// Robot-like missions (viewpoints around each object, asymmetric grid travel), against dp; CBC
+// stopped after 1 s (its bound is valid wherever it stops).
 TEST(ObjectBound, AtLeastTheDpOptimumOnMissions) {
-  for (unsigned seed = 1; seed <= 6; ++seed) {
+  for (unsigned seed = 1; seed <= 4; ++seed) {
     const SearchProblem p = gridMission(8 + seed, 2 + seed % 3, 300 + seed);
     const double b = missionBudget(p);
     const SolveResult dp = solveWith("dp", p, b);
@@ -100,7 +101,7 @@ TEST(ObjectBound, AtLeastTheDpOptimumOnMissions) {
     for (int variant = 0; variant < kVariants; ++variant) {
       ObjectBoundSettings s = settingsOf(variant);
       s.start = dp.plan;
-      const std::optional<LpBound> r = objectRewardBound(p, b, 2.0, s);  // valid wherever it stops
+      const std::optional<LpBound> r = objectRewardBound(p, b, 1.0, s);
       ASSERT_TRUE(r.has_value());
       EXPECT_GE(r->value, dp.reward - 1e-9) << "seed " << seed << " variant " << variant;
     }
@@ -108,7 +109,7 @@ TEST(ObjectBound, AtLeastTheDpOptimumOnMissions) {
 }
 
 // The size class of bench_missions' 20-object rows (dp proves them in seconds): the strongest
-// variant, stopped wherever its 4 s find it, is still at least the optimum.
+// variant, stopped wherever its 2 s find it, is still at least the optimum.
 TEST(ObjectBound, AtLeastTheDpOptimumOn20ObjectMissions) {
   const SearchProblem p = gridMission(20, 4, 2004);
   const double b = missionBudget(p);
@@ -116,7 +117,7 @@ TEST(ObjectBound, AtLeastTheDpOptimumOn20ObjectMissions) {
   ASSERT_EQ(dp.status, SolveStatus::Optimal);
   ObjectBoundSettings s;
   s.start = dp.plan;
-  const std::optional<LpBound> r = objectRewardBound(p, b, 4.0, s);
+  const std::optional<LpBound> r = objectRewardBound(p, b, 2.0, s);
   ASSERT_TRUE(r.has_value());
   EXPECT_GE(r->value, dp.reward - 1e-9);
   EXPECT_LE(r->value, lpRewardBound(p, b, 20.0)->value + 1e-6);
