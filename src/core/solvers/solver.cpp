@@ -1,8 +1,11 @@
 #include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/core/solvers/bounds.h"
 
+#include <sys/prctl.h>
+
 #include <chrono>
 #include <cmath>
+#include <csignal>
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/isolation.h"
@@ -83,6 +86,8 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
           const double strong_s = left() - 0.1;
           const IsolatedRun strong = runIsolated(
               [&] {
+                // Dies with the bound stage's child (killed at its deadline or on cancel).
+                ::prctl(PR_SET_PDEATHSIG, SIGKILL);
                 ByteWriter sw;
                 const std::optional<LpBound> sb = objectRewardBound(p, o.budget, strong_s, s);
                 sw.put<char>(sb.has_value());
