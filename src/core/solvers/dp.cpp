@@ -63,11 +63,135 @@ std::vector<double> column0(const std::vector<double>& d, std::size_t n) {
   return h;
 }
 
+// Completion bound over (node, remaining time): the most reward a walk from v back to the start
+// can collect within a remaining time, where the walk may revisit objects except that no object
+// is visited twice within three consecutive stops (2-cycle-free, as in orienteering column
+// generation). It ignores which objects are already identified, so the DP takes the minimum of it
+// and the knapsack bound. Times are integer steps of delta: every arc weighs floor(c / delta)
+// steps (>= 1, delta <= the cheapest arc), so a walk of length <= R takes <= floor(R / delta)
+// steps and the table is a relaxation for any non-negative matrix; integer matrices use delta 1.
+class TimeIndexedBound {
+ public:
+  static constexpr std::size_t kMaxSteps = 20000;
+  static constexpr std::size_t kMaxEntries = 4000000;      // n x steps (20 bytes each)
+  static constexpr double kMaxOperations = 6e8;  // n x n x steps: about a second
+
+  TimeIndexedBound(const SearchProblem& p, double budget, Clock::time_point deadline) : n_(p.numNodes()) {
+    if (n_ < 2) return;
+    std::vector<double> cost(n_ * n_, 0.0);
+    double min_arc = std::numeric_limits<double>::infinity();
+    bool integral = true;
+    for (std::size_t v = 0; v < n_; ++v)
+      for (std::size_t w = 0; w < n_; ++w) {
+        if (!arcAllowed(p, v, w)) continue;
+        const double c = p.travel(static_cast<int>(v), static_cast<int>(w)) + p.observeTime(static_cast<int>(w));
+        cost[v * n_ + w] = c;
+        min_arc = std::min(min_arc, c);
+        integral = integral && c == std::floor(c) && c < 1e9;
+      }
+    if (!(min_arc > 0) || !std::isfinite(min_arc)) return;  // zero arcs would make the walk unbounded
+    const double room = budget + toleranceFor(budget);
+    std::size_t max_steps = std::min(kMaxSteps, kMaxEntries / n_);
+    max_steps = std::min<std::size_t>(max_steps, static_cast<std::size_t>(kMaxOperations / (double(n_) * n_)));
+    if (max_steps < 2) return;
+    if (integral && min_arc >= 1 && room < static_cast<double>(max_steps - 1)) {
+      delta_ = 1.0;
+    } else {
+      delta_ = room / static_cast<double>(max_steps - 1);
+      if (delta_ > min_arc) return;  // too coarse: some arc would weigh 0 steps
+      integral = false;
+    }
+    steps_ = static_cast<std::size_t>(std::floor(room / delta_ + (integral ? 0.0 : 1e-9))) + 1;
+    steps_ = std::min(steps_, max_steps);
+    std::vector<std::int32_t> arc(n_ * n_, -1);
+    for (std::size_t v = 0; v < n_; ++v)
+      for (std::size_t w = 0; w < n_; ++w) {
+        if (!arcAllowed(p, v, w)) continue;
+        const double c = cost[v * n_ + w];
+        // Rounded down, slightly more for non-integer costs so that floating error never rounds up.
+        const double s = integral ? c : std::floor(c / delta_ * (1.0 - 1e-12));
+        arc[v * n_ + w] = static_cast<std::int32_t>(std::max(1.0, s));
+      }
+    std::vector<double> value(n_, 0.0);
+    std::vector<int> object(n_, -1);
+    for (std::size_t w = 1; w < n_; ++w) {
+      object[w] = p.objectOf(static_cast<int>(w));
+      value[w] = p.objects[object[w]].reward * p.viewpointAt(static_cast<int>(w)).p_success;
+    }
+    const double kNeg = -std::numeric_limits<double>::infinity();
+    best_.assign(n_ * steps_, kNeg);
+    second_.assign(n_ * steps_, kNeg);
+    first_object_.assign(n_ * steps_, kNoObject);
+    for (std::size_t t = 0; t < steps_; ++t) {
+      if ((t & 63) == 0 && Clock::now() > deadline) {
+        steps_ = 0;  // not built in time: no bound (the knapsack bound still prunes)
+        return;
+      }
+      for (std::size_t v = 0; v < n_; ++v) {
+        double b1 = kNeg, b2 = kNeg;
+        int o1 = kNoObject;
+        auto offer = [&](double val, int obj) {
+          if (val > b1) {
+            if (obj != o1) b2 = b1;
+            b1 = val;
+            o1 = obj;
+          } else if (obj != o1 && val > b2) {
+            b2 = val;
+          }
+        };
+        if (v != 0 && arc[v * n_] >= 0 && static_cast<std::size_t>(arc[v * n_]) <= t) offer(0.0, kDepot);
+        const int ov = object[v];
+        for (std::size_t w = 1; w < n_; ++w) {
+          const std::int32_t a = arc[v * n_ + w];
+          if (a < 0 || static_cast<std::size_t>(a) > t) continue;
+          const double rest = valueExcluding(w, t - a, ov);
+          if (rest == kNeg) continue;
+          offer(value[w] + rest, object[w]);
+        }
+        best_[v * steps_ + t] = b1;
+        second_[v * steps_ + t] = b2;
+        first_object_[v * steps_ + t] = o1;
+      }
+    }
+  }
+
+  bool built() const { return steps_ > 0; }
+
+  /// Upper bound on the reward still collectable from node v with `remaining` time, the walk's
+  /// next object not being `excluded` (the object before v; -1 for none). -inf: cannot return.
+  double bound(std::size_t v, double remaining, int excluded) const {
+    if (remaining < 0) return -std::numeric_limits<double>::infinity();
+    const double s = std::floor(remaining / delta_ + 1e-9);
+    const std::size_t t = s >= static_cast<double>(steps_ - 1) ? steps_ - 1 : static_cast<std::size_t>(s);
+    return valueExcluding(v, t, excluded);
+  }
+
+ private:
+  static constexpr int kNoObject = -3;
+  static constexpr int kDepot = -2;
+
+  static bool arcAllowed(const SearchProblem& p, std::size_t v, std::size_t w) {
+    if (v == w) return false;
+    return v == 0 || w == 0 || p.objectOf(static_cast<int>(v)) != p.objectOf(static_cast<int>(w));
+  }
+  double valueExcluding(std::size_t w, std::size_t t, int excluded) const {
+    const std::size_t i = w * steps_ + t;
+    return first_object_[i] == excluded && excluded >= 0 ? second_[i] : best_[i];
+  }
+
+  const std::size_t n_;
+  double delta_ = 1.0;
+  std::size_t steps_ = 0;
+  std::vector<double> best_, second_;
+  std::vector<int> first_object_;
+};
+
 class LabelSetting {
  public:
   LabelSetting(const SearchProblem& p, const SolveOptions& o)
       : p_(p), o_(o), n_(p.numNodes()), d_(shortestPathClosure(p)), h_(column0(d_, n_)),
-        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))),
+        walk_bound_(p, o.budget, deadline_) {
     // Cheapest arc into each node from any node of another object (or the start).
     std::vector<double> in(n_, std::numeric_limits<double>::infinity());
     for (std::size_t w = 0; w < n_; ++w)
@@ -129,6 +253,7 @@ class LabelSetting {
       layer_end = labels_.size();
     }
     res.stats["labels"] = static_cast<double>(labels_.size());
+    res.stats["walk_bound"] = walk_bound_.built() ? 1.0 : 0.0;
     if (have_best_ && initial_is_best_) {
       res.plan = *o_.initial_plan;
       res.status = timed_out ? SolveStatus::Feasible : SolveStatus::Optimal;
@@ -163,7 +288,14 @@ class LabelSetting {
     // Fractional knapsack over the objects still reachable within the budget: object j weighs at
     // least the cheapest arc into any of its viewpoints (closure, so valid for non-metric
     // matrices) and is worth at most r_j * max p; the return arc takes at least min_in_start_.
-    const double capacity = o_.budget + toleranceFor(o_.budget) - L.time - min_in_start_;
+    const double left = o_.budget + toleranceFor(o_.budget) - L.time;
+    double walk_ub = std::numeric_limits<double>::infinity();
+    if (walk_bound_.built()) {
+      const int excluded = L.parent == kNone ? -1 : p_.objectOf(static_cast<int>(labels_[L.parent].node));
+      walk_ub = L.reward + std::max(0.0, walk_bound_.bound(L.node, left, excluded));
+      if (!beatsIncumbent(walk_ub, L, min_reward_mode)) return false;
+    }
+    const double capacity = left - min_in_start_;
     double ub = L.reward, room = capacity;
     for (int j : objects_by_ratio_) {
       if (room <= 0) break;
@@ -185,6 +317,10 @@ class LabelSetting {
         room = 0;
       }
     }
+    return beatsIncumbent(std::min(ub, walk_ub), L, min_reward_mode);
+  }
+
+  bool beatsIncumbent(double ub, const Label& L, bool min_reward_mode) const {
     if (min_reward_mode) return rewardReaches(ub, o_.min_reward);
     if (!have_best_) return true;
     const double tol = toleranceFor(best_reward_);
@@ -260,6 +396,7 @@ class LabelSetting {
   std::vector<double> object_weight_;
   std::vector<int> objects_by_ratio_;
   const Clock::time_point deadline_;
+  const TimeIndexedBound walk_bound_;
   std::vector<Label> labels_;
   std::unordered_map<StateKey, std::uint32_t, StateKeyHash> states_;
   bool have_best_ = false;
