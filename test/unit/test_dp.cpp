@@ -85,6 +85,73 @@ TEST(DpProperty, MinRewardQueryEqualsBruteForce) {
   EXPECT_LE(feasible, 180);
 }
 
+namespace {
+
+// The random matrix with every arc replaced: integer costs in [lo, hi] (scale 1) or those times
+// a non-integer scale; no zero arcs, so the DP's walk bound over (node, remaining time) is built.
+SearchProblem withPositiveArcs(const SearchProblem& base, std::mt19937& rng, int lo, int hi, double scale) {
+  SearchProblem p = base;
+  std::uniform_int_distribution<int> cost(lo, hi);
+  auto& m = p.travelMatrix();
+  const std::size_t n = p.numNodes();
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) m[a * n + b] = a == b ? 0.0 : cost(rng) * scale;
+  for (auto& o : p.objects)
+    for (auto& v : o.viewpoints) v.observe_time = std::round(v.observe_time) * scale;
+  p.finalize();
+  return p;
+}
+
+}  // namespace
+
+// Exactness of the completion bounds: the DP, seeded with a plan one step short of the optimum (so
+// the bounds prune against a strong incumbent), still finds the optimum of the brute force, on
+// asymmetric non-metric matrices with integer arcs (one time step per unit), non-integer arcs and
+// large integer arcs (both on a coarser grid of time steps).
+TEST(DpProperty, CompletionBoundsNeverCutOffTheOptimum) {
+  std::mt19937 rng(20261216);
+  int seeded = 0, compared = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    RandomSpec spec;
+    spec.unit_rewards = trial % 2 == 0;
+    spec.symmetric = trial % 3 == 0;
+    spec.max_objects = 6;
+    const SearchProblem base = randomProblem(rng, spec);
+    const int kind = trial % 3;
+    const SearchProblem p = kind == 0   ? withPositiveArcs(base, rng, 1, 12, 1.0)
+                            : kind == 1 ? withPositiveArcs(base, rng, 1, 12, 0.737)
+                                        : withPositiveArcs(base, rng, 4000, 30000, 1.0);
+    double full = 0.0;
+    for (double t : p.travelMatrix()) full += t;
+    std::uniform_real_distribution<double> frac(0.05, 0.5);
+    for (double budget : {frac(rng) * full / p.numNodes(), frac(rng) * full / std::sqrt(double(p.numNodes())), full}) {
+      const std::string what = "trial " + std::to_string(trial) + " kind " + std::to_string(kind) + " budget " + std::to_string(budget);
+      const BruteForceResult bf = bruteForce(p, budget);
+      ASSERT_TRUE(bf.found) << what;  // the empty plan
+      SolveOptions o;
+      o.budget = budget;
+      if (bf.nodes.size() >= 2) {
+        // Any shorter prefix that still fits the budget is a strictly worse incumbent (rewards > 0).
+        std::vector<int> prefix(bf.nodes.begin(), bf.nodes.end() - 1);
+        const Plan seed = planFromNodes(p, prefix);
+        const PlanEvaluation ev = evaluatePlan(p, seed);
+        if (ev.valid && fitsBudget(ev.mission_time, budget) && ev.reward < bf.reward - 1e-9) {
+          o.initial_plan = seed;
+          ++seeded;
+        }
+      }
+      const SolveResult dp = makeSolver("dp")->solve(p, o);
+      ASSERT_EQ(dp.status, SolveStatus::Optimal) << what;
+      EXPECT_TRUE(near(dp.reward, bf.reward)) << what << " dp " << dp.reward << " bf " << bf.reward;
+      EXPECT_TRUE(near(dp.mission_time, bf.time)) << what << " dp " << dp.mission_time << " bf " << bf.time;
+      EXPECT_EQ(dp.stats.at("walk_bound"), 1.0) << what;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 720);
+  EXPECT_GE(seeded, 150);
+}
+
 TEST(Dp, BudgetZeroGivesTheEmptyPlan) {
   std::mt19937 rng(3);
   const SearchProblem p = randomProblem(rng);

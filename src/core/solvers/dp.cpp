@@ -112,6 +112,13 @@ class TimeIndexedBound {
         const double s = integral ? c : std::floor(c / delta_ * (1.0 - 1e-12));
         arc[v * n_ + w] = static_cast<std::int32_t>(std::max(1.0, s));
       }
+    // Successors by step count, so that each step only scans the arcs that fit.
+    std::vector<std::vector<std::pair<std::int32_t, std::uint32_t>>> successors(n_);
+    for (std::size_t v = 0; v < n_; ++v) {
+      for (std::size_t w = 1; w < n_; ++w)
+        if (arc[v * n_ + w] >= 0) successors[v].push_back({arc[v * n_ + w], static_cast<std::uint32_t>(w)});
+      std::sort(successors[v].begin(), successors[v].end());
+    }
     std::vector<double> value(n_, 0.0);
     std::vector<int> object(n_, -1);
     for (std::size_t w = 1; w < n_; ++w) {
@@ -141,9 +148,8 @@ class TimeIndexedBound {
         };
         if (v != 0 && arc[v * n_] >= 0 && static_cast<std::size_t>(arc[v * n_]) <= t) offer(0.0, kDepot);
         const int ov = object[v];
-        for (std::size_t w = 1; w < n_; ++w) {
-          const std::int32_t a = arc[v * n_ + w];
-          if (a < 0 || static_cast<std::size_t>(a) > t) continue;
+        for (const auto& [a, w] : successors[v]) {
+          if (static_cast<std::size_t>(a) > t) break;
           const double rest = valueExcluding(w, t - a, ov);
           if (rest == kNeg) continue;
           offer(value[w] + rest, object[w]);
@@ -285,9 +291,8 @@ class LabelSetting {
       // Cannot finish faster; in maximise mode it could still win on reward.
       if (min_reward_mode) return false;
     }
-    // Fractional knapsack over the objects still reachable within the budget: object j weighs at
-    // least the cheapest arc into any of its viewpoints (closure, so valid for non-metric
-    // matrices) and is worth at most r_j * max p; the return arc takes at least min_in_start_.
+    // Two completion bounds, the cheaper first: the walk bound (time-aware, blind to the
+    // identified set) and the knapsack bound (the reverse).
     const double left = o_.budget + toleranceFor(o_.budget) - L.time;
     double walk_ub = std::numeric_limits<double>::infinity();
     if (walk_bound_.built()) {
@@ -295,6 +300,14 @@ class LabelSetting {
       walk_ub = L.reward + std::max(0.0, walk_bound_.bound(L.node, left, excluded));
       if (!beatsIncumbent(walk_ub, L, min_reward_mode)) return false;
     }
+    const double ub = knapsackBound(L, left);
+    return beatsIncumbent(std::min(ub, walk_ub), L, min_reward_mode);
+  }
+
+  // Fractional knapsack over the objects still reachable within the budget: object j weighs at
+  // least the cheapest arc into any of its viewpoints (closure, so valid for non-metric
+  // matrices) and is worth at most r_j * max p; the return arc takes at least min_in_start_.
+  double knapsackBound(const Label& L, double left) const {
     const double capacity = left - min_in_start_;
     double ub = L.reward, room = capacity;
     for (int j : objects_by_ratio_) {
@@ -317,7 +330,7 @@ class LabelSetting {
         room = 0;
       }
     }
-    return beatsIncumbent(std::min(ub, walk_ub), L, min_reward_mode);
+    return ub;
   }
 
   bool beatsIncumbent(double ub, const Label& L, bool min_reward_mode) const {
