@@ -9,7 +9,7 @@ def rows(name):
     p = os.path.join(R, name)
     return [r for r in csv.DictReader(open(p)) if None not in r.values()] if os.path.exists(p) else []  # skip a line being written
 
-def sop_summary(name, title):
+def sop_summary(name, title, by_profit=False):
     rs = rows(name)
     if not rs:
         return
@@ -18,9 +18,9 @@ def sop_summary(name, title):
     print('|---|---|---|---|---|---|')
     groups = defaultdict(list)
     for r in rs:
-        t = r['file'].split('_')[1]
-        groups[t].append(r)
-    for g in sorted(groups, key=lambda s: int(s[1:])):
+        parts = r['file'].split('.')[0].split('_')
+        groups[parts[1] + (' ' + parts[2] if by_profit else '')].append(r)
+    for g in sorted(groups, key=lambda s: (int(s.split()[0][1:]), s)):
         v = groups[g]
         times = [float(r['time_s']) for r in v]
         print(f"| {g} | {len(v)} | {sum(r['proven'] == '1' for r in v)} | "
@@ -138,6 +138,7 @@ if __name__ == '__main__':
     sop_summary('dp_sop.csv', 'dp alone (no heuristic seed), SOP files up to 100 nodes, 60 s limit')
     sop_summary('auto_sop_100.csv', 'auto (default), SOP files up to 100 nodes, T40/T60/T80, 60 s limit')
     sop_summary('auto_sop_200.csv', 'auto (default), SOP files of 101-200 nodes at T40, 60 s limit')
+    sop_summary('auto_sop_200_t6080.csv', 'auto (default), SOP files of 101-200 nodes at T60 and T80, 60 s limit', by_profit=True)
     heuristic_summary()
     fig2()
     strategies()
