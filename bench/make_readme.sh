@@ -8,6 +8,12 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo "## Summary tables (python3 bench/summarize.py)"
   /usr/bin/python3 bench/summarize.py
   echo
+  cat bench/README.prove.md
+  echo
+  echo "### auto on the 101-200-node files at T60 and T80 (60 s per file)"
+  echo
+  cat bench/results/auto_sop_200_t6080.md
+  echo
   echo "## Random robot missions (bench_missions, auto with a 30 s limit)"
   echo
   cat bench/results/missions.md

@@ -33,6 +33,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+// Share of the time limit the walk-bound table may take; past it the DP runs without the table
+// (a 1 s call on 600 nodes would otherwise spend all of it there and return no plan).
+constexpr double kWalkBoundShare = 0.25;
 
 struct Label {
   double time;
@@ -197,7 +200,7 @@ class LabelSetting {
   LabelSetting(const SearchProblem& p, const SolveOptions& o)
       : p_(p), o_(o), n_(p.numNodes()), d_(shortestPathClosure(p)), h_(column0(d_, n_)),
         deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))),
-        walk_bound_(p, o.budget, deadline_) {
+        walk_bound_(p, o.budget, std::min(deadline_, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kWalkBoundShare * o.time_limit_s)))) {
     // Cheapest arc into each node from any node of another object (or the start).
     std::vector<double> in(n_, std::numeric_limits<double>::infinity());
     for (std::size_t w = 0; w < n_; ++w)

@@ -7,7 +7,11 @@
 // Pruning: the budget (with a lower bound on the time back to the start), dominance within a
 // state, and a completion bound: a fractional knapsack over the objects not yet identified that
 // are still reachable within the budget (each weighs a lower bound on its added time, is worth
-// r_j times its best reachable p_v), against the incumbent.
+// r_j times its best reachable p_v), against the incumbent; and a bound over (node, remaining
+// time): the most reward a walk from the label's node back to the start can collect in the time
+// left, objects not repeating within three consecutive stops, precomputed once on integer time
+// steps (each arc rounded down to whole steps of at most its cost, so exact for any non-negative
+// matrix; not used when a zero-cost arc or the table's size limits forbid it).
 #pragma once
 
 #include "object_search_planner/core/solvers/solver.h"
