@@ -35,14 +35,19 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit);
   app.add_option("--csv", csv_path);
   app.add_option("--shared", shared);
+  std::string instances_dir, best_known_csv;
+  app.add_option("--dir", instances_dir, "folder of .sop files (default: the shared Set 1 instances)");
+  app.add_option("--best-known", best_known_csv, "best-known CSV (default: the shared best_known.csv)");
   std::string plans_dir;
   app.add_option("--plans", plans_dir, "write each plan JSON here (for bench/verify_sop_plan.py)");
   CLI11_PARSE(app, argc, argv);
 
   const std::string dir = shared + "/benchmarks/sop";
+  if (instances_dir.empty()) instances_dir = dir + "/instances";
+  if (best_known_csv.empty()) best_known_csv = dir + "/best_known.csv";
   std::map<std::string, osp::BestKnown> best;  // file -> best known reward, proven
   try {
-    best = osp::readBestKnownCsv(dir + "/best_known.csv");
+    if (fs::exists(best_known_csv) || best_known_csv == dir + "/best_known.csv") best = osp::readBestKnownCsv(best_known_csv);
   } catch (const osp::InputError& e) {
     std::cerr << "bench_sop: " << e.what() << "\n";
     return 2;
@@ -53,9 +58,9 @@ int main(int argc, char** argv) {
   };
   std::vector<Entry> files;
   const std::regex re(pattern);
-  for (const auto& e : fs::directory_iterator(dir + "/instances")) {
+  for (const auto& e : fs::directory_iterator(instances_dir)) {
     const std::string name = e.path().filename().string();
-    if (!std::regex_search(name, re)) continue;
+    if (name.size() < 4 || name.substr(name.size() - 4) != ".sop" || !std::regex_search(name, re)) continue;
     const std::size_t nodes = osp::readSop(e.path().string()).numViewpoints() + 1;
     if (static_cast<int>(nodes) > max_nodes || static_cast<int>(nodes) < min_nodes) continue;
     files.push_back({nodes, name});
@@ -73,7 +78,7 @@ int main(int argc, char** argv) {
             << "|---|---|---|---|---|---|---|---|---|\n";
   int proven_count = 0, at_best = 0;
   for (const Entry& f : files) {
-    const osp::SearchProblem p = osp::readSop(dir + "/instances/" + f.name);
+    const osp::SearchProblem p = osp::readSop(instances_dir + "/" + f.name);
     osp::SolveOptions o;
     o.budget = *p.budget;
     o.time_limit_s = time_limit;
