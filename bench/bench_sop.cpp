@@ -43,11 +43,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const std::string dir = shared + "/benchmarks/sop";
+  // --dir without --best-known: no best known values (gap 0).
+  if (best_known_csv.empty() && instances_dir.empty()) best_known_csv = dir + "/best_known.csv";
   if (instances_dir.empty()) instances_dir = dir + "/instances";
-  if (best_known_csv.empty()) best_known_csv = dir + "/best_known.csv";
   std::map<std::string, osp::BestKnown> best;  // file -> best known reward, proven
   try {
-    if (fs::exists(best_known_csv) || best_known_csv == dir + "/best_known.csv") best = osp::readBestKnownCsv(best_known_csv);
+    if (!best_known_csv.empty()) best = osp::readBestKnownCsv(best_known_csv);
   } catch (const osp::InputError& e) {
     std::cerr << "bench_sop: " << e.what() << "\n";
     return 2;

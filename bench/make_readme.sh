@@ -44,5 +44,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   cat bench/results/stochastic_large.md
   echo
+  echo "## Random-cluster SOP instances (make_random_cluster, bench_sop --dir)"
+  echo
+  cat bench/README.randomcluster.md
+  echo
   cat bench/README.notes.md
 } > bench/README.md
