@@ -475,21 +475,20 @@ std::vector<int> sortedObjects(const SearchProblem& p, const std::vector<int>& n
 
 TEST(VnsRouteMoves, NeverLengthenTheTourAndReportItsTrueTime) {
   std::mt19937 rng(606);
-  const char* names[] = {"2-opt", "or-opt", "viewpoint re-selection", "relocation"};
-  int changed[4] = {0, 0, 0, 0}, long_changed[4] = {0, 0, 0, 0};
+  const char* names[] = {"2-opt", "or-opt", "viewpoint re-selection"};
+  int changed[3] = {0, 0, 0}, long_changed[3] = {0, 0, 0};
   for (int trial = 0; trial < 120; ++trial) {
     const SearchProblem p = moveTestProblem(trial, rng);
     SolveOptions o;
     o.budget = 1e12;
     vns::Deadline deadline(o);
     vns::TourIndex index(p);
-    for (int move = 0; move < 4; ++move) {
+    for (int move = 0; move < 3; ++move) {
       vns::Tour t = vns::makeTour(p, randomTour(p, rng));
       const vns::Tour before = t;
       const bool c = move == 0   ? vns::twoOpt(index, t, deadline)
                      : move == 1 ? vns::orOpt(index, t, deadline)
-                     : move == 2 ? vns::reselectViewpoints(p, t)
-                                 : vns::relocate(index, t, deadline);
+                                 : vns::reselectViewpoints(p, t);
       const std::string what = std::string(names[move]) + ", trial " + std::to_string(trial);
       EXPECT_TRUE(reportsTheTruth(p, t)) << what;
       EXPECT_EQ(sortedObjects(p, t.nodes), sortedObjects(p, before.nodes)) << what;  // the same objects
@@ -508,7 +507,7 @@ TEST(VnsRouteMoves, NeverLengthenTheTourAndReportItsTrueTime) {
       long_changed[move] += c && before.nodes.size() > vns::kFullScanTour;
     }
   }
-  for (int move = 0; move < 4; ++move) {
+  for (int move = 0; move < 3; ++move) {
     RecordProperty(std::string(names[move]) + " changed", changed[move]);
     std::printf("%s changed %d of 120 random tours (%d long)\n", names[move], changed[move], long_changed[move]);
   }
@@ -517,8 +516,6 @@ TEST(VnsRouteMoves, NeverLengthenTheTourAndReportItsTrueTime) {
   EXPECT_GE(changed[2], 45);
   EXPECT_GE(long_changed[0], 30);  // and on the neighbour-list variants
   EXPECT_GE(long_changed[1], 30);
-  EXPECT_GE(changed[3], 60);
-  EXPECT_GE(long_changed[3], 30);
 }
 
 TEST(VnsRouteMoves, ShortenEndsInALocalOptimumOfEachMove) {
@@ -538,42 +535,7 @@ TEST(VnsRouteMoves, ShortenEndsInALocalOptimumOfEachMove) {
     EXPECT_FALSE(vns::twoOpt(index, again, deadline)) << "trial " << trial;
     EXPECT_FALSE(vns::orOpt(index, again, deadline)) << "trial " << trial;
     EXPECT_FALSE(vns::reselectViewpoints(p, again)) << "trial " << trial;
-    EXPECT_FALSE(vns::relocate(index, again, deadline)) << "trial " << trial;
   }
-}
-
-// On short tours (full scans) relocation stops only where no object can move to another place
-// and/or viewpoint of at least its reward faster: checked by trying every such tour.
-TEST(VnsRouteMoves, RelocationEndsWhereNoSingleObjectMoveGains) {
-  std::mt19937 rng(609);
-  int checked = 0;
-  for (int trial = 0; trial < 60; trial += 2) {
-    const SearchProblem p = moveTestProblem(trial, rng);
-    SolveOptions o;
-    o.budget = 1e12;
-    vns::Deadline deadline(o);
-    vns::TourIndex index(p);
-    vns::Tour t = vns::makeTour(p, randomTour(p, rng));
-    if (t.nodes.empty() || t.nodes.size() > vns::kFullScanTour) continue;
-    while (vns::relocate(index, t, deadline)) {}
-    EXPECT_TRUE(reportsTheTruth(p, t)) << "trial " << trial;
-    for (std::size_t i = 0; i < t.nodes.size(); ++i) {
-      const int x = t.nodes[i], j = p.objectOf(x);
-      std::vector<int> rest = t.nodes;
-      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
-      for (std::size_t v = 0; v < p.objects[j].viewpoints.size(); ++v) {
-        const int w = p.node(j, static_cast<int>(v));
-        if (p.nodeReward(w) < p.nodeReward(x) - 1e-9) continue;
-        for (std::size_t q = 0; q <= rest.size(); ++q) {
-          std::vector<int> moved = rest;
-          moved.insert(moved.begin() + static_cast<std::ptrdiff_t>(q), w);
-          EXPECT_GE(tourTime(p, moved), t.time - 1e-6) << "trial " << trial << " object " << j;
-          ++checked;
-        }
-      }
-    }
-  }
-  EXPECT_GT(checked, 500);
 }
 
 TEST(VnsTourIndex, SlotsAreExactInsertionCosts) {

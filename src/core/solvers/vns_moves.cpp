@@ -72,23 +72,6 @@ TourIndex::TourIndex(const SearchProblem& p) : p_(p), symmetric_(p.isSymmetric()
     std::iota(row, row + static_cast<std::ptrdiff_t>(m), 0);
     std::stable_sort(row, row + static_cast<std::ptrdiff_t>(m), [&](int x, int y) { return dist[x] < dist[y]; });
   }
-  // And its nearest nodes: enough that kSlotNeighbours of them are usually visited when a few
-  // objects are (a tour visits one of each object's n/m viewpoints).
-  position_of_node_.assign(n, -1);
-  near_count_ = std::min(n - 1, std::max<std::size_t>(64, 4 * kSlotNeighbours * ((n - 1 + m - 1) / m)));
-  nearest_nodes_.resize(n * near_count_);
-  std::vector<int> all(n - 1);
-  std::vector<double> round_trip(n);
-  for (std::size_t w = 0; w < n; ++w) {
-    for (std::size_t v = 1; v < n; ++v)
-      round_trip[v] = p_.travel(static_cast<int>(w), static_cast<int>(v)) + p_.travel(static_cast<int>(v), static_cast<int>(w));
-    std::iota(all.begin(), all.end(), 1);
-    auto closer = [&](int x, int y) { return round_trip[x] != round_trip[y] ? round_trip[x] < round_trip[y] : x < y; };
-    const auto cut = all.begin() + static_cast<std::ptrdiff_t>(near_count_);
-    std::nth_element(all.begin(), cut == all.end() ? all.end() - 1 : cut, all.end(), closer);
-    std::sort(all.begin(), cut, closer);
-    std::copy(all.begin(), cut, nearest_nodes_.begin() + static_cast<std::ptrdiff_t>(w * near_count_));
-  }
 }
 
 bool twoOpt(TourIndex& ix, Tour& t, Deadline& deadline) {
@@ -185,57 +168,6 @@ bool orOpt(TourIndex& ix, Tour& t, Deadline& deadline) {
   return any;
 }
 
-bool relocate(TourIndex& ix, Tour& t, Deadline& deadline) {
-  const SearchProblem& p = ix.problem();
-  bool any = false;
-  ix.index(t.nodes);
-  for (std::size_t i = 0; i < t.nodes.size() && !deadline.timeUp(); ++i) {
-    const std::size_t k = t.nodes.size();
-    const int x = t.nodes[i], a = nodeAt(t, static_cast<std::ptrdiff_t>(i) - 1),
-              b = nodeAt(t, static_cast<std::ptrdiff_t>(i) + 1), object = p.objectOf(x);
-    const double removed = p.travel(a, x) + ix.observeTime(x) + p.travel(x, b) - p.travel(a, b);
-    double best_delta = -1e-9;
-    int best_w = -1;
-    std::size_t best_q = 0;  // slot of the whole tour (before nodes[q]); i: in x's place
-    const int base = p.node(object, 0);
-    for (std::size_t v = 0; v < p.objects[object].viewpoints.size(); ++v) {
-      const int w = base + static_cast<int>(v);
-      if (ix.reward(w) < ix.reward(x) - toleranceFor(ix.reward(x))) continue;  // never less reward
-      auto consider = [&](std::size_t q) {  // q not next to x: the edge into q stays
-        if (q == i || q == i + 1) return;
-        const int u = q == 0 ? 0 : t.nodes[q - 1], z = q == k ? 0 : t.nodes[q];
-        const double delta = p.travel(u, w) + ix.observeTime(w) + p.travel(w, z) - ix.edgeTime(q) - removed;
-        if (delta < best_delta) best_delta = delta, best_w = w, best_q = q;
-      };
-      if (w != x) {  // in place: a viewpoint change alone
-        const double delta = p.travel(a, w) + ix.observeTime(w) + p.travel(w, b) - p.travel(a, b) - removed;
-        if (delta < best_delta) best_delta = delta, best_w = w, best_q = i;
-      }
-      if (k <= kFullScanTour) {
-        for (std::size_t q = 0; q <= k; ++q) consider(q);
-      } else {
-        consider(0), consider(k);
-        ix.forNearPositions(w, kSlotNeighbours, [&](std::size_t pos) { consider(pos), consider(pos + 1); });
-      }
-    }
-    if (best_w < 0) continue;
-    std::vector<int> nodes = t.nodes;
-    if (best_q == i) {
-      nodes[i] = best_w;
-    } else {
-      nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(i));
-      nodes.insert(nodes.begin() + static_cast<std::ptrdiff_t>(best_q > i ? best_q - 1 : best_q), best_w);
-    }
-    const double time = tourTime(p, nodes);
-    if (time < t.time - 1e-9) {
-      t = makeTour(p, std::move(nodes));
-      any = true;
-      ix.index(t.nodes);
-    }
-  }
-  return any;
-}
-
 Slot TourIndex::scanSlots(const std::vector<int>& nodes, int w) const {
   Slot s;
   for (std::size_t pos = 0; pos <= nodes.size(); ++pos) {
@@ -247,10 +179,7 @@ Slot TourIndex::scanSlots(const std::vector<int>& nodes, int w) const {
 
 void TourIndex::index(const std::vector<int>& nodes) {
   for (int j : indexed_objects_) position_of_object_[j] = -1;
-  if (!position_of_node_.empty())
-    for (int w : indexed_nodes_) position_of_node_[w] = -1;
   indexed_objects_.clear();
-  indexed_nodes_.clear();
   edge_time_.resize(nodes.size() + 1);
   for (std::size_t i = 0; i <= nodes.size(); ++i) {
     edge_time_[i] = p_.travel(i == 0 ? 0 : nodes[i - 1], i == nodes.size() ? 0 : nodes[i]);
@@ -258,8 +187,6 @@ void TourIndex::index(const std::vector<int>& nodes) {
     const int j = p_.objectOf(nodes[i]);
     position_of_object_[j] = static_cast<int>(i);
     indexed_objects_.push_back(j);
-    if (!position_of_node_.empty()) position_of_node_[nodes[i]] = static_cast<int>(i);
-    indexed_nodes_.push_back(nodes[i]);
   }
 }
 
@@ -558,9 +485,8 @@ bool reselectViewpoints(const SearchProblem& p, Tour& t) {
 
 void shorten(TourIndex& ix, Tour& t, Deadline& deadline) {
   for (bool gain = true; gain && !deadline.timeUp();) {
-    const bool reversed = twoOpt(ix, t, deadline), moved = orOpt(ix, t, deadline);  // all three, in this order
-    const bool relocated = relocate(ix, t, deadline);
-    gain = reversed || moved || relocated;
+    const bool reversed = twoOpt(ix, t, deadline), moved = orOpt(ix, t, deadline);  // both, in this order
+    gain = reversed || moved;
     if (reselectViewpoints(ix.problem(), t)) gain = true;
   }
 }

@@ -5,7 +5,6 @@
 // nodes. Not a stable interface: for heuristic.cpp and its tests.
 #pragma once
 
-#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <limits>
@@ -87,30 +86,15 @@ class TourIndex {
   Slot cheapestSlot(const std::vector<int>& nodes, int w) const;
 
   /// Calls f(position) for the `count` objects of the indexed tour nearest to node w (its own
-  /// object included when it is in the tour), nearest by the viewpoint the tour visits: the
-  /// nearest visited nodes first, then (when w's list of nearest nodes holds fewer) the objects
-  /// by their nearest viewpoint. By the visited node because an object's sets may be scattered
-  /// (random-cluster SOP files): an object with one viewpoint next to w may be visited far away.
-  /// Only for problems of more than kFullScanTour objects.
+  /// object included when it is in the tour). Only for problems of more than kFullScanTour objects.
   template <class F>
   void forNearPositions(int w, std::size_t count, F&& f) const {
-    int reported[kSlotNeighbours > kMoveNeighbours ? kSlotNeighbours : kMoveNeighbours];
-    count = std::min<std::size_t>(count, sizeof reported / sizeof reported[0]);
-    std::size_t found = 0;
-    const int* near = nearest_nodes_.data() + static_cast<std::size_t>(w) * near_count_;
-    for (std::size_t q = 0; q < near_count_ && found < count; ++q) {
-      const int pos = position_of_node_[near[q]];
+    const std::size_t m = p_.numObjects();
+    const int* near = nearest_objects_.data() + static_cast<std::size_t>(w) * m;
+    for (std::size_t q = 0, found = 0; q < m && found < count; ++q) {
+      const int pos = position_of_object_[near[q]];
       if (pos < 0) continue;
-      reported[found++] = pos;
-      f(static_cast<std::size_t>(pos));
-    }
-    if (found == count) return;
-    const std::size_t m = p_.numObjects(), from_nodes = found;
-    const int* objects = nearest_objects_.data() + static_cast<std::size_t>(w) * m;
-    for (std::size_t q = 0; q < m && found < count; ++q) {
-      const int pos = position_of_object_[objects[q]];
-      if (pos < 0 || std::find(reported, reported + from_nodes, pos) != reported + from_nodes) continue;
-      reported[found++] = pos;
+      ++found;
       f(static_cast<std::size_t>(pos));
     }
   }
@@ -120,11 +104,8 @@ class TourIndex {
   const bool symmetric_;
   std::vector<double> obs_, reward_;     // observation time and reward per node
   std::vector<int> nearest_objects_;     // per node: all objects, nearest first (long tours only)
-  std::vector<int> nearest_nodes_;       // per node: its near_count_ nearest nodes (not the start)
-  std::size_t near_count_ = 0;
   std::vector<int> position_of_object_;  // in the tour last indexed, -1 if not in it
-  std::vector<int> position_of_node_;    // likewise per node
-  std::vector<int> indexed_objects_, indexed_nodes_;
+  std::vector<int> indexed_objects_;
   std::vector<double> edge_time_;        // travel time into each position of that tour
 };
 
@@ -135,16 +116,10 @@ class TourIndex {
 bool twoOpt(TourIndex& index, Tour& t, Deadline& deadline);
 /// Moves segments of 1-3 nodes to their best other place while that shortens the tour.
 bool orOpt(TourIndex& index, Tour& t, Deadline& deadline);
-/// Moves one object to its best other place with its best viewpoint (or changes the viewpoint in
-/// place) while that shortens the tour, never lowering the reward: the move that combines
-/// or-opt with viewpoint choice, which scattered viewpoint sets need (an object's best viewpoint
-/// depends on where it sits). Long tours: next to the kSlotNeighbours tour objects nearest to each
-/// viewpoint. True when it changed t.
-bool relocate(TourIndex& index, Tour& t, Deadline& deadline);
 /// Exact viewpoint re-selection for t's object order (fasterViewpoints): taken when strictly
 /// faster and never lower in reward. True when it changed t.
 bool reselectViewpoints(const SearchProblem& problem, Tour& t);
-/// 2-opt, or-opt, relocation, viewpoint re-selection until none gains.
+/// 2-opt, or-opt, viewpoint re-selection until none gains.
 void shorten(TourIndex& index, Tour& t, Deadline& deadline);
 
 // ---- object moves: other objects, within the budget
