@@ -152,6 +152,44 @@ TEST(DpProperty, CompletionBoundsNeverCutOffTheOptimum) {
   EXPECT_GE(seeded, 150);
 }
 
+// A few arcs far longer than the budget (1e13 against budgets of ~10-100): their step counts exceed
+// any int. They must count as arcs that never fit, not wrap around and hide a node's other arcs
+// from the walk bound (UBSan caught the cast; in Release the bound would then be too low).
+TEST(DpProperty, HugeArcsNeverHideTheOthersFromTheWalkBound) {
+  std::mt19937 rng(1216);
+  int compared = 0, seeded = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    RandomSpec spec;
+    spec.max_objects = 6;
+    SearchProblem p = withPositiveArcs(randomProblem(rng, spec), rng, 1, 12, 0.737);
+    double full = 0.0;
+    for (double t : p.travelMatrix()) full += t;
+    const std::size_t n = p.numNodes();
+    std::uniform_int_distribution<std::size_t> node(0, n - 1);
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t u = node(rng), w = node(rng);
+      if (u != w) p.travelMatrix()[u * n + w] = 1e13;
+    }
+    for (double budget : {0.3 * full / std::sqrt(double(n)), full}) {
+      const std::string what = "trial " + std::to_string(trial) + " budget " + std::to_string(budget);
+      const BruteForceResult bf = bruteForce(p, budget);
+      SolveOptions o;
+      o.budget = budget;
+      if (bf.nodes.size() >= 2) {
+        const Plan seed = planFromNodes(p, std::vector<int>(bf.nodes.begin(), bf.nodes.end() - 1));
+        const PlanEvaluation ev = evaluatePlan(p, seed);
+        if (ev.valid && fitsBudget(ev.mission_time, budget) && ev.reward < bf.reward - 1e-9) o.initial_plan = seed, ++seeded;
+      }
+      const SolveResult dp = makeSolver("dp")->solve(p, o);
+      ASSERT_EQ(dp.status, SolveStatus::Optimal) << what;
+      EXPECT_TRUE(near(dp.reward, bf.reward)) << what << " dp " << dp.reward << " bf " << bf.reward;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 160);
+  EXPECT_GE(seeded, 40);
+}
+
 TEST(Dp, BudgetZeroGivesTheEmptyPlan) {
   std::mt19937 rng(3);
   const SearchProblem p = randomProblem(rng);

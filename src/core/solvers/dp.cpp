@@ -113,7 +113,9 @@ class TimeIndexedBound {
         const double c = cost[v * n_ + w];
         // Rounded down, slightly more for non-integer costs so that floating error never rounds up.
         const double s = integral ? c : std::floor(c / delta_ * (1.0 - 1e-12));
-        arc[v * n_ + w] = static_cast<std::int32_t>(std::max(1.0, s));
+        // An arc longer than the table never fits (t < steps_): clamp before the cast, since
+        // c / delta may exceed any int (UBSan caught 1e14 steps on a tight budget).
+        arc[v * n_ + w] = static_cast<std::int32_t>(std::min(std::max(1.0, s), static_cast<double>(steps_)));
       }
     // Successors by step count, so that each step only scans the arcs that fit.
     std::vector<std::vector<std::pair<std::int32_t, std::uint32_t>>> successors(n_);
