@@ -19,18 +19,6 @@ using namespace osp;
 
 namespace {
 
-// bench_missions' instance and budget for a size (seed 100 n + m, the k-th extra seed + 7919 k).
-SearchProblem mission(int n, int m, int k) {
-  RandomMissionSpec spec;
-  spec.objects = n;
-  spec.viewpoints_per_object = m;
-  spec.width_m = 10.0 * std::sqrt(n);
-  spec.grid_like = true;
-  spec.unit_rewards = false;
-  spec.seed = static_cast<unsigned>(100 * n + m + 7919 * k);
-  return makeRandomMission(spec);
-}
-
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -73,9 +61,9 @@ int main(int argc, char** argv) {
     int n = 0, m = 0;
     if (std::sscanf(item.c_str(), "%dx%d", &n, &m) != 2) continue;
     for (int k = 0; k < seeds; ++k) {
-      const SearchProblem p = mission(n, m, k);
+      const SearchProblem p = gridMission(n, m, benchMissionSeed(n, m, k));
       SolveOptions o;
-      o.budget = 0.4 * tourTime(p, greedyInsertion(p, 1e18));
+      o.budget = gridMissionBudget(p);
       // The reference: dp's optimum where it proves one, else the heuristic's reward (10 s).
       o.time_limit_s = 10.0;
       const SolveResult h = makeSolver("heuristic")->solve(p, o);

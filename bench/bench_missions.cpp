@@ -35,18 +35,9 @@ int main(int argc, char** argv) {
   std::printf("| objects | viewpoints | budget s | auto: status | reward | bound | gap %% | time s | chose | heuristic (10 s) reward |\n"
               "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [n, m] : sizes) {
-    RandomMissionSpec spec;
-    spec.objects = n;
-    spec.viewpoints_per_object = m;
-    spec.width_m = 10.0 * std::sqrt(n);
-    spec.grid_like = true;
-    spec.unit_rewards = false;
-    spec.seed = static_cast<unsigned>(100 * n + m);
-    const SearchProblem p = makeRandomMission(spec);
-    // Budget: 40% of a greedy tour through every object.
-    const double all = tourTime(p, greedyInsertion(p, 1e18));
+    const SearchProblem p = gridMission(n, m, benchMissionSeed(n, m));
     SolveOptions o;
-    o.budget = 0.4 * all;
+    o.budget = gridMissionBudget(p);
     o.time_limit_s = limit;
     const auto t0 = std::chrono::steady_clock::now();
     const SolveResult a = makeSolver("auto")->solve(p, o);

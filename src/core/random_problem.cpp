@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include "object_search_planner/core/solvers/insertion.h"
+
 namespace osp {
 
 SearchProblem makeRandomMission(const RandomMissionSpec& s) {
@@ -43,5 +45,22 @@ SearchProblem makeRandomMission(const RandomMissionSpec& s) {
   }
   return p;
 }
+
+SearchProblem gridMission(int objects, int viewpoints, unsigned seed) {
+  RandomMissionSpec spec;
+  spec.objects = objects;
+  spec.viewpoints_per_object = viewpoints;
+  spec.width_m = 10.0 * std::sqrt(objects);
+  spec.grid_like = true;
+  spec.unit_rewards = false;
+  spec.seed = seed;
+  return makeRandomMission(spec);
+}
+
+unsigned benchMissionSeed(int objects, int viewpoints, int extra_seed) {
+  return static_cast<unsigned>(100 * objects + viewpoints + 7919 * extra_seed);
+}
+
+double gridMissionBudget(const SearchProblem& p) { return 0.4 * tourTime(p, greedyInsertion(p, 1e18)); }
 
 }  // namespace osp

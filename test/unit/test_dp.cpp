@@ -130,16 +130,8 @@ TEST(DpProperty, CompletionBoundsNeverCutOffTheOptimum) {
       ASSERT_TRUE(bf.found) << what;  // the empty plan
       SolveOptions o;
       o.budget = budget;
-      if (bf.nodes.size() >= 2) {
-        // Any shorter prefix that still fits the budget is a strictly worse incumbent (rewards > 0).
-        std::vector<int> prefix(bf.nodes.begin(), bf.nodes.end() - 1);
-        const Plan seed = planFromNodes(p, prefix);
-        const PlanEvaluation ev = evaluatePlan(p, seed);
-        if (ev.valid && fitsBudget(ev.mission_time, budget) && ev.reward < bf.reward - 1e-9) {
-          o.initial_plan = seed;
-          ++seeded;
-        }
-      }
+      o.initial_plan = oneStepShort(p, bf, budget);
+      seeded += o.initial_plan.has_value();
       const SolveResult dp = makeSolver("dp")->solve(p, o);
       ASSERT_EQ(dp.status, SolveStatus::Optimal) << what;
       EXPECT_TRUE(near(dp.reward, bf.reward)) << what << " dp " << dp.reward << " bf " << bf.reward;
@@ -175,11 +167,8 @@ TEST(DpProperty, HugeArcsNeverHideTheOthersFromTheWalkBound) {
       const BruteForceResult bf = bruteForce(p, budget);
       SolveOptions o;
       o.budget = budget;
-      if (bf.nodes.size() >= 2) {
-        const Plan seed = planFromNodes(p, std::vector<int>(bf.nodes.begin(), bf.nodes.end() - 1));
-        const PlanEvaluation ev = evaluatePlan(p, seed);
-        if (ev.valid && fitsBudget(ev.mission_time, budget) && ev.reward < bf.reward - 1e-9) o.initial_plan = seed, ++seeded;
-      }
+      o.initial_plan = oneStepShort(p, bf, budget);
+      seeded += o.initial_plan.has_value();
       const SolveResult dp = makeSolver("dp")->solve(p, o);
       ASSERT_EQ(dp.status, SolveStatus::Optimal) << what;
       EXPECT_TRUE(near(dp.reward, bf.reward)) << what << " dp " << dp.reward << " bf " << bf.reward;
@@ -238,6 +227,26 @@ TEST(Dp, RefusesOversizedStateSpaces) {
   } catch (const ProblemTooLarge& e) {
     EXPECT_NE(std::string(e.what()).find("max_states"), std::string::npos);
   }
+}
+
+// The default cap follows the memory: a quarter of it at 64 bytes a label, within its limits.
+TEST(Dp, DefaultLabelCapIsAQuarterOfTheAvailableMemory) {
+  EXPECT_EQ(dpLabelCapFor(0), kMinDpLabels);
+  EXPECT_EQ(dpLabelCapFor(1ULL << 30), (1ULL << 30) / 4 / kDpBytesPerLabel);  // 1 GiB: 4.2M labels
+  EXPECT_EQ(dpLabelCapFor(20ULL << 30), (20ULL << 30) / 4 / kDpBytesPerLabel);  // 20 GiB: 84M
+  EXPECT_EQ(dpLabelCapFor(1ULL << 50), kMaxDpLabels);
+  const std::size_t now = defaultDpLabelCap();
+  EXPECT_GE(now, kMinDpLabels);
+  EXPECT_LE(now, kMaxDpLabels);
+  // And it is the cap a default solve runs with.
+  std::mt19937 rng(12);
+  const SearchProblem p = randomProblem(rng);
+  SolveOptions o;
+  o.budget = generousBudget(p);
+  const SolveResult r = DpSolver().solve(p, o);
+  ASSERT_TRUE(r.stats.count("label_cap"));
+  EXPECT_GE(r.stats.at("label_cap"), static_cast<double>(kMinDpLabels));
+  EXPECT_LE(r.stats.at("label_cap"), static_cast<double>(kMaxDpLabels));
 }
 
 TEST(Dp, RejectsBadOptions) {

@@ -25,19 +25,6 @@ ObjectBoundSettings settingsOf(int variant) {
   return s;
 }
 
-SearchProblem gridMission(int objects, int viewpoints, unsigned seed) {
-  RandomMissionSpec spec;
-  spec.objects = objects;
-  spec.viewpoints_per_object = viewpoints;
-  spec.width_m = 10.0 * std::sqrt(objects);
-  spec.grid_like = true;
-  spec.unit_rewards = false;
-  spec.seed = seed;
-  return makeRandomMission(spec);
-}
-
-double missionBudget(const SearchProblem& p) { return 0.4 * tourTime(p, greedyInsertion(p, 1e18)); }
-
 }  // namespace
 
 TEST(ObjectBound, AtLeastTheBruteForceOptimum) {
@@ -95,7 +82,7 @@ TEST(ObjectBound, BranchAndCutIsExactWithOneViewpointPerObject) {
 TEST(ObjectBound, AtLeastTheDpOptimumOnMissions) {
   for (unsigned seed = 1; seed <= 4; ++seed) {
     const SearchProblem p = gridMission(8 + seed, 2 + seed % 3, 300 + seed);
-    const double b = missionBudget(p);
+    const double b = gridMissionBudget(p);
     const SolveResult dp = solveWith("dp", p, b);
     ASSERT_EQ(dp.status, SolveStatus::Optimal);
     for (int variant = 0; variant < kVariants; ++variant) {
@@ -112,7 +99,7 @@ TEST(ObjectBound, AtLeastTheDpOptimumOnMissions) {
 // variant, stopped wherever its 2 s find it, is still at least the optimum.
 TEST(ObjectBound, AtLeastTheDpOptimumOn20ObjectMissions) {
   const SearchProblem p = gridMission(20, 4, 2004);
-  const double b = missionBudget(p);
+  const double b = gridMissionBudget(p);
   const SolveResult dp = solveWith("dp", p, b);
   ASSERT_EQ(dp.status, SolveStatus::Optimal);
   ObjectBoundSettings s;

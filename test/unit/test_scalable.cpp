@@ -27,8 +27,8 @@ using namespace osp::test;
 
 namespace {
 
-// A grid-like mission (asymmetric, non-metric) as bench_missions draws them.
-SearchProblem gridMission(int objects, int viewpoints, double width_m, bool unit_rewards, unsigned seed) {
+// A grid-like mission (asymmetric, non-metric) of any width and rewards (gridMission: the tables').
+SearchProblem floorMission(int objects, int viewpoints, double width_m, bool unit_rewards, unsigned seed) {
   RandomMissionSpec spec;
   spec.objects = objects;
   spec.viewpoints_per_object = viewpoints;
@@ -38,9 +38,6 @@ SearchProblem gridMission(int objects, int viewpoints, double width_m, bool unit
   spec.seed = seed;
   return makeRandomMission(spec);
 }
-
-// bench_missions' budget: 40% of a greedy tour through every object.
-double missionBudget(const SearchProblem& p) { return 0.4 * tourTime(p, greedyInsertion(p, 1e18)); }
 
 }  // namespace
 
@@ -75,8 +72,8 @@ TEST(CompactMilpProperty, EqualsTheDp) {
 TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
   int unfinished = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const SearchProblem p = gridMission(8 + trial % 5, 3, 20.0, trial % 2 == 0, 500 + trial);
-    const double b = missionBudget(p);
+    const SearchProblem p = floorMission(8 + trial % 5, 3, 20.0, trial % 2 == 0, 500 + trial);
+    const double b = gridMissionBudget(p);
     const SolveResult dp = solveWith("dp", p, b);
     SolveOptions o;
     o.budget = b;
@@ -244,8 +241,8 @@ TEST(LpBound, PrunesWhatNoTourReaches) {
 // what limits the reward; the knapsack bound ignores it.
 TEST(LpBound, IsBelowTheKnapsackBoundOnMissions) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    const SearchProblem p = gridMission(12, 4, 10.0 * std::sqrt(12.0), false, seed);
-    const double b = missionBudget(p);
+    const SearchProblem p = gridMission(12, 4, seed);
+    const double b = gridMissionBudget(p);
     const SolveResult dp = solveWith("dp", p, b);
     const std::optional<LpBound> lp = lpRewardBound(p, b, 30.0);
     ASSERT_TRUE(lp.has_value());
@@ -257,8 +254,8 @@ TEST(LpBound, IsBelowTheKnapsackBoundOnMissions) {
 
 TEST(AutoOnLargeMissions, ReportsTheLpBound) {
   // 100 x 5: beyond dp (64 objects) and compact-milp (400 nodes).
-  const SearchProblem p = gridMission(100, 5, 100.0, false, 1);
-  const double b = missionBudget(p);
+  const SearchProblem p = floorMission(100, 5, 100.0, false, 1);
+  const double b = gridMissionBudget(p);
   const SolveResult r = solveWith("auto", p, b, 0.0, 5.0, false);
   EXPECT_EQ(r.status, SolveStatus::Feasible);
   EXPECT_NE(r.auto_choice.find("LP bound"), std::string::npos) << r.auto_choice;
@@ -273,13 +270,13 @@ TEST(AutoOnLargeMissions, ReportsTheLpBound) {
 // 5: the bound's share (20%) must hold one LP solve of 50 objects on a loaded 2-core machine
 // under the sanitizers (0.1-0.3 s alone; it failed there with the 1 s share of a 5 s limit).
 TEST(AutoOnLargeMissions, KeepsTimeForTheLpBoundAfterTheDp) {
-  const SearchProblem p = gridMission(50, 12, 10.0 * std::sqrt(50.0), false, 5012);
+  const SearchProblem p = gridMission(50, 12, 5012);
   const double limit = 15.0;
-  const SolveResult a = solveWith("auto", p, missionBudget(p), 0.0, limit);
+  const SolveResult a = solveWith("auto", p, gridMissionBudget(p), 0.0, limit);
   ASSERT_EQ(a.status, SolveStatus::Feasible) << a.auto_choice;
   ASSERT_TRUE(a.stats.count("lp_bound")) << a.auto_choice;
   ASSERT_TRUE(a.bound.has_value());
-  EXPECT_LT(*a.bound, knapsackRewardBound(p, missionBudget(p)) - 1e-6) << a.auto_choice;
+  EXPECT_LT(*a.bound, knapsackRewardBound(p, gridMissionBudget(p)) - 1e-6) << a.auto_choice;
   EXPECT_GE(*a.bound, a.reward - 1e-9);
   EXPECT_LT(a.solve_time_s, limit + 2.0);  // the deadline holds for the whole call
 }
@@ -411,8 +408,8 @@ TEST(TimeLimits, EachSolverStopsWithAValidUnprovenPlan) {
   const Case cases[] = {{"heuristic", 150, 6, 1.0}, {"auto", 150, 6, 1.0}, {"auto", 50, 12, 1.0},
                         {"dp", 50, 12, 1.0},         {"compact-milp", 100, 14, 0.2}};
   for (const Case& c : cases) {
-    const SearchProblem p = gridMission(c.objects, c.viewpoints, 10.0 * std::sqrt(c.objects), false, 5012);
-    const double b = missionBudget(p);
+    const SearchProblem p = gridMission(c.objects, c.viewpoints, 5012);
+    const double b = gridMissionBudget(p);
     const std::string what = c.solver + " on " + std::to_string(c.objects) + " x " + std::to_string(c.viewpoints);
     const SolveResult r = solveWith(c.solver, p, b, 0.0, c.limit_s, false);
     EXPECT_EQ(r.status, SolveStatus::Feasible) << what << ": " << r.message;
@@ -452,7 +449,7 @@ SearchProblem moveTestProblem(int trial, std::mt19937& rng) {
     spec.symmetric = trial % 4 == 0;
     return randomProblem(rng, spec);
   }
-  return gridMission(25 + trial % 20, 2 + trial % 3, 40.0, trial % 3 == 0, 700 + trial);
+  return floorMission(25 + trial % 20, 2 + trial % 3, 40.0, trial % 3 == 0, 700 + trial);
 }
 
 std::vector<int> sortedObjects(const SearchProblem& p, const std::vector<int>& nodes) {
@@ -572,7 +569,7 @@ TEST(VnsObjectMoves, KeepTheBudgetReportTheTruthAndOnlyImprove) {
   for (int trial = 0; trial < 100; ++trial) {
     const SearchProblem p = moveTestProblem(trial, rng);
     const double budget = trial % 2 == 0 ? std::uniform_real_distribution<double>(0.1, 0.5)(rng) * generousBudget(p)
-                                         : missionBudget(p);
+                                         : gridMissionBudget(p);
     SolveOptions o;
     o.budget = budget;
     vns::Deadline deadline(o);

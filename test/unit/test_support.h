@@ -120,6 +120,16 @@ inline BruteForceResult bruteForce(const SearchProblem& p, double budget, double
   return best;
 }
 
+/// The optimum's plan without its last stop, when that fits the budget and is strictly worse:
+/// an incumbent one step short, so that a solver's bounds prune against a strong one.
+inline std::optional<Plan> oneStepShort(const SearchProblem& p, const BruteForceResult& optimum, double budget) {
+  if (optimum.nodes.size() < 2) return std::nullopt;
+  const Plan shorter = planFromNodes(p, std::vector<int>(optimum.nodes.begin(), optimum.nodes.end() - 1));
+  const PlanEvaluation ev = evaluatePlan(p, shorter);
+  if (!ev.valid || !fitsBudget(ev.mission_time, budget) || ev.reward >= optimum.reward - 1e-9) return std::nullopt;
+  return shorter;
+}
+
 inline bool near(double a, double b) { return std::abs(a - b) <= 1e-7 * (1.0 + std::abs(a) + std::abs(b)); }
 
 // ---------------------------------------------------------------- solving

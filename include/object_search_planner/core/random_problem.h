@@ -20,4 +20,13 @@ struct RandomMissionSpec {
 
 SearchProblem makeRandomMission(const RandomMissionSpec& spec);
 
+/// The missions of bench/README.md's tables (bench_missions, bench_bounds) and of the tests that
+/// mirror them: `objects` objects with `viewpoints` viewpoints each, grid-like travel on a floor
+/// 10 sqrt(objects) m wide, rewards 1-3.
+SearchProblem gridMission(int objects, int viewpoints, unsigned seed);
+/// The tables' seed for a size: 100 objects + viewpoints, + 7919 per extra seed.
+unsigned benchMissionSeed(int objects, int viewpoints, int extra_seed = 0);
+/// Their budget: 40% of a greedy tour through every object.
+double gridMissionBudget(const SearchProblem& mission);
+
 }  // namespace osp

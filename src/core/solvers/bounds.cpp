@@ -175,10 +175,22 @@ void loadLp(std::size_t n, const LpColumns& c, double room, OsiClpSolverInterfac
   lp.loadProblem(rows, clb.data(), cub.data(), c.obj.data(), rlb.data(), rub.data());
 }
 
+// Adds the cuts as rows of lp; returns how many.
+int addSubtourRows(std::size_t n, const std::vector<int>& y_col, const std::vector<int>& arc_col,
+                   const std::vector<SubtourCut>& cuts, OsiClpSolverInterface& lp) {
+  for (const SubtourCut& cut : cuts) {
+    const OsiRowCut rc = subtourRow(n, y_col, arc_col, cut);
+    lp.addRow(rc.row(), rc.lb(), rc.ub());
+  }
+  return static_cast<int>(cuts.size());
+}
+
 // Solves, adds the violated subtour cuts, solves again, until none is violated or the time is
 // up; `result` holds the last proven value. Returns false when no LP was proven optimal.
+// y_col per node (-1: none), arc_col dense n x n (-1: no arc).
 template <class SecondsLeft>
-bool cutLoop(std::size_t n, const LpColumns& c, OsiClpSolverInterface& lp, SecondsLeft secondsLeft, LpBound& result) {
+bool cutLoop(std::size_t n, const std::vector<int>& y_col, const std::vector<int>& arc_col, OsiClpSolverInterface& lp,
+             SecondsLeft secondsLeft, LpBound& result) {
   bool have = false;
   std::vector<double> y(n, 0.0), x(n * n, 0.0);
   for (;;) {
@@ -194,18 +206,14 @@ bool cutLoop(std::size_t n, const LpColumns& c, OsiClpSolverInterface& lp, Secon
     if (have) ++result.cut_rounds;
     have = true;
     const double* sol = lp.getColSolution();
-    for (std::size_t v = 1; v < n; ++v) y[v] = c.y_col[v] >= 0 ? sol[c.y_col[v]] : 0.0;
-    for (std::size_t a = 0; a < n * n; ++a) x[a] = c.arc_col[a] >= 0 ? sol[c.arc_col[a]] : 0.0;
+    for (std::size_t v = 1; v < n; ++v) y[v] = y_col[v] >= 0 ? sol[y_col[v]] : 0.0;
+    for (std::size_t a = 0; a < n * n; ++a) x[a] = arc_col[a] >= 0 ? std::max(0.0, sol[arc_col[a]]) : 0.0;
     const std::vector<SubtourCut> cuts = separateSubtourCuts(n, y, x, 1e-6, 100);
     if (cuts.empty()) {
       result.converged = true;
       break;
     }
-    for (const SubtourCut& cut : cuts) {
-      const OsiRowCut rc = subtourRow(n, c.y_col, c.arc_col, cut);
-      lp.addRow(rc.row(), rc.lb(), rc.ub());
-      ++result.cuts;
-    }
+    result.cuts += addSubtourRows(n, y_col, arc_col, cuts, lp);
   }
   return have;
 }
@@ -333,33 +341,25 @@ ObjectModel buildObjectModel(const SearchProblem& p, const ObjectGraph& g, const
         if (cost > 0) time_out.push_back({x, cost});
         continue;
       }
-      // The leaving end: charged per viewpoint of G when G is split, else x itself.
-      if (split(G)) {
+      // Each end: charged per viewpoint of its object when that is split (the fastest arc from or
+      // to the other object), else x itself; the leaving ends in one budget row, the entering in the other.
+      auto chargeEnd = [&](std::size_t end, std::size_t other, bool leaving, std::vector<std::pair<int, double>>& row) {
+        if (!split(end)) {
+          if (cost > 0) row.push_back({x, cost});
+          return;
+        }
         std::vector<std::pair<int, double>> link{{x, -1.0}};
-        for (int u : members[G]) {
+        for (int u : members[end]) {
           const int col = m.addCol(0.0, false);
-          m.out_cols[u].push_back({static_cast<int>(H), col});
+          (leaving ? m.out_cols : m.in_cols)[u].push_back({static_cast<int>(other), col});
           link.push_back({col, 1.0});
-          const double t = fastest(u, H, true);
-          if (t > 0) time_out.push_back({col, t});
+          const double t = fastest(u, other, leaving);
+          if (t > 0) row.push_back({col, t});
         }
         m.addRow(link, 0, 0);
-      } else if (cost > 0) {
-        time_out.push_back({x, cost});
-      }
-      if (split(H)) {
-        std::vector<std::pair<int, double>> link{{x, -1.0}};
-        for (int v : members[H]) {
-          const int col = m.addCol(0.0, false);
-          m.in_cols[v].push_back({static_cast<int>(G), col});
-          link.push_back({col, 1.0});
-          const double t = fastest(v, G, false);
-          if (t > 0) time_in.push_back({col, t});
-        }
-        m.addRow(link, 0, 0);
-      } else if (cost > 0) {
-        time_in.push_back({x, cost});
-      }
+      };
+      chargeEnd(G, H, true, time_out);
+      chargeEnd(H, G, false, time_in);
     }
   // Each viewpoint's arc ends add up to its choice.
   for (int u = 1; u < static_cast<int>(p.numNodes()); ++u) {
@@ -469,7 +469,7 @@ std::optional<LpBound> lpRewardBound(const SearchProblem& p, double budget, doub
   OsiClpSolverInterface lp;
   loadLp(g.n, columns, room, lp);
   auto secondsLeft = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
-  if (!cutLoop(g.n, columns, lp, secondsLeft, result)) return std::nullopt;
+  if (!cutLoop(g.n, columns.y_col, columns.arc_col, lp, secondsLeft, result)) return std::nullopt;
   // LP optimality tolerances: never report below a value a plan could reach.
   result.value = std::max(0.0, result.value) * (1 + 1e-9) + 1e-7;
   return result;
@@ -493,32 +493,7 @@ std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, 
   OsiClpSolverInterface lp;
   loadObjectModel(m, lp);
   // The LP cut loop (as lpRewardBound's, over this model's columns).
-  bool have = false;
-  std::vector<double> y, x;
-  for (;;) {
-    const double left = secondsLeft();
-    if (left <= 0) break;
-    lp.getModelPtr()->setMaximumSeconds(left);
-    lp.getModelPtr()->setMaximumWallSeconds(left);  // the first counts CPU time: a loaded machine overshoots it
-    if (have) lp.resolve(); else lp.initialSolve();
-    if (!lp.isProvenOptimal()) break;
-    const double value = -lp.getObjValue();
-    result.value = have ? std::min(result.value, value) : value;
-    if (have) ++result.cut_rounds;
-    have = true;
-    objectPoint(m, lp.getColSolution(), y, x);
-    const std::vector<SubtourCut> cuts = separateSubtourCuts(m.n, y, x, 1e-6, 100);
-    if (cuts.empty()) {
-      result.converged = true;
-      break;
-    }
-    for (const SubtourCut& cut : cuts) {
-      const OsiRowCut rc = subtourRow(m.n, m.y_col, m.arc_col, cut);
-      lp.addRow(rc.row(), rc.lb(), rc.ub());
-      ++result.cuts;
-    }
-  }
-  if (!have) return std::nullopt;
+  if (!cutLoop(m.n, m.y_col, m.arc_col, lp, secondsLeft, result)) return std::nullopt;
   result.lp_value = result.value = std::max(0.0, result.value);
   // CBC's child is killed 0.5 s after its own limit (cbc_milp.cpp): it must end before ours.
   constexpr double kCbcMargin = 0.7;
@@ -527,6 +502,7 @@ std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, 
       if (m.integer[c]) lp.setInteger(c);
     nameColumns(lp);
     ObjectSubtourCuts gsec(m);
+    std::vector<double> y, x;
     const std::vector<double> start = settings.start ? startPoint(p, m, *settings.start) : std::vector<double>{};
     // CBC's solution may hold a subtour that slipped past the lazy generator (its heuristics):
     // those cuts become rows and CBC runs again, as compact-milp does.
@@ -557,11 +533,7 @@ std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, 
         result.proven = true;
         break;
       }
-      for (const SubtourCut& cut : cuts) {
-        const OsiRowCut rc = subtourRow(m.n, m.y_col, m.arc_col, cut);
-        lp.addRow(rc.row(), rc.lb(), rc.ub());
-        ++result.cuts;
-      }
+      result.cuts += addSubtourRows(m.n, m.y_col, m.arc_col, cuts, lp);
     }
   }
   // LP optimality tolerances: never report below a value a plan could reach.

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <string>
 #include <limits>
 #include <unordered_map>
 
@@ -426,6 +429,21 @@ class LabelSetting {
 
 }  // namespace
 
+std::size_t dpLabelCapFor(std::uint64_t available_bytes) {
+  const std::uint64_t labels = available_bytes / 4 / kDpBytesPerLabel;
+  return static_cast<std::size_t>(std::clamp<std::uint64_t>(labels, kMinDpLabels, kMaxDpLabels));
+}
+
+std::size_t defaultDpLabelCap() {
+  // MemAvailable (kB): what the kernel can hand out without swapping, page cache included.
+  std::ifstream meminfo("/proc/meminfo");
+  std::string line;
+  unsigned long long kb = 0;
+  while (std::getline(meminfo, line))
+    if (std::sscanf(line.c_str(), "MemAvailable: %llu kB", &kb) == 1) return dpLabelCapFor(kb * 1024ULL);
+  return kDefaultDpMaxLabels;
+}
+
 std::vector<double> returnTimeLowerBounds(const SearchProblem& p) { return column0(shortestPathClosure(p), p.numNodes()); }
 
 SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& options) {
@@ -434,9 +452,10 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
     throw ProblemTooLarge("dp: at most 64 objects (the problem has " + std::to_string(problem.numObjects()) + ")");
   const auto t0 = Clock::now();
   SolveOptions o = options;
-  if (o.max_states == 0) o.max_states = kDefaultDpMaxLabels;
+  if (o.max_states == 0) o.max_states = defaultDpLabelCap();
   o.max_states = std::min<std::size_t>(o.max_states, std::numeric_limits<std::uint32_t>::max() - 1);
   SolveResult res = LabelSetting(problem, o).run();
+  res.stats["label_cap"] = static_cast<double>(o.max_states);
   res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   finishResult(problem, options, res);
   return res;

@@ -65,6 +65,32 @@ struct AutoBound : LpBound {
   ObjectBoundModel model = ObjectBoundModel::Objects;  // the model whose LP gave the value
 };
 
+// An LpBound across a process boundary (the bound stage's children).
+void encodeLpBound(const std::optional<LpBound>& b, ByteWriter& w) {
+  w.put<char>(b.has_value());
+  if (b) w.put(b->value), w.put(b->cut_rounds), w.put(b->cuts), w.put<char>(b->converged);
+}
+
+// Throws std::runtime_error on a short payload.
+std::optional<LpBound> decodeLpBound(ByteReader& r) {
+  if (!r.get<char>()) return std::nullopt;
+  LpBound b;
+  b.value = r.get<double>();
+  b.cut_rounds = r.get<int>();
+  b.cuts = r.get<int>();
+  b.converged = r.get<char>() != 0;
+  return b;
+}
+
+std::optional<LpBound> decodeLpBound(const std::string& payload) {
+  try {
+    ByteReader r(payload);
+    return decodeLpBound(r);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& o, double seconds, bool strong_models) {
   if (o.min_reward > 0 || seconds < 0.05 || cancelled(o) || p.numObjects() > kAutoMaxLpObjects) return std::nullopt;
   constexpr double kGrace = 0.2;
@@ -89,44 +115,28 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
                 // Dies with the bound stage's child (killed at its deadline or on cancel).
                 ::prctl(PR_SET_PDEATHSIG, SIGKILL);
                 ByteWriter sw;
-                const std::optional<LpBound> sb = objectRewardBound(p, o.budget, strong_s, s);
-                sw.put<char>(sb.has_value());
-                if (sb) sw.put(sb->value), sw.put(sb->cut_rounds), sw.put(sb->cuts), sw.put<char>(sb->converged);
+                encodeLpBound(objectRewardBound(p, o.budget, strong_s, s), sw);
                 return sw.take();
               },
               strong_s + 0.05);
-          if (strong.ok() && strong_s > 0) {
-            try {
-              ByteReader r(strong.payload);
-              if (r.get<char>()) {
-                LpBound sb;
-                sb.value = r.get<double>();
-                sb.cut_rounds = r.get<int>();
-                sb.cuts = r.get<int>();
-                sb.converged = r.get<char>() != 0;
-                if (!b || sb.value < b->value) b = sb, which = static_cast<char>(*model);
-              }
-            } catch (const std::exception&) {
-            }
-          }
+          if (strong.ok() && strong_s > 0)
+            if (const std::optional<LpBound> sb = decodeLpBound(strong.payload); sb && (!b || sb->value < b->value))
+              b = sb, which = static_cast<char>(*model);
         }
-        w.put<char>(b.has_value());
-        if (b)
-          w.put(b->value), w.put(b->cut_rounds), w.put(b->cuts), w.put<char>(b->converged), w.put(which);
+        encodeLpBound(b, w);
+        w.put(which);
         return w.take();
       },
       seconds + kGrace, o.cancel);
   if (!run.ok()) return std::nullopt;
   try {
     ByteReader r(run.payload);
-    if (!r.get<char>()) return std::nullopt;
-    AutoBound b;
-    b.value = r.get<double>();
-    b.cut_rounds = r.get<int>();
-    b.cuts = r.get<int>();
-    b.converged = r.get<char>() != 0;
-    b.model = static_cast<ObjectBoundModel>(r.get<char>());
-    return b;
+    const std::optional<LpBound> b = decodeLpBound(r);
+    if (!b) return std::nullopt;
+    AutoBound a;
+    static_cast<LpBound&>(a) = *b;
+    a.model = static_cast<ObjectBoundModel>(r.get<char>());
+    return a;
   } catch (const std::exception&) {
     return std::nullopt;
   }

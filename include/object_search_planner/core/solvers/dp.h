@@ -14,6 +14,8 @@
 // matrix; not used when a zero-cost arc or the table's size limits forbid it).
 #pragma once
 
+#include <cstdint>
+
 #include "object_search_planner/core/solvers/solver.h"
 
 namespace osp {
@@ -21,9 +23,16 @@ namespace osp {
 class DpSolver : public Solver {
  public:
   std::string name() const override { return "dp"; }
-  /// Throws ProblemTooLarge above 64 objects or when the labels exceed options.max_states.
+  /// Throws ProblemTooLarge above 64 objects or when the labels exceed options.max_states
+  /// (0: defaultDpLabelCap()).
   SolveResult solve(const SearchProblem& problem, const SolveOptions& options) override;
 };
+
+/// The label cap for `available_bytes` of free memory: a quarter of it at kDpBytesPerLabel per
+/// label, within [kMinDpLabels, kMaxDpLabels] (solver.h).
+std::size_t dpLabelCapFor(std::uint64_t available_bytes);
+/// dpLabelCapFor(MemAvailable of /proc/meminfo) now, or kDefaultDpMaxLabels when it cannot be read.
+std::size_t defaultDpLabelCap();
 
 /// All-pairs lower bound on the time from node u (after observing there) to node w (observation at w
 /// included) over any sequence of viewpoints, row-major N x N.
