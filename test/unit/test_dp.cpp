@@ -229,11 +229,11 @@ TEST(Dp, RefusesOversizedStateSpaces) {
   }
 }
 
-// The default cap follows the memory: a quarter of it at 64 bytes a label, within its limits.
+// The default cap follows the memory: a quarter of it at kDpBytesPerLabel a label, within its limits.
 TEST(Dp, DefaultLabelCapIsAQuarterOfTheAvailableMemory) {
   EXPECT_EQ(dpLabelCapFor(0), kMinDpLabels);
   EXPECT_EQ(dpLabelCapFor(1ULL << 30), (1ULL << 30) / 4 / kDpBytesPerLabel);  // 1 GiB: 4.2M labels
-  EXPECT_EQ(dpLabelCapFor(20ULL << 30), (20ULL << 30) / 4 / kDpBytesPerLabel);  // 20 GiB: 84M
+  EXPECT_EQ(dpLabelCapFor(20ULL << 30), (20ULL << 30) / 4 / kDpBytesPerLabel);  // 20 GiB: 75M
   EXPECT_EQ(dpLabelCapFor(1ULL << 50), kMaxDpLabels);
   const std::size_t now = defaultDpLabelCap();
   EXPECT_GE(now, kMinDpLabels);

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 #include <limits>
-#include <unordered_map>
+#include <memory>
 
 #include "object_search_planner/core/errors.h"
 
@@ -50,17 +50,76 @@ struct Label {
   bool dead;
 };
 
-struct StateKey {
-  std::uint64_t mask;
-  std::uint32_t node;
-  bool operator==(const StateKey& o) const { return mask == o.mask && node == o.node; }
-};
-struct StateKeyHash {
-  std::size_t operator()(const StateKey& k) const {
-    std::uint64_t h = k.mask * 0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(k.node) + 0x632BE59BD9B4E019ULL);
-    h ^= h >> 29;
-    return static_cast<std::size_t>(h * 0xBF58476D1CE4E5B9ULL);
+// Labels in blocks of 2^20: growing never copies (a vector's doubling copied gigabytes, unchecked
+// by the clock, and held both copies at once) and freeing is one call per block.
+class LabelStore {
+ public:
+  static constexpr unsigned kBlockBits = 20;
+  Label& operator[](std::size_t i) { return blocks_[i >> kBlockBits][i & kMask]; }
+  const Label& operator[](std::size_t i) const { return blocks_[i >> kBlockBits][i & kMask]; }
+  std::size_t size() const { return size_; }
+  void push_back(const Label& l) {
+    if ((size_ & kMask) == 0) blocks_.emplace_back(new Label[std::size_t{1} << kBlockBits]);
+    (*this)[size_++] = l;
   }
+
+ private:
+  static constexpr std::size_t kMask = (std::size_t{1} << kBlockBits) - 1;
+  std::vector<std::unique_ptr<Label[]>> blocks_;
+  std::size_t size_ = 0;
+};
+
+// The states of one layer, (mask, node) -> first label of its Pareto list: open addressing with
+// linear probing in one array. An entry counts only in the layer whose stamp it carries, so the
+// next layer starts in O(1) (std::unordered_map's clear freed every node: seconds at 50M states,
+// unchecked by the clock) and the table is freed at once.
+class StateTable {
+ public:
+  void nextLayer() {
+    ++stamp_;
+    size_ = 0;
+  }
+  // The head of (mask, node), inserted as kNone when new; valid until the next call.
+  std::uint32_t& headOf(std::uint64_t mask, std::uint32_t node) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    for (std::size_t i = slot(mask, node);; i = (i + 1) & (slots_.size() - 1)) {
+      Slot& s = slots_[i];
+      if (s.stamp != stamp_) {
+        s = {mask, node, kNone, stamp_};
+        ++size_;
+        return s.head;
+      }
+      if (s.mask == mask && s.node == node) return s.head;
+    }
+  }
+
+ private:
+  struct Slot {
+    std::uint64_t mask;
+    std::uint32_t node, head, stamp;
+  };
+  std::size_t slot(std::uint64_t mask, std::uint32_t node) const {
+    std::uint64_t h = mask * 0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(node) + 0x632BE59BD9B4E019ULL);
+    h ^= h >> 29;
+    h *= 0xBF58476D1CE4E5B9ULL;
+    return static_cast<std::size_t>(h >> 32) & (slots_.size() - 1);
+  }
+  void grow() {
+    std::vector<Slot> old(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{0, 0, kNone, 0});
+    old.swap(slots_);
+    const std::uint32_t live = stamp_;
+    size_ = 0;
+    for (const Slot& s : old)
+      if (s.stamp == live) {
+        std::size_t i = slot(s.mask, s.node);
+        while (slots_[i].stamp == live) i = (i + 1) & (slots_.size() - 1);
+        slots_[i] = s;
+        ++size_;
+      }
+  }
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0;
+  std::uint32_t stamp_ = 1;  // slots start at 0: empty in every layer
 };
 
 std::vector<double> column0(const std::vector<double>& d, std::size_t n) {
@@ -254,7 +313,7 @@ class LabelSetting {
     std::size_t layer_begin = 0, layer_end = 1;
     bool timed_out = false;
     for (std::size_t k = 0; k < p_.numObjects() && layer_begin < layer_end && !timed_out; ++k) {
-      states_.clear();
+      states_.nextLayer();
       for (std::size_t li = layer_begin; li < layer_end; ++li) {
         if ((li & 255) == 0 && (Clock::now() > deadline_ || cancelled(o_))) {
           timed_out = true;
@@ -385,7 +444,7 @@ class LabelSetting {
 
   // Adds a label to state (mask, w) unless dominated; removes the labels it dominates.
   std::uint32_t insert(std::uint64_t mask, std::uint32_t w, double t, double r, std::uint32_t parent) {
-    std::uint32_t& head = states_.try_emplace(StateKey{mask, w}, kNone).first->second;  // stable on rehash
+    std::uint32_t& head = states_.headOf(mask, w);  // valid until the next headOf
     std::uint32_t tail = kNone;  // last surviving label of the list (indices, not pointers: labels_ grows)
     for (std::uint32_t cur = head; cur != kNone;) {
       Label& e = labels_[cur];
@@ -418,8 +477,8 @@ class LabelSetting {
   std::vector<int> objects_by_ratio_;
   const Clock::time_point deadline_;
   const TimeIndexedBound walk_bound_;
-  std::vector<Label> labels_;
-  std::unordered_map<StateKey, std::uint32_t, StateKeyHash> states_;
+  LabelStore labels_;
+  StateTable states_;
   bool have_best_ = false;
   double best_reward_ = 0.0;
   double best_time_ = 0.0;

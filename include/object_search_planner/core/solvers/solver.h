@@ -86,11 +86,12 @@ struct SolveResult {
 };
 
 // The DP's label cap when max_states is 0: a quarter of the memory available at the call, at
-// kDpBytesPerLabel each (a label and its share of the state table: 53-58 bytes of resident memory
-// measured at 30M and 100M labels, bench/README.prove.md), within [kMinDpLabels, kMaxDpLabels];
-// kDefaultDpMaxLabels when the available memory cannot be read (dp.h: dpLabelCapFor).
-constexpr std::size_t kDefaultDpMaxLabels = 30'000'000;    // about 1.6 GB
-constexpr std::size_t kDpBytesPerLabel = 64;
+// kDpBytesPerLabel each (a label is 40 bytes in blocks, plus its share of the state table of the
+// largest layer: 49-68 bytes resident measured at 39M-80M labels, bench/README.prove.md), within
+// [kMinDpLabels, kMaxDpLabels]; kDefaultDpMaxLabels when the available memory cannot be read
+// (dp.h: dpLabelCapFor).
+constexpr std::size_t kDefaultDpMaxLabels = 30'000'000;    // about 1.5-2 GB
+constexpr std::size_t kDpBytesPerLabel = 72;
 constexpr std::size_t kMinDpLabels = 1'000'000;
 constexpr std::size_t kMaxDpLabels = 250'000'000;
 constexpr std::size_t kDefaultDmdpMaxStates = 200'000;      // MILP.7 columns grow ~ states x viewpoints
