@@ -1,5 +1,5 @@
 // The parameter table (io/parameter_table.h) drives YAML and ROS reading, validation and the
-// README: these tests keep the README, config/planner.yaml and the CLI in step with it.
+// doc/ros.md: these tests keep its parameter table, config/planner.yaml and the CLI in step with it.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -57,11 +57,11 @@ const std::string kEnd = "<!-- end of parameter table -->";
 TEST(ParameterTable, TheReadmeSectionIsTheGeneratedTable) {
   const std::string readme = slurp(OSP_README);
   const auto b = readme.find(kBegin);
-  ASSERT_NE(b, std::string::npos) << "README.md lacks the marker " << kBegin;
+  ASSERT_NE(b, std::string::npos) << "doc/ros.md lacks the marker " << kBegin;
   const auto e = readme.find(kEnd, b);
-  ASSERT_NE(e, std::string::npos) << "README.md lacks the marker " << kEnd;
+  ASSERT_NE(e, std::string::npos) << "doc/ros.md lacks the marker " << kEnd;
   EXPECT_EQ(readme.substr(b + kBegin.size(), e - b - kBegin.size()), parameterTableMarkdown())
-      << "regenerate the README's parameter table with object_search_params --markdown";
+      << "regenerate doc/ros.md's parameter table with object_search_params --markdown";
 }
 
 TEST(ParameterTable, NamesAndFieldsAreUniqueAndDefaultsValid) {
@@ -76,7 +76,7 @@ TEST(ParameterTable, NamesAndFieldsAreUniqueAndDefaultsValid) {
     EXPECT_TRUE(addresses.insert(address).second) << s.name << " fills the field of another parameter";
     EXPECT_EQ(findParam(s.name), &s);
     EXPECT_NE(std::string(s.doc), "") << s.name;
-    // Every choice the README lists for a checked string is accepted.
+    // Every choice the table lists for a checked string is accepted.
     if (s.check_text) {
       const std::string valid = s.valid_text;
       ASSERT_FALSE(valid.empty()) << s.name;
