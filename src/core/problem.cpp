@@ -56,14 +56,10 @@ void requireFinite(double v, const std::string& field) {
 }
 }  // namespace
 
-void validateProblem(const SearchProblem& p) {
-  requireFinite(p.start.x, "start.x");
-  requireFinite(p.start.y, "start.y");
-  requireFinite(p.start.yaw, "start.yaw");
-  if (p.budget && (!std::isfinite(*p.budget) || *p.budget < 0)) throw InputError("budget: must be a finite number >= 0");
+void validateObjects(const std::vector<SearchObject>& objects) {
   std::set<std::string> ids;
-  for (std::size_t i = 0; i < p.objects.size(); ++i) {
-    const SearchObject& o = p.objects[i];
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const SearchObject& o = objects[i];
     const std::string where = "objects[" + std::to_string(i) + "]";
     if (o.id.empty()) throw InputError(where + ".id: must be a non-empty string");
     if (!ids.insert(o.id).second) throw InputError(where + ".id: duplicate object id '" + o.id + "'");
@@ -80,6 +76,14 @@ void validateProblem(const SearchProblem& p) {
         throw InputError(vw + ".p_success: must be in (0, 1]");
     }
   }
+}
+
+void validateProblem(const SearchProblem& p) {
+  requireFinite(p.start.x, "start.x");
+  requireFinite(p.start.y, "start.y");
+  requireFinite(p.start.yaw, "start.yaw");
+  if (p.budget && (!std::isfinite(*p.budget) || *p.budget < 0)) throw InputError("budget: must be a finite number >= 0");
+  validateObjects(p.objects);
   const std::size_t n = p.numNodes();
   if (p.travelMatrix().size() != n * n) {
     std::ostringstream os;

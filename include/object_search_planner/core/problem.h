@@ -73,6 +73,8 @@ class SearchProblem {
 /// Throws InputError naming the field when the problem breaks the rules of doc/DESIGN.md section 3
 /// (ids, rewards, probabilities, times, matrix size, finite numbers). Expects finalize() done.
 void validateProblem(const SearchProblem& problem);
+/// The object rules of validateProblem alone (ids, rewards, viewpoints' poses, times, p_success).
+void validateObjects(const std::vector<SearchObject>& objects);
 
 struct PlanStep {
   int object = 0;     ///< index into SearchProblem::objects
