@@ -81,6 +81,7 @@ add_library(${PROJECT_NAME}_core
   src/mapping/octomap_world.cpp
   src/mapping/viewpoint_generator.cpp
   src/mapping/sensor_model.cpp
+  src/mapping/motion_model.cpp
   src/perception/colour_histogram.cpp
   src/perception/sift_identifier.cpp
   src/perception/candidate_fusion.cpp
@@ -169,6 +170,7 @@ endfunction()
 if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_problem test/unit/test_problem.cpp)
   osp_unit_test(test_team test/unit/test_team.cpp)
+  osp_unit_test(test_motion test/unit/test_motion.cpp)
   osp_unit_test(test_io test/unit/test_io.cpp)
   osp_unit_test(test_random_cluster test/unit/test_random_cluster.cpp)
   osp_unit_test(test_dp test/unit/test_dp.cpp)

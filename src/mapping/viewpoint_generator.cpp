@@ -169,26 +169,38 @@ std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candi
   return poses_->by_candidate.emplace(k, std::move(out)).first->second;
 }
 
-SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candidate>& candidates,
-                                    const std::optional<Point2>& home, ProblemBuildReport& report,
-                                    std::vector<GeneratedViewpoint>* generated, Deadline deadline) const {
+void ProblemBuilder::checkStart(const Pose2D& start, const std::string& field) const {
   const OccupancyGrid& grid = shared_->grid;
-  const GridPlanner& planner = *shared_->planner;
-  const ViewpointParams& P = options_.viewpoints;
-  report.seconds["inflation"] = shared_->inflation_s;
-  report.seconds["planning_grid"] = shared_->planning_grid_s;
   if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.yaw))
-    throw InputError("start: must be finite");
+    throw InputError(field + ": must be finite");
   Cell sc;
   if (!grid.worldToCell(start.x, start.y, sc))
-    throw InputError("start: (" + std::to_string(start.x) + ", " + std::to_string(start.y) + ") is outside the map");
-  if (grid.at(sc.x, sc.y) >= options_.traversability.occupied_value || planner.cellOf({start.x, start.y}) < 0)
-    throw InputError("start: (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
+    throw InputError(field + ": (" + std::to_string(start.x) + ", " + std::to_string(start.y) + ") is outside the map");
+  if (grid.at(sc.x, sc.y) >= options_.traversability.occupied_value || shared_->planner->cellOf({start.x, start.y}) < 0)
+    throw InputError(field + ": (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
                      ") is in an obstacle or closer than robot_radius to one");
-  auto t0 = Clock::now();
-  const std::vector<std::uint8_t> reachable = planner.reachableFrom({start.x, start.y});
-  // Per candidate: the reachable poses, best first, spread out in bearing around it.
-  std::vector<std::vector<const ScoredPose*>> kept(candidates.size());
+}
+
+void ProblemBuilder::checkHome(const Point2& home, const std::vector<std::uint8_t>& reachable, const std::string& field,
+                               const std::string& from) const {
+  const OccupancyGrid& grid = shared_->grid;
+  const GridPlanner& planner = *shared_->planner;
+  if (!std::isfinite(home.x) || !std::isfinite(home.y)) throw InputError(field + ": must be finite");
+  Cell hc;
+  if (!grid.worldToCell(home.x, home.y, hc) || grid.at(hc.x, hc.y) >= options_.traversability.occupied_value)
+    throw InputError(field + ": (" + std::to_string(home.x) + ", " + std::to_string(home.y) +
+                     ") is outside the map or in an obstacle");
+  if (planner.cellOf(home) < 0 || !planner.isReachable(reachable, home))
+    throw InputError(field + ": (" + std::to_string(home.x) + ", " + std::to_string(home.y) + ") is not reachable from " + from);
+}
+
+// Per candidate: the reachable poses, best first, spread out in bearing around it; then the
+// max_viewpoints_total cap (every object its best, then its second best, ...).
+ProblemBuilder::Kept ProblemBuilder::selectViewpoints(const std::vector<Candidate>& candidates,
+                                                      const std::vector<std::uint8_t>& reachable,
+                                                      ProblemBuildReport& report, Deadline deadline) const {
+  const ViewpointParams& P = options_.viewpoints;
+  Kept kept(candidates.size());
   std::vector<std::shared_ptr<const Poses>> poses(candidates.size());
   const double sep = P.min_separation_deg * M_PI / 180.0;
   std::size_t total = 0;
@@ -248,68 +260,102 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
   if (late > 0)
     report.warnings.push_back(std::to_string(late) + " of " + std::to_string(candidates.size()) +
                               " candidates not sampled before the planning deadline");
-  report.seconds["viewpoints"] = seconds(t0);
-  if (home && (!std::isfinite(home->x) || !std::isfinite(home->y))) throw InputError("home: must be finite");
-  Cell hc;
-  if (home && (!grid.worldToCell(home->x, home->y, hc) || grid.at(hc.x, hc.y) >= options_.traversability.occupied_value))
-    throw InputError("home: (" + std::to_string(home->x) + ", " + std::to_string(home->y) +
-                     ") is outside the map or in an obstacle");
-  if (home && (planner.cellOf(*home) < 0 || !planner.isReachable(reachable, *home)))
-    throw InputError("home: (" + std::to_string(home->x) + ", " + std::to_string(home->y) + ") is not reachable from the start");
-  // Grid searches in order of worth: start, home, every object's best viewpoint, then every
-  // object's second best, ...; with a deadline, the viewpoints not measured by then are dropped.
-  {
-    t0 = Clock::now();
-    std::vector<Point2> order{{start.x, start.y}};
-    if (home) order.push_back(*home);
-    const std::size_t fixed = order.size();
-    std::vector<std::pair<std::size_t, std::size_t>> rank_of;  // (candidate, rank) per ordered viewpoint
-    for (std::size_t r = 0;; ++r) {
-      bool any = false;
-      for (std::size_t i = 0; i < candidates.size(); ++i)
-        if (kept[i].size() > r) {
-          order.push_back({kept[i][r]->viewpoint.pose.x, kept[i][r]->viewpoint.pose.y});
-          rank_of.push_back({i, r});
-          any = true;
-        }
-      if (!any) break;
-    }
-    const std::size_t cells_before = shared_->distances.cells();
-    const std::size_t covered = planner.measure(order, shared_->distances, deadline, fixed + 1);
-    report.cells_searched = shared_->distances.cells() - cells_before;
-    if (covered < order.size()) {
-      std::vector<std::size_t> keep(candidates.size(), 0);
-      for (std::size_t k = 0; k + fixed < covered; ++k) keep[rank_of[k].first] = rank_of[k].second + 1;
-      std::size_t dropped = 0;
-      for (std::size_t i = 0; i < candidates.size(); ++i) {
-        dropped += kept[i].size() - keep[i];
-        if (keep[i] == 0 && !kept[i].empty())
-          report.skipped.push_back({candidates[i].id, "travel times not measured before the planning deadline"});
-        kept[i].resize(keep[i]);
+  return kept;
+}
+
+// Grid searches in order of worth: the fixed points (starts, homes), every object's best
+// viewpoint, then every object's second best, ...; with a deadline, the viewpoints not measured
+// by then are dropped.
+void ProblemBuilder::measureViewpoints(std::vector<Point2> order, const std::vector<Candidate>& candidates, Kept& kept,
+                                       ProblemBuildReport& report, Deadline deadline) const {
+  const auto t0 = Clock::now();
+  const std::size_t fixed = order.size();
+  std::vector<std::pair<std::size_t, std::size_t>> rank_of;  // (candidate, rank) per ordered viewpoint
+  for (std::size_t r = 0;; ++r) {
+    bool any = false;
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      if (kept[i].size() > r) {
+        order.push_back({kept[i][r]->viewpoint.pose.x, kept[i][r]->viewpoint.pose.y});
+        rank_of.push_back({i, r});
+        any = true;
       }
-      report.viewpoints_dropped += dropped;
-      report.cut_by_deadline = true;
-      report.warnings.push_back("travel times for " + std::to_string(covered > fixed ? covered - fixed : 0) + " of " +
-                                std::to_string(order.size() - fixed) +
-                                " viewpoints measured before the planning deadline (every object's best first)");
-    }
-    report.seconds["grid_searches"] = seconds(t0);
+    if (!any) break;
   }
+  const std::size_t cells_before = shared_->distances.cells();
+  const std::size_t covered = shared_->planner->measure(order, shared_->distances, deadline, fixed + 1);
+  report.cells_searched = shared_->distances.cells() - cells_before;
+  if (covered < order.size()) {
+    std::vector<std::size_t> keep(candidates.size(), 0);
+    for (std::size_t k = 0; k + fixed < covered; ++k) keep[rank_of[k].first] = rank_of[k].second + 1;
+    std::size_t dropped = 0;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      dropped += kept[i].size() - keep[i];
+      if (keep[i] == 0 && !kept[i].empty())
+        report.skipped.push_back({candidates[i].id, "travel times not measured before the planning deadline"});
+      kept[i].resize(keep[i]);
+    }
+    report.viewpoints_dropped += dropped;
+    report.cut_by_deadline = true;
+    report.warnings.push_back("travel times for " + std::to_string(covered > fixed ? covered - fixed : 0) + " of " +
+                              std::to_string(order.size() - fixed) +
+                              " viewpoints measured before the planning deadline (every object's best first)");
+  }
+  report.seconds["grid_searches"] = seconds(t0);
+}
+
+// The kept viewpoints as objects (in candidate order) and their positions, appended to `points`.
+std::vector<SearchObject> ProblemBuilder::objectsOf(const std::vector<Candidate>& candidates, const Kept& kept,
+                                                    std::vector<Point2>& points, std::vector<GeneratedViewpoint>& vps) const {
+  std::vector<SearchObject> objects;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (kept[i].empty()) continue;
+    const Candidate& c = candidates[i];
+    objects.push_back({c.id, c.reward > 0 && std::isfinite(c.reward) ? c.reward : 1.0, {}});
+    for (const ScoredPose* k : kept[i]) {
+      objects.back().viewpoints.push_back(k->viewpoint);
+      points.push_back({k->viewpoint.pose.x, k->viewpoint.pose.y});
+      vps.push_back({static_cast<int>(i), k->viewpoint, k->eye, {c.x, c.y, c.z}});
+    }
+  }
+  return objects;
+}
+
+namespace {
+// Radians turned from viewpoint a to b and from b to a: one atan2 serves both directions (the
+// reverse heading is opposite). Yaws in [-pi, pi].
+void pairTurns(const Point2& a, double yaw_a, const Point2& b, double yaw_b, double& ab, double& ba) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  if (dx * dx + dy * dy < 1e-18) {
+    ab = ba = wrappedDiff(yaw_a, yaw_b);
+    return;
+  }
+  const double h = std::atan2(dy, dx), back = h > 0 ? h - M_PI : h + M_PI;
+  ab = wrappedDiff(yaw_a, h) + wrappedDiff(h, yaw_b);
+  ba = wrappedDiff(yaw_b, back) + wrappedDiff(back, yaw_a);
+}
+}  // namespace
+
+SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candidate>& candidates,
+                                    const std::optional<Point2>& home, ProblemBuildReport& report,
+                                    std::vector<GeneratedViewpoint>* generated, Deadline deadline) const {
+  const GridPlanner& planner = *shared_->planner;
+  report.seconds["inflation"] = shared_->inflation_s;
+  report.seconds["planning_grid"] = shared_->planning_grid_s;
+  checkStart(start, "start");
+  auto t0 = Clock::now();
+  const std::vector<std::uint8_t> reachable = planner.reachableFrom({start.x, start.y});
+  Kept kept = selectViewpoints(candidates, reachable, report, deadline);
+  report.seconds["viewpoints"] = seconds(t0);
+  if (home) checkHome(*home, reachable, "home", "the start");
+  std::vector<Point2> fixed{{start.x, start.y}};
+  if (home) fixed.push_back(*home);
+  measureViewpoints(fixed, candidates, kept, report, deadline);
 
   SearchProblem p;
   p.start = start;
   std::vector<GeneratedViewpoint> vps;
   std::vector<Point2> points{{start.x, start.y}};
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (kept[i].empty()) continue;
-    const Candidate& c = candidates[i];
-    p.objects.push_back({c.id, c.reward > 0 && std::isfinite(c.reward) ? c.reward : 1.0, {}});
-    for (const ScoredPose* k : kept[i]) {
-      p.objects.back().viewpoints.push_back(k->viewpoint);
-      points.push_back({k->viewpoint.pose.x, k->viewpoint.pose.y});
-      vps.push_back({static_cast<int>(i), k->viewpoint, k->eye, {c.x, c.y, c.z}});
-    }
-  }
+  p.objects = objectsOf(candidates, kept, points, vps);
   const std::size_t n = points.size();
   if (home) points.push_back(*home);
   t0 = Clock::now();
@@ -326,34 +372,137 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
   for (const GeneratedViewpoint& g : vps) yaw.push_back(g.viewpoint.pose.yaw);
   p.travelMatrix().resize(n * n);
   std::vector<double>& T = p.travelMatrix();
-  const double inv_speed = 1.0 / options_.speed, inv_turn = 1.0 / options_.angular_speed;
+  const TurnThenDriveModel motion(options_.speed, options_.angular_speed, options_.traversability.robot_radius);
   for (double& y : yaw) y = wrapAngle(y);
   // Legs out of and into node 0 (into it: home when set, no final yaw).
   for (std::size_t k = 0; k < n; ++k) {
     const Point2& end = home ? points[n] : points[0];
-    if (k > 0 || home) T[k * n] = dist[k * m + (home ? n : 0)] * inv_speed + turnAngle(points[k], yaw[k], end, std::nullopt) * inv_turn;
-    if (k > 0) T[k] = dist[k] * inv_speed + turnAngle(points[0], yaw[0], points[k], yaw[k]) * inv_turn;
+    if (k > 0 || home) T[k * n] = motion.legTime(dist[k * m + (home ? n : 0)], turnAngle(points[k], yaw[k], end, std::nullopt));
+    if (k > 0) T[k] = motion.legTime(dist[k], turnAngle(points[0], yaw[0], points[k], yaw[k]));
   }
-  // Viewpoint pairs: one atan2 serves both directions (the reverse heading is opposite).
   for (std::size_t i = 1; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double dx = points[j].x - points[i].x, dy = points[j].y - points[i].y;
       double ij, ji;
-      if (dx * dx + dy * dy < 1e-18) {
-        ij = ji = wrappedDiff(yaw[i], yaw[j]);
-      } else {
-        const double h = std::atan2(dy, dx), back = h > 0 ? h - M_PI : h + M_PI;
-        ij = wrappedDiff(yaw[i], h) + wrappedDiff(h, yaw[j]);
-        ji = wrappedDiff(yaw[j], back) + wrappedDiff(back, yaw[i]);
-      }
-      T[i * n + j] = dist[i * m + j] * inv_speed + ij * inv_turn;
-      T[j * n + i] = dist[j * m + i] * inv_speed + ji * inv_turn;
+      pairTurns(points[i], yaw[i], points[j], yaw[j], ij, ji);
+      T[i * n + j] = motion.legTime(dist[i * m + j], ij);
+      T[j * n + i] = motion.legTime(dist[j * m + i], ji);
     }
   dist = {};
   p.finalize();
   validateProblem(p);
   if (generated) *generated = std::move(vps);
   return p;
+}
+
+TeamProblem ProblemBuilder::buildTeam(const std::vector<RobotSpec>& robots, const std::vector<Candidate>& candidates,
+                                      const std::map<std::string, std::shared_ptr<const MotionModel>>& models,
+                                      ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated,
+                                      Deadline deadline) const {
+  const GridPlanner& planner = *shared_->planner;
+  if (robots.empty()) throw InputError("robots: at least one robot is needed");
+  report.seconds["inflation"] = shared_->inflation_s;
+  report.seconds["planning_grid"] = shared_->planning_grid_s;
+  // Each robot's model: the one named by its motion_profile, else turn-then-drive at its speeds.
+  std::vector<std::shared_ptr<const MotionModel>> motion(robots.size());
+  std::vector<std::string> profile(robots.size());
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    const RobotSpec& r = robots[k];
+    const std::string where = "robots[" + std::to_string(k) + "]";
+    checkStart(r.start, where + ".start");
+    const auto it = models.find(r.motion_profile);
+    if (it != models.end()) {
+      motion[k] = it->second;
+      profile[k] = r.motion_profile;
+    } else {
+      try {
+        motion[k] = std::make_shared<TurnThenDriveModel>(r.speed, r.angular_speed, options_.traversability.robot_radius);
+      } catch (const InputError& e) {
+        throw InputError(where + "." + e.what());
+      }
+      // Robots of one speed pair share their times.
+      char key[96];
+      std::snprintf(key, sizeof key, "%s@%a/%a", r.motion_profile.c_str(), r.speed, r.angular_speed);
+      profile[k] = key;
+    }
+    if (motion[k]->footprintRadius() > options_.traversability.robot_radius + 1e-9)
+      throw InputError(where + ": footprint radius " + std::to_string(motion[k]->footprintRadius()) +
+                       " m is larger than the map's robot_radius " + std::to_string(options_.traversability.robot_radius) +
+                       " m (inflate the map for the largest robot)");
+  }
+  auto t0 = Clock::now();
+  // One connected region: every start and home reachable from the first robot's start.
+  const std::vector<std::uint8_t> reachable = planner.reachableFrom({robots[0].start.x, robots[0].start.y});
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    const std::string where = "robots[" + std::to_string(k) + "]";
+    checkHome({robots[k].start.x, robots[k].start.y}, reachable, where + ".start", "robots[0].start");
+    if (robots[k].home) checkHome({robots[k].home->x, robots[k].home->y}, reachable, where + ".home", "robots[0].start");
+  }
+  Kept kept = selectViewpoints(candidates, reachable, report, deadline);
+  report.seconds["viewpoints"] = seconds(t0);
+  std::vector<Point2> fixed;
+  for (const RobotSpec& r : robots) fixed.push_back({r.start.x, r.start.y});
+  for (const RobotSpec& r : robots)
+    if (r.home) fixed.push_back({r.home->x, r.home->y});
+  measureViewpoints(fixed, candidates, kept, report, deadline);
+
+  TeamProblem team;
+  team.robots = robots;
+  std::vector<GeneratedViewpoint> vps;
+  std::vector<Point2> points;  // viewpoints, then every start, then every home
+  team.objects = objectsOf(candidates, kept, points, vps);
+  const std::size_t nv = points.size();
+  std::vector<std::size_t> start_at(robots.size()), home_at(robots.size());
+  for (std::size_t k = 0; k < robots.size(); ++k) start_at[k] = points.size(), points.push_back({robots[k].start.x, robots[k].start.y});
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    home_at[k] = robots[k].home ? points.size() : start_at[k];
+    if (robots[k].home) points.push_back({robots[k].home->x, robots[k].home->y});
+  }
+  t0 = Clock::now();
+  const std::vector<double> dist = planner.distanceMatrix(points, &shared_->distances);
+  report.seconds["travel_times"] = seconds(t0) + report.seconds["grid_searches"];
+  const std::size_t m = points.size();
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t j = 0; j < m; ++j)
+      if (!std::isfinite(dist[i * m + j]))
+        throw SolverError("grid paths: point " + std::to_string(i) + " cannot reach " + std::to_string(j) +
+                          " although both were reachable from robots[0].start");
+  std::vector<double> yaw;
+  for (const GeneratedViewpoint& g : vps) yaw.push_back(wrapAngle(g.viewpoint.pose.yaw));
+  // One viewpoint block per profile.
+  std::map<std::string, int> profile_index;
+  team.robot_travel.resize(robots.size());
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    auto [it, fresh] = profile_index.emplace(profile[k], static_cast<int>(team.profiles.size()));
+    if (fresh) {
+      TravelProfile prof;
+      prof.name = robots[k].motion_profile.empty() ? "default" : robots[k].motion_profile;
+      prof.between.resize(nv * nv);
+      for (std::size_t i = 0; i < nv; ++i)
+        for (std::size_t j = i + 1; j < nv; ++j) {
+          double ij, ji;
+          pairTurns(points[i], yaw[i], points[j], yaw[j], ij, ji);
+          prof.between[i * nv + j] = motion[k]->legTime(dist[i * m + j], ij);
+          prof.between[j * nv + i] = motion[k]->legTime(dist[j * m + i], ji);
+        }
+      team.profiles.push_back(std::move(prof));
+    }
+    RobotTravel& rt = team.robot_travel[k];
+    rt.profile = it->second;
+    rt.from_start.resize(nv);
+    rt.to_home.resize(nv);
+    const Point2& s = points[start_at[k]];
+    const Point2& h = points[home_at[k]];
+    const double start_yaw = wrapAngle(robots[k].start.yaw);
+    for (std::size_t v = 0; v < nv; ++v) {
+      rt.from_start[v] = motion[k]->legTime(dist[start_at[k] * m + v], turnAngle(s, start_yaw, points[v], yaw[v]));
+      rt.to_home[v] = motion[k]->legTime(dist[v * m + home_at[k]], turnAngle(points[v], yaw[v], h, std::nullopt));
+    }
+    rt.start_to_home = robots[k].home ? motion[k]->legTime(dist[start_at[k] * m + home_at[k]], turnAngle(s, start_yaw, h, std::nullopt)) : 0.0;
+  }
+  team.finalize();
+  validateTeamProblem(team);
+  if (generated) *generated = std::move(vps);
+  return team;
 }
 
 SearchProblem buildSearchProblem(const OccupancyGrid& grid, const OctomapWorld& world, const Pose2D& start,

@@ -25,7 +25,9 @@
 #include <vector>
 
 #include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/team.h"
 #include "object_search_planner/mapping/grid_paths.h"
+#include "object_search_planner/mapping/motion_model.h"
 #include "object_search_planner/mapping/octomap_world.h"
 #include "object_search_planner/mapping/sensor_model.h"
 
@@ -154,6 +156,16 @@ class ProblemBuilder {
                       ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated = nullptr,
                       Deadline deadline = Deadline::max()) const;
 
+  /// The team form (doc/DESIGN.md section 3a): the viewpoints once (reachable from the first
+  /// robot's start; every start and home must be reachable from it), grid paths once, and the
+  /// travel times once per motion profile plus each robot's start and home legs. A robot's model
+  /// is `models[its motion_profile]`, else turn-then-drive at its speed and angular_speed; a
+  /// model whose footprint is larger than the map's robot_radius is refused. Errors name the
+  /// robot (robots[k].start, ...).
+  TeamProblem buildTeam(const std::vector<RobotSpec>& robots, const std::vector<Candidate>& candidates,
+                        const std::map<std::string, std::shared_ptr<const MotionModel>>& models, ProblemBuildReport& report,
+                        std::vector<GeneratedViewpoint>* generated = nullptr, Deadline deadline = Deadline::max()) const;
+
   const OccupancyGrid& grid() const { return shared_->grid; }
   const std::vector<std::uint8_t>& traversable() const { return shared_->traversable; }
   const GridPlanner& planner() const { return *shared_->planner; }
@@ -185,6 +197,16 @@ class ProblemBuilder {
     std::unordered_map<std::string, std::shared_ptr<const Poses>> by_candidate;
   };
   std::shared_ptr<const Poses> posesOf(const Candidate& c, bool& cached) const;
+  using Kept = std::vector<std::vector<const ScoredPose*>>;  ///< per candidate, best first
+  void checkStart(const Pose2D& start, const std::string& field) const;
+  void checkHome(const Point2& home, const std::vector<std::uint8_t>& reachable, const std::string& field,
+                 const std::string& from) const;
+  Kept selectViewpoints(const std::vector<Candidate>& candidates, const std::vector<std::uint8_t>& reachable,
+                        ProblemBuildReport& report, Deadline deadline) const;
+  void measureViewpoints(std::vector<Point2> fixed, const std::vector<Candidate>& candidates, Kept& kept,
+                         ProblemBuildReport& report, Deadline deadline) const;
+  std::vector<SearchObject> objectsOf(const std::vector<Candidate>& candidates, const Kept& kept, std::vector<Point2>& points,
+                                      std::vector<GeneratedViewpoint>& vps) const;
 
   std::shared_ptr<Shared> shared_;
   std::shared_ptr<const OctomapWorld> world_;
