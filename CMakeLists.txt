@@ -34,7 +34,7 @@ get_filename_component(OSP_SHARED_DIR "${OSP_SOURCE_DIR}/../shared" ABSOLUTE)
 set(ROS_COMPONENTS
   roscpp roslib rosbag std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
   tf2 tf2_ros tf2_geometry_msgs message_filters actionlib actionlib_msgs move_base_msgs cv_bridge rosgraph_msgs
-  std_srvs)
+  std_srvs dynamic_reconfigure diagnostic_updater diagnostic_msgs)
 
 if(NOT OSP_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS} message_generation rostest)
@@ -117,6 +117,7 @@ target_link_libraries(object_search_params ${PROJECT_NAME}_core)
 if(NOT OSP_CORE_ONLY)
   # Every node's class; the src/nodes/*_main.cpp only construct and spin them.
   add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp src/ros/planner_node.cpp
+    src/ros/parameter_reconfigure.cpp src/ros/planner_diagnostics.cpp
     src/ros/executor_node.cpp src/ros/identifier_node.cpp src/ros/detector_node.cpp src/ros/sim_node.cpp
     src/ros/scenario_publisher_node.cpp)
   target_include_directories(${PROJECT_NAME}_ros PUBLIC include ${catkin_INCLUDE_DIRS})
@@ -214,6 +215,13 @@ if(NOT OSP_CORE_ONLY AND CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/planner.test DEPENDENCIES test_planner_node)
   add_rostest(test/ros/planner_bag.test DEPENDENCIES test_planner_node)
   add_rostest(test/ros/planner_stress.test DEPENDENCIES test_planner_node)
+  add_executable(test_planner_reconfigure EXCLUDE_FROM_ALL test/ros/test_planner_reconfigure.cpp)
+  target_link_libraries(test_planner_reconfigure ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(test_planner_reconfigure PRIVATE ${catkin_INCLUDE_DIRS})
+  add_dependencies(test_planner_reconfigure ${PROJECT_NAME}_generate_messages_cpp object_search_planner_node
+    object_search_scenario_publisher)
+  add_dependencies(tests test_planner_reconfigure)
+  add_rostest(test/ros/planner_reconfigure.test DEPENDENCIES test_planner_reconfigure)
   add_executable(test_mission_node EXCLUDE_FROM_ALL test/ros/test_mission_node.cpp)
   target_link_libraries(test_mission_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(test_mission_node PRIVATE ${catkin_INCLUDE_DIRS})

@@ -32,6 +32,9 @@
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>move_base_msgs</depend>
   <depend>cv_bridge</depend>
   <depend>octomap</depend>

@@ -18,6 +18,7 @@
 #include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/problem_yaml.h"
 #include "object_search_planner/ros/conversions.h"
+#include "object_search_planner/ros/planner_diagnostics.h"
 #include "object_search_planner/sim/map_image.h"
 
 namespace osp {
@@ -87,6 +88,17 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       pnh_, "search", [this](const msgs::PlanSearchGoalConstPtr& g) { onSearchGoal(g); }, false);
   action_->start();
   replan_thread_ = std::thread(&PlannerNode::replanLoop, this);
+  reconfigure_ = std::make_unique<ParameterReconfigureServer>(pnh_, params_, [this](const PlannerParams& p) { applyParams(p); });
+  diagnostics_.setHardwareID("none");
+  diagnostics_.add("planner", [this](diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    PlannerHealth h;
+    {
+      std::lock_guard<std::mutex> l(state_mutex_);
+      h = state_.health;
+    }
+    reportHealth(h, wallSeconds(), stat);
+  });
+  diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_.update(); });
   ROS_INFO("object_search_planner: ready (solver %s, map frame %s, base frame %s)", params_.solver.c_str(), params_.map_frame.c_str(),
            params_.base_frame.c_str());
 }
@@ -103,22 +115,27 @@ PlannerNode::~PlannerNode() {
 
 void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   try {
-    auto w = std::make_shared<World>();
     const OccupancyGrid grid = fromGridMsg(*msg);
-    if (!msg->header.frame_id.empty() && msg->header.frame_id != params_.map_frame)
-      ROS_WARN_THROTTLE(10, "map: frame '%s' differs from map_frame '%s'", msg->header.frame_id.c_str(), params_.map_frame.c_str());
-    w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, params_.build.obstacle_height, params_.build.octomap_resolution));
-    w->builder = std::make_shared<ProblemBuilder>(grid, w->octomap, params_.build);
+    const PlannerParams p = params();
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != p.map_frame)
+      ROS_WARN_THROTTLE(10, "map: frame '%s' differs from map_frame '%s'", msg->header.frame_id.c_str(), p.map_frame.c_str());
+    const std::shared_ptr<World> w = makeWorld(grid, p);
     std::lock_guard<std::mutex> l(state_mutex_);
     w->version = ++state_.map_versions;
     state_.world = w;  // a solve in progress keeps its own snapshot
     state_.map_error.clear();
+    state_.health.map_received_s = wallSeconds();
+    char summary[96];
+    std::snprintf(summary, sizeof summary, "%dx%d at %.3f m", grid.width, grid.height, grid.resolution);
+    state_.health.map_summary = summary;
+    state_.health.map_error.clear();
     ROS_INFO("object_search_planner: map %dx%d at %.3f m received (planning grid %.3f m)", grid.width, grid.height,
              grid.resolution, w->builder->planner().planningResolution());
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> l(state_mutex_);
     state_.map_error = std::string("the last map on ") + map_sub_.getTopic() + " was rejected: " + e.what() +
                        (state_.world ? " (planning on the previous map)" : "");
+    state_.health.map_error = e.what();
     ROS_WARN_THROTTLE(5, "map: dropped: %s", e.what());
   }
 }
@@ -127,19 +144,19 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
   std::vector<Candidate> out;
   std::vector<std::string> dropped;
   std::string reason;
-  const std::string frame = msg->header.frame_id.empty() ? params_.map_frame : msg->header.frame_id;
+  const std::string frame = msg->header.frame_id.empty() ? params().map_frame : msg->header.frame_id;
   // One lookup per message, with a short wait: the callback must not stall the spinner threads.
   std::optional<geometry_msgs::TransformStamped> tf;
-  if (frame != params_.map_frame) {
+  if (frame != params().map_frame) {
     try {
-      tf = tf_buffer_.lookupTransform(params_.map_frame, frame, msg->header.stamp, ros::Duration(params_.candidate_tf_timeout));
+      tf = tf_buffer_.lookupTransform(params().map_frame, frame, msg->header.stamp, ros::Duration(params().candidate_tf_timeout));
     } catch (const tf2::TransformException& e) {
-      reason = "no transform " + frame + " -> " + params_.map_frame + ": " + e.what();
+      reason = "no transform " + frame + " -> " + params().map_frame + ": " + e.what();
     }
   }
   for (const auto& c : msg->candidates) {
     const std::string id = c.id.empty() ? c.label + "_" + std::to_string(out.size() + dropped.size()) : c.id;
-    if (frame != params_.map_frame && !tf) {
+    if (frame != params().map_frame && !tf) {
       dropped.push_back(id);
       continue;
     }
@@ -158,6 +175,8 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
   state_.candidates = std::move(out);
   state_.dropped_candidates = std::move(dropped);
   state_.dropped_reason = reason;
+  state_.health.candidates = state_.candidates.size();
+  state_.health.dropped_candidates = state_.dropped_candidates.size();
 }
 
 void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
@@ -198,7 +217,7 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
         sp.last = d;
         served = sp;
         next = policyPlanMsg(sp, state_.last_request.budget - (ros::Time::now() - state_.last_call).toSec());
-        next.header.frame_id = params_.map_frame;
+        next.header.frame_id = params().map_frame;
         next.header.stamp = ros::Time::now();
         state_.last_plan = next.viewpoints;  // a FAILED result for it uses its viewpoints up
         ROS_INFO("object_search_planner: adaptive policy: %s", d.reason.c_str());
@@ -218,7 +237,7 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
             served->home);
     return;
   }
-  if (params_.replan_on_result) {
+  if (params().replan_on_result) {
     std::lock_guard<std::mutex> l(replan_mutex_);
     replan_pending_ = true;
     replan_cv_.notify_one();
@@ -233,7 +252,7 @@ void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   }
   if (!w) return;
   try {
-    const auto tf = tf_buffer_.lookupTransform(params_.map_frame, msg->header.frame_id, msg->header.stamp, ros::Duration(0.2));
+    const auto tf = tf_buffer_.lookupTransform(params().map_frame, msg->header.frame_id, msg->header.stamp, ros::Duration(0.2));
     std::vector<Point3> pts;
     sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z");
     for (; x != x.end(); ++x, ++y, ++z) {
@@ -246,7 +265,7 @@ void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     // The OcTree is shared with solves in progress only through const access; insertion replaces it.
     auto copy = std::make_shared<World>(*w);
     auto octomap = std::make_shared<OctomapWorld>(w->octomap->clone());
-    octomap->insertCloud(pts, {t.x, t.y, t.z}, params_.build.viewpoints.max_range * 3);
+    octomap->insertCloud(pts, {t.x, t.y, t.z}, params().build.viewpoints.max_range * 3);
     copy->octomap = octomap;
     copy->builder = std::make_shared<ProblemBuilder>(w->builder->withWorld(octomap));
     std::lock_guard<std::mutex> l(state_mutex_);
@@ -270,13 +289,13 @@ bool PlannerNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Respon
 }
 
 bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& error) {
-  if (params_.start_from_tf) {
+  if (params().start_from_tf) {
     try {
-      const auto tf = tf_buffer_.lookupTransform(params_.map_frame, params_.base_frame, ros::Time(0), ros::Duration(0.5));
+      const auto tf = tf_buffer_.lookupTransform(params().map_frame, params().base_frame, ros::Time(0), ros::Duration(0.5));
       start = {tf.transform.translation.x, tf.transform.translation.y, tf2::getYaw(tf.transform.rotation)};
       return true;
     } catch (const tf2::TransformException& e) {
-      error = "cannot look up the robot pose " + params_.map_frame + " -> " + params_.base_frame + ": " + e.what();
+      error = "cannot look up the robot pose " + params().map_frame + " -> " + params().base_frame + ": " + e.what();
       return false;
     }
   }
@@ -288,7 +307,7 @@ std::string PlannerNode::validate(const PlanRequest& r) const {
   if (!std::isfinite(r.budget) || !(r.budget > 0)) return "time_budget must be a finite number > 0 (got " + std::to_string(r.budget) + ")";
   if (!std::isfinite(r.min_reward) || r.min_reward < 0) return "min_reward must be a finite number >= 0";
   if (!std::isfinite(r.timeout) || r.timeout < 0) return "planning_timeout must be a finite number >= 0";
-  const std::string solver = r.solver.empty() ? params_.solver : r.solver;
+  const std::string solver = r.solver.empty() ? params().solver : r.solver;
   if (solver == "dmdp-lp")
     return "solver dmdp-lp is an offline diagnostic of the LP relaxation (its plan may break the budget); use it with "
            "object_search_solve on a dumped problem (~dump_dir), not for a robot";
@@ -409,7 +428,7 @@ void PlannerNode::replanLoop() {
 PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_point deadline, const std::atomic<bool>* cancel) {
   PlanOutcome out;
   out.plan.status = "infeasible";
-  if (isAdaptive(req.solver.empty() ? params_.solver : req.solver) && req.min_reward <= 0)
+  if (isAdaptive(req.solver.empty() ? params().solver : req.solver) && req.min_reward <= 0)
     if (std::optional<PlanOutcome> served = answerFromPolicy(req, deadline)) return *served;
   try {
     const std::unique_lock<std::timed_mutex> serial = waitForSolver(deadline, cancel);
@@ -425,8 +444,51 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
     out.success = false;
     out.message = r.what();
     ROS_WARN("object_search_planner: plan_search: %s", r.what());
+    PlannerHealth::Solve refused;
+    refused.at_s = wallSeconds();
+    refused.status = "refused";
+    refused.message = out.message;
+    std::lock_guard<std::mutex> l(state_mutex_);
+    ++state_.health.refused_calls;
+    state_.health.last_solve = refused;
   }
+  std::lock_guard<std::mutex> l(state_mutex_);
+  ++state_.health.calls;
   return out;
+}
+
+std::shared_ptr<PlannerNode::World> PlannerNode::makeWorld(const OccupancyGrid& grid, const PlannerParams& p) {
+  auto w = std::make_shared<World>();
+  w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, p.build.obstacle_height, p.build.octomap_resolution));
+  w->builder = std::make_shared<ProblemBuilder>(grid, w->octomap, p.build);
+  return w;
+}
+
+void PlannerNode::applyParams(const PlannerParams& next) {
+  bool build_changed = false;
+  {
+    std::lock_guard<std::mutex> l(params_mutex_);
+    for (const ParamSpec& spec : plannerParamTable())
+      if (std::string(spec.field).rfind("build.", 0) == 0 && paramValue(params_, spec) != paramValue(next, spec))
+        build_changed = true;
+    params_ = next;
+  }
+  std::shared_ptr<const World> current;
+  {
+    std::lock_guard<std::mutex> l(state_mutex_);
+    current = state_.world;
+  }
+  if (!build_changed || !current) return;
+  // The cached viewpoints and grid distances were measured with the old parameters.
+  try {
+    const std::shared_ptr<World> w = makeWorld(current->builder->grid(), next);
+    std::lock_guard<std::mutex> l(state_mutex_);
+    w->version = ++state_.map_versions;
+    state_.world = w;
+    ROS_INFO("object_search_planner: problem-building parameters changed: the map's world was rebuilt");
+  } catch (const std::exception& e) {
+    ROS_WARN("object_search_planner: rebuilding the world with the new parameters failed: %s (the old one is kept)", e.what());
+  }
 }
 
 PlannerNode::ProgressScope::ProgressScope(Progress& progress) : progress_(progress) {
@@ -508,8 +570,8 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
       return false;
     });
   // The adaptive solvers' state space grows ~2^viewpoints: each object keeps its most probable.
-  if (isAdaptive(req.solver.empty() ? params_.solver : req.solver)) {
-    const std::size_t keep = static_cast<std::size_t>(params_.adaptive_viewpoints_per_object);
+  if (isAdaptive(req.solver.empty() ? params().solver : req.solver)) {
+    const std::size_t keep = static_cast<std::size_t>(params().adaptive_viewpoints_per_object);
     std::set<const Viewpoint*> kept;
     for (const SearchObject& o : b.problem.objects) {
       std::vector<const Viewpoint*> best;
@@ -543,14 +605,14 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
 PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProblem& problem, const std::string& notes,
                                        Clock::time_point deadline, const std::atomic<bool>* cancel) {
   Solved s;
-  const std::string solver_name = req.solver.empty() ? params_.solver : req.solver;
+  const std::string solver_name = req.solver.empty() ? params().solver : req.solver;
   std::unique_ptr<Solver> solver = makeSolver(solver_name);  // validated before
   SolveOptions& so = s.options;
   so.budget = req.budget;
   so.min_reward = req.min_reward;
   so.cancel = cancel;
-  so.inject_cbc_fault = params_.inject_cbc_fault;
-  if (params_.max_looks > 0) so.max_looks = params_.max_looks;
+  so.inject_cbc_fault = params().inject_cbc_fault;
+  if (params().max_looks > 0) so.max_looks = params().max_looks;
   // What is left of the deadline, less a reserve for publishing the plan and its path.
   constexpr double kPublishReserve = 0.3;
   const auto time_left = [&] {
@@ -602,7 +664,7 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
   SolveResult& result = solved.result;
   const ros::Time stamp = ros::Time::now();
   out.plan = toPlanMsg(problem, so, result);
-  out.plan.header.frame_id = params_.map_frame;
+  out.plan.header.frame_id = params().map_frame;
   out.plan.header.stamp = stamp;
   out.success = result.status != SolveStatus::Infeasible;
   if (built.report.cut_by_deadline && result.status == SolveStatus::Optimal) {
@@ -612,6 +674,20 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
     out.plan.status = toString(result.status);
   }
   out.message = (result.status == SolveStatus::Optimal ? std::string("optimal") : result.message) + snap.notes;
+  {
+    PlannerHealth::Solve record;
+    record.at_s = wallSeconds();
+    record.solver = result.solver;
+    record.status = toString(result.status);
+    record.message = result.message;
+    record.reward = result.reward;
+    record.bound = result.bound;
+    record.solve_s = result.solve_time_s;
+    record.call_s = std::chrono::duration<double>(Clock::now() - t_call).count();
+    std::lock_guard<std::mutex> l(state_mutex_);
+    if (mentionsSolverFault(result.message)) ++state_.health.solver_faults;
+    state_.health.last_solve = record;
+  }
   if (!out.success) {
     // A what-if query without a plan (infeasible min_reward) leaves ~plan and the plan the
     // identifier follows as they were.
@@ -638,7 +714,7 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
       state_.policy = std::move(sp);
     }
   }
-  if (!params_.dump_dir.empty()) dump(problem, so, result);
+  if (!params().dump_dir.empty()) dump(problem, so, result);
   std::string proof = "proven optimal";
   if (result.status != SolveStatus::Optimal) {
     proof = "not proven optimal: " + result.message;
@@ -758,7 +834,7 @@ std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const Plan
   l.unlock();
   PlanOutcome out;
   out.plan = policyPlanMsg(served, req.budget);
-  out.plan.header.frame_id = params_.map_frame;
+  out.plan.header.frame_id = params().map_frame;
   out.plan.header.stamp = ros::Time::now();
   out.home = req.home ? *req.home : served.home;
   out.success = true;
@@ -794,11 +870,11 @@ msgs::ViewpointPlan PlannerNode::policyPlanMsg(const ServedPolicy& served, doubl
 
 void PlannerNode::dump(const SearchProblem& p, const SolveOptions& so, const SolveResult& r) {
   try {
-    std::filesystem::create_directories(params_.dump_dir);
+    std::filesystem::create_directories(params().dump_dir);
     const auto stamp = std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
                                           std::chrono::system_clock::now().time_since_epoch()).count());
-    writeProblemYamlFile(p, params_.dump_dir + "/problem_" + stamp + ".yaml");
-    std::ofstream(params_.dump_dir + "/plan_" + stamp + ".json") << planToJson(p, so, r).dump(2) << "\n";
+    writeProblemYamlFile(p, params().dump_dir + "/problem_" + stamp + ".yaml");
+    std::ofstream(params().dump_dir + "/plan_" + stamp + ".json") << planToJson(p, so, r).dump(2) << "\n";
   } catch (const std::exception& e) {
     ROS_WARN_THROTTLE(10, "dump_dir: %s", e.what());
   }

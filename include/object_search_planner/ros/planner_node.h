@@ -3,6 +3,7 @@
 #pragma once
 
 #include <actionlib/server/simple_action_server.h>
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <object_search_planner/CandidateObjectArray.h>
@@ -31,6 +32,8 @@
 #include "object_search_planner/core/stochastic/policy_follower.h"
 #include "object_search_planner/io/parameter_table.h"
 #include "object_search_planner/mapping/viewpoint_generator.h"
+#include "object_search_planner/ros/parameter_reconfigure.h"
+#include "object_search_planner/ros/planner_diagnostics.h"
 
 namespace osp {
 
@@ -99,6 +102,7 @@ class PlannerNode {
     bool have_last_request = false;
     unsigned map_versions = 0;
     std::optional<ServedPolicy> policy;
+    PlannerHealth health;  ///< for /diagnostics
   };
 
   /// Progress of the solve in flight, for action feedback and the throttled log.
@@ -177,7 +181,7 @@ class PlannerNode {
                const msgs::ViewpointPlan& plan, const Point2& home);
   void dump(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
   void remember(const PlanRequest& request, const PlanOutcome& outcome);
-  double timeoutOf(const PlanRequest& request) const { return request.timeout > 0 ? request.timeout : params_.planning_timeout; }
+  double timeoutOf(const PlanRequest& request) const { return request.timeout > 0 ? request.timeout : params().planning_timeout; }
   /// From a PlanSearch::Request or a PlanSearchGoal (the same fields).
   template <typename Request>
   static PlanRequest requestOf(const Request& request);
@@ -190,8 +194,22 @@ class PlannerNode {
   ros::ServiceServer plan_srv_, reset_srv_;
   std::unique_ptr<actionlib::SimpleActionServer<msgs::PlanSearchAction>> action_;
 
-  // Parameters (read once in the constructor from the table in io/parameter_table.h, then constant).
+  // Parameters: read in the constructor from the table in io/parameter_table.h, replaced whole by
+  // dynamic_reconfigure (applyParams); every use reads a copy, so a call sees one consistent set.
+  mutable std::mutex params_mutex_;
   PlannerParams params_;
+  PlannerParams params() const {
+    std::lock_guard<std::mutex> l(params_mutex_);
+    return params_;
+  }
+  /// New parameters from ~set_parameters: the next call uses them; changed problem-building
+  /// parameters rebuild the world from the current map.
+  void applyParams(const PlannerParams& next);
+  static std::shared_ptr<World> makeWorld(const OccupancyGrid& grid, const PlannerParams& params);
+  static double wallSeconds() { return ros::WallTime::now().toSec(); }
+  std::unique_ptr<ParameterReconfigureServer> reconfigure_;
+  diagnostic_updater::Updater diagnostics_{ros::NodeHandle(), ros::NodeHandle("~")};
+  ros::WallTimer diagnostics_timer_;
   Pose2D start_param_;  ///< ~start, a list, outside the table
   bool have_start_param_ = false;
 
