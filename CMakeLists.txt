@@ -57,6 +57,7 @@ add_library(${PROJECT_NAME}_core
   src/core/problem.cpp
   src/core/team.cpp
   src/core/solvers/team_solver.cpp
+  src/core/solvers/team_heuristic.cpp
   src/core/solvers/solver.cpp
   src/core/solvers/dp.cpp
   src/core/dmdp.cpp
@@ -243,6 +244,9 @@ if(OSP_BENCH)
   add_executable(bench_sop bench/bench_sop.cpp)
   target_link_libraries(bench_sop ${PROJECT_NAME}_core)
   target_compile_definitions(bench_sop PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")
+  add_executable(bench_team bench/bench_team.cpp)
+  target_link_libraries(bench_team ${PROJECT_NAME}_core)
+  target_compile_definitions(bench_team PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")
   add_executable(make_random_cluster bench/make_random_cluster.cpp)
   target_link_libraries(make_random_cluster ${PROJECT_NAME}_core)
   target_compile_definitions(make_random_cluster PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")

@@ -4,9 +4,11 @@
 
 #include <random>
 
+#include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/team_solver.h"
 #include "object_search_planner/core/team.h"
 #include "object_search_planner/io/top_format.h"
+#include "team_reference.h"
 #include "test_support.h"
 
 namespace osp {
@@ -127,6 +129,148 @@ TEST(TopFormat, ReadsEveryBenchmarkFileAndItsBestKnownRow) {
     EXPECT_GE(*row.best, row.chao1996) << file;
   }
   EXPECT_EQ(proven, 46);
+}
+
+// ---------------------------------------------------------------- team solvers
+
+std::vector<std::pair<int, int>> steps(const Plan& plan) {
+  std::vector<std::pair<int, int>> out;
+  for (const PlanStep& s : plan.steps) out.push_back({s.object, s.viewpoint});
+  return out;
+}
+
+TeamSolveOptions capped(std::size_t iterations, unsigned seed = 1) {
+  TeamSolveOptions o;
+  o.base.time_limit_s = 1e6;  // the iteration cap stops it, never the clock
+  o.base.seed = seed;
+  o.base.stop_on_stagnation = true;
+  o.max_iterations = iterations;
+  return o;
+}
+
+// Every plan: valid, no object twice, each tour within its budget, the reported totals and
+// per-robot values equal to the recomputed ones.
+void expectConsistent(const TeamProblem& t, const TeamSolveResult& r) {
+  const TeamPlanEvaluation ev = evaluateTeamPlan(t, r.plan);
+  ASSERT_TRUE(ev.valid) << ev.error;
+  for (std::size_t k = 0; k < t.numRobots(); ++k) {
+    EXPECT_TRUE(ev.within_budget[k]) << "robot " << k;
+    EXPECT_TRUE(test::near(r.robot_reward[k], ev.robots[k].reward));
+    EXPECT_TRUE(test::near(r.robot_mission_time[k], ev.robots[k].mission_time));
+  }
+  EXPECT_TRUE(test::near(r.reward, ev.reward));
+  EXPECT_TRUE(test::near(r.mission_time, ev.mission_time));
+  EXPECT_TRUE(test::near(r.makespan, ev.makespan));
+}
+
+TEST(TeamReference, BruteForceOfOneRobotIsTheOneRobotBruteForce) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    const SearchProblem p = test::randomProblem(rng);
+    const double budget = std::uniform_real_distribution<double>(0.0, 25.0)(rng);
+    const test::TeamOptimum team = test::bruteForceTeam(teamOfOne(p, budget));
+    const test::BruteForceResult one = test::bruteForce(p, budget);
+    EXPECT_TRUE(test::near(team.reward, one.reward)) << trial;
+    EXPECT_TRUE(test::near(team.mission_time, one.time)) << trial;
+  }
+}
+
+TEST(TeamHeuristic, NeverAboveTheBruteForceAndAtItOnTinyTeams) {
+  std::mt19937 rng(5);
+  int at_optimum = 0, trials = 0, teams = 0;
+  for (; trials < 150; ++trials) {
+    const TeamProblem t = test::randomTeam(rng);
+    teams += t.numRobots() > 1;
+    const test::TeamOptimum opt = test::bruteForceTeam(t);
+    const TeamPlanEvaluation oe = evaluateTeamPlan(t, opt.plan);
+    ASSERT_TRUE(oe.valid) << oe.error;
+    EXPECT_TRUE(test::near(oe.reward, opt.reward));
+    EXPECT_TRUE(test::near(oe.mission_time, opt.mission_time));
+    for (bool fits : oe.within_budget) EXPECT_TRUE(fits);
+    const TeamSolveResult r = makeTeamSolver("heuristic")->solve(t, capped(300, static_cast<unsigned>(trials)));
+    expectConsistent(t, r);
+    EXPECT_LE(r.reward, opt.reward + toleranceFor(opt.reward)) << trials;
+    const bool hit = test::near(r.reward, opt.reward) && test::near(r.mission_time, opt.mission_time);
+    at_optimum += hit;
+  }
+  EXPECT_GE(teams, 80);
+  // A local search may miss a few (the one-robot heuristic, which a team of one is, misses 4
+  // of the 150 by a viewpoint of higher p; non-metric times hide pairs that fit only together).
+  EXPECT_GE(at_optimum, trials * 95 / 100) << at_optimum << " of " << trials;
+}
+
+TEST(TeamHeuristic, DeterministicForASeedAndAnIterationCap) {
+  const TeamProblem t = readTop(test::sharedDir() + "/benchmarks/top/instances/p4.3.j.txt");
+  const TeamSolveResult a = makeTeamSolver("heuristic")->solve(t, capped(40, 3));
+  const TeamSolveResult b = makeTeamSolver("heuristic")->solve(t, capped(40, 3));
+  expectConsistent(t, a);
+  EXPECT_EQ(a.stats.at("iterations"), 40);
+  ASSERT_EQ(a.plan.tours.size(), b.plan.tours.size());
+  for (std::size_t k = 0; k < a.plan.tours.size(); ++k) EXPECT_EQ(steps(a.plan.tours[k]), steps(b.plan.tours[k]));
+}
+
+TEST(TeamHeuristic, TeamOfOneIsTheOneRobotHeuristic) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 30; ++trial) {
+    test::RandomSpec spec;
+    spec.max_objects = 30;
+    const SearchProblem p = test::randomProblem(rng, spec);
+    const double budget = std::uniform_real_distribution<double>(0.0, 60.0)(rng);
+    TeamSolveOptions o = capped(0, static_cast<unsigned>(trial));
+    SolveOptions one = o.base;
+    one.budget = budget;
+    const SolveResult single = HeuristicSolver().solve(p, one);
+    const TeamSolveResult team = makeTeamSolver("heuristic")->solve(teamOfOne(p, budget), o);
+    EXPECT_EQ(steps(team.plan.tours.at(0)), steps(single.plan)) << trial;
+    EXPECT_DOUBLE_EQ(team.reward, single.reward);
+    EXPECT_DOUBLE_EQ(team.mission_time, single.mission_time);
+  }
+}
+
+// On a metric (Euclidean) floor: two robots with B each from one depot collect at least what one
+// robot collects with B and at most what one collects with 2B (its tour can chain theirs).
+TEST(TeamHeuristic, TwoRobotsFromOneDepotBetweenOneRobotWithBAndWith2B) {
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 40; ++trial) {
+    test::RandomSpec spec;
+    spec.max_objects = 6;
+    SearchProblem p = test::randomProblem(rng, spec);
+    const std::size_t n = p.numNodes();
+    auto pose = [&](std::size_t w) { return w == 0 ? p.start : p.viewpointAt(static_cast<int>(w)).pose; };
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b)
+        p.setTravel(static_cast<int>(a), static_cast<int>(b), std::hypot(pose(a).x - pose(b).x, pose(a).y - pose(b).y));
+    const double budget = std::uniform_real_distribution<double>(0.0, 30.0)(rng);
+    const double one_b = test::solveWith("dp", p, budget).reward, one_2b = test::solveWith("dp", p, 2 * budget).reward;
+    const TeamProblem two = identicalRobots(p, 2, budget);
+    const TeamSolveResult r = makeTeamSolver("heuristic")->solve(two, capped(200));
+    expectConsistent(two, r);
+    const double exact = test::bruteForceTeam(two).reward;
+    for (double got : {r.reward, exact}) {
+      EXPECT_GE(got, one_b - toleranceFor(one_b)) << trial;
+      EXPECT_LE(got, one_2b + toleranceFor(one_2b)) << trial;
+    }
+  }
+}
+
+TEST(TeamHeuristic, ZeroBudgetsGiveEmptyToursAndMinRewardTrims) {
+  std::mt19937 rng(2);
+  const SearchProblem p = test::randomProblem(rng);
+  const TeamSolveResult none = makeTeamSolver("heuristic")->solve(identicalRobots(p, 3, 0.0), capped(20));
+  for (const Plan& tour : none.plan.tours) EXPECT_TRUE(tour.steps.empty());
+  // With min_reward, a plan reaching it that is no slower than the unconstrained best.
+  const TeamProblem t = identicalRobots(p, 2, test::generousBudget(p));
+  const TeamSolveResult full = makeTeamSolver("heuristic")->solve(t, capped(50));
+  TeamSolveOptions o = capped(50);
+  o.base.min_reward = full.reward / 2;
+  const TeamSolveResult half = makeTeamSolver("heuristic")->solve(t, o);
+  expectConsistent(t, half);
+  EXPECT_TRUE(rewardReaches(half.reward, o.base.min_reward));
+  EXPECT_LE(half.mission_time, full.mission_time + 1e-9);
+}
+
+TEST(TeamSolvers, OnePlanForOneRobotOnlySolversAreRefusedNamingTheTeamSolvers) {
+  EXPECT_TRUE(test::throwsInputError([] { makeTeamSolver("dp"); }, {"solver: 'dp' plans for one robot only; for teams use "}));
 }
 
 }  // namespace

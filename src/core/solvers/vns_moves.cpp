@@ -49,6 +49,27 @@ bool Deadline::timeUp() {
   return expired_ = Clock::now() > deadline_ || cancelled(o_);
 }
 
+TourIndex::TourIndex(const SearchProblem& sub, const TourIndex& full, const std::vector<int>& node_to_full)
+    : p_(sub), symmetric_(sub.isSymmetric()) {
+  const std::size_t n = p_.numNodes(), m = p_.numObjects();
+  obs_.resize(n);
+  reward_.resize(n);
+  for (std::size_t w = 0; w < n; ++w)
+    obs_[w] = p_.observeTime(static_cast<int>(w)), reward_[w] = p_.nodeReward(static_cast<int>(w));
+  position_of_object_.assign(m, -1);
+  if (m <= kFullScanTour) return;
+  const std::size_t full_m = full.p_.numObjects();
+  std::vector<int> local_object(full_m, -1);
+  for (std::size_t w = 1; w < n; ++w) local_object[full.p_.objectOf(node_to_full[w])] = p_.objectOf(static_cast<int>(w));
+  nearest_objects_.resize(n * m);
+  for (std::size_t w = 0; w < n; ++w) {
+    const int* row = full.nearest_objects_.data() + static_cast<std::size_t>(node_to_full[w]) * full_m;
+    int* out = nearest_objects_.data() + w * m;
+    for (std::size_t q = 0; q < full_m; ++q)
+      if (local_object[row[q]] >= 0) *out++ = local_object[row[q]];
+  }
+}
+
 TourIndex::TourIndex(const SearchProblem& p) : p_(p), symmetric_(p.isSymmetric()) {
   const std::size_t n = p_.numNodes(), m = p_.numObjects();
   obs_.resize(n);

@@ -34,6 +34,9 @@ struct TeamSolveResult {
 struct TeamSolveOptions {
   SolveOptions base;
   std::optional<TeamPlan> initial_team_plan;
+  /// The team heuristic: stop after this many perturbation rounds (0: at the time limit only),
+  /// so that tests and benchmarks do not depend on the clock.
+  std::size_t max_iterations = 0;
 };
 
 class TeamSolver {

@@ -61,6 +61,11 @@ struct Slot {
 class TourIndex {
  public:
   explicit TourIndex(const SearchProblem& problem);
+  /// The index of `sub`, `full`'s problem restricted to some of its objects (each with all its
+  /// viewpoints, in file order; node_to_full maps sub's nodes to full's): the neighbour lists are
+  /// full's filtered, the same as sorting anew, without the O(n m log m) set-up (the team
+  /// heuristic restricts each robot's problem on every local search).
+  TourIndex(const SearchProblem& sub, const TourIndex& full, const std::vector<int>& node_to_full);
 
   const SearchProblem& problem() const { return p_; }
   bool symmetric() const { return symmetric_; }
