@@ -58,6 +58,7 @@ add_library(${PROJECT_NAME}_core
   src/core/team.cpp
   src/core/solvers/team_solver.cpp
   src/core/solvers/team_heuristic.cpp
+  src/core/solvers/team_auto.cpp
   src/core/solvers/solver.cpp
   src/core/solvers/dp.cpp
   src/core/dmdp.cpp

@@ -269,6 +269,40 @@ TEST(TeamHeuristic, ZeroBudgetsGiveEmptyToursAndMinRewardTrims) {
   EXPECT_LE(half.mission_time, full.mission_time + 1e-9);
 }
 
+TEST(TeamAuto, TeamOfOneIsTheOneRobotAuto) {
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < 20; ++trial) {
+    const SearchProblem p = test::randomProblem(rng);
+    const double budget = std::uniform_real_distribution<double>(0.0, 30.0)(rng);
+    const SolveResult single = test::solveWith("auto", p, budget);
+    TeamSolveOptions o;
+    o.base.stop_on_stagnation = true;
+    const TeamSolveResult team = makeTeamSolver("auto")->solve(teamOfOne(p, budget), o);
+    EXPECT_EQ(steps(team.plan.tours.at(0)), steps(single.plan)) << trial;
+    EXPECT_EQ(team.status, single.status);
+    EXPECT_EQ(team.bound, single.bound);
+  }
+}
+
+TEST(TeamAuto, TeamsGetTheHeuristicThenTheExactSolverWhenRegistered) {
+  std::mt19937 rng(17);
+  const std::vector<std::string> names = teamSolverNames();
+  const bool exact = std::find(names.begin(), names.end(), "branch-price") != names.end();
+  for (int trial = 0; trial < 30; ++trial) {
+    const TeamProblem t = test::randomTeam(rng, 5, 3);
+    if (t.numRobots() == 1) continue;
+    const TeamSolveResult h = makeTeamSolver("heuristic")->solve(t, capped(100));
+    const TeamSolveResult a = makeTeamSolver("auto")->solve(t, capped(100));
+    expectConsistent(t, a);
+    EXPECT_EQ(a.solver, "auto");
+    EXPECT_GE(a.reward, h.reward - toleranceFor(h.reward));
+    if (exact) continue;
+    ASSERT_EQ(a.plan.tours.size(), h.plan.tours.size());
+    for (std::size_t k = 0; k < a.plan.tours.size(); ++k) EXPECT_EQ(steps(a.plan.tours[k]), steps(h.plan.tours[k]));
+    EXPECT_NE(a.auto_choice.find("no exact team solver"), std::string::npos) << a.auto_choice;
+  }
+}
+
 TEST(TeamSolvers, OnePlanForOneRobotOnlySolversAreRefusedNamingTheTeamSolvers) {
   EXPECT_TRUE(test::throwsInputError([] { makeTeamSolver("dp"); }, {"solver: 'dp' plans for one robot only; for teams use "}));
 }

@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/team_auto.h"
 #include "object_search_planner/core/solvers/team_heuristic.h"
 
 namespace osp {
@@ -19,6 +20,8 @@ struct TeamSolverEntry {
 // pick them up by name.
 const std::vector<TeamSolverEntry>& teamSolverTable() {
   static const std::vector<TeamSolverEntry> table = {
+      {"auto", "the heuristic's incumbent, then branch-price when registered (a team of one: the one-robot auto)",
+       [] { return std::make_unique<TeamAutoSolver>(); }},
       {"heuristic", "tours built and improved together: insertion, relocation, exchange, 2-opt*, per-tour VNS moves",
        [] { return std::make_unique<TeamHeuristicSolver>(); }},
   };

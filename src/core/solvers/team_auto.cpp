@@ -1,0 +1,69 @@
+#include "object_search_planner/core/solvers/team_auto.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "object_search_planner/core/errors.h"
+
+namespace osp {
+
+namespace {
+
+// The heuristic's share of the time when an exact team solver follows: on TOP set 4 it reaches
+// its final reward within a few seconds, and the exact solver wants the rest.
+constexpr double kHeuristicShare = 0.25;
+constexpr const char* kExactTeamSolver = "branch-price";
+
+}  // namespace
+
+TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolveOptions& options) {
+  validateTeamProblem(problem);
+  if (problem.numRobots() == 1) {
+    SolveOptions one = options.base;
+    one.budget = problem.robots[0].budget;
+    if (options.initial_team_plan && options.initial_team_plan->tours.size() == 1) one.initial_plan = options.initial_team_plan->tours[0];
+    TeamSolveResult r = teamResultOfOne(makeSolver("auto")->solve(problem.robotProblem(0), one));
+    finishTeamResult(problem, options, r);
+    return r;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const std::vector<std::string> names = teamSolverNames();
+  const bool exact = std::find(names.begin(), names.end(), kExactTeamSolver) != names.end();
+  TeamSolveOptions h = options;
+  if (exact) {
+    h.base.time_limit_s = options.base.time_limit_s * kHeuristicShare;
+    h.base.stop_on_stagnation = true;
+  }
+  TeamSolveResult best = makeTeamSolver("heuristic")->solve(problem, h);
+  best.auto_choice = "heuristic (" + std::to_string(problem.numRobots()) + " robots, " + std::to_string(problem.numObjects()) +
+                     " objects" + (exact ? "" : "; no exact team solver registered") + ")";
+  const double left = options.base.time_limit_s - elapsed();
+  if (exact && left > 0 && !cancelled(options.base)) {
+    TeamSolveOptions e = options;
+    e.base.time_limit_s = left;
+    if (best.status != SolveStatus::Infeasible) e.initial_team_plan = best.plan;
+    try {
+      TeamSolveResult r = makeTeamSolver(kExactTeamSolver)->solve(problem, e);
+      const bool take = r.status != SolveStatus::Infeasible &&
+                        (best.status == SolveStatus::Infeasible || r.status == SolveStatus::Optimal ||
+                         lexBetter(r.reward, r.mission_time, best.reward, best.mission_time));
+      const std::optional<double> bound = r.bound;
+      if (take || (r.status == SolveStatus::Infeasible && best.status == SolveStatus::Infeasible)) {
+        r.auto_choice = std::string(kExactTeamSolver) + " (after the heuristic's " + std::to_string(best.reward) + ")";
+        best = std::move(r);
+      } else {
+        best.auto_choice += "; " + std::string(kExactTeamSolver) + " found no better plan";
+      }
+      best.bound = bound ? std::optional<double>(std::max(*bound, best.reward)) : best.bound;
+    } catch (const ProblemTooLarge& e) {
+      best.auto_choice += std::string("; ") + kExactTeamSolver + " refused: " + e.what();
+    }
+  }
+  best.solver = name();
+  best.solve_time_s = elapsed();
+  finishTeamResult(problem, options, best);
+  return best;
+}
+
+}  // namespace osp
