@@ -89,6 +89,7 @@ add_library(${PROJECT_NAME}_core
   src/io/problem_yaml.cpp
   src/io/sop_format.cpp
   src/io/top_format.cpp
+  src/io/team_file.cpp
   src/io/plan_json.cpp
   src/io/problem_file.cpp
   src/io/planner_params.cpp

@@ -182,4 +182,78 @@ std::string planToTable(const SearchProblem& p, const SolveOptions& o, const Sol
   return os.str();
 }
 
+nlohmann::json teamPlanToJson(const TeamProblem& p, const TeamSolveResult& r) {
+  using nlohmann::json;
+  const TeamPlanEvaluation ev = evaluateTeamPlan(p, r.plan);
+  json j;
+  j["problem"] = p.name;
+  j["status"] = toString(r.status);
+  j["reward"] = r.reward;
+  j["mission_time"] = r.mission_time;
+  j["makespan"] = r.makespan;
+  if (r.bound) j["bound"] = *r.bound;
+  j["solver"] = r.solver;
+  if (!r.auto_choice.empty()) j["auto"] = r.auto_choice;
+  j["solve_time_s"] = r.solve_time_s;
+  if (!r.message.empty()) j["message"] = r.message;
+  json robots = json::array();
+  for (std::size_t k = 0; k < p.numRobots() && k < r.plan.tours.size(); ++k) {
+    json steps = json::array();
+    const Plan& tour = r.plan.tours[k];
+    for (std::size_t i = 0; i < tour.steps.size(); ++i) {
+      const PlanStep& s = tour.steps[i];
+      const Viewpoint& v = p.objects[s.object].viewpoints[s.viewpoint];
+      steps.push_back({{"object", p.objects[s.object].id},
+                       {"viewpoint", s.viewpoint},
+                       {"x", v.pose.x},
+                       {"y", v.pose.y},
+                       {"yaw", v.pose.yaw},
+                       {"p_success", v.p_success},
+                       {"arrival", ev.robots.at(k).arrival.at(i)},
+                       {"departure", ev.robots.at(k).departure.at(i)}});
+    }
+    robots.push_back({{"id", p.robots[k].id},
+                      {"budget", p.robots[k].budget},
+                      {"mission_time", ev.robots.at(k).mission_time},
+                      {"reward", ev.robots.at(k).reward},
+                      {"plan", steps}});
+  }
+  j["robots"] = robots;
+  if (!r.stats.empty()) j["stats"] = r.stats;
+  return j;
+}
+
+std::string teamPlanToTable(const TeamProblem& p, const TeamSolveResult& r) {
+  const TeamPlanEvaluation ev = evaluateTeamPlan(p, r.plan);
+  std::ostringstream os;
+  char buf[256];
+  os << "problem " << (p.name.empty() ? "(unnamed)" : p.name) << ": " << p.numObjects() << " objects, " << p.numViewpoints()
+     << " viewpoints, " << p.numRobots() << " robots\n";
+  for (std::size_t k = 0; k < p.numRobots() && k < r.plan.tours.size(); ++k) {
+    const Plan& tour = r.plan.tours[k];
+    std::snprintf(buf, sizeof buf, "robot %s: reward %.4g | %zu objects | mission %.2f / %.2f s\n", p.robots[k].id.c_str(),
+                  ev.robots.at(k).reward, tour.steps.size(), ev.robots.at(k).mission_time, p.robots[k].budget);
+    os << buf;
+    std::snprintf(buf, sizeof buf, "  %-4s %-16s %-4s %9s %9s %9s %6s %10s %10s\n", "#", "object", "vp", "x", "y", "yaw", "p",
+                  "arrive_s", "leave_s");
+    os << buf;
+    for (std::size_t i = 0; i < tour.steps.size(); ++i) {
+      const PlanStep& s = tour.steps[i];
+      const Viewpoint& v = p.objects[s.object].viewpoints[s.viewpoint];
+      std::snprintf(buf, sizeof buf, "  %-4zu %-16s %-4d %9.2f %9.2f %9.2f %6.2f %10.2f %10.2f\n", i + 1, p.objects[s.object].id.c_str(),
+                    s.viewpoint, v.pose.x, v.pose.y, v.pose.yaw, v.p_success, ev.robots.at(k).arrival[i], ev.robots.at(k).departure[i]);
+      os << buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf, "status %s | reward %.4g | mission %.2f s summed, makespan %.2f s | %s in %.3f s\n",
+                toString(r.status).c_str(), r.reward, r.mission_time, r.makespan, r.solver.c_str(), r.solve_time_s);
+  os << buf;
+  if (r.bound) {
+    std::snprintf(buf, sizeof buf, "bound %.4g\n", *r.bound);
+    os << buf;
+  }
+  if (!r.message.empty()) os << "note: " << r.message << "\n";
+  return os.str();
+}
+
 }  // namespace osp

@@ -8,10 +8,12 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/team.h"
 
 namespace osp {
 
@@ -103,9 +105,13 @@ class Reader {
     return p;
   }
 
-  SearchProblem problem(const YAML::Node& root) const {
+  SearchProblem problem(const YAML::Node& root, bool team = false) const {
     if (!root.IsMap()) fail(root, "(document)", "expected a mapping with start and objects");
-    allowOnly(root, "", {"name", "budget", "speed", "start", "objects", "travel_time", "travel_time_file"});
+    if (!team && root["robots"])
+      fail(root["robots"], "robots", "a team problem: this tool plans for one robot (object_search_solve reads teams)");
+    if (team && root["robots"] && root["budget"])
+      fail(root["budget"], "budget", "with robots, each robot has its own budget (robots[].budget)");
+    allowOnly(root, "", {"name", "budget", "speed", "start", "objects", "travel_time", "travel_time_file", "robots"});
     SearchProblem p;
     if (root["name"]) p.name = string(root["name"], "name");
     if (root["budget"]) {
@@ -188,8 +194,97 @@ class Reader {
       if (!(speed > 0)) fail(root["speed"], "speed", "must be > 0");
       p.finalize(speed);
     }
-    validateProblem(p);
+    if (!team || !root["robots"]) validateProblem(p);  // a team's budgets are checked per robot
     return p;
+  }
+
+  // doc/DESIGN.md section 4, "Teams": robots with their own start, home, budget and speed.
+  // With travel_time the matrix is every robot's (one motion profile); each robot starts at node
+  // 0 and ends there unless it gives travel_from_start / travel_to_home (one entry per viewpoint).
+  TeamProblem team(const YAML::Node& root) const {
+    const SearchProblem p = problem(root, true);
+    const YAML::Node rs = root["robots"];
+    requireSeq(rs, "robots");
+    if (rs.size() == 0) fail(rs, "robots", "at least one robot is needed");
+    const bool matrix = root["travel_time"] || root["travel_time_file"];
+    const double file_speed = root["speed"] ? number(root["speed"], "speed") : 1.0;
+    const std::size_t nv = p.numViewpoints();
+    TeamProblem t = teamOfOne(p, 0.0);
+    t.name = p.name;
+    const RobotTravel node0 = t.robot_travel[0];
+    t.robots.clear();
+    t.robot_travel.clear();
+    std::set<std::string> ids;
+    std::map<std::string, double> profile_speed;
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      const YAML::Node r = rs[k];
+      const std::string f = "robots[" + std::to_string(k) + "]";
+      requireMap(r, f);
+      allowOnly(r, f, {"id", "budget", "start", "home", "speed", "angular_speed", "motion_profile", "travel_from_start", "travel_to_home"});
+      RobotSpec spec;
+      if (!r["id"]) fail(r, f + ".id", "missing");
+      spec.id = string(r["id"], f + ".id");
+      if (spec.id.empty()) fail(r["id"], f + ".id", "must not be empty");
+      if (!ids.insert(spec.id).second) fail(r["id"], f + ".id", "duplicate robot id '" + spec.id + "'");
+      if (!r["budget"]) fail(r, f + ".budget", "missing (every robot has its own budget)");
+      spec.budget = number(r["budget"], f + ".budget");
+      if (spec.budget < 0) fail(r["budget"], f + ".budget", "must be >= 0");
+      spec.start = p.start;
+      if (r["start"]) {
+        allowOnly(r["start"], f + ".start", {"x", "y", "yaw"});
+        spec.start = pose(r["start"], f + ".start");
+      }
+      if (r["home"]) {
+        allowOnly(r["home"], f + ".home", {"x", "y", "yaw"});
+        spec.home = pose(r["home"], f + ".home");
+      }
+      spec.speed = number(r, "speed", f + ".speed", file_speed);
+      if (!(spec.speed > 0)) fail(r["speed"], f + ".speed", "must be > 0");
+      spec.angular_speed = number(r, "angular_speed", f + ".angular_speed", 0.0);
+      if (spec.angular_speed < 0) fail(r["angular_speed"], f + ".angular_speed", "must be >= 0");
+      if (r["motion_profile"]) spec.motion_profile = string(r["motion_profile"], f + ".motion_profile");
+      if (matrix) {
+        for (const char* key : {"speed", "motion_profile"})
+          if (r[key]) fail(r[key], f + "." + key, "with travel_time the matrix gives every robot's times");
+        RobotTravel rt = node0;
+        auto list = [&](const char* key, std::vector<double>& out) {
+          const YAML::Node l = r[key];
+          const std::string g = f + "." + key;
+          requireSeq(l, g);
+          if (l.size() != nv) fail(l, g, "expected " + std::to_string(nv) + " entries (one per viewpoint), got " + std::to_string(l.size()));
+          for (std::size_t v = 0; v < nv; ++v) {
+            out[v] = number(l[v], g + "[" + std::to_string(v) + "]");
+            if (out[v] < 0) fail(l[v], g + "[" + std::to_string(v) + "]", "must be >= 0");
+          }
+        };
+        if (r["start"] && !r["travel_from_start"]) fail(r["start"], f + ".travel_from_start", "required with a start of its own and travel_time");
+        if (r["home"] && !r["travel_to_home"]) fail(r["home"], f + ".travel_to_home", "required with a home of its own and travel_time");
+        if (r["travel_from_start"]) list("travel_from_start", rt.from_start);
+        if (r["travel_to_home"]) list("travel_to_home", rt.to_home);
+        if (r["travel_from_start"] || r["travel_to_home"]) rt.start_to_home = 0.0;  // an empty tour takes 0 s anyway
+        t.robot_travel.push_back(std::move(rt));
+      } else {
+        for (const char* key : {"travel_from_start", "travel_to_home"})
+          if (r[key]) fail(r[key], f + "." + key, "only with travel_time (Euclidean times come from the poses)");
+        // Robots of one speed share a profile unless named; one name, one speed.
+        if (spec.motion_profile.empty()) {
+          std::ostringstream name;
+          name << "speed " << spec.speed;
+          spec.motion_profile = name.str();
+        }
+        const auto [it, fresh] = profile_speed.emplace(spec.motion_profile, spec.speed);
+        if (!fresh && it->second != spec.speed)
+          fail(r, f + ".speed", "robots of motion_profile '" + spec.motion_profile + "' must share one speed");
+      }
+      t.robots.push_back(std::move(spec));
+    }
+    if (!matrix) {
+      t.profiles.clear();
+      t.robot_travel.clear();
+      t.finalize();
+    }
+    validateTeamProblem(t);
+    return t;
   }
 
  private:
@@ -214,6 +309,39 @@ SearchProblem parseProblemYaml(const std::string& text, const std::string& sourc
     return Reader(source, base_dir).problem(root);
   } catch (const YAML::Exception& e) {
     throw InputError(source + ": malformed problem: " + e.msg);
+  }
+}
+
+TeamProblem parseTeamProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream os;
+    os << source;
+    if (e.mark.line >= 0) os << ":" << e.mark.line + 1 << ":" << e.mark.column + 1;
+    os << ": malformed YAML: " << e.msg;
+    throw InputError(os.str());
+  }
+  try {
+    const Reader reader(source, base_dir);
+    if (!root.IsMap() || !root["robots"]) {
+      SearchProblem p = reader.problem(root);
+      if (!p.budget) throw InputError(source + ": budget: missing (a one-robot problem needs one; teams give robots[].budget)");
+      return teamOfOne(p, *p.budget);
+    }
+    return reader.team(root);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ": malformed problem: " + e.msg);
+  }
+}
+
+bool hasRobots(const std::string& text) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    return root.IsMap() && root["robots"];
+  } catch (const YAML::Exception&) {
+    return false;  // the reader says what is malformed
   }
 }
 

@@ -10,13 +10,19 @@
 #include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/problem_file.h"
+#include "object_search_planner/io/team_file.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Plans the viewpoint order that identifies the most objects within a time budget."};
   std::string path, out_path, solver_name = "auto", format = "json";
   std::string budget_text, min_reward_text, time_limit_text = "60", max_looks_text;
   osp::SolveOptions opts;
-  app.add_option("problem", path, "problem file (.yaml, .yml, .json or .sop)")->required()->check(osp::inputFile());
+  app.add_option("problem", path, "problem file (.yaml, .yml, .json or .sop; a team: .txt (TOP) or a YAML with robots)")
+      ->required()
+      ->check(osp::inputFile());
+  int robots = 0;
+  app.add_option("--robots", robots, "a team of this many identical robots from a one-robot file, each with ceil(budget / robots)")
+      ->check(osp::integerIn(1, 1000));
   app.add_option("--budget", budget_text, "mission-time budget in s (overrides the file's budget)");
   app.add_option("--min-reward", min_reward_text, "fastest plan with at least this reward (the CMDP query)");
   std::string solvers;
@@ -53,7 +59,55 @@ int main(int argc, char** argv) {
     return v;
   };
 
+  // A team (doc/DESIGN.md section 3a): a TOP file, a problem YAML with robots, or --robots M.
+  auto solveTeam = [&]() -> int {
+    osp::TeamProblem team;
+    if (osp::isTeamProblemFile(path)) {
+      if (app.count("--robots")) throw osp::InputError("--robots: " + path + " has its robots already");
+      if (!budget_text.empty()) throw osp::InputError("--budget: a team's budgets are per robot (robots[].budget, a TOP file's tmax)");
+      team = osp::readTeamProblemFile(path);
+    } else {
+      const osp::SearchProblem one = osp::readProblemFile(path);
+      double tmax = 0.0;
+      if (!budget_text.empty()) {
+        tmax = number(budget_text, "--budget");
+        if (tmax < 0) throw osp::InputError("--budget: must be >= 0");
+      } else if (one.budget) {
+        tmax = *one.budget;
+      } else {
+        throw osp::InputError("budget: missing (give 'budget' in " + path + " or --budget)");
+      }
+      team = osp::teamFromOneRobot(one, robots, tmax);
+    }
+    for (const char* flag : {"--strategy", "--max-looks", "--max-states"})
+      if (app.count(flag)) throw osp::InputError(std::string(flag) + ": not for teams");
+    if (opts.expected_time_constraint) throw osp::InputError("--time-constraint: not for teams");
+    osp::TeamSolveOptions to;
+    to.base = opts;
+    if (!min_reward_text.empty()) {
+      to.base.min_reward = number(min_reward_text, "--min-reward");
+      if (to.base.min_reward < 0) throw osp::InputError("--min-reward: must be >= 0");
+    }
+    to.base.time_limit_s = number(time_limit_text, "--time-limit");
+    if (!(to.base.time_limit_s > 0)) throw osp::InputError("--time-limit: must be > 0");
+    auto solver = osp::makeTeamSolver(solver_name);
+    const osp::TeamSolveResult result = solver->solve(team, to);
+    std::ofstream file;
+    if (!out_path.empty()) {
+      file.open(out_path);
+      if (!file) throw osp::InputError(out_path + ": cannot open for writing");
+    }
+    std::ostream& out = out_path.empty() ? std::cout : file;
+    if (format == "table")
+      out << osp::teamPlanToTable(team, result);
+    else
+      out << osp::teamPlanToJson(team, result).dump(2) << "\n";
+    if (!result.message.empty() && format == "json") std::cerr << "object_search_solve: " << result.message << "\n";
+    return 0;
+  };
+
   return osp::runCli("object_search_solve", app, argc, argv, [&]() -> int {
+    if (app.count("--robots") || osp::isTeamProblemFile(path)) return solveTeam();
     osp::SearchProblem problem = osp::readProblemFile(path);
     if (!budget_text.empty()) {
       opts.budget = number(budget_text, "--budget");

@@ -95,7 +95,8 @@ TEST(Cli, TableAndOutFile) {
 
 TEST(Cli, BadInputsExitTwoWithOneLine) {
   expectBadInput("/nonexistent/p.yaml", "cannot open");
-  expectBadInput(writeTemp("p.txt", "x"), "unknown problem format");
+  expectBadInput(writeTemp("p.csv", "x"), "unknown problem format");
+  expectBadInput(writeTemp("p.txt", "x"), "p.txt:1: n: ");  // .txt is a TOP file (a team)
   expectBadInput(writeTemp("broken.yaml", "start: {x: 0, y: [\n"), "malformed YAML");
   expectBadInput(writeTemp("nobudget.yaml", "start: {x: 0, y: 0}\nspeed: 1\nobjects: []\n"), "budget: missing");
   expectBadInput(kExample + " --budget -3", "--budget: must be >= 0");
@@ -397,4 +398,96 @@ TEST(EvaluateCli, BadInputExitsTwoWithOneLine) {
   expectRejected(evaluate, kExample + " --policy replan --max-looks 0", "--max-looks");
   expectRejected(evaluate, kExample + " --policy replan --solver nope", "solver");
   expectRejected(evaluate, "/nonexistent.yaml --policy replan", "nonexistent");
+}
+
+// ---------------------------------------------------------------- teams (doc/DESIGN.md 3a, 4)
+
+namespace {
+
+const std::string kTwoRobots = R"(name: two
+speed: 1.0
+start: {x: 0, y: 0}
+objects:
+  - {id: a, reward: 1, viewpoints: [{x: 3, y: 4, observe_time: 1}]}
+  - {id: b, reward: 2, viewpoints: [{x: -3, y: -4, p_success: 0.5}, {x: -6, y: -8}]}
+  - {id: c, reward: 1, viewpoints: [{x: 6, y: 0}]}
+robots:
+  - {id: left, budget: 25, start: {x: -1, y: 0}}
+  - {id: right, budget: 12, start: {x: 1, y: 0}, home: {x: 6, y: 0}, speed: 2.0}
+)";
+
+// The team JSON's totals are the sums of its robots' and every robot keeps its budget.
+void expectTeamJson(const nlohmann::json& j, std::size_t robots) {
+  ASSERT_EQ(j["robots"].size(), robots) << j.dump();
+  double reward = 0, time = 0, makespan = 0;
+  for (const auto& r : j["robots"]) {
+    EXPECT_LE(r["mission_time"].get<double>(), r["budget"].get<double>() + 1e-9);
+    reward += r["reward"].get<double>();
+    time += r["mission_time"].get<double>();
+    makespan = std::max(makespan, r["mission_time"].get<double>());
+    for (const auto& s : r["plan"]) {
+      for (const char* key : {"object", "viewpoint", "x", "y", "yaw", "p_success", "arrival", "departure"}) EXPECT_TRUE(s.contains(key)) << key;
+      EXPECT_LE(s["arrival"].get<double>(), s["departure"].get<double>());
+    }
+  }
+  EXPECT_NEAR(j["reward"].get<double>(), reward, 1e-9);
+  EXPECT_NEAR(j["mission_time"].get<double>(), time, 1e-9);
+  EXPECT_NEAR(j["makespan"].get<double>(), makespan, 1e-9);
+  for (const char* key : {"status", "solver", "solve_time_s"}) EXPECT_TRUE(j.contains(key)) << key;
+}
+
+}  // namespace
+
+TEST(TeamCli, SolvesATopFileAndAYamlTeam) {
+  const CliRun top = runCli(osp::test::sharedDir() + "/benchmarks/top/instances/p4.3.c.txt --solver heuristic --time-limit 0.5");
+  ASSERT_EQ(top.exit_code, 0) << top.err;
+  expectTeamJson(nlohmann::json::parse(top.out), 3);
+  const CliRun yaml = runCli(writeTemp("two.yaml", kTwoRobots) + " --solver heuristic --time-limit 0.5");
+  ASSERT_EQ(yaml.exit_code, 0) << yaml.err;
+  const auto j = nlohmann::json::parse(yaml.out);
+  expectTeamJson(j, 2);
+  EXPECT_EQ(j["robots"][0]["id"], "left");
+  EXPECT_EQ(j["robots"][1]["budget"], 12.0);
+  // Everything fits: 'right' takes c on its way home, 'left' the others.
+  EXPECT_NEAR(j["reward"].get<double>(), 4.0, 1e-9);
+  const CliRun table = runCli(writeTemp("two.yaml", kTwoRobots) + " --solver heuristic --time-limit 0.5 --format table");
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("robot left:"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("robot right:"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("makespan"), std::string::npos) << table.out;
+}
+
+TEST(TeamCli, RobotsFlagSplitsTheBudgetAndATeamOfOneIsTheOneRobotPlan) {
+  const std::string sop = osp::test::sharedDir() + "/benchmarks/sop/instances/11berlin52_T40_p1.sop";
+  const CliRun r = runCli(sop + " --robots 3 --solver heuristic --time-limit 0.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  expectTeamJson(j, 3);
+  for (const auto& robot : j["robots"]) EXPECT_EQ(robot["budget"].get<double>(), std::ceil(1616.0 / 3)) << robot.dump();
+  const CliRun one = runCli(kExample + " --solver auto");
+  const CliRun team = runCli(kExample + " --solver auto --robots 1");
+  ASSERT_EQ(team.exit_code, 0) << team.err;
+  const auto a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(team.out);
+  EXPECT_EQ(a["reward"], b["reward"]);
+  EXPECT_EQ(a["mission_time"], b["mission_time"]);
+  EXPECT_EQ(a["plan"].size(), b["robots"][0]["plan"].size());
+}
+
+TEST(TeamCli, BadTeamInputExitsTwoNamingTheField) {
+  const std::string sop = osp::test::sharedDir() + "/benchmarks/sop/instances/11berlin52_T40_p1.sop";
+  const std::string top = osp::test::sharedDir() + "/benchmarks/top/instances/p4.3.c.txt";
+  expectBadInput(sop + " --robots 0", "--robots");
+  expectBadInput(top + " --solver dp", "solver: 'dp' plans for one robot only; for teams use");
+  expectBadInput(top + " --robots 2", "--robots: ");
+  expectBadInput(top + " --budget 10", "--budget: a team's budgets are per robot");
+  auto yaml = [&](const std::string& name, const std::string& robots) {
+    std::string text = kTwoRobots.substr(0, kTwoRobots.find("robots:"));
+    return writeTemp(name, text + robots);
+  };
+  expectBadInput(yaml("none.yaml", "robots: []\n"), "robots: at least one robot");
+  expectBadInput(yaml("dup.yaml", "robots: [{id: r, budget: 1}, {id: r, budget: 2}]\n"), "robots[1].id: duplicate robot id 'r'");
+  expectBadInput(yaml("nobudget.yaml", "robots: [{id: r}]\n"), "robots[0].budget: missing");
+  expectBadInput(yaml("negative.yaml", "robots: [{id: r, budget: -1}]\n"), "robots[0].budget: must be >= 0");
+  expectBadInput(yaml("speed.yaml", "robots: [{id: r, budget: 1, speed: 0}]\n"), "robots[0].speed: must be > 0");
+  expectBadInput(writeTemp("short.txt", "n 4\nm 2\ntmax 5\n0 0 0\n1 1 1\n2 2 0\n"), "n: the file has 3 points, n says 4");
 }

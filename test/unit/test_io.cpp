@@ -296,3 +296,77 @@ TEST(PlanJson, WritesTheDesignFields) {
   const std::string table = planToTable(p, o, r);
   EXPECT_NE(table.find("status optimal"), std::string::npos);
 }
+
+// ---------------------------------------------------------------- team problems (DESIGN.md 4)
+
+namespace osp {
+namespace {
+
+const char* kTeamMatrix = R"(start: {x: 0, y: 0}
+objects:
+  - {id: a, viewpoints: [{x: 1, y: 0}]}
+  - {id: b, reward: 2, viewpoints: [{x: 2, y: 0, observe_time: 1}]}
+travel_time:
+  - [0, 1, 2]
+  - [3, 0, 4]
+  - [5, 6, 0]
+robots:
+  - {id: first, budget: 10}
+  - {id: second, budget: 7, start: {x: 9, y: 9}, travel_from_start: [7, 8], home: {x: 9, y: 9}, travel_to_home: [0.5, 0.25]}
+)";
+
+TEST(TeamYaml, MatrixRowsDefaultToNodeZeroOrComeFromTheRobot) {
+  const TeamProblem t = parseTeamProblemYaml(kTeamMatrix, "t.yaml");
+  ASSERT_EQ(t.numRobots(), 2u);
+  EXPECT_EQ(t.robots[1].id, "second");
+  EXPECT_EQ(t.robots[1].budget, 7.0);
+  EXPECT_DOUBLE_EQ(t.travel(0, 0, 2), 2.0);  // node 0's row
+  EXPECT_DOUBLE_EQ(t.travel(0, 2, 0), 5.0);
+  EXPECT_DOUBLE_EQ(t.travel(1, 0, 2), 8.0);  // its own rows
+  EXPECT_DOUBLE_EQ(t.travel(1, 2, 0), 0.25);
+  EXPECT_DOUBLE_EQ(t.travel(1, 1, 2), 4.0);  // the shared matrix
+  EXPECT_EQ(t.profiles.size(), 1u);
+}
+
+TEST(TeamYaml, EuclideanRobotsGetTheirSpeedsAndWithoutRobotsATeamOfOne) {
+  const TeamProblem t = parseTeamProblemYaml(R"(speed: 1
+start: {x: 0, y: 0}
+objects: [{id: a, viewpoints: [{x: 3, y: 4}]}]
+robots: [{id: slow, budget: 20}, {id: fast, budget: 20, speed: 2, home: {x: 3, y: 0}}, {id: other, budget: 1}]
+)", "e.yaml");
+  EXPECT_EQ(t.profiles.size(), 2u);  // speeds 1 and 2
+  EXPECT_DOUBLE_EQ(t.travel(0, 0, 1), 5.0);
+  EXPECT_DOUBLE_EQ(t.travel(1, 0, 1), 2.5);
+  EXPECT_DOUBLE_EQ(t.travel(1, 1, 0), 2.0);
+  const TeamProblem one = parseTeamProblemYaml("speed: 1\nbudget: 9\nstart: {x: 0, y: 0}\nobjects: [{id: a, viewpoints: [{x: 3, y: 4}]}]\n", "o.yaml");
+  ASSERT_EQ(one.numRobots(), 1u);
+  EXPECT_EQ(one.robots[0].budget, 9.0);
+  EXPECT_DOUBLE_EQ(one.travel(0, 1, 0), 5.0);
+}
+
+TEST(TeamYaml, BadRobotsNameTheField) {
+  const std::string head = "speed: 1\nstart: {x: 0, y: 0}\nobjects: [{id: a, viewpoints: [{x: 3, y: 4}]}]\n";
+  auto bad = [&](const std::string& robots, const std::string& needle) {
+    return test::throwsInputError([&] { parseTeamProblemYaml(head + robots, "b.yaml"); }, {needle});
+  };
+  EXPECT_TRUE(bad("robots: []\n", "b.yaml:4:9: robots: at least one robot is needed"));
+  EXPECT_TRUE(bad("robots: [{id: r, budget: 1}, {id: r, budget: 1}]\n", "robots[1].id: duplicate robot id 'r'"));
+  EXPECT_TRUE(bad("robots: [{budget: 1}]\n", "robots[0].id: missing"));
+  EXPECT_TRUE(bad("robots: [{id: r}]\n", "robots[0].budget: missing"));
+  EXPECT_TRUE(bad("robots: [{id: r, budget: -2}]\n", "robots[0].budget: must be >= 0"));
+  EXPECT_TRUE(bad("robots: [{id: r, budget: 1, wheels: 4}]\n", "robots[0].wheels: unknown key"));
+  EXPECT_TRUE(bad("robots: [{id: r, budget: 1, travel_to_home: [1]}]\n", "robots[0].travel_to_home: only with travel_time"));
+  EXPECT_TRUE(bad("robots: [{id: r, budget: 1, motion_profile: p}, {id: s, budget: 1, speed: 3, motion_profile: p}]\n",
+                  "robots[1].speed: robots of motion_profile 'p' must share one speed"));
+  EXPECT_TRUE(bad("budget: 3\nrobots: [{id: r, budget: 1}]\n", "budget: with robots, each robot has its own budget"));
+  std::string matrix = kTeamMatrix;
+  matrix.replace(matrix.find("travel_from_start: [7, 8]"), 25, "travel_from_start: [7]");
+  EXPECT_TRUE(test::throwsInputError([&] { parseTeamProblemYaml(matrix, "m.yaml"); },
+                                     {"robots[1].travel_from_start: expected 2 entries (one per viewpoint), got 1"}));
+  // A one-robot reader refuses a team instead of planning for its first robot.
+  EXPECT_TRUE(test::throwsInputError([&] { parseProblemYaml(head + "robots: [{id: r, budget: 1}]\n", "t.yaml"); },
+                                     {"robots: a team problem"}));
+}
+
+}  // namespace
+}  // namespace osp

@@ -6,6 +6,7 @@
 
 #include "object_search_planner/core/problem.h"
 #include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/core/solvers/team_solver.h"
 
 namespace osp {
 
@@ -13,5 +14,10 @@ nlohmann::json planToJson(const SearchProblem& problem, const SolveOptions& opti
 
 /// Human-readable table of the plan (the demo's output).
 std::string planToTable(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
+
+/// Team plan JSON (doc/DESIGN.md section 4): totals, then one entry per robot with its plan.
+nlohmann::json teamPlanToJson(const TeamProblem& problem, const TeamSolveResult& result);
+/// One block per robot, then the totals.
+std::string teamPlanToTable(const TeamProblem& problem, const TeamSolveResult& result);
 
 }  // namespace osp

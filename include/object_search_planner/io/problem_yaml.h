@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/team.h"
 
 namespace osp {
 
@@ -14,6 +15,13 @@ namespace osp {
 /// `travel_time_file` names a binary matrix beside the YAML (relative to `base_dir`).
 SearchProblem parseProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir = "");
 SearchProblem readProblemYaml(const std::string& path);
+
+/// The team problem of doc/DESIGN.md section 4 ("Teams"): with `robots: [...]` one robot per
+/// entry; without it, the one-robot problem as a team of one (its budget required). A one-robot
+/// reader (parseProblemYaml) refuses a file with robots, naming the field.
+TeamProblem parseTeamProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir = "");
+/// True when the text is a YAML mapping with a `robots` key (malformed text: false).
+bool hasRobots(const std::string& text);
 
 /// Writes the problem with its full travel_time matrix inline, or with `travel_time_file: NAME`
 /// when a name is given (the caller writes that file), so it reads back identically.
