@@ -18,8 +18,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using vns::Tour;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// As the one-robot search (heuristic.cpp): tours within 3% of the best reward are accepted.
-constexpr double kRecordDeviation = 0.03;
+// Plans within 1% of the best reward are accepted as the next current plan, and perturbations
+// remove up to 10 objects (measured on four TOP set 4 files the search missed, 4 s each:
+// 3% / 30 as in the one-robot search reached 1 of their optima, 1% / 10 reached 2, 1% / 5 and
+// 2% / 10 as many; 1% / 10 was closest on the others).
+constexpr double kRecordDeviation = 0.01;
+constexpr int kMaxRemovals = 10;
 // Runs of up to this many objects are moved to another robot at once.
 constexpr std::size_t kMaxRun = 3;
 // Up to this many nodes, each robot's tour is also improved by the one-robot object moves
@@ -78,7 +82,7 @@ class TeamSearch {
     TeamTours best = current;
     report(best);
     const double max_reward = p_.maxReward();
-    const int kmax = std::max(1, std::min<int>(static_cast<int>(p_.numObjects()) / 2, 30));
+    const int kmax = std::max(1, std::min<int>(static_cast<int>(p_.numObjects()) / 2, kMaxRemovals));
     int k = 1;
     std::size_t last_gain = 0;
     while (!deadline_.timeUp() && !(o_.max_iterations && iterations >= o_.max_iterations)) {
