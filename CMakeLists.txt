@@ -78,6 +78,7 @@ add_library(${PROJECT_NAME}_core
   src/core/stochastic/adaptive_milp.cpp
   src/core/stochastic/online_policies.cpp
   src/core/stochastic/simulate.cpp
+  src/core/stochastic/team_simulate.cpp
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp

@@ -56,5 +56,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   cat bench/README.randomcluster.md
   echo
+  cat bench/README.team.md
+  echo
   cat bench/README.notes.md
 } > bench/README.md

@@ -12,7 +12,9 @@
 #include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/core/stochastic/online_policies.h"
 #include "object_search_planner/core/stochastic/simulate.h"
+#include "object_search_planner/core/stochastic/team_simulate.h"
 #include "object_search_planner/io/problem_file.h"
+#include "object_search_planner/io/team_file.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Monte-Carlo evaluation of a search policy when identification succeeds with probability p."};
@@ -34,11 +36,61 @@ int main(int argc, char** argv) {
       ->check(osp::finiteIn(0, 1e9, true));
   app.add_option("--max-looks", max_looks, "observations of one object at most (default: unlimited)")
       ->check(osp::integerIn(1, 1000000));
+  int robots = 0;
+  app.add_option("--robots", robots, "a team of this many identical robots from a one-robot file, each with ceil(budget / robots)")
+      ->check(osp::integerIn(1, 1000));
+
+  // A team (a TOP file, a YAML with robots, or --robots): replan or open-loop, team_simulate.h.
+  auto evaluateTeam = [&]() -> int {
+    if (policy_name != "replan" && policy_name != "open-loop")
+      throw osp::InputError("--policy: a team takes replan or open-loop, not '" + policy_name + "'");
+    if (app.count("--max-looks")) throw osp::InputError("--max-looks: not for teams");
+    osp::TeamProblem team;
+    if (osp::isTeamProblemFile(path)) {
+      if (app.count("--robots")) throw osp::InputError("--robots: " + path + " has its robots already");
+      if (app.count("--budget")) throw osp::InputError("--budget: a team's budgets are per robot (robots[].budget, a TOP file's tmax)");
+      team = osp::readTeamProblemFile(path);
+    } else {
+      const osp::SearchProblem one = osp::readProblemFile(path);
+      if (budget < 0) {
+        if (!one.budget) throw osp::InputError("budget: missing (give 'budget' in " + path + " or --budget)");
+        budget = *one.budget;
+      }
+      team = osp::teamFromOneRobot(one, robots, budget);
+    }
+    osp::TeamSimulationOptions to;
+    to.replan = policy_name == "replan";
+    to.runs = runs;
+    to.seed = seed;
+    to.solver = solver_name.empty() ? "auto" : solver_name;
+    to.solve.base.time_limit_s = time_limit > 0 ? time_limit : 1.0;
+    to.solve.base.seed = static_cast<unsigned>(seed);
+    const osp::TeamSimulationResult r = osp::simulateTeam(team, to);
+    nlohmann::json j;
+    j["name"] = team.name;
+    j["policy"] = policy_name;
+    j["solver"] = to.solver;
+    j["robots"] = team.numRobots();
+    j["runs"] = runs;
+    j["seed"] = seed;
+    j["mean_reward"] = r.mean_reward;
+    j["std_error"] = r.std_error;
+    j["mean_mission_time"] = r.mean_mission_time;
+    j["mean_makespan"] = r.mean_makespan;
+    j["max_makespan"] = r.max_makespan;
+    j["budget_violations"] = r.budget_violations;
+    j["identified_fraction"] = r.identified_fraction;
+    j["mean_looks"] = r.mean_looks;
+    j["replans"] = r.replans;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  };
 
   return osp::runCli("object_search_evaluate", app, argc, argv, [&]() -> int {
     bool known = false;
     for (const auto& n : osp::onlinePolicyNames()) known = known || n == policy_name;
     if (!known) throw osp::InputError("--policy: unknown policy '" + policy_name + "' (known: " + policies + ")");
+    if (app.count("--robots") || osp::isTeamProblemFile(path)) return evaluateTeam();
     const bool adaptive = policy_name == "adaptive";
     if (solver_name.empty()) solver_name = adaptive ? "adaptive" : "auto";
     if (!(time_limit > 0)) time_limit = adaptive ? 60.0 : 1.0;

@@ -491,3 +491,23 @@ TEST(TeamCli, BadTeamInputExitsTwoNamingTheField) {
   expectBadInput(yaml("speed.yaml", "robots: [{id: r, budget: 1, speed: 0}]\n"), "robots[0].speed: must be > 0");
   expectBadInput(writeTemp("short.txt", "n 4\nm 2\ntmax 5\n0 0 0\n1 1 1\n2 2 0\n"), "n: the file has 3 points, n says 4");
 }
+
+TEST(TeamCli, EvaluateRunsATeamReplanningAndOpenLoop) {
+  const std::string evaluate = OSP_EVALUATE_CLI;
+  const std::string yaml = writeTemp("two_eval.yaml", kTwoRobots);
+  for (const char* policy : {"replan", "open-loop"}) {
+    const CliRun r = runTool(evaluate, yaml + " --policy " + policy + " --solver heuristic --runs 50 --time-limit 0.2");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["robots"], 2);
+    EXPECT_EQ(j["budget_violations"], 0);
+    EXPECT_GT(j["mean_reward"].get<double>(), 0.0);
+    EXPECT_LE(j["mean_reward"].get<double>(), 4.0);
+    if (std::string(policy) == "open-loop") EXPECT_EQ(j["replans"], 0);
+  }
+  const CliRun sop = runTool(evaluate, kExample + " --robots 2 --policy replan --solver heuristic --runs 20 --time-limit 0.2");
+  ASSERT_EQ(sop.exit_code, 0) << sop.err;
+  expectRejected(evaluate, yaml + " --policy rollout", "--policy: a team takes replan or open-loop");
+  expectRejected(evaluate, kExample + " --robots 0 --policy replan", "--robots");
+  expectRejected(evaluate, yaml + " --policy replan --solver dp", "solver: 'dp' plans for one robot only");
+}

@@ -6,6 +6,7 @@
 
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/team_solver.h"
+#include "object_search_planner/core/stochastic/team_simulate.h"
 #include "object_search_planner/core/team.h"
 #include "object_search_planner/io/top_format.h"
 #include "team_reference.h"
@@ -301,6 +302,67 @@ TEST(TeamAuto, TeamsGetTheHeuristicThenTheExactSolverWhenRegistered) {
     for (std::size_t k = 0; k < a.plan.tours.size(); ++k) EXPECT_EQ(steps(a.plan.tours[k]), steps(h.plan.tours[k]));
     EXPECT_NE(a.auto_choice.find("no exact team solver"), std::string::npos) << a.auto_choice;
   }
+}
+
+// ---------------------------------------------------------------- team missions (team_simulate.h)
+
+TEST(TeamSimulation, RestartedTeamStartsEachRobotWhereItIsWithItsBudgetLeft) {
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 30; ++trial) {
+    const TeamProblem t = test::randomTeam(rng, 5, 3);
+    std::vector<RobotState> at(t.numRobots());
+    std::vector<char> done(t.numObjects(), 0), used(t.numNodes(), 0);
+    for (std::size_t k = 0; k < at.size(); ++k)
+      at[k] = {std::uniform_int_distribution<int>(0, static_cast<int>(t.numNodes()) - 1)(rng), 0.5 * static_cast<double>(k)};
+    done[0] = 1;
+    used[t.numNodes() - 1] = 1;
+    const RestartedTeam r = restartedTeam(t, at, done, used);
+    validateTeamProblem(r.problem);
+    for (std::size_t w = 1; w < r.node_of.size(); ++w) {
+      EXPECT_FALSE(done[t.objectOf(r.node_of[w])]);
+      EXPECT_FALSE(used[r.node_of[w]]);
+    }
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      const int rk = static_cast<int>(k);
+      EXPECT_DOUBLE_EQ(r.problem.robots[k].budget, std::max(0.0, t.robots[k].budget - at[k].clock));
+      for (std::size_t a = 0; a < r.node_of.size(); ++a)
+        for (std::size_t b = 0; b < r.node_of.size(); ++b) {
+          const int from = a == 0 ? at[k].node : r.node_of[a];
+          if (a == 0 && b == 0) continue;
+          EXPECT_DOUBLE_EQ(r.problem.travel(rk, static_cast<int>(a), static_cast<int>(b)), t.travel(rk, from, r.node_of[b]));
+        }
+    }
+  }
+}
+
+TEST(TeamSimulation, OpenLoopMeanIsThePlansExpectedRewardAndNoRobotOverruns) {
+  const TeamProblem t = readTop(test::sharedDir() + "/benchmarks/top/instances/p4.3.c.txt");
+  // TOP points are certain; give them p = 0.6 so that looks miss.
+  TeamProblem q = t;
+  for (auto& o : q.objects)
+    for (auto& v : o.viewpoints) v.p_success = 0.6;
+  TeamSimulationOptions o;
+  o.solver = "heuristic";
+  o.solve = capped(30);
+  o.runs = 400;
+  o.replan = false;
+  const TeamSolveResult plan = makeTeamSolver("heuristic")->solve(q, o.solve);
+  const TeamSimulationResult open = simulateTeam(q, o);
+  EXPECT_EQ(open.replans, 0u);
+  EXPECT_EQ(open.budget_violations, 0);
+  EXPECT_NEAR(open.mean_reward, plan.reward, 4 * open.std_error + 1e-9);
+  o.runs = 40;
+  o.replan = true;
+  const TeamSimulationResult replan = simulateTeam(q, o);
+  EXPECT_GT(replan.replans, 0u);
+  EXPECT_EQ(replan.budget_violations, 0);
+  EXPECT_LE(replan.max_makespan, q.robots[0].budget + 1e-9);
+  // Certain looks: both policies collect the plan's reward in every run.
+  o.replan = true;
+  o.runs = 5;
+  const TeamSimulationResult certain = simulateTeam(t, o);
+  EXPECT_EQ(certain.replans, 0u);
+  EXPECT_DOUBLE_EQ(certain.mean_reward, makeTeamSolver("heuristic")->solve(t, o.solve).reward);
 }
 
 TEST(TeamSolvers, OnePlanForOneRobotOnlySolversAreRefusedNamingTheTeamSolvers) {
