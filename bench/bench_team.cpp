@@ -74,8 +74,8 @@ int missions(double limit, const std::string& solver) {
   return 0;
 }
 
-// 2-5 robots x 100-2000 viewpoints (objects of 10 viewpoints, each robot the mission budget
-// divided by the robots), each run in a child process so that its peak RSS is its own.
+// 2-5 robots x 100-2000 viewpoints (objects of 10 viewpoints, each robot half the mission's
+// budget, B of the missions table), each run in a child process so that its peak RSS is its own.
 int scale(double limit) {
   std::printf("| robots | objects | viewpoints | solver | reward | summed time s | solve s | peak RSS MB |\n|---|---|---|---|---|---|---|---|\n");
   for (int vps : {100, 1000, 2000})
@@ -88,7 +88,7 @@ int scale(double limit) {
           close(fd[0]);
           const int n = vps / 10;
           const SearchProblem p = gridMission(n, 10, benchMissionSeed(n, 10));
-          const TeamProblem t = identicalRobots(p, robots, gridMissionBudget(p) / robots);
+          const TeamProblem t = identicalRobots(p, robots, gridMissionBudget(p) / 2);
           TeamSolveOptions o;
           o.base.time_limit_s = limit;
           const TeamSolveResult r = makeTeamSolver(solver)->solve(t, o);

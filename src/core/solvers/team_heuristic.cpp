@@ -389,6 +389,8 @@ class TeamSearch {
           nodes.insert(nodes.begin() + static_cast<std::ptrdiff_t>(best_pos), w);
         }
         Tour t = vns::makeTour(view(b), std::move(nodes));
+        // Shortening a merged tour is the costly part; one 50% over the budget is not tried.
+        if (t.time > 1.5 * budget_[b] + toleranceFor(budget_[b])) continue;
         vns::shorten(index(b), t, deadline_);
         if (!fitsBudget(t.time, budget_[b])) continue;
         const double reward = s.reward - s.tours[a].reward - s.tours[b].reward + t.reward;
@@ -561,7 +563,11 @@ class TeamSearch {
   void improve(TeamTours& s, double noise = 0.0) {
     const bool restricted_search = p_.numNodes() <= kRestrictedSearchNodes;
     for (int round = 0; round < 50 && !deadline_.timeUp(); ++round) {
-      for (std::size_t k = 0; k < s.tours.size(); ++k) vns::shorten(index(k), s.tours[k], deadline_);
+      for (std::size_t k = 0; k < s.tours.size(); ++k) {
+        if (s.tours[k].nodes == shortened_[k]) continue;  // a local optimum of the route moves already
+        vns::shorten(index(k), s.tours[k], deadline_);
+        shortened_[k] = s.tours[k].nodes;
+      }
       total(s);
       bool changed = insertUnvisited(s, round == 0 ? noise : 0.0);
       changed |= upgradeViewpoints(s);
@@ -620,6 +626,7 @@ class TeamSearch {
   std::vector<int> view_of_;
   std::vector<double> budget_;
   std::vector<std::vector<int>> last_state_ = std::vector<std::vector<int>>(p_.numRobots());
+  std::vector<std::vector<int>> shortened_ = std::vector<std::vector<int>>(p_.numRobots());  // last tour shorten() returned, per robot
 };
 
 }  // namespace
