@@ -3,6 +3,8 @@
 #include <functional>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/team_auto.h"
+#include "object_search_planner/core/solvers/team_heuristic.h"
 
 namespace osp {
 
@@ -18,6 +20,10 @@ struct TeamSolverEntry {
 // pick them up by name.
 const std::vector<TeamSolverEntry>& teamSolverTable() {
   static const std::vector<TeamSolverEntry> table = {
+      {"auto", "the heuristic's incumbent, then branch-price when registered (a team of one: the one-robot auto)",
+       [] { return std::make_unique<TeamAutoSolver>(); }},
+      {"heuristic", "tours built and improved together: insertion, relocation, exchange, 2-opt*, per-tour VNS moves",
+       [] { return std::make_unique<TeamHeuristicSolver>(); }},
   };
   return table;
 }
