@@ -57,6 +57,7 @@ add_library(${PROJECT_NAME}_core
   src/core/problem.cpp
   src/core/team.cpp
   src/core/solvers/team_solver.cpp
+  src/core/solvers/team_branch_price.cpp
   src/core/solvers/solver.cpp
   src/core/solvers/dp.cpp
   src/core/dmdp.cpp
@@ -169,6 +170,7 @@ endfunction()
 if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_problem test/unit/test_problem.cpp)
   osp_unit_test(test_team test/unit/test_team.cpp)
+  osp_unit_test(test_team_exact test/unit/test_team_exact.cpp)
   osp_unit_test(test_io test/unit/test_io.cpp)
   osp_unit_test(test_random_cluster test/unit/test_random_cluster.cpp)
   osp_unit_test(test_dp test/unit/test_dp.cpp)

@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/team_branch_price.h"
 
 namespace osp {
 
@@ -18,6 +19,8 @@ struct TeamSolverEntry {
 // pick them up by name.
 const std::vector<TeamSolverEntry>& teamSolverTable() {
   static const std::vector<TeamSolverEntry> table = {
+      {"branch-price", "exact: branch-and-price over single-robot tours (CLP master, ESPPRC pricing, CBC restricted master); bound at any time",
+       [] { return std::make_unique<TeamBranchPriceSolver>(); }},
   };
   return table;
 }
