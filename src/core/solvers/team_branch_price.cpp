@@ -135,12 +135,49 @@ struct PricingResult {
   double upper = kInf;                  // an upper bound on every tour's reduced profit
   bool complete = false;                // the search ran to the end (upper is then exact up to eps)
   std::size_t labels = 0;
+  std::vector<int> repeated;            // exact pass: objects a better non-elementary tour repeats
 };
 
-// The elementary label-setting search of one class with the duals as prizes.
+// The label-setting search of one class with the duals as prizes. The heuristic pass keeps
+// tours elementary and compares labels by time and profit only. The exact pass is decremental
+// state-space relaxation: only the objects of a critical set (grown as tours repeat them) are
+// kept elementary, so dominance prunes far more; its optimum bounds every elementary tour, and an
+// elementary optimum is the exact one. Around the critical set, ng-route memory: a label forgets
+// the objects visited outside the ng-set (the ~10 nearest) of where it goes, so only short
+// cycles are forbidden; the relaxation stays a bound.
 class Pricer {
  public:
-  Pricer(const TeamProblem& p, const RobotClass& c) : p_(p), c_(c), words_((p.numObjects() + 63) / 64) {}
+  Pricer(const TeamProblem& p, const RobotClass& c)
+      : p_(p), c_(c), words_((p.numObjects() + 63) / 64), critical_(words_, 0), all_(words_, ~std::uint64_t{0}) {
+    const int nn = static_cast<int>(p.numNodes()), no = static_cast<int>(p.numObjects());
+    for (int v = 1; v < nn; ++v)
+      if (c.entry_cost[v] <= 1e-9) zero_cycles_ = true;  // a cycle may take no time: cap the steps
+    // ng-sets: each object and its kNgSize nearest objects (fastest viewpoint to viewpoint, both ways).
+    std::vector<double> near(static_cast<std::size_t>(no) * no, kInf);
+    for (int a = 1; a < nn; ++a)
+      for (int b = 1; b < nn; ++b) {
+        const int oa = p.objectOf(a), ob = p.objectOf(b);
+        if (oa == ob) continue;
+        const double t = std::min(p.travel(c.rep, a, b), p.travel(c.rep, b, a));
+        double& cell = near[static_cast<std::size_t>(oa) * no + ob];
+        cell = std::min(cell, t);
+      }
+    ng_.assign(static_cast<std::size_t>(no) * words_, 0);
+    std::vector<int> order(no);
+    for (int o = 0; o < no; ++o) {
+      for (int j = 0; j < no; ++j) order[j] = j;
+      const int keep = std::min(no - 1, kNgSize);
+      std::partial_sort(order.begin(), order.begin() + keep + 1, order.end(), [&](int x, int y) {
+        const double dx = x == o ? -1.0 : near[static_cast<std::size_t>(o) * no + x];
+        const double dy = y == o ? -1.0 : near[static_cast<std::size_t>(o) * no + y];
+        return dx != dy ? dx < dy : x < y;
+      });
+      for (int j = 0; j <= keep; ++j) ng_[static_cast<std::size_t>(o) * words_ + order[j] / 64] |= std::uint64_t{1} << (order[j] % 64);
+    }
+  }
+  static constexpr int kNgSize = 10;
+
+  void addCritical(int object) { critical_[object / 64] |= std::uint64_t{1} << (object % 64); }
 
   /// node_out: viewpoints this class may not use; arc_out: n x n arcs it may not use (or empty).
   PricingResult price(const std::vector<double>& pi, double mu, const std::vector<char>& node_out,
@@ -178,6 +215,9 @@ class Pricer {
       });
     }
 
+    mask_ = all_.data();
+    relaxed_ = !heuristic;
+    cap_steps_ = zero_cycles_ && !heuristic;
     labels_.clear();
     bits_.clear();
     at_node_.assign(n, {});
@@ -187,7 +227,7 @@ class Pricer {
     std::vector<std::pair<double, int>> found;
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-    addLabel(0, 0.0, 0.0, -1, -1);
+    addLabel(0, 0.0, 0.0, -1, -1, 0);
     open.push({0.0, 0});
     std::size_t popped = 0;
     bool stopped = false;
@@ -213,11 +253,12 @@ class Pricer {
       for (int w : allowed) {
         const int o = p_.objectOf(w);
         if (hasBit(li, o) || (!arc_out.empty() && arc_out[row + w])) continue;
+        if (cap_steps_ && L.steps >= static_cast<int>(p_.numObjects())) continue;
         const double t = L.time + p_.travel(k, L.node, w) + p_.observeTime(w);
         if (t + c_.home_lb[w] > B + tol) continue;
         const double profit = L.profit + prize_[w];
-        if (dominated(w, t, profit, li, o, heuristic)) continue;
-        const int ni = addLabel(w, t, profit, li, o);
+        if (dominated(w, t, profit, li, o, L.steps + 1, heuristic)) continue;
+        const int ni = addLabel(w, t, profit, li, o, L.steps + 1);
         if (profit + completion(ni, B - t) - mu <= threshold) {
           labels_[ni].dead = true;
           continue;
@@ -238,16 +279,25 @@ class Pricer {
     }
     std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     std::set<std::vector<int>> seen;
-    for (const auto& [value, li] : found) {
+    bool best_elementary = true;
+    for (std::size_t f = 0; f < found.size(); ++f) {
       if (res.tours.size() >= max_tours) break;
       std::vector<int> nodes;
-      for (int x = li; x > 0; x = labels_[x].parent) nodes.push_back(labels_[x].node);
+      for (int x = found[f].second; x > 0; x = labels_[x].parent) nodes.push_back(labels_[x].node);
       std::reverse(nodes.begin(), nodes.end());
       std::vector<int> objs;
       for (int v : nodes) objs.push_back(p_.objectOf(v));
       std::sort(objs.begin(), objs.end());
+      const auto dup = std::adjacent_find(objs.begin(), objs.end());
+      if (dup != objs.end()) {  // a relaxed tour: its repeated objects become critical
+        if (f == 0) best_elementary = false;
+        for (std::size_t a = 1; a < objs.size(); ++a)
+          if (objs[a] == objs[a - 1] && (res.repeated.empty() || res.repeated.back() != objs[a])) res.repeated.push_back(objs[a]);
+        continue;
+      }
       if (seen.insert(objs).second) res.tours.push_back(std::move(nodes));
     }
+    if (best_elementary) res.repeated.clear();
     return res;
   }
 
@@ -257,6 +307,7 @@ class Pricer {
     double time;
     double profit;
     int parent;
+    int steps;
     bool dead;
   };
   struct Item {
@@ -265,40 +316,44 @@ class Pricer {
     double cost;
   };
 
-  bool hasBit(int li, int o) const { return (bits_[static_cast<std::size_t>(li) * words_ + o / 64] >> (o % 64)) & 1U; }
+  // The memory of parent's extension by object o: everything (elementary), or in the relaxed
+  // pass what the parent remembers within o's ng-set plus the critical objects; o itself.
+  void childBits(int parent, int o, std::uint64_t* out) const {
+    const std::uint64_t* pb = &bits_[static_cast<std::size_t>(parent) * words_];
+    for (std::size_t w = 0; w < words_; ++w)
+      out[w] = relaxed_ ? pb[w] & (ng_[static_cast<std::size_t>(o) * words_ + w] | critical_[w]) : pb[w];
+    out[o / 64] |= std::uint64_t{1} << (o % 64);
+  }
 
-  int addLabel(int node, double time, double profit, int parent, int obj) {
+  bool hasBit(int li, int o) const {
+    return ((bits_[static_cast<std::size_t>(li) * words_ + o / 64] & mask_[o / 64]) >> (o % 64)) & 1U;
+  }
+
+  int addLabel(int node, double time, double profit, int parent, int obj, int steps) {
     const int li = static_cast<int>(labels_.size());
-    labels_.push_back({node, time, profit, parent, false});
-    if (parent < 0)
-      bits_.resize(bits_.size() + words_, 0);
-    else
-      for (std::size_t w = 0; w < words_; ++w) bits_.push_back(bits_[static_cast<std::size_t>(parent) * words_ + w]);
-    if (obj >= 0) bits_[static_cast<std::size_t>(li) * words_ + obj / 64] |= std::uint64_t{1} << (obj % 64);
+    labels_.push_back({node, time, profit, parent, steps, false});
+    bits_.resize(bits_.size() + words_, 0);
+    if (parent >= 0) childBits(parent, obj, &bits_[static_cast<std::size_t>(li) * words_]);
     return li;
   }
 
   // Is the label (parent + object o at node w) dominated at w; kills the labels it dominates.
   // Heuristic pricing compares time and profit only (fewer labels, not exact).
-  bool dominated(int w, double t, double profit, int parent, int o, bool heuristic) {
+  bool dominated(int w, double t, double profit, int parent, int o, int steps, bool heuristic) {
     std::vector<int>& here = at_node_[w];
-    const std::uint64_t* pb = &bits_[static_cast<std::size_t>(parent) * words_];
-    auto subsetOfNew = [&](int e) {  // visited(e) within visited(parent) + o
+    scratch_.resize(words_);
+    childBits(parent, o, scratch_.data());
+    const std::uint64_t* nb = scratch_.data();
+    auto subsetOfNew = [&](int e) {  // memory(e) within the new label's
       const std::uint64_t* eb = &bits_[static_cast<std::size_t>(e) * words_];
-      for (std::size_t x = 0; x < words_; ++x) {
-        std::uint64_t nb = pb[x];
-        if (static_cast<std::size_t>(o / 64) == x) nb |= std::uint64_t{1} << (o % 64);
-        if (eb[x] & ~nb) return false;
-      }
+      for (std::size_t x = 0; x < words_; ++x)
+        if (eb[x] & ~nb[x]) return false;
       return true;
     };
     auto newSubsetOf = [&](int e) {
       const std::uint64_t* eb = &bits_[static_cast<std::size_t>(e) * words_];
-      for (std::size_t x = 0; x < words_; ++x) {
-        std::uint64_t nb = pb[x];
-        if (static_cast<std::size_t>(o / 64) == x) nb |= std::uint64_t{1} << (o % 64);
-        if (nb & ~eb[x]) return false;
-      }
+      for (std::size_t x = 0; x < words_; ++x)
+        if (nb[x] & ~eb[x]) return false;
       return true;
     };
     std::size_t keep = 0;
@@ -307,9 +362,11 @@ class Pricer {
       const int e = here[i];
       const Label& E = labels_[e];
       if (E.dead) continue;
-      if (!is_dominated && E.time <= t + 1e-12 && E.profit >= profit - 1e-12 && (heuristic || subsetOfNew(e))) {
+      if (!is_dominated && E.time <= t + 1e-12 && E.profit >= profit - 1e-12 && (!cap_steps_ || E.steps <= steps) &&
+          (heuristic || subsetOfNew(e))) {
         is_dominated = true;
-      } else if (!is_dominated && t <= E.time + 1e-12 && profit >= E.profit - 1e-12 && (heuristic || newSubsetOf(e))) {
+      } else if (!is_dominated && t <= E.time + 1e-12 && profit >= E.profit - 1e-12 && (!cap_steps_ || steps <= E.steps) &&
+                 (heuristic || newSubsetOf(e))) {
         labels_[e].dead = true;
         continue;
       }
@@ -339,6 +396,14 @@ class Pricer {
   const TeamProblem& p_;
   const RobotClass& c_;
   const std::size_t words_;
+  std::vector<std::uint64_t> critical_;  // objects kept elementary by the exact pass
+  std::vector<std::uint64_t> all_;
+  const std::uint64_t* mask_ = nullptr;
+  bool zero_cycles_ = false;
+  bool relaxed_ = false;
+  std::vector<std::uint64_t> ng_;  // per object, its ng-set
+  std::vector<std::uint64_t> scratch_;
+  bool cap_steps_ = false;
   std::vector<double> prize_;
   std::vector<Item> items_;
   std::vector<Label> labels_;
@@ -743,8 +808,15 @@ class BranchPrice {
       std::vector<double> mu(classes_.size());
       for (std::size_t c = 0; c < classes_.size(); ++c) mu[c] = std::max(0.0, -y[n_ + c]);
       checkIntegral(out);
-      // Heuristic pricing first; exact (and the bound) when it finds nothing.
+      // Heuristic pricing first (local search from the LP's tours, then capped labels); exact
+      // (and the bound) when they find nothing.
       int added = 0;
+      for (std::size_t c = 0; c < classes_.size(); ++c)
+        for (const auto& t : greedyTours(static_cast<int>(c), pi, mu[c], rules)) {
+          addColumn(static_cast<int>(c), t);
+          ++added;
+        }
+      if (added > 0) continue;
       for (std::size_t c = 0; c < classes_.size(); ++c) {
         const PricingResult pr = pricers_[c].price(pi, mu[c], rules.node_out[c], rules.arc_out[c], true, 20000, 30, deadline_);
         labels_ += pr.labels;
@@ -759,16 +831,22 @@ class BranchPrice {
         if (rules.row_up[i] > 0) farley += pi[i];
       bool capped = false;
       for (std::size_t c = 0; c < classes_.size(); ++c) {
-        const PricingResult pr =
-            pricers_[c].price(pi, mu[c], rules.node_out[c], rules.arc_out[c], false, limits_.max_labels_per_pricing, 30, deadline_);
-        ++exact_pricings_;
-        labels_ += pr.labels;
-        if (!pr.complete) capped = true;
-        for (const auto& t : pr.tours) {
-          addColumn(static_cast<int>(c), t);
-          ++added;
+        double upper = kInf;
+        for (;;) {  // decremental state-space relaxation
+          const PricingResult pr =
+              pricers_[c].price(pi, mu[c], rules.node_out[c], rules.arc_out[c], false, limits_.max_labels_per_pricing, 30, deadline_);
+          ++exact_pricings_;
+          labels_ += pr.labels;
+          upper = std::min(upper, pr.upper);
+          for (const auto& t : pr.tours) {
+            addColumn(static_cast<int>(c), t);
+            ++added;
+          }
+          if (!pr.complete) capped = true;
+          if (!pr.tours.empty() || !pr.complete || pr.repeated.empty()) break;
+          for (int o : pr.repeated) pricers_[c].addCritical(o);
         }
-        farley += static_cast<double>(classes_[c].robots.size()) * (mu[c] + std::max(0.0, pr.upper));
+        farley += static_cast<double>(classes_[c].robots.size()) * (mu[c] + std::max(0.0, upper));
       }
       // Lagrangian: valid for any multipliers (free on forced rows), whatever the penalties do.
       out.bound = std::min(out.bound, farley);
@@ -789,6 +867,111 @@ class BranchPrice {
       for (int o : columns_[j].objects) out.coverage[o] += v;
     }
     checkIntegral(out);
+    return out;
+  }
+
+  double tourTime(int k, const std::vector<int>& nodes) const {
+    if (nodes.empty()) return 0.0;
+    int here = 0;
+    double t = 0.0;
+    for (int v : nodes) {
+      t += p_.travel(k, here, v);
+      t += p_.observeTime(v);
+      here = v;
+    }
+    return t + p_.travel(k, here, 0);
+  }
+
+  // Local search on reduced profit from every tour of class c the LP uses (and from the empty
+  // tour): drop viewpoints of negative prize, insert / swap in the best prize per added second.
+  std::vector<std::vector<int>> greedyTours(int c, const std::vector<double>& pi, double mu, const NodeRules& rules) const {
+    const RobotClass& cls = classes_[c];
+    const int k = cls.rep, nn = static_cast<int>(p_.numNodes());
+    std::vector<double> prize(nn, 0.0);
+    std::vector<int> candidates;
+    for (int v = 1; v < nn; ++v) {
+      prize[v] = p_.nodeReward(v) - pi[p_.objectOf(v)];
+      if (!rules.node_out[c][v] && prize[v] > 1e-9 && cls.start_lb[v] + p_.observeTime(v) + cls.home_lb[v] <= cls.budget)
+        candidates.push_back(v);
+    }
+    std::vector<std::vector<int>> starts = {{}};
+    const double* x = lp_.primalColumnSolution();
+    for (std::size_t j = 0; j < columns_.size(); ++j)
+      if (columns_[j].cls == c && x[n_ + j] > 1e-9) starts.push_back(columns_[j].nodes);
+    std::vector<std::vector<int>> out;
+    std::set<std::vector<int>> seen;
+    std::vector<char> in_tour(n_, 0);
+    for (std::vector<int> tour : starts) {
+      tour.erase(std::remove_if(tour.begin(), tour.end(), [&](int v) { return rules.node_out[c][v] != 0; }), tour.end());
+      double time = tourTime(k, tour);
+      if (!fitsBudget(time, cls.budget)) continue;
+      for (int step = 0; step < 4 * nn; ++step) {
+        bool changed = false;
+        for (std::size_t i = 0; i < tour.size() && !changed; ++i) {  // drop a negative prize
+          if (prize[tour[i]] >= 0) continue;
+          std::vector<int> shorter = tour;
+          shorter.erase(shorter.begin() + static_cast<long>(i));
+          const double t = tourTime(k, shorter);
+          if (fitsBudget(t, cls.budget)) {
+            tour = std::move(shorter);
+            time = t;
+            changed = true;
+          }
+        }
+        if (changed) continue;
+        std::fill(in_tour.begin(), in_tour.end(), 0);
+        for (int v : tour) in_tour[p_.objectOf(v)] = 1;
+        // Best insertion by prize per added second, else the best swap by prize gained.
+        double best_ratio = 0.0, best_gain = 1e-9;
+        int bw = -1, bpos = -1;
+        bool swap = false;
+        for (int w : candidates) {
+          if (in_tour[p_.objectOf(w)]) continue;
+          for (std::size_t pos = 0; pos <= tour.size(); ++pos) {
+            const int a = pos == 0 ? 0 : tour[pos - 1], b = pos == tour.size() ? 0 : tour[pos];
+            const double base = tour.empty() ? 0.0 : p_.travel(k, a, b);
+            const double added = p_.travel(k, a, w) + p_.observeTime(w) + p_.travel(k, w, b) - base;
+            if (!fitsBudget(time + added, cls.budget)) continue;
+            const double ratio = prize[w] / std::max(added, 1e-9);
+            if (ratio > best_ratio) {
+              best_ratio = ratio;
+              bw = w;
+              bpos = static_cast<int>(pos);
+            }
+          }
+        }
+        if (bw < 0)
+          for (int w : candidates) {
+            if (in_tour[p_.objectOf(w)]) continue;
+            for (std::size_t pos = 0; pos < tour.size(); ++pos) {
+              const double gain = prize[w] - prize[tour[pos]];
+              if (gain <= best_gain) continue;
+              const int a = pos == 0 ? 0 : tour[pos - 1], b = pos + 1 == tour.size() ? 0 : tour[pos + 1];
+              const double delta = p_.travel(k, a, w) + p_.observeTime(w) + p_.travel(k, w, b) -
+                                   (p_.travel(k, a, tour[pos]) + p_.observeTime(tour[pos]) + p_.travel(k, tour[pos], b));
+              if (!fitsBudget(time + delta, cls.budget)) continue;
+              best_gain = gain;
+              bw = w;
+              bpos = static_cast<int>(pos);
+              swap = true;
+            }
+          }
+        if (bw < 0) break;
+        if (swap)
+          tour[bpos] = bw;
+        else
+          tour.insert(tour.begin() + bpos, bw);
+        time = tourTime(k, tour);
+        if (!fitsBudget(time, cls.budget)) break;  // rounding of the incremental times: give up this start
+      }
+      if (!fitsBudget(time, cls.budget)) continue;
+      double rc = -mu;
+      for (int v : tour) rc += prize[v];
+      Column probe;
+      probe.cls = c;
+      probe.nodes = tour;
+      if (rc > kPriceEps && allowed(probe, rules) && seen.insert(tour).second) out.push_back(tour);
+    }
     return out;
   }
 
