@@ -223,6 +223,12 @@ TEST(TeamBranchPrice, SolvesATopFileAndRefusesTheLeastTimeQuery) {
   const TeamSolveResult r = solveBp(t);
   EXPECT_EQ(r.status, SolveStatus::Optimal);
   EXPECT_DOUBLE_EQ(r.reward, bf.reward);
+  TeamSolveOptions seeded;
+  seeded.initial_team_plan = r.plan;  // a known plan is taken as the incumbent
+  BranchPriceLimits none;
+  none.max_nodes = 0;
+  const TeamSolveResult again = TeamBranchPriceSolver(none).solve(t, seeded);
+  EXPECT_DOUBLE_EQ(again.reward, r.reward);
   TeamSolveOptions o;
   o.base.min_reward = 1.0;
   EXPECT_THROW(TeamBranchPriceSolver().solve(t, o), InputError);

@@ -257,14 +257,15 @@ class Pricer {
         const double t = L.time + p_.travel(k, L.node, w) + p_.observeTime(w);
         if (t + c_.home_lb[w] > B + tol) continue;
         const double profit = L.profit + prize_[w];
-        if (dominated(w, t, profit, li, o, L.steps + 1, heuristic)) continue;
+        scratch_.resize(words_);
+        childBits(li, o, scratch_.data());
+        if (profit + completion(scratch_.data(), B - t) - mu <= threshold) continue;
+        if (dominated(w, t, profit, L.steps + 1, heuristic)) continue;
         const int ni = addLabel(w, t, profit, li, o, L.steps + 1);
-        if (profit + completion(ni, B - t) - mu <= threshold) {
-          labels_[ni].dead = true;
-          continue;
-        }
         at_node_[w].push_back(ni);
-        open.push({t, ni});
+        // Exact: by time (dominance works best); heuristic: best bound first (reaches good
+        // complete tours within its few labels).
+        open.push({heuristic ? -(profit + completion(ni, B - t)) : t, ni});
       }
     }
     res.labels = labels_.size();
@@ -337,12 +338,11 @@ class Pricer {
     return li;
   }
 
-  // Is the label (parent + object o at node w) dominated at w; kills the labels it dominates.
+  // Is the new label at w dominated; kills the labels it dominates.
   // Heuristic pricing compares time and profit only (fewer labels, not exact).
-  bool dominated(int w, double t, double profit, int parent, int o, int steps, bool heuristic) {
+  // The new label's memory is in scratch_.
+  bool dominated(int w, double t, double profit, int steps, bool heuristic) {
     std::vector<int>& here = at_node_[w];
-    scratch_.resize(words_);
-    childBits(parent, o, scratch_.data());
     const std::uint64_t* nb = scratch_.data();
     auto subsetOfNew = [&](int e) {  // memory(e) within the new label's
       const std::uint64_t* eb = &bits_[static_cast<std::size_t>(e) * words_];
@@ -378,10 +378,11 @@ class Pricer {
 
   // Fractional knapsack over the objects the label has not visited: no tour from it collects
   // more prize within `room` seconds (each visit costs at least its cheapest entry).
-  double completion(int li, double room) const {
+  double completion(int li, double room) const { return completion(&bits_[static_cast<std::size_t>(li) * words_], room); }
+  double completion(const std::uint64_t* memory, double room) const {
     double gain = 0.0;
     for (const Item& it : items_) {
-      if (hasBit(li, it.object)) continue;
+      if ((memory[it.object / 64] >> (it.object % 64)) & 1U) continue;
       if (it.cost <= room) {
         gain += it.gain;
         room -= it.cost;
@@ -439,7 +440,10 @@ class BranchPrice {
  public:
   BranchPrice(const TeamProblem& p, const TeamSolveOptions& o, const BranchPriceLimits& limits)
       : p_(p), o_(o), limits_(limits), n_(static_cast<int>(p.numObjects())) {
-    deadline_.end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.base.time_limit_s));
+    // The search stops at 85% of the limit: the rest is for CBC over every column generated.
+    const auto start = Clock::now();
+    final_end_ = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.base.time_limit_s));
+    deadline_.end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(0.85 * o.base.time_limit_s));
     deadline_.cancel = o.base.cancel;
     std::vector<char> assigned(p.numRobots(), 0);
     for (std::size_t a = 0; a < p.numRobots(); ++a) {
@@ -452,6 +456,9 @@ class BranchPrice {
         }
       classes_.push_back(makeClass(p, members));
     }
+    class_of_.assign(p.numRobots(), 0);
+    for (std::size_t c = 0; c < classes_.size(); ++c)
+      for (int k : classes_[c].robots) class_of_[k] = static_cast<int>(c);
     for (const RobotClass& c : classes_) pricers_.emplace_back(p, c);
     integral_rewards_ = true;
     for (int v = 1; v < static_cast<int>(p.numNodes()); ++v)
@@ -537,7 +544,7 @@ class BranchPrice {
         open.push_back(child);
       }
     }
-    if (!why.empty() || !unresolved.empty()) restrictedMasterIp();
+    if (!why.empty() || !unresolved.empty()) restrictedMasterIp(nullptr, true);
     if (why.empty() && !unresolved.empty()) why = "an unresolved node";
     global_bound = incumbent_value_;
     for (const BbNode& b : open) global_bound = std::max(global_bound, std::min(b.bound, root_bound_));
@@ -651,6 +658,23 @@ class BranchPrice {
         value += columns_[col].reward;
       }
     takeIncumbent(chosen, value);
+    // A known plan (the team heuristic's, a previous solve's): its tours as columns and incumbent.
+    if (o_.initial_team_plan && o_.initial_team_plan->tours.size() == p_.numRobots()) {
+      const TeamPlanEvaluation ev = evaluateTeamPlan(p_, *o_.initial_team_plan);
+      bool fits = ev.valid;
+      for (std::size_t k = 0; fits && k < ev.within_budget.size(); ++k) fits = ev.within_budget[k];
+      if (!fits) throw InputError("initial_team_plan: " + (ev.valid ? std::string("a tour exceeds its robot's budget") : ev.error));
+      std::vector<int> cols;
+      double v = 0.0;
+      for (std::size_t k = 0; k < p_.numRobots(); ++k) {
+        std::vector<int> nodes;
+        for (const PlanStep& st : o_.initial_team_plan->tours[k].steps) nodes.push_back(p_.node(st.object, st.viewpoint));
+        const int col = addColumn(class_of_[k], nodes);
+        cols.push_back(col);
+        v += columns_[col].reward;
+      }
+      takeIncumbent(cols, v);
+    }
   }
 
   void takeIncumbent(const std::vector<int>& cols, double value) {
@@ -1002,9 +1026,12 @@ class BranchPrice {
 
   // CBC over the generated columns (the restricted master as an integer program), in a child
   // process; with `node`, only its columns (its forbidden objects out, its forced ones in).
-  void restrictedMasterIp(const BbNode* node = nullptr) {
-    const double left = deadline_.left();
-    if (left < 0.05 || columns_.empty()) return;
+  void restrictedMasterIp(const BbNode* node = nullptr, bool final_run = false) {
+    // CBC's child is killed kCbcGrace after its own limit: keep that inside the call's limit.
+    constexpr double kCbcGrace = 0.6;
+    const double final_left = std::chrono::duration<double>(final_end_ - Clock::now()).count() - kCbcGrace;
+    const double left = final_run ? final_left : std::min(final_left, 0.25 * deadline_.left());
+    if (left < 0.05 || columns_.empty() || cancelled(o_.base)) return;
     ++cbc_runs_;
     OsiClpSolverInterface m;
     m.messageHandler()->setLogLevel(0);
@@ -1037,7 +1064,7 @@ class BranchPrice {
     for (int j = 0; j < m.getNumCols(); ++j) m.setInteger(j);
     nameColumns(m);
     CbcSettings s;
-    s.time_limit_s = std::min(left, std::max(1.0, 0.25 * left));
+    s.time_limit_s = left;
     s.cancel = o_.base.cancel;
     s.fault = cbcFault(o_.base);
     if (!node) {
@@ -1082,8 +1109,10 @@ class BranchPrice {
   const TeamSolveOptions& o_;
   const BranchPriceLimits limits_;
   const int n_;
-  Deadline deadline_;
+  Deadline deadline_;  // of the search
+  Clock::time_point final_end_;
   std::vector<RobotClass> classes_;
+  std::vector<int> class_of_;  // per robot
   std::vector<Pricer> pricers_;
   bool integral_rewards_ = false;
   double penalty_ = 1.0;
