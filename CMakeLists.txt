@@ -59,6 +59,7 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/team_solver.cpp
   src/core/solvers/team_heuristic.cpp
   src/core/solvers/team_auto.cpp
+  src/core/solvers/team_branch_price.cpp
   src/core/solvers/solver.cpp
   src/core/solvers/dp.cpp
   src/core/dmdp.cpp
@@ -176,6 +177,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_problem test/unit/test_problem.cpp)
   osp_unit_test(test_team test/unit/test_team.cpp)
   osp_unit_test(test_motion test/unit/test_motion.cpp)
+  osp_unit_test(test_team_exact test/unit/test_team_exact.cpp)
   osp_unit_test(test_io test/unit/test_io.cpp)
   osp_unit_test(test_random_cluster test/unit/test_random_cluster.cpp)
   osp_unit_test(test_dp test/unit/test_dp.cpp)
@@ -260,6 +262,9 @@ if(OSP_BENCH)
   add_executable(bench_team bench/bench_team.cpp)
   target_link_libraries(bench_team ${PROJECT_NAME}_core)
   target_compile_definitions(bench_team PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")
+  add_executable(bench_team_exact bench/bench_team_exact.cpp)
+  target_link_libraries(bench_team_exact ${PROJECT_NAME}_core)
+  target_compile_definitions(bench_team_exact PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")
   add_executable(make_random_cluster bench/make_random_cluster.cpp)
   target_link_libraries(make_random_cluster ${PROJECT_NAME}_core)
   target_compile_definitions(make_random_cluster PRIVATE OSP_SHARED_DIR="${OSP_SHARED_DIR}")

@@ -5,6 +5,7 @@
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/team_auto.h"
 #include "object_search_planner/core/solvers/team_heuristic.h"
+#include "object_search_planner/core/solvers/team_branch_price.h"
 
 namespace osp {
 
@@ -24,6 +25,8 @@ const std::vector<TeamSolverEntry>& teamSolverTable() {
        [] { return std::make_unique<TeamAutoSolver>(); }},
       {"heuristic", "tours built and improved together: insertion, relocation, exchange, 2-opt*, per-tour VNS moves",
        [] { return std::make_unique<TeamHeuristicSolver>(); }},
+      {"branch-price", "exact: branch-and-price over single-robot tours (CLP master, ESPPRC pricing, CBC restricted master); bound at any time",
+       [] { return std::make_unique<TeamBranchPriceSolver>(); }},
   };
   return table;
 }
