@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
       ->check(osp::finiteIn(0, 1e9, true));
   app.add_option("--max-looks", max_looks, "observations of one object at most (default: unlimited)")
       ->check(osp::integerIn(1, 1000000));
+  std::size_t max_memory_mb = osp::kDefaultCliMaxMemoryMb;
+  app.add_option("--max-memory-mb", max_memory_mb, "memory limit in MiB of each solve (SolveOptions::max_memory_mb)")
+      ->check(osp::integerIn(1, 1LL << 30))
+      ->capture_default_str();
 
   return osp::runCli("object_search_evaluate", app, argc, argv, [&]() -> int {
     bool known = false;
@@ -62,12 +66,14 @@ int main(int argc, char** argv) {
     po.max_looks = max_looks;
     po.solver = solver_name;
     po.time_limit_s = time_limit;
+    po.max_memory_mb = max_memory_mb;
     std::shared_ptr<const osp::Policy> tree;
     if (adaptive) {
       osp::SolveOptions so;
       so.budget = budget;
       so.max_looks = max_looks;
       so.time_limit_s = time_limit;
+      so.max_memory_mb = max_memory_mb;
       const osp::SolveResult res = osp::makeSolver(solver_name)->solve(problem, so);
       tree = res.policy ? res.policy : std::make_shared<const osp::Policy>(osp::policyFromPlan(problem, res.plan));
       const osp::PolicyEvaluation ev = osp::evaluatePolicy(problem, *tree, budget, max_looks);

@@ -25,8 +25,13 @@ int main(int argc, char** argv) {
   app.add_option("--strategy", opts.strategy, "Alg. 1 strategy for dmdp-milp (ascending|descending|bisect|direct)");
   app.add_option("--time-limit", time_limit_text, "wall-clock limit in s")->capture_default_str();
   app.add_option("--seed", opts.seed, "seed of randomised solvers")->check(osp::integerIn(0, 4294967295LL))->capture_default_str();
-  app.add_option("--max-states", opts.max_states, "size cap: DP labels (default: a quarter of the available memory at 72 B each, 1M-250M; 30M if unknown), DMDP states (default 200k) or adaptive value pieces (default 20M); 0: default")
+  app.add_option("--max-states", opts.max_states, "size cap: DP labels (default: none but the memory limit), DMDP states (default 200k) or adaptive value pieces (default 20M); 0: default")
       ->check(osp::integerIn(0, 1000000000000LL));
+  opts.max_memory_mb = osp::kDefaultCliMaxMemoryMb;
+  app.add_option("--max-memory-mb", opts.max_memory_mb,
+                 "memory limit in MiB of what the solver stores (dp: labels; past it dp answers its best plan, not proven)")
+      ->check(osp::integerIn(1, 1LL << 30))
+      ->capture_default_str();
   app.add_option("--max-looks", max_looks_text, "adaptive solvers: observations of one object at most (default: no cap)");
   app.add_option("--format", format, "output: json or table")->check(CLI::IsMember({"json", "table"}))->capture_default_str();
   app.add_option("--out", out_path, "write the output here instead of stdout");

@@ -7,7 +7,9 @@
 #include <random>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/random_problem.h"
 #include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/core/solvers/insertion.h"
 #include "object_search_planner/io/sop_format.h"
 #include "test_support.h"
 
@@ -16,9 +18,12 @@ using namespace osp::test;
 
 namespace {
 
-// Returns whether a plan exists (the brute force found one), so callers can count those cases.
-bool expectSameAsBruteForce(const SearchProblem& p, double budget, double min_reward, const std::string& what) {
+// Returns whether a plan exists (the brute force found one), so callers can count those cases;
+// `optimal_steps` gets the optimum's number of viewpoints.
+bool expectSameAsBruteForce(const SearchProblem& p, double budget, double min_reward, const std::string& what,
+                            std::size_t* optimal_steps = nullptr) {
   const BruteForceResult bf = bruteForce(p, budget, min_reward);
+  if (optimal_steps) *optimal_steps = bf.found ? bf.nodes.size() : 0;
   const SolveResult dp = solveWith("dp", p, budget, min_reward);
   if (!bf.found) {
     EXPECT_EQ(dp.status, SolveStatus::Infeasible) << what;
@@ -40,7 +45,7 @@ bool expectSameAsBruteForce(const SearchProblem& p, double budget, double min_re
 
 TEST(DpProperty, EqualsBruteForceOnRandomTinyInstances) {
   std::mt19937 rng(20261212);
-  int instances = 0;
+  int instances = 0, ordered = 0;  // ordered: optima of 3+ viewpoints, where the order matters
   for (int trial = 0; trial < 300; ++trial) {
     RandomSpec spec;
     spec.unit_rewards = trial % 3 == 0;
@@ -50,7 +55,9 @@ TEST(DpProperty, EqualsBruteForceOnRandomTinyInstances) {
     const double full = generousBudget(p);
     std::uniform_real_distribution<double> frac(0.0, 0.6);
     for (double budget : {0.0, frac(rng) * full, frac(rng) * full, full}) {
-      expectSameAsBruteForce(p, budget, 0.0, "trial " + std::to_string(trial) + " budget " + std::to_string(budget));
+      std::size_t steps = 0;
+      expectSameAsBruteForce(p, budget, 0.0, "trial " + std::to_string(trial) + " budget " + std::to_string(budget), &steps);
+      ordered += steps >= 3;
       ++instances;
     }
     // The budget exactly equal to an optimal mission time is feasible (T = B).
@@ -62,7 +69,8 @@ TEST(DpProperty, EqualsBruteForceOnRandomTinyInstances) {
       ++instances;
     }
   }
-  EXPECT_GE(instances, 1200);
+  // The comparisons are not vacuous: most optima visit several objects, in an order that matters.
+  EXPECT_GE(ordered, 500) << "of " << instances;
 }
 
 TEST(DpProperty, MinRewardQueryEqualsBruteForce) {
@@ -102,12 +110,16 @@ SearchProblem withPositiveArcs(const SearchProblem& base, std::mt19937& rng, int
   return p;
 }
 
+// Small problems never build the walk bound by default; these tests build it first.
+const DpSettings kWalkBoundFirst{std::size_t{0}};
+
 }  // namespace
 
 // Exactness of the completion bounds: the DP, seeded with a plan one step short of the optimum (so
 // the bounds prune against a strong incumbent), still finds the optimum of the brute force, on
 // asymmetric non-metric matrices with integer arcs (one time step per unit), non-integer arcs and
 // large integer arcs (both on a coarser grid of time steps).
+
 TEST(DpProperty, CompletionBoundsNeverCutOffTheOptimum) {
   std::mt19937 rng(20261216);
   int seeded = 0, compared = 0;
@@ -132,7 +144,7 @@ TEST(DpProperty, CompletionBoundsNeverCutOffTheOptimum) {
       o.budget = budget;
       o.initial_plan = oneStepShort(p, bf, budget);
       seeded += o.initial_plan.has_value();
-      const SolveResult dp = makeSolver("dp")->solve(p, o);
+      const SolveResult dp = DpSolver(kWalkBoundFirst).solve(p, o);
       ASSERT_EQ(dp.status, SolveStatus::Optimal) << what;
       EXPECT_TRUE(near(dp.reward, bf.reward)) << what << " dp " << dp.reward << " bf " << bf.reward;
       EXPECT_TRUE(near(dp.mission_time, bf.time)) << what << " dp " << dp.mission_time << " bf " << bf.time;
@@ -169,9 +181,10 @@ TEST(DpProperty, HugeArcsNeverHideTheOthersFromTheWalkBound) {
       o.budget = budget;
       o.initial_plan = oneStepShort(p, bf, budget);
       seeded += o.initial_plan.has_value();
-      const SolveResult dp = makeSolver("dp")->solve(p, o);
+      const SolveResult dp = DpSolver(kWalkBoundFirst).solve(p, o);
       ASSERT_EQ(dp.status, SolveStatus::Optimal) << what;
       EXPECT_TRUE(near(dp.reward, bf.reward)) << what << " dp " << dp.reward << " bf " << bf.reward;
+      EXPECT_EQ(dp.stats.at("walk_bound"), 1.0) << what;
       ++compared;
     }
   }
@@ -229,24 +242,24 @@ TEST(Dp, RefusesOversizedStateSpaces) {
   }
 }
 
-// The default cap follows the memory: a quarter of it at kDpBytesPerLabel a label, within its limits.
-TEST(Dp, DefaultLabelCapIsAQuarterOfTheAvailableMemory) {
-  EXPECT_EQ(dpLabelCapFor(0), kMinDpLabels);
-  EXPECT_EQ(dpLabelCapFor(1ULL << 30), (1ULL << 30) / 4 / kDpBytesPerLabel);  // 1 GiB: 4.2M labels
-  EXPECT_EQ(dpLabelCapFor(20ULL << 30), (20ULL << 30) / 4 / kDpBytesPerLabel);  // 20 GiB: 75M
-  EXPECT_EQ(dpLabelCapFor(1ULL << 50), kMaxDpLabels);
-  const std::size_t now = defaultDpLabelCap();
-  EXPECT_GE(now, kMinDpLabels);
-  EXPECT_LE(now, kMaxDpLabels);
-  // And it is the cap a default solve runs with.
+// The label cap is what fits in max_memory_mb, whatever the machine has free.
+TEST(Dp, LabelCapIsWhatFitsInTheMemoryLimit) {
+  for (std::size_t mb : {1, 64, 1024, 20480}) {
+    const DpMemorySplit m = dpMemorySplit(mb);
+    const std::uint64_t bytes = static_cast<std::uint64_t>(mb) << 20;
+    EXPECT_LE(m.labels * kDpBytesPerLabel + m.walk_bound_entries * 20, bytes) << mb;
+    EXPECT_GE((m.labels + 1) * kDpBytesPerLabel + m.walk_bound_entries * 20, bytes) << mb;  // the rest is labels
+    EXPECT_LE(m.walk_bound_entries * 20, bytes / 10) << mb;
+  }
+  EXPECT_EQ(dpMemorySplit(1024).labels, dpMemorySplit(1024).labels);
   std::mt19937 rng(12);
   const SearchProblem p = randomProblem(rng);
   SolveOptions o;
   o.budget = generousBudget(p);
+  EXPECT_EQ(o.max_memory_mb, kDefaultMaxMemoryMb);
   const SolveResult r = DpSolver().solve(p, o);
   ASSERT_TRUE(r.stats.count("label_cap"));
-  EXPECT_GE(r.stats.at("label_cap"), static_cast<double>(kMinDpLabels));
-  EXPECT_LE(r.stats.at("label_cap"), static_cast<double>(kMaxDpLabels));
+  EXPECT_EQ(r.stats.at("label_cap"), static_cast<double>(dpMemorySplit(kDefaultMaxMemoryMb).labels));
 }
 
 TEST(Dp, RejectsBadOptions) {
@@ -289,4 +302,31 @@ TEST(DpSop, ReachesBestKnownOnSmallFiles) {
       EXPECT_DOUBLE_EQ(r.reward, best.at(file).reward) << file;
       EXPECT_LE(r.mission_time, o.budget) << file;
     }
+}
+
+// max_memory_mb binds: the search stops at the labels that fit, says so, and answers at least a
+// quick heuristic pass's plan (here: at least greedy insertion's), never ProblemTooLarge.
+TEST(Dp, MemoryLimitStopsWithTheBestPlanKnown) {
+  const SearchProblem p = gridMission(20, 4, benchMissionSeed(20, 4));
+  SolveOptions o;
+  o.budget = gridMissionBudget(p);
+  o.max_memory_mb = 1;
+  o.time_limit_s = 600;  // the memory stops it, not the clock
+  const SolveResult r = DpSolver().solve(p, o);
+  EXPECT_EQ(r.status, SolveStatus::Feasible);
+  EXPECT_EQ(r.stats.at("memory_limit_hit"), 1.0);
+  EXPECT_LE(r.stats.at("labels"), static_cast<double>(dpMemorySplit(1).labels));
+  EXPECT_NE(r.message.find("max_memory_mb"), std::string::npos) << r.message;
+  EXPECT_EQ(r.stats.at("fallback_heuristic"), 1.0);
+  const PlanEvaluation greedy = evaluatePlan(p, planFromNodes(p, greedyInsertion(p, o.budget)));
+  EXPECT_GE(r.reward, greedy.reward - 1e-9);
+  EXPECT_GT(r.reward, 0.0);
+  ASSERT_TRUE(r.bound);
+  EXPECT_GE(*r.bound, r.reward);
+  // auto goes on past the DP's memory limit and keeps a plan.
+  o.time_limit_s = 2;
+  const SolveResult a = makeSolver("auto")->solve(p, o);
+  EXPECT_NE(a.status, SolveStatus::Infeasible);
+  EXPECT_GE(a.reward, greedy.reward - 1e-9);
+  EXPECT_NE(a.auto_choice.find("memory limit"), std::string::npos) << a.auto_choice;
 }

@@ -4,13 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <fstream>
 #include <string>
 #include <limits>
 #include <memory>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/heuristic.h"
 
 namespace osp {
 
@@ -39,6 +38,19 @@ constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 // Share of the time limit the walk-bound table may take; past it the DP runs without the table
 // (a 1 s call on 600 nodes would otherwise spend all of it there and return no plan).
 constexpr double kWalkBoundShare = 0.25;
+// The walk-bound table is built once the labels pass max(kWalkBoundMinLabels, its operations /
+// kTableOperationsPerLabel): about when the labels have cost what the table will.
+constexpr std::size_t kWalkBoundMinLabels = 2000;
+constexpr double kTableOperationsPerLabel = 1000.0;
+// Share of the time limit kept for the heuristic pass of a DP stopped without a known plan.
+constexpr double kFallbackShare = 0.1;
+
+struct DpLimits {
+  Clock::time_point deadline;      // of the label search
+  std::size_t memory_labels = 0;   // labels that fit in max_memory_mb beside the table
+  std::size_t walk_bound_entries = 0;
+  std::optional<std::size_t> walk_bound_after_labels;  // DpSettings
+};
 
 struct Label {
   double time;
@@ -51,7 +63,9 @@ struct Label {
 };
 
 // Labels in blocks of 2^20: growing never copies (a vector's doubling copied gigabytes, unchecked
-// by the clock, and held both copies at once) and freeing is one call per block.
+// by the clock, and held both copies at once) and freeing is one call per block. The first block
+// starts small and doubles up to 2^20 (a 37-label solve paid for a 40 MB block; copying < 40 MB
+// is cheap).
 class LabelStore {
  public:
   static constexpr unsigned kBlockBits = 20;
@@ -59,14 +73,31 @@ class LabelStore {
   const Label& operator[](std::size_t i) const { return blocks_[i >> kBlockBits][i & kMask]; }
   std::size_t size() const { return size_; }
   void push_back(const Label& l) {
-    if ((size_ & kMask) == 0) blocks_.emplace_back(new Label[std::size_t{1} << kBlockBits]);
+    if (size_ == capacity_) grow();
     (*this)[size_++] = l;
   }
 
  private:
-  static constexpr std::size_t kMask = (std::size_t{1} << kBlockBits) - 1;
+  static constexpr std::size_t kBlock = std::size_t{1} << kBlockBits;
+  static constexpr std::size_t kMask = kBlock - 1;
+  static constexpr std::size_t kFirstCapacity = 256;
+  void grow() {
+    if (blocks_.empty()) {
+      blocks_.emplace_back(new Label[kFirstCapacity]);
+      capacity_ = kFirstCapacity;
+    } else if (capacity_ < kBlock) {
+      std::unique_ptr<Label[]> bigger(new Label[2 * capacity_]);
+      std::copy(blocks_[0].get(), blocks_[0].get() + size_, bigger.get());
+      blocks_[0] = std::move(bigger);
+      capacity_ *= 2;
+    } else {
+      blocks_.emplace_back(new Label[kBlock]);
+      capacity_ += kBlock;
+    }
+  }
   std::vector<std::unique_ptr<Label[]>> blocks_;
   std::size_t size_ = 0;
+  std::size_t capacity_ = 0;
 };
 
 // The states of one layer, (mask, node) -> first label of its Pareto list: open addressing with
@@ -138,10 +169,20 @@ std::vector<double> column0(const std::vector<double>& d, std::size_t n) {
 class TimeIndexedBound {
  public:
   static constexpr std::size_t kMaxSteps = 20000;
-  static constexpr std::size_t kMaxEntries = 4000000;      // n x steps (20 bytes each)
+  static constexpr std::size_t kMaxEntries = 4000000;      // n x steps
+  static constexpr std::size_t kBytesPerEntry = 20;
   static constexpr double kMaxOperations = 6e8;  // n x n x steps: about a second
 
-  TimeIndexedBound(const SearchProblem& p, double budget, Clock::time_point deadline) : n_(p.numNodes()) {
+  /// The most steps a table for n nodes may have within `max_entries` entries.
+  static std::size_t maxSteps(std::size_t n, std::size_t max_entries) {
+    if (n < 2) return 0;
+    const std::size_t by_entries = std::min(kMaxEntries, max_entries) / n;
+    return std::min({kMaxSteps, by_entries, static_cast<std::size_t>(kMaxOperations / (double(n) * n))});
+  }
+
+  TimeIndexedBound() : n_(0) {}
+  TimeIndexedBound(const SearchProblem& p, double budget, Clock::time_point deadline, std::size_t max_entries)
+      : n_(p.numNodes()) {
     if (n_ < 2) return;
     std::vector<double> cost(n_ * n_, 0.0);
     double min_arc = std::numeric_limits<double>::infinity();
@@ -156,8 +197,7 @@ class TimeIndexedBound {
       }
     if (!(min_arc > 0) || !std::isfinite(min_arc)) return;  // zero arcs would make the walk unbounded
     const double room = budget + toleranceFor(budget);
-    std::size_t max_steps = std::min(kMaxSteps, kMaxEntries / n_);
-    max_steps = std::min<std::size_t>(max_steps, static_cast<std::size_t>(kMaxOperations / (double(n_) * n_)));
+    const std::size_t max_steps = maxSteps(n_, max_entries);
     if (max_steps < 2) return;
     if (integral && min_arc >= 1 && room < static_cast<double>(max_steps - 1)) {
       delta_ = 1.0;
@@ -252,7 +292,7 @@ class TimeIndexedBound {
     return first_object_[i] == excluded && excluded >= 0 ? second_[i] : best_[i];
   }
 
-  const std::size_t n_;
+  std::size_t n_;
   double delta_ = 1.0;
   std::size_t steps_ = 0;
   std::vector<double> best_, second_;
@@ -261,10 +301,15 @@ class TimeIndexedBound {
 
 class LabelSetting {
  public:
-  LabelSetting(const SearchProblem& p, const SolveOptions& o)
-      : p_(p), o_(o), n_(p.numNodes()), d_(shortestPathClosure(p)), h_(column0(d_, n_)),
-        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))),
-        walk_bound_(p, o.budget, std::min(deadline_, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kWalkBoundShare * o.time_limit_s)))) {
+  LabelSetting(const SearchProblem& p, const SolveOptions& o, const DpLimits& limits)
+      : p_(p), o_(o), n_(p.numNodes()), d_(shortestPathClosure(p)), h_(column0(d_, n_)), limits_(limits) {
+    // The walk bound pays once the labels cost about as much as its table (~1000 table
+    // operations a label); a small problem finishes first and never builds it.
+    const std::size_t steps = TimeIndexedBound::maxSteps(n_, limits_.walk_bound_entries);
+    walk_bound_after_ = limits_.walk_bound_after_labels
+                            ? *limits_.walk_bound_after_labels
+                            : std::max<std::size_t>(kWalkBoundMinLabels,
+                                                    static_cast<std::size_t>(double(n_) * n_ * steps / kTableOperationsPerLabel));
     // Cheapest arc into each node from any node of another object (or the start).
     std::vector<double> in(n_, std::numeric_limits<double>::infinity());
     for (std::size_t w = 0; w < n_; ++w)
@@ -312,12 +357,15 @@ class LabelSetting {
     labels_.push_back({0.0, 0.0, 0, kNone, 0, kNone, false});
     std::size_t layer_begin = 0, layer_end = 1;
     bool timed_out = false;
-    for (std::size_t k = 0; k < p_.numObjects() && layer_begin < layer_end && !timed_out; ++k) {
+    for (std::size_t k = 0; k < p_.numObjects() && layer_begin < layer_end && !timed_out && !memory_full_; ++k) {
       states_.nextLayer();
-      for (std::size_t li = layer_begin; li < layer_end; ++li) {
-        if ((li & 255) == 0 && (Clock::now() > deadline_ || cancelled(o_))) {
-          timed_out = true;
-          break;
+      for (std::size_t li = layer_begin; li < layer_end && !memory_full_; ++li) {
+        if ((li & 255) == 0) {
+          if (Clock::now() > limits_.deadline || cancelled(o_)) {
+            timed_out = true;
+            break;
+          }
+          if (!walk_bound_tried_ && labels_.size() >= walk_bound_after_) buildWalkBound();
         }
         if (labels_[li].dead || !worthExpanding(li, min_reward_mode)) continue;
         expand(static_cast<std::uint32_t>(li), min_reward_mode);
@@ -325,22 +373,28 @@ class LabelSetting {
       layer_begin = layer_end;
       layer_end = labels_.size();
     }
+    const bool stopped = timed_out || memory_full_;
     res.stats["labels"] = static_cast<double>(labels_.size());
     res.stats["walk_bound"] = walk_bound_.built() ? 1.0 : 0.0;
+    res.stats["memory_limit_hit"] = memory_full_ ? 1.0 : 0.0;
     if (have_best_ && initial_is_best_) {
       res.plan = *o_.initial_plan;
-      res.status = timed_out ? SolveStatus::Feasible : SolveStatus::Optimal;
+      res.status = stopped ? SolveStatus::Feasible : SolveStatus::Optimal;
     } else if (have_best_) {
       std::vector<int> nodes;
       for (std::uint32_t l = best_label_; l != kNone && l != 0; l = labels_[l].parent)
         nodes.push_back(static_cast<int>(labels_[l].node));
       res.plan = planFromNodes(p_, std::vector<int>(nodes.rbegin(), nodes.rend()));
-      res.status = timed_out ? SolveStatus::Feasible : SolveStatus::Optimal;
+      res.status = stopped ? SolveStatus::Feasible : SolveStatus::Optimal;
     } else {
       res.status = SolveStatus::Infeasible;
     }
-    if (timed_out) {
-      res.message = "dp: time limit reached; the plan is the best found, not proven optimal";
+    if (stopped) {
+      res.status = SolveStatus::Feasible;  // nothing proven, not even infeasibility
+      res.message = memory_full_ ? "dp: memory limit reached (max_memory_mb = " + std::to_string(o_.max_memory_mb) +
+                                       ", " + std::to_string(limits_.memory_labels) +
+                                       " labels); the plan is the best found, not proven optimal"
+                                 : "dp: time limit reached; the plan is the best found, not proven optimal";
       res.bound = p_.maxReward();
     } else if (res.status == SolveStatus::Optimal) {
       res.bound = min_reward_mode ? std::optional<double>() : std::optional<double>(best_reward_);
@@ -461,6 +515,10 @@ class LabelSetting {
     if (labels_.size() >= o_.max_states)
       throw ProblemTooLarge("dp: the state space exceeds max_states = " + std::to_string(o_.max_states) +
                             " labels; use a MILP or heuristic solver for this size");
+    if (labels_.size() >= limits_.memory_labels) {
+      memory_full_ = true;  // the search stops; the incumbent stands
+      return kNone;
+    }
     const std::uint32_t id = static_cast<std::uint32_t>(labels_.size());
     labels_.push_back({t, r, mask, parent, w, kNone, false});
     (tail == kNone ? head : labels_[tail].next) = id;
@@ -475,8 +533,19 @@ class LabelSetting {
   double min_in_start_ = 0.0;
   std::vector<double> object_weight_;
   std::vector<int> objects_by_ratio_;
-  const Clock::time_point deadline_;
-  const TimeIndexedBound walk_bound_;
+  void buildWalkBound() {
+    walk_bound_tried_ = true;
+    const double share = kWalkBoundShare * o_.time_limit_s;
+    const Clock::time_point until =
+        std::min(limits_.deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(share)));
+    walk_bound_ = TimeIndexedBound(p_, o_.budget, until, limits_.walk_bound_entries);
+  }
+
+  const DpLimits limits_;
+  std::size_t walk_bound_after_ = 0;
+  bool walk_bound_tried_ = false;
+  bool memory_full_ = false;
+  TimeIndexedBound walk_bound_;
   LabelStore labels_;
   StateTable states_;
   bool have_best_ = false;
@@ -488,19 +557,14 @@ class LabelSetting {
 
 }  // namespace
 
-std::size_t dpLabelCapFor(std::uint64_t available_bytes) {
-  const std::uint64_t labels = available_bytes / 4 / kDpBytesPerLabel;
-  return static_cast<std::size_t>(std::clamp<std::uint64_t>(labels, kMinDpLabels, kMaxDpLabels));
-}
-
-std::size_t defaultDpLabelCap() {
-  // MemAvailable (kB): what the kernel can hand out without swapping, page cache included.
-  std::ifstream meminfo("/proc/meminfo");
-  std::string line;
-  unsigned long long kb = 0;
-  while (std::getline(meminfo, line))
-    if (std::sscanf(line.c_str(), "MemAvailable: %llu kB", &kb) == 1) return dpLabelCapFor(kb * 1024ULL);
-  return kDefaultDpMaxLabels;
+DpMemorySplit dpMemorySplit(std::size_t max_memory_mb) {
+  const std::uint64_t bytes = static_cast<std::uint64_t>(max_memory_mb) << 20;
+  DpMemorySplit m;
+  // The walk-bound table takes at most a tenth of the limit, the labels the rest.
+  m.walk_bound_entries = static_cast<std::size_t>(
+      std::min<std::uint64_t>(TimeIndexedBound::kMaxEntries, bytes / 10 / TimeIndexedBound::kBytesPerEntry));
+  m.labels = static_cast<std::size_t>((bytes - m.walk_bound_entries * TimeIndexedBound::kBytesPerEntry) / kDpBytesPerLabel);
+  return m;
 }
 
 std::vector<double> returnTimeLowerBounds(const SearchProblem& p) { return column0(shortestPathClosure(p), p.numNodes()); }
@@ -510,12 +574,40 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
   if (problem.numObjects() > 64)
     throw ProblemTooLarge("dp: at most 64 objects (the problem has " + std::to_string(problem.numObjects()) + ")");
   const auto t0 = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   SolveOptions o = options;
-  if (o.max_states == 0) o.max_states = defaultDpLabelCap();
+  if (o.max_states == 0) o.max_states = std::numeric_limits<std::uint32_t>::max() - 1;
   o.max_states = std::min<std::size_t>(o.max_states, std::numeric_limits<std::uint32_t>::max() - 1);
-  SolveResult res = LabelSetting(problem, o).run();
-  res.stats["label_cap"] = static_cast<double>(o.max_states);
-  res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const DpMemorySplit memory = dpMemorySplit(o.max_memory_mb);
+  // Without a known plan a stopped DP falls back on a quick heuristic pass: it keeps a share of
+  // the time for it (and for freeing the labels).
+  const bool fallback = !o.initial_plan && o.min_reward <= 0;
+  DpLimits limits;
+  limits.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(o.time_limit_s * (fallback ? 1.0 - kFallbackShare : 1.0)));
+  limits.memory_labels = memory.labels;
+  limits.walk_bound_entries = memory.walk_bound_entries;
+  limits.walk_bound_after_labels = settings_.walk_bound_after_labels;
+  SolveResult res;
+  {
+    LabelSetting search(problem, o, limits);
+    res = search.run();
+  }  // the labels are freed here, inside the time limit
+  res.stats["label_cap"] = static_cast<double>(std::min(o.max_states, memory.labels));
+  if (res.status == SolveStatus::Feasible && fallback && !cancelled(o)) {
+    SolveOptions ho = o;
+    ho.time_limit_s = std::max(0.01, o.time_limit_s - elapsed());
+    ho.stop_on_stagnation = true;
+    ho.initial_plan = res.plan;
+    const SolveResult h = HeuristicSolver().solve(problem, ho);
+    const PlanEvaluation now = evaluatePlan(problem, res.plan);
+    if (lexBetter(h.reward, h.mission_time, now.reward, now.mission_time)) {
+      res.plan = h.plan;
+      res.message += "; the plan is a heuristic pass's";
+    }
+    res.stats["fallback_heuristic"] = 1.0;
+  }
+  res.solve_time_s = elapsed();
   finishResult(problem, options, res);
   return res;
 }

@@ -30,10 +30,16 @@ std::string toString(SolveStatus s) {
 
 namespace {
 
-// Picks by size: the heuristic first (an incumbent in a fraction of the time), then the exact DP
+// Picks by size: a DP probe of a few thousand labels (small problems end here), then the
+// heuristic (an incumbent in a fraction of the time), then the exact DP
 // seeded with it while its state space fits, then the compact MILP while the arc model is
 // small, else the heuristic's plan. Says what it chose in SolveResult::auto_choice.
 constexpr std::size_t kAutoMaxMilpNodes = 400;  // arc model: ~N^2 binaries
+// Before the heuristic, the DP alone up to this many labels (about a millisecond), within a
+// small share of the time limit: it proves most small problems outright.
+constexpr std::size_t kAutoDpProbeLabels = 20000;
+constexpr double kAutoDpProbeShare = 0.05;
+constexpr double kAutoDpProbeSeconds = 0.05;
 // Share of the time limit an unproven result spends on the bound stage (lpBoundFor): the object
 // LP converged in 0.1-6 s on 20-100-object missions, 22-60 s on 200; the viewpoint model's LP
 // needs 6-12 s at 50 x 4-8 (bench/README.bound.md); a round stopped early still bounds. Beyond
@@ -179,6 +185,23 @@ class AutoSolver : public Solver {
       h.solve_time_s = elapsed();
       return h;
     }
+    if (p.numObjects() <= 64) {
+      // Small problems: the DP alone proves them in well under a millisecond, where the
+      // heuristic's stagnation test alone takes thousands of iterations (every replan paid it).
+      SolveOptions po = o;
+      po.max_states = o.max_states ? std::min(o.max_states, kAutoDpProbeLabels) : kAutoDpProbeLabels;
+      po.time_limit_s = std::min(kAutoDpProbeShare * o.time_limit_s, kAutoDpProbeSeconds);
+      try {
+        SolveResult r = DpSolver().solve(p, po);
+        if (r.status != SolveStatus::Feasible) {
+          r.auto_choice = "dp (" + std::to_string(static_cast<long long>(r.stats["labels"])) + " labels: proven before any heuristic)";
+          r.solve_time_s = elapsed();
+          return r;
+        }
+      } catch (const ProblemTooLarge&) {
+        // more labels than the probe's: the heuristic's incumbent first, as below
+      }
+    }
     SolveOptions ho = o;
     ho.time_limit_s = std::min(std::max(0.1, 0.1 * o.time_limit_s), 5.0);
     ho.stop_on_stagnation = true;
@@ -205,8 +228,12 @@ class AutoSolver : public Solver {
       try {
         SolveResult r = DpSolver().solve(p, eo);
         if (r.status != SolveStatus::Feasible) return finish(r, "dp");
-        why += "; dp hit the time limit";
-        dp_ran_out = true;
+        if (r.stats.count("memory_limit_hit") && r.stats.at("memory_limit_hit") > 0) {
+          why += "; dp stopped at the memory limit (max_memory_mb = " + std::to_string(o.max_memory_mb) + ")";
+        } else {
+          why += "; dp hit the time limit";
+          dp_ran_out = true;
+        }
         if (lexBetter(r.reward, r.mission_time, h.reward, h.mission_time)) h = r;
       } catch (const ProblemTooLarge& e) {
         why += std::string("; dp refused: ") + e.what();
@@ -219,13 +246,15 @@ class AutoSolver : public Solver {
     // heuristic get the rest.
     const double left = o.time_limit_s - elapsed();
     stage("lp-bound", h.reward, h.bound);
-    const std::optional<AutoBound> lp = lpBoundFor(p, o, dp_ran_out ? left : std::min(bound_time, 0.5 * left), true);
+    const double lp_seconds = dp_ran_out ? left : std::min(bound_time, 0.5 * left);
+    const std::optional<AutoBound> lp = lpBoundFor(p, o, lp_seconds, true);
     if (lp) stage("lp-bound", h.reward, std::max(lp->value, h.reward));
     if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5 && !cancelled(o)) {
       stage("compact-milp", h.reward, lp ? std::optional<double>(std::max(lp->value, h.reward)) : h.bound);
       eo.time_limit_s = o.time_limit_s - elapsed();
       SolveResult r = CompactMilpSolver().solve(p, eo);
       tightenWithLpBound(lp, r);
+      r.stats["lp_bound_seconds"] = lp_seconds;
       return finish(r, "compact-milp");
     }
     // No exact method fits: the rest of the time goes to the heuristic, from its incumbent.
@@ -238,6 +267,7 @@ class AutoSolver : public Solver {
       if (!lexBetter(h.reward, h.mission_time, r.reward, r.mission_time)) h = r;
     }
     tightenWithLpBound(lp, h);
+    h.stats["lp_bound_seconds"] = lp_seconds;  // what the bound stage was given
     return finish(h, "heuristic");
   }
 };
@@ -293,6 +323,8 @@ void validateOptions(const SolveOptions& o) {
   if (!std::isfinite(o.budget) || o.budget < 0) throw InputError("budget: must be a finite number >= 0");
   if (!std::isfinite(o.min_reward) || o.min_reward < 0) throw InputError("min_reward: must be a finite number >= 0");
   if (!std::isfinite(o.time_limit_s) || !(o.time_limit_s > 0)) throw InputError("time_limit: must be a finite number > 0");
+  if (o.max_memory_mb < 1 || o.max_memory_mb > (std::size_t{1} << 30))
+    throw InputError("max_memory_mb: must be between 1 and 2^30 MiB");
   cbcFault(o);  // throws for an unknown fault name
 }
 

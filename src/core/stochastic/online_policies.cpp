@@ -167,6 +167,7 @@ SolveOptions remainingOptions(const OnlinePolicyOptions& o, const MissionState& 
   SolveOptions so;
   so.budget = std::max(0.0, o.budget - s.time_used);
   so.time_limit_s = time_limit;
+  so.max_memory_mb = o.max_memory_mb;
   so.seed = o.seed;
   so.stop_on_stagnation = o.stop_on_stagnation;
   return so;

@@ -11,28 +11,45 @@
 // time): the most reward a walk from the label's node back to the start can collect in the time
 // left, objects not repeating within three consecutive stops, precomputed once on integer time
 // steps (each arc rounded down to whole steps of at most its cost, so exact for any non-negative
-// matrix; not used when a zero-cost arc or the table's size limits forbid it).
+// matrix; not used when a zero-cost arc or the table's size limits forbid it). The table is built
+// only once the labels have cost about what it will: small problems finish without it.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "object_search_planner/core/solvers/solver.h"
 
 namespace osp {
 
-class DpSolver : public Solver {
- public:
-  std::string name() const override { return "dp"; }
-  /// Throws ProblemTooLarge above 64 objects or when the labels exceed options.max_states
-  /// (0: defaultDpLabelCap()).
-  SolveResult solve(const SearchProblem& problem, const SolveOptions& options) override;
+/// Tuning for tests and experiments; the defaults are what makeSolver("dp") uses.
+struct DpSettings {
+  /// Build the walk-bound table once this many labels exist (none: once the labels have cost
+  /// about what the table will, so small problems never build it). 0: at the start.
+  std::optional<std::size_t> walk_bound_after_labels;
 };
 
-/// The label cap for `available_bytes` of free memory: a quarter of it at kDpBytesPerLabel per
-/// label, within [kMinDpLabels, kMaxDpLabels] (solver.h).
-std::size_t dpLabelCapFor(std::uint64_t available_bytes);
-/// dpLabelCapFor(MemAvailable of /proc/meminfo) now, or kDefaultDpMaxLabels when it cannot be read.
-std::size_t defaultDpLabelCap();
+class DpSolver : public Solver {
+ public:
+  explicit DpSolver(DpSettings settings = {}) : settings_(settings) {}
+  std::string name() const override { return "dp"; }
+  /// Throws ProblemTooLarge above 64 objects or when the labels exceed options.max_states (an
+  /// explicit cap; 0: none). The memory limit (options.max_memory_mb, dpMemorySplit) stops the
+  /// search instead: the answer is then Feasible with the best plan found, says so in its message
+  /// and stats["memory_limit_hit"]. A search stopped by time or memory without options.initial_plan
+  /// answers at least the plan of a quick heuristic pass (10% of the time limit is kept for it).
+  SolveResult solve(const SearchProblem& problem, const SolveOptions& options) override;
+
+ private:
+  DpSettings settings_;
+};
+
+struct DpMemorySplit {
+  std::size_t labels = 0;              ///< labels within the limit, at kDpBytesPerLabel each
+  std::size_t walk_bound_entries = 0;  ///< the walk-bound table's entries (at most a tenth of it)
+};
+/// How the DP divides max_memory_mb: what it stores never exceeds it, whatever the machine has free.
+DpMemorySplit dpMemorySplit(std::size_t max_memory_mb);
 
 /// All-pairs lower bound on the time from node u (after observing there) to node w (observation at w
 /// included) over any sequence of viewpoints, row-major N x N.

@@ -26,6 +26,9 @@ struct SolveProgress {
   std::optional<double> bound;  ///< proven upper bound on the reward, when known
 };
 
+// The memory limit of one solve when nothing else sets it (see kDefaultCliMaxMemoryMb).
+constexpr std::size_t kDefaultMaxMemoryMb = 1024;
+
 struct SolveOptions {
   double budget = 0.0;            ///< mission-time budget B (s), >= 0
   double min_reward = 0.0;        ///< > 0: fastest plan with reward >= min_reward (the CMDP query)
@@ -34,6 +37,9 @@ struct SolveOptions {
   std::string strategy;           ///< Alg. 1 strategy for the iterative MILP ("" = solver default)
   /// Size cap, above which solvers throw ProblemTooLarge: DP labels, DMDP states (0 = defaults).
   std::size_t max_states = 0;
+  /// Memory limit in MiB (>= 1) for what the solver stores: the DP's labels and walk-bound table
+  /// (dp.h: dpMemorySplit); past it the DP stops with the best plan it has and says so.
+  std::size_t max_memory_mb = kDefaultMaxMemoryMb;
   bool verbose = false;
   std::optional<Plan> initial_plan;  ///< a known plan within the budget (incumbent / MIP start)
   bool stop_on_stagnation = false;   ///< heuristic: stop when it stops improving, not at the time limit
@@ -85,15 +91,13 @@ struct SolveResult {
   std::shared_ptr<const Policy> policy;
 };
 
-// The DP's label cap when max_states is 0: a quarter of the memory available at the call, at
-// kDpBytesPerLabel each (a label is 40 bytes in blocks, plus its share of the state table of the
-// largest layer: 49-68 bytes resident measured at 39M-80M labels, bench/README.prove.md), within
-// [kMinDpLabels, kMaxDpLabels]; kDefaultDpMaxLabels when the available memory cannot be read
-// (dp.h: dpLabelCapFor).
-constexpr std::size_t kDefaultDpMaxLabels = 30'000'000;    // about 1.5-2 GB
+// SolveOptions::max_memory_mb: kDefaultMaxMemoryMb (above) is what a robot can afford beside
+// its navigation stack (the node's default); the CLIs default to kDefaultCliMaxMemoryMb.
+constexpr std::size_t kDefaultCliMaxMemoryMb = 2048;
+// What the DP counts per label against the limit: a label is 40 bytes in blocks, plus its share of
+// the state table of the largest layer (49-68 bytes resident measured at 39M-80M labels,
+// bench/README.prove.md).
 constexpr std::size_t kDpBytesPerLabel = 72;
-constexpr std::size_t kMinDpLabels = 1'000'000;
-constexpr std::size_t kMaxDpLabels = 250'000'000;
 constexpr std::size_t kDefaultDmdpMaxStates = 200'000;      // MILP.7 columns grow ~ states x viewpoints
 
 class Solver {

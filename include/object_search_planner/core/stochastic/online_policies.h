@@ -68,6 +68,7 @@ struct OnlinePolicyOptions {
   int max_looks = kUnlimitedLooks;
   std::string solver = "auto";  ///< makeSolver name for the planning policies
   double time_limit_s = 1.0;    ///< per (re)plan
+  std::size_t max_memory_mb = kDefaultMaxMemoryMb;  ///< per (re)plan (SolveOptions::max_memory_mb)
   unsigned seed = 1;
   /// The heuristic stops when it stops improving (a decision within a fraction of the limit).
   bool stop_on_stagnation = true;
