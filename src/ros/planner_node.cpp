@@ -550,6 +550,7 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
   so.min_reward = req.min_reward;
   so.cancel = cancel;
   so.inject_cbc_fault = params_.inject_cbc_fault;
+  so.max_memory_mb = static_cast<std::size_t>(params_.max_memory_mb);
   if (params_.max_looks > 0) so.max_looks = params_.max_looks;
   // What is left of the deadline, less a reserve for publishing the plan and its path.
   constexpr double kPublishReserve = 0.3;

@@ -242,24 +242,23 @@ TEST(Dp, RefusesOversizedStateSpaces) {
   }
 }
 
-// The label cap is what fits in max_memory_mb, whatever the machine has free.
-TEST(Dp, LabelCapIsWhatFitsInTheMemoryLimit) {
+// The DP's storage is what fits in max_memory_mb, whatever the machine has free.
+TEST(Dp, StorageStaysWithinTheMemoryLimit) {
   for (std::size_t mb : {1, 64, 1024, 20480}) {
     const DpMemorySplit m = dpMemorySplit(mb);
     const std::uint64_t bytes = static_cast<std::uint64_t>(mb) << 20;
-    EXPECT_LE(m.labels * kDpBytesPerLabel + m.walk_bound_entries * 20, bytes) << mb;
-    EXPECT_GE((m.labels + 1) * kDpBytesPerLabel + m.walk_bound_entries * 20, bytes) << mb;  // the rest is labels
+    EXPECT_EQ(m.storage_bytes + m.walk_bound_entries * 20, bytes) << mb;
     EXPECT_LE(m.walk_bound_entries * 20, bytes / 10) << mb;
   }
-  EXPECT_EQ(dpMemorySplit(1024).labels, dpMemorySplit(1024).labels);
   std::mt19937 rng(12);
   const SearchProblem p = randomProblem(rng);
   SolveOptions o;
   o.budget = generousBudget(p);
   EXPECT_EQ(o.max_memory_mb, kDefaultMaxMemoryMb);
   const SolveResult r = DpSolver().solve(p, o);
-  ASSERT_TRUE(r.stats.count("label_cap"));
-  EXPECT_EQ(r.stats.at("label_cap"), static_cast<double>(dpMemorySplit(kDefaultMaxMemoryMb).labels));
+  EXPECT_EQ(r.stats.at("memory_limit_mb"), static_cast<double>(kDefaultMaxMemoryMb));
+  EXPECT_GT(r.stats.at("memory_mb"), 0.0);
+  EXPECT_LT(r.stats.at("memory_mb"), 1.0);  // a small problem allocates little (the first block is small)
 }
 
 TEST(Dp, RejectsBadOptions) {
@@ -273,6 +272,14 @@ TEST(Dp, RejectsBadOptions) {
   o.budget = 5;
   o.min_reward = std::numeric_limits<double>::infinity();
   EXPECT_THROW(DpSolver().solve(p, o), InputError);
+  o.min_reward = 0;
+  o.max_memory_mb = 0;
+  try {
+    DpSolver().solve(p, o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_memory_mb"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Dp, MinRewardAboveTheTotalIsInfeasible) {
@@ -315,7 +322,8 @@ TEST(Dp, MemoryLimitStopsWithTheBestPlanKnown) {
   const SolveResult r = DpSolver().solve(p, o);
   EXPECT_EQ(r.status, SolveStatus::Feasible);
   EXPECT_EQ(r.stats.at("memory_limit_hit"), 1.0);
-  EXPECT_LE(r.stats.at("labels"), static_cast<double>(dpMemorySplit(1).labels));
+  EXPECT_LE(r.stats.at("memory_mb"), 1.0);  // labels, states and table within the 1 MiB
+  EXPECT_GT(r.stats.at("labels"), 1000.0);   // and it used most of it
   EXPECT_NE(r.message.find("max_memory_mb"), std::string::npos) << r.message;
   EXPECT_EQ(r.stats.at("fallback_heuristic"), 1.0);
   const PlanEvaluation greedy = evaluatePlan(p, planFromNodes(p, greedyInsertion(p, o.budget)));

@@ -20,6 +20,7 @@ struct PlannerParams {
   bool start_from_tf = true;
   std::string solver = "auto";
   double planning_timeout = 10.0;     ///< s
+  int max_memory_mb = 1024;           ///< MiB, SolveOptions::max_memory_mb
   double candidate_tf_timeout = 0.05; ///< s
   std::string inject_cbc_fault;       ///< tests only
   bool replan_on_result = true;

@@ -47,7 +47,7 @@ constexpr double kFallbackShare = 0.1;
 
 struct DpLimits {
   Clock::time_point deadline;      // of the label search
-  std::size_t memory_labels = 0;   // labels that fit in max_memory_mb beside the table
+  std::size_t storage_bytes = 0;   // labels + state table, as allocated, within max_memory_mb
   std::size_t walk_bound_entries = 0;
   std::optional<std::size_t> walk_bound_after_labels;  // DpSettings
 };
@@ -75,6 +75,12 @@ class LabelStore {
   void push_back(const Label& l) {
     if (size_ == capacity_) grow();
     (*this)[size_++] = l;
+  }
+  std::size_t bytes() const { return capacity_ * sizeof(Label); }
+  /// What the next push_back allocates (held beside the old first block while it is copied).
+  std::size_t growBytes() const {
+    if (size_ < capacity_) return 0;
+    return (blocks_.empty() ? kFirstCapacity : capacity_ < kBlock ? 2 * capacity_ : kBlock) * sizeof(Label);
   }
 
  private:
@@ -109,6 +115,11 @@ class StateTable {
   void nextLayer() {
     ++stamp_;
     size_ = 0;
+  }
+  std::size_t bytes() const { return slots_.size() * sizeof(Slot); }
+  /// What the next headOf allocates (the old slots are freed after the rehash).
+  std::size_t growBytes() const {
+    return 2 * (size_ + 1) > slots_.size() ? std::max<std::size_t>(1024, 2 * slots_.size()) * sizeof(Slot) : 0;
   }
   // The head of (mask, node), inserted as kNone when new; valid until the next call.
   std::uint32_t& headOf(std::uint64_t mask, std::uint32_t node) {
@@ -269,6 +280,7 @@ class TimeIndexedBound {
   }
 
   bool built() const { return steps_ > 0; }
+  std::size_t bytes() const { return best_.capacity() * 16 + first_object_.capacity() * 4; }
 
   /// Upper bound on the reward still collectable from node v with `remaining` time, the walk's
   /// next object not being `excluded` (the object before v; -1 for none). -inf: cannot return.
@@ -377,6 +389,7 @@ class LabelSetting {
     res.stats["labels"] = static_cast<double>(labels_.size());
     res.stats["walk_bound"] = walk_bound_.built() ? 1.0 : 0.0;
     res.stats["memory_limit_hit"] = memory_full_ ? 1.0 : 0.0;
+    res.stats["memory_mb"] = static_cast<double>(peak_bytes_ + walk_bound_.bytes()) / (1 << 20);
     if (have_best_ && initial_is_best_) {
       res.plan = *o_.initial_plan;
       res.status = stopped ? SolveStatus::Feasible : SolveStatus::Optimal;
@@ -391,9 +404,8 @@ class LabelSetting {
     }
     if (stopped) {
       res.status = SolveStatus::Feasible;  // nothing proven, not even infeasibility
-      res.message = memory_full_ ? "dp: memory limit reached (max_memory_mb = " + std::to_string(o_.max_memory_mb) +
-                                       ", " + std::to_string(limits_.memory_labels) +
-                                       " labels); the plan is the best found, not proven optimal"
+      res.message = memory_full_ ? "dp: memory limit reached (max_memory_mb = " + std::to_string(o_.max_memory_mb) + ", " +
+                                       std::to_string(labels_.size()) + " labels); the plan is the best found, not proven optimal"
                                  : "dp: time limit reached; the plan is the best found, not proven optimal";
       res.bound = p_.maxReward();
     } else if (res.status == SolveStatus::Optimal) {
@@ -498,6 +510,13 @@ class LabelSetting {
 
   // Adds a label to state (mask, w) unless dominated; removes the labels it dominates.
   std::uint32_t insert(std::uint64_t mask, std::uint32_t w, double t, double r, std::uint32_t parent) {
+    // The storage as allocated, growth included, stays within the limit.
+    const std::size_t peak = labels_.bytes() + labels_.growBytes() + states_.bytes() + states_.growBytes();
+    if (peak > limits_.storage_bytes) {
+      memory_full_ = true;  // the search stops; the incumbent stands
+      return kNone;
+    }
+    peak_bytes_ = std::max(peak_bytes_, peak);
     std::uint32_t& head = states_.headOf(mask, w);  // valid until the next headOf
     std::uint32_t tail = kNone;  // last surviving label of the list (indices, not pointers: labels_ grows)
     for (std::uint32_t cur = head; cur != kNone;) {
@@ -515,10 +534,6 @@ class LabelSetting {
     if (labels_.size() >= o_.max_states)
       throw ProblemTooLarge("dp: the state space exceeds max_states = " + std::to_string(o_.max_states) +
                             " labels; use a MILP or heuristic solver for this size");
-    if (labels_.size() >= limits_.memory_labels) {
-      memory_full_ = true;  // the search stops; the incumbent stands
-      return kNone;
-    }
     const std::uint32_t id = static_cast<std::uint32_t>(labels_.size());
     labels_.push_back({t, r, mask, parent, w, kNone, false});
     (tail == kNone ? head : labels_[tail].next) = id;
@@ -545,6 +560,7 @@ class LabelSetting {
   std::size_t walk_bound_after_ = 0;
   bool walk_bound_tried_ = false;
   bool memory_full_ = false;
+  std::size_t peak_bytes_ = 0;
   TimeIndexedBound walk_bound_;
   LabelStore labels_;
   StateTable states_;
@@ -563,7 +579,7 @@ DpMemorySplit dpMemorySplit(std::size_t max_memory_mb) {
   // The walk-bound table takes at most a tenth of the limit, the labels the rest.
   m.walk_bound_entries = static_cast<std::size_t>(
       std::min<std::uint64_t>(TimeIndexedBound::kMaxEntries, bytes / 10 / TimeIndexedBound::kBytesPerEntry));
-  m.labels = static_cast<std::size_t>((bytes - m.walk_bound_entries * TimeIndexedBound::kBytesPerEntry) / kDpBytesPerLabel);
+  m.storage_bytes = static_cast<std::size_t>(bytes - m.walk_bound_entries * TimeIndexedBound::kBytesPerEntry);
   return m;
 }
 
@@ -585,7 +601,7 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
   DpLimits limits;
   limits.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                              std::chrono::duration<double>(o.time_limit_s * (fallback ? 1.0 - kFallbackShare : 1.0)));
-  limits.memory_labels = memory.labels;
+  limits.storage_bytes = memory.storage_bytes;
   limits.walk_bound_entries = memory.walk_bound_entries;
   limits.walk_bound_after_labels = settings_.walk_bound_after_labels;
   SolveResult res;
@@ -593,7 +609,7 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
     LabelSetting search(problem, o, limits);
     res = search.run();
   }  // the labels are freed here, inside the time limit
-  res.stats["label_cap"] = static_cast<double>(std::min(o.max_states, memory.labels));
+  res.stats["memory_limit_mb"] = static_cast<double>(o.max_memory_mb);
   if (res.status == SolveStatus::Feasible && fallback && !cancelled(o)) {
     SolveOptions ho = o;
     ho.time_limit_s = std::max(0.01, o.time_limit_s - elapsed());

@@ -45,8 +45,8 @@ class DpSolver : public Solver {
 };
 
 struct DpMemorySplit {
-  std::size_t labels = 0;              ///< labels within the limit, at kDpBytesPerLabel each
-  std::size_t walk_bound_entries = 0;  ///< the walk-bound table's entries (at most a tenth of it)
+  std::size_t storage_bytes = 0;       ///< labels (40 B) and state-table slots (24 B), as allocated
+  std::size_t walk_bound_entries = 0;  ///< the walk-bound table's entries (20 B; at most a tenth)
 };
 /// How the DP divides max_memory_mb: what it stores never exceeds it, whatever the machine has free.
 DpMemorySplit dpMemorySplit(std::size_t max_memory_mb);

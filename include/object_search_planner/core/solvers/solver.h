@@ -94,10 +94,6 @@ struct SolveResult {
 // SolveOptions::max_memory_mb: kDefaultMaxMemoryMb (above) is what a robot can afford beside
 // its navigation stack (the node's default); the CLIs default to kDefaultCliMaxMemoryMb.
 constexpr std::size_t kDefaultCliMaxMemoryMb = 2048;
-// What the DP counts per label against the limit: a label is 40 bytes in blocks, plus its share of
-// the state table of the largest layer (49-68 bytes resident measured at 39M-80M labels,
-// bench/README.prove.md).
-constexpr std::size_t kDpBytesPerLabel = 72;
 constexpr std::size_t kDefaultDmdpMaxStates = 200'000;      // MILP.7 columns grow ~ states x viewpoints
 
 class Solver {
