@@ -22,6 +22,24 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   cat bench/README.bound.md
   echo
+  cat bench/README.dpmem.md
+  echo
+  echo "### dp against b3cf8a2 (bench/small_dp.py)"
+  echo
+  cat bench/results/small_dp.md
+  echo
+  echo "### dp against fa20af4"
+  echo
+  cat bench/results/small_dp_vs_main.md
+  echo
+  echo "### Peak RSS, 10 s (bench/dp_memory.py --time-limit 10)"
+  echo
+  cat bench/results/dp_memory.md
+  echo
+  echo "### Peak RSS, the 60-object case at 40 s (bench/dp_memory.py --time-limit 40 --objects 60 --name dp_memory_60)"
+  echo
+  cat bench/results/dp_memory_60.md
+  echo
   echo "## The planner node under load (bench/node_latency.py)"
   echo
   cat bench/results/node_latency.md
