@@ -403,7 +403,6 @@ class LabelSetting {
       res.status = SolveStatus::Infeasible;
     }
     if (stopped) {
-      res.status = SolveStatus::Feasible;  // nothing proven, not even infeasibility
       res.message = memory_full_ ? "dp: memory limit reached (max_memory_mb = " + std::to_string(o_.max_memory_mb) + ", " +
                                        std::to_string(labels_.size()) + " labels); the plan is the best found, not proven optimal"
                                  : "dp: time limit reached; the plan is the best found, not proven optimal";
