@@ -12,6 +12,7 @@
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/io/problem_file.h"
 #include "test_support.h"
 
 namespace osp {
@@ -137,6 +138,30 @@ TEST(SolverRegistry, EveryNameMakesThatSolver) {
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());  // no duplicates
   EXPECT_TRUE(solverDescription("magic").empty());
   EXPECT_TRUE(test::throwsInputError([] { makeSolver("magic"); }, {"unknown solver 'magic'", "heuristic"}));
+}
+
+// A problem the node dumped on scenario.launch: compact-milp's ninth CBC round (16 subtour rows
+// added, the warm start as MIP start) failed CbcModel::reducedCostFix()'s assertion in 4 of 5
+// runs (the answer was then the warm start, the search over; CBC's own clock makes it vary). Now that round runs again without the
+// start and the search goes on: ten rounds (a work limit, not the clock), no fault in the answer.
+TEST(CbcAbortFixture, CompactMilpRunsPastTheRoundThatAborted) {
+  const SearchProblem p = readProblemFile(std::string(OSP_TEST_DATA_DIR) + "/office_compact_milp_abort.yaml");
+  SolveOptions o;
+  o.budget = 60;
+  o.time_limit_s = 600;  // a guard only: the round limit ends it
+  CompactMilpSettings s;
+  s.max_cbc_rounds = 10;
+  const SolveResult r = CompactMilpSolver(s).solve(p, o);
+  EXPECT_EQ(r.stats.count("cbc_failed"), 0u) << r.message;
+  EXPECT_EQ(r.message.find("CBC failed"), std::string::npos) << r.message;
+  EXPECT_GE(r.stats.at("cbc_rounds"), 10.0) << r.message;
+  EXPECT_LE(r.stats.count("cbc_retried_without_start") ? r.stats.at("cbc_retried_without_start") : 0.0, 1.0);
+  // Never below the warm start, never above the optimum.
+  const SolveResult dp = DpSolver().solve(p, o);
+  ASSERT_EQ(dp.status, SolveStatus::Optimal);
+  EXPECT_LE(r.reward, dp.reward + 1e-9);
+  EXPECT_NE(r.status, SolveStatus::Infeasible);
+  EXPECT_GT(r.reward, 0.0);
 }
 
 }  // namespace

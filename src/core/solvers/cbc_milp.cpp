@@ -134,6 +134,7 @@ CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s)
       out.failure = std::string("CBC's result was unreadable: ") + e.what();
     }
   } else {
+    out.crashed = run.outcome != IsolatedRun::Outcome::Cancelled && run.outcome != IsolatedRun::Outcome::TimedOut;
     out.failure = run.outcome == IsolatedRun::Outcome::Cancelled ? "CBC was cancelled"
                   : run.outcome == IsolatedRun::Outcome::TimedOut
                       ? "CBC did not stop at its time limit and was killed"

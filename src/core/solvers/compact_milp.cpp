@@ -400,14 +400,23 @@ struct CutLoop {
   CbcOutcome out;
   std::vector<int> tour;  // empty unless out has a solution without subtours
   int rounds = 0, added_rows = 0;
+  int retried_without_start = 0;  // rounds whose CBC crashed with the MIP start, then ran without it
 };
 
 // CBC with the GSEC generator as lazy constraints; the cuts a solution slipped past become rows
-// and CBC runs again, until a solution has no subtour or the time is up.
+// and CBC runs again, until a solution has no subtour, the time is up or `max_rounds` (> 0) ran.
+// Each round gets the warm start as its MIP start until a CBC child crashes: that round runs
+// again without it, and so do the later ones. On the office fixture
+// (test/data/office_compact_milp_abort.yaml) the ninth round's CBC, given the start with 16 added
+// rows, failed its CbcModel::reducedCostFix() assertion in 4 of 5 runs that got there; without
+// the start (2 runs, 30 rounds) it never did. (The start only in the first round avoided it too, but made root-only
+// rounds, -maxNodes 0, find subtour after subtour: 11-14 rounds where one or two did.) The start
+// stays the answer's floor (solve()).
 CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStart& start,
-                          OsiClpSolverInterface& model, const std::function<double()>& remaining) {
+                          OsiClpSolverInterface& model, const std::function<double()>& remaining, int max_rounds) {
   SubtourCutGenerator gsec(L);
   CutLoop loop;
+  bool use_start = start.ok;
   for (;;) {
     CbcSettings s;
     s.time_limit_s = std::max(0.05, remaining());
@@ -417,8 +426,15 @@ CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStar
     s.cancel = o.cancel;
     s.fault = cbcFault(o);
     s.extra_args = o.cbc_extra_args;
-    if (start.ok) s.start = startVector(L, start.nodes);
+    if (use_start) s.start = startVector(L, start.nodes);
     loop.out = solveWithCbc(model, s);
+    if (loop.out.crashed && use_start && remaining() > 0 && !cancelled(o)) {
+      use_start = false;
+      ++loop.retried_without_start;
+      s.start.clear();
+      s.time_limit_s = std::max(0.05, remaining());
+      loop.out = solveWithCbc(model, s);
+    }
     ++loop.rounds;
     if (!loop.out.failure.empty()) break;
     if (loop.out.status != CbcOutcome::Status::Optimal && loop.out.status != CbcOutcome::Status::Feasible) break;
@@ -431,7 +447,7 @@ CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStar
       ++loop.added_rows;
     }
     loop.tour.clear();
-    if (remaining() <= 0) {
+    if (remaining() <= 0 || (max_rounds > 0 && loop.rounds >= max_rounds)) {
       loop.out.status = CbcOutcome::Status::NoSolution;
       break;
     }
@@ -517,9 +533,10 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
     o.on_progress({"compact-milp (CBC)", std::chrono::duration<double>(Clock::now() - t0).count(),
                    start.ok ? tourReward(p, start.nodes) : 0.0, std::nullopt});
   CutLoop loop;
-  if (built) loop = solveWithLazyCuts(L, o, start, model, remaining);
+  if (built) loop = solveWithLazyCuts(L, o, start, model, remaining, settings_.max_cbc_rounds);
   const CbcOutcome& out = loop.out;
   res.stats["cbc_rounds"] = loop.rounds;
+  if (loop.retried_without_start) res.stats["cbc_retried_without_start"] = loop.retried_without_start;
   res.stats["gsec_rows_added"] = loop.added_rows;
   res.stats["cbc_nodes"] = out.nodes;
   res.stats["arcs"] = static_cast<double>(L.arcs.size());
@@ -539,6 +556,11 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
       if (fast.status != SolveStatus::Infeasible) tour = nodesOfPlan(p, fast.plan);
       if (fast.status != SolveStatus::Optimal) res.status = SolveStatus::Feasible;
     }
+    // Later rounds run without the MIP start, so an unproven CBC plan may be worse than it.
+    if (res.status == SolveStatus::Feasible && start.ok &&
+        (min_reward_mode ? tourTime(p, start.nodes) < tourTime(p, tour)
+                         : lexBetter(tourReward(p, start.nodes), tourTime(p, start.nodes), tourReward(p, tour), tourTime(p, tour))))
+      tour = start.nodes;
     if (res.status == SolveStatus::Feasible)
       res.message = "compact-milp: time limit reached; the plan is the best found, not proven optimal";
   }

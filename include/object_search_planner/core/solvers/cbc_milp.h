@@ -42,6 +42,7 @@ struct CbcOutcome {
   int nodes = 0;
   double seconds = 0.0;
   std::string failure;  ///< non-empty when CBC's child crashed, hung or was cancelled
+  bool crashed = false;  ///< the child died of a signal or an exit (an assert), not a limit or a cancel
 };
 
 struct SolveOptions;

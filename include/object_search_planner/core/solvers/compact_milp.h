@@ -17,10 +17,19 @@
 
 namespace osp {
 
+/// For tests: a limit on the work instead of the clock.
+struct CompactMilpSettings {
+  int max_cbc_rounds = 0;  ///< > 0: stop after this many CBC solves of the lazy-cut loop (Feasible)
+};
+
 class CompactMilpSolver : public Solver {
  public:
+  explicit CompactMilpSolver(CompactMilpSettings settings = {}) : settings_(settings) {}
   std::string name() const override { return "compact-milp"; }
   SolveResult solve(const SearchProblem& problem, const SolveOptions& options) override;
+
+ private:
+  CompactMilpSettings settings_;
 };
 
 /// A violated generalized subtour elimination cut x(delta-(S)) >= y_k.
