@@ -1,5 +1,6 @@
 #include "object_search_planner/io/parameter_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -39,7 +40,7 @@ std::vector<ParamSpec> makeTable() {
        OSP_FIELD(start_from_tf)},
       {"solver", T::String, "", kAny, "the solver of a call whose `solver` is \"\"", OSP_FIELD(solver), checkSolver,
        "auto, dp, compact-milp, heuristic, dmdp-milp, adaptive, adaptive-milp"},
-      {"planning_timeout", T::Double, "s", kPositive,
+      {"planning_timeout", T::Double, "s", NumberRange{0, kMaxTimeLimitS, true, false},
        "wall-clock limit of a whole call: waiting, building the problem, solving and publishing", OSP_FIELD(planning_timeout)},
       {"candidate_tf_timeout", T::Double, "s", kNonNegative,
        "how long a candidates message waits for its transform (one lookup per message)", OSP_FIELD(candidate_tf_timeout)},
@@ -149,6 +150,18 @@ std::string NumberRange::text() const {
 const std::vector<ParamSpec>& plannerParamTable() {
   static const std::vector<ParamSpec> table = makeTable();
   return table;
+}
+
+std::vector<std::string> unknownPrivateParams(const std::vector<std::string>& names, const std::string& ns) {
+  const std::string prefix = ns + (ns.empty() || ns.back() != '/' ? "/" : "");
+  std::vector<std::string> unknown;
+  for (const std::string& full : names) {
+    if (full.rfind(prefix, 0) != 0) continue;
+    const std::string key = full.substr(prefix.size(), full.find('/', prefix.size()) - prefix.size());
+    if (key.empty() || key == "start" || findParam(key)) continue;
+    if (std::find(unknown.begin(), unknown.end(), key) == unknown.end()) unknown.push_back(key);
+  }
+  return unknown;
 }
 
 const ParamSpec* findParam(const std::string& name) {

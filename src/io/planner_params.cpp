@@ -50,11 +50,28 @@ ParamValue yamlValue(const YAML::Node& n, const ParamSpec& spec) {
   throw InputError(std::string(spec.name) + ": unknown type");
 }
 
+// The node's ~start ([x, y] or [x, y, yaw]): a list, so outside the table, but a planner parameter.
+void checkStart(const YAML::Node& n, const std::string& path) {
+  const std::string where = path + ":" + std::to_string(n.Mark().line + 1) + ": start: ";
+  if (!n.IsSequence() || n.size() < 2 || n.size() > 3) throw InputError(where + "expected [x, y] or [x, y, yaw]");
+  for (const auto& v : n) {
+    double d = 0;
+    try {
+      d = v.as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(where + "expected numbers");
+    }
+    if (!std::isfinite(d)) throw InputError(where + "must be finite");
+  }
+}
+
 }  // namespace
 
 PlannerParams readPlannerParams(const std::string& path, std::vector<std::string>* unknown_keys) {
-  const YAML::Node r = load(path);
+  YAML::Node r = load(path);
   if (!r.IsMap()) throw InputError(path + ": expected a mapping of parameters");
+  // A file of several nodes' parameters (config/demo.yaml): the planner's own section.
+  if (r["object_search_planner"] && r["object_search_planner"].IsMap()) r = r["object_search_planner"];
   PlannerParams params;
   for (const ParamSpec& spec : plannerParamTable()) {
     const YAML::Node n = r[spec.name];
@@ -75,8 +92,9 @@ PlannerParams readPlannerParams(const std::string& path, std::vector<std::string
   if (unknown_keys)
     for (const auto& kv : r) {
       const std::string key = kv.first.as<std::string>();
-      if (!findParam(key)) unknown_keys->push_back(key);
+      if (!findParam(key) && key != "start") unknown_keys->push_back(key);
     }
+  if (const YAML::Node start = r["start"]) checkStart(start, path);
   try {
     validatePlannerParams(params);
   } catch (const InputError& e) {
@@ -126,7 +144,8 @@ CandidatesFile readCandidatesFile(const std::string& path) {
     k.score = num("score", 1.0);
     k.reward = num("reward", 1.0);
     if (!(k.score >= 0 && k.score <= 1)) throw InputError(path + ": " + where + ".score: must be in [0, 1]");
-    if (!(k.reward > 0) || !std::isfinite(k.reward)) throw InputError(path + ": " + where + ".reward: must be > 0");
+    if (!validCandidateReward(k.reward))
+      throw InputError(path + ": " + where + ".reward: must be in " + kCandidateRewardRange);
     f.candidates.push_back(k);
   }
   return f;

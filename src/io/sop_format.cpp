@@ -25,10 +25,12 @@ std::string trim(const std::string& s) {
 
 class SopParser {
  public:
-  SopParser(const std::string& text, std::string source) : in_(text), source_(std::move(source)) {}
+  SopParser(const std::string& text, std::string source)
+      : in_(text), source_(std::move(source)), ends_with_newline_(text.empty() || text.back() == '\n') {}
 
+  // At the line being read, or at the header key's line; without a line for a missing key.
   [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(source_ + ":" + std::to_string(line_no_) + ": " + what);
+    throw InputError(source_ + (line_no_ > 0 ? ":" + std::to_string(line_no_) : std::string()) + ": " + what);
   }
 
   double number(const std::string& tok, const std::string& field) const {
@@ -66,6 +68,8 @@ class SopParser {
       const std::string t = trim(line);
       if (t.empty()) continue;
       if (t == "EOF") break;
+      // A set line holds no count of its nodes: a cut last line would pass as a smaller set.
+      if (in_.eof() && !ends_with_newline_) fail("the last line has no newline: the file looks truncated");
       if (t.rfind("NODE_COORD_SECTION", 0) == 0) {
         section = Section::Coords;
         continue;
@@ -78,6 +82,7 @@ class SopParser {
       if (section == Section::Header || (colon != std::string::npos && std::isalpha(static_cast<unsigned char>(t[0])))) {
         if (colon == std::string::npos) fail("expected 'KEY: value' in the header, got '" + t + "'");
         header[trim(t.substr(0, colon))] = trim(t.substr(colon + 1));
+        header_line_[trim(t.substr(0, colon))] = line_no_;
         continue;
       }
       std::istringstream ls(t);
@@ -98,7 +103,9 @@ class SopParser {
     line_no_ = 0;
     auto need = [&](const char* key) -> const std::string& {
       auto it = header.find(key);
+      line_no_ = 0;
       if (it == header.end()) fail(std::string(key) + ": missing from the header");
+      line_no_ = header_line_[key];  // its value's errors point at its line
       return it->second;
     };
     const std::string weight = need("EDGE_WEIGHT_TYPE");
@@ -109,9 +116,11 @@ class SopParser {
     const long dim = integer(need("DIMENSION"), "DIMENSION");
     if (static_cast<long>(coords.size()) != dim)
       fail("DIMENSION: says " + std::to_string(dim) + " nodes, NODE_COORD_SECTION lists " + std::to_string(coords.size()));
+    if (header.count("SETS")) line_no_ = header_line_["SETS"];
     if (header.count("SETS") && integer(header["SETS"], "SETS") != static_cast<long>(sets.size()))
       fail("SETS: says " + header["SETS"] + " sets, GTSP_SET_SECTION lists " + std::to_string(sets.size()));
 
+    line_no_ = 0;
     SearchProblem p;
     p.name = header.count("NAME") ? header["NAME"] : "";
     p.budget = tmax;
@@ -173,6 +182,8 @@ class SopParser {
  private:
   std::istringstream in_;
   std::string source_;
+  bool ends_with_newline_;
+  std::map<std::string, int> header_line_;
   int line_no_ = 0;
 };
 

@@ -46,7 +46,8 @@ int GridPlanner::cellOf(const Point2& p) const {
   const int idx = c.y * coarse_.width + c.x;
   if (free_[idx]) return idx;
   // Snap: the nearest free planning cell within snap_radius (the point was free on the map).
-  const int r = static_cast<int>(std::ceil(snap_radius_ / res_));
+  // Never wider than the grid, whatever snap_radius / resolution says.
+  const int r = static_cast<int>(std::min<double>(std::ceil(snap_radius_ / res_), std::max(coarse_.width, coarse_.height)));
   int best = -1;
   double best_d = kInf;
   for (int dy = -r; dy <= r; ++dy)

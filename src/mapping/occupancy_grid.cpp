@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -33,6 +36,8 @@ void OccupancyGrid::cellCenter(int cx, int cy, double& x, double& y) const {
 void validateGrid(const OccupancyGrid& g) {
   if (g.width <= 0 || g.height <= 0) throw InputError("map: width and height must be > 0");
   if (!std::isfinite(g.resolution) || !(g.resolution > 0)) throw InputError("map: resolution must be a finite number > 0");
+  if (g.resolution < kMinMapResolution || g.resolution > kMaxMapResolution)
+    throw InputError("map: resolution " + std::to_string(g.resolution) + " m is outside [0.001, 100] m per cell");
   if (!std::isfinite(g.origin.x) || !std::isfinite(g.origin.y) || !std::isfinite(g.origin.yaw))
     throw InputError("map: origin must be finite");
   if (g.data.size() != static_cast<std::size_t>(g.width) * g.height)
@@ -72,7 +77,8 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
   if (!root["image"] || !root["image"].IsScalar()) throw InputError(yaml_path + ": image: missing");
   OccupancyGrid g;
   g.resolution = yamlNumber(root, "resolution", yaml_path, true, 0);
-  if (!(g.resolution > 0)) throw InputError(yaml_path + ": resolution: must be > 0");
+  if (!(g.resolution >= kMinMapResolution && g.resolution <= kMaxMapResolution))
+    throw InputError(yaml_path + ": resolution: " + std::to_string(g.resolution) + " m is outside [0.001, 100] m per cell");
   const YAML::Node origin = root["origin"];
   if (!origin || !origin.IsSequence() || origin.size() != 3)
     throw InputError(yaml_path + ": origin: expected [x, y, yaw]");
@@ -100,8 +106,29 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
     if (warnings) warnings->push_back(yaml_path + ": image " + image.string() + " does not exist; using " + beside.string());
     image = beside;
   }
-  const cv::Mat img = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw InputError(yaml_path + ": image: cannot read " + image.string());
+  // OpenCV's decoders print their complaint on std::cerr before returning an empty image: it
+  // goes into the one-line error instead of before it.
+  std::ostringstream decoder_says;
+  cv::Mat img;
+  {
+    static std::mutex cerr_mutex;
+    const std::lock_guard<std::mutex> lock(cerr_mutex);
+    std::streambuf* const cerr_buf = std::cerr.rdbuf(decoder_says.rdbuf());
+    try {
+      img = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
+    } catch (...) {
+      std::cerr.rdbuf(cerr_buf);
+      throw;
+    }
+    std::cerr.rdbuf(cerr_buf);
+  }
+  if (img.empty()) {
+    std::string why = decoder_says.str();
+    const auto error_at = why.find("error: ");
+    if (error_at != std::string::npos) why = why.substr(error_at + 7);
+    why = why.substr(0, why.find('\n'));
+    throw InputError(yaml_path + ": image: cannot read " + image.string() + (why.empty() ? "" : " (" + why + ")"));
+  }
   if (img.depth() != CV_8U) throw InputError(yaml_path + ": image: expected 8-bit pixels");
   g.width = img.cols;
   g.height = img.rows;

@@ -19,7 +19,12 @@ OctomapWorld OctomapWorld::fromGrid(const OccupancyGrid& g, double obstacle_heig
   validateGrid(g);
   if (!std::isfinite(obstacle_height) || !(obstacle_height > 0)) throw InputError("obstacle_height: must be a finite number > 0");
   OctomapWorld w(resolution);
-  // Sample each occupied cell at the octree's resolution so thin walls stay closed.
+  // Sample each occupied cell at the octree's resolution so thin walls stay closed; the samples
+  // per cell are bounded, so a far finer voxel than cell is refused rather than run for hours.
+  constexpr double kMaxSamplesPerAxis = 100;
+  if (g.resolution / resolution > kMaxSamplesPerAxis || obstacle_height / resolution > kMaxSamplesPerAxis * 10)
+    throw InputError("octomap_resolution: " + std::to_string(resolution) + " m is too fine for map cells of " +
+                     std::to_string(g.resolution) + " m and obstacle_height " + std::to_string(obstacle_height) + " m");
   const int sub = std::max(1, static_cast<int>(std::ceil(g.resolution / resolution)));
   // Many SLAM maps draw walls in the grey between the thresholds (unknown in trinary mode, e.g.
   // Willow Garage): unknown cells within two cells of free space block the view as walls do.

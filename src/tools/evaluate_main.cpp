@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
     sim.max_looks = max_looks;
     sim.runs = runs;
     sim.seed = seed;
+    sim.keep_run_rewards = false;  // constant memory whatever --runs
     const osp::SimulationResult r = osp::simulate(problem, *policy, sim);
     j["mean_reward"] = r.mean_reward;
     j["std_error"] = r.std_error;

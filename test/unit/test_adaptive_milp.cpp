@@ -185,7 +185,16 @@ TEST(AdaptiveMilp, RefusesBadInputNamingTheField) {
   EXPECT_THROW(AdaptiveMilpSolver().solve(p, o), InputError);
   o.time_limit_s = 10.0;
   o.max_states = 3;
-  EXPECT_THROW(AdaptiveMilpSolver().solve(p, o), ProblemTooLarge);
+  // The state cap answers as a limit that stopped the enumeration does (issue 25: exit 2 at 5 s,
+  // a policy at 0.01 s): the heuristic's plan as a policy, saying why.
+  const SolveResult capped = AdaptiveMilpSolver().solve(p, o);
+  EXPECT_EQ(capped.status, SolveStatus::Feasible);
+  ASSERT_TRUE(capped.policy);
+  EXPECT_TRUE(evaluatePolicy(p, *capped.policy, o.budget).valid);
+  EXPECT_NE(capped.message.find("max_states"), std::string::npos) << capped.message;
+  o.time_limit_s = 0.01;
+  const SolveResult short_limit = AdaptiveMilpSolver().solve(p, o);
+  EXPECT_GE(capped.stats.at("expected_reward"), short_limit.stats.at("expected_reward") - 1e-9);
 }
 
 TEST(AdaptiveMilp, CancelledBeforeStartingAnswersTheHeuristicsPlanAndSaysSo) {

@@ -104,6 +104,7 @@ TEST(Cli, BadInputsExitTwoWithOneLine) {
   expectBadInput(kExample + " --budget 1e", "--budget");
   expectBadInput(kExample + " --min-reward -1", "--min-reward");
   expectBadInput(kExample + " --time-limit 0", "--time-limit");
+  expectBadInput(kExample + " --time-limit 1e10", "time_limit: must be at most 1e6 s");  // overflowed the clock (issue 25)
   expectBadInput(kExample + " --solver magic", "unknown solver 'magic'");
   expectBadInput(kExample + " --format xml", "--format");
   expectBadInput(writeTemp("p.yaml", "start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - {id: a, viewpoints: [{x: 1, y: 1, p_success: 2}]}\n"),
@@ -189,6 +190,10 @@ TEST(MakeProblemCli, BuildsAProblemTheSolverTakesAndRejectsBadInput) {
   bad("--map " + map + " --candidates " + writeTemp("c2.yaml", "frame_id: odom\ncandidates: []\n"), "frame_id");
   bad("--map " + map + " --candidates " + writeTemp("c3.yaml", "candidates: [{id: a, x: 1}]\n"), "x and y are required");
   bad("--map " + map + " --candidates " + cands + " --params " + writeTemp("p.yaml", "speed: 0\n"), "speed");
+  // issue 25: a map at 1e-9 m per cell hung in the snap loop (ceil(0.5 / resolution) cells).
+  const std::string pgm = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.pgm";
+  const std::string tiny = writeTemp("tiny_res.yaml", "image: " + pgm + "\nresolution: 1e-9\norigin: [0, 0, 0]\n");
+  bad("--map " + tiny + " --candidates " + cands, "resolution");
 }
 
 TEST(SimViewCli, RendersAWorldAndRejectsBadInput) {

@@ -242,6 +242,13 @@ TEST(Sop, MalformedFilesNameTheProblem) {
   const std::string msg =
       osp::test::inputErrorMessage([&] { parseSop(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0 zz"), "bad.sop"); });
   EXPECT_EQ(msg.rfind("bad.sop:10:", 0), 0u) << msg;
+  // issue 25: header errors said "line 0"; a cut last line passed as a smaller set.
+  auto message = [&](const std::string& text) { return osp::test::inputErrorMessage([&] { parseSop(text, "bad.sop"); }); };
+  EXPECT_EQ(message(std::string(kSop).replace(s.find("DIMENSION: 4"), 12, "DIMENSION: 5")).rfind("bad.sop:3: DIMENSION", 0), 0u);
+  EXPECT_EQ(message(std::string(kSop).replace(s.find("TMAX: 10\n"), 9, "")).rfind("bad.sop: TMAX: missing", 0), 0u);
+  EXPECT_EQ(message(std::string(kSop).replace(s.find("0 0 1\n"), 6, "3 1 1\n")).rfind("bad.sop: GTSP_SET_SECTION: no set 0", 0), 0u);
+  const std::string cut = std::string(kSop).substr(0, s.size() - 3);  // "2 2 4\n" cut to "2 2"
+  EXPECT_EQ(message(cut).rfind("bad.sop:15: the last line has no newline", 0), 0u) << message(cut);
 }
 
 TEST(BestKnownCsv, ReadsRowsAndNamesBadOnes) {

@@ -95,9 +95,18 @@ TEST(MapServer, ReadsTrinaryNegateScaleAndFlipsRows) {
 }
 
 TEST(MapServer, AbsoluteImagePathFallsBackBesideTheYamlWithAWarning) {
-  const std::string yaml = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml";
+  // The shipped map's image is relative: no warning at every start (issue 25).
+  const std::string dir = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real";
   std::vector<std::string> warnings;
-  const OccupancyGrid g = readMapServerYaml(yaml, &warnings);
+  const OccupancyGrid shipped = readMapServerYaml(dir + "/map_office_raw.yaml", &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+  // As map_saver wrote it on the robot: an absolute path of another machine.
+  const fs::path d = tempDir();
+  fs::copy_file(dir + "/map_office_raw.pgm", d / "map_office_raw.pgm", fs::copy_options::overwrite_existing);
+  std::ofstream(d / "abs.yaml") << "image: /home/logbot/catkin_ws/src/maps/map_office_raw.pgm\nresolution: 0.05\n"
+                                   "origin: [-10, -10, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const OccupancyGrid g = readMapServerYaml((d / "abs.yaml").string(), &warnings);
+  EXPECT_EQ(g.data, shipped.data);
   EXPECT_EQ(g.width, 384);
   EXPECT_EQ(g.height, 384);
   EXPECT_DOUBLE_EQ(g.resolution, 0.05);
@@ -122,13 +131,19 @@ TEST(MapServer, MalformedFilesNameTheField) {
   cv::imwrite((d / "ok.pgm").string(), cv::Mat(2, 2, CV_8U, cv::Scalar(254)));
   expectError("resolution: 0.1\norigin: [0, 0, 0]\n", "image: missing");
   expectError("image: ok.pgm\norigin: [0, 0, 0]\n", "resolution: missing");
-  expectError("image: ok.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "resolution: must be > 0");
+  expectError("image: ok.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "resolution: -1.000000 m is outside [0.001, 100]");
+  expectError("image: ok.pgm\nresolution: 1e-9\norigin: [0, 0, 0]\n", "resolution: 0.000000 m is outside [0.001, 100]");
   expectError("image: ok.pgm\nresolution: 0.1\norigin: [0, 0]\n", "origin");
   expectError("image: nope.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "cannot read");
   expectError("image: /abs/nope.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "does not exist");
   expectError("image: ok.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nmode: fuzzy\n", "mode");
   expectError("image: ok.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: 0.9\n", "free_thresh");
   expectError("image: [ok.pgm\n", "malformed YAML");
+  // A truncated image: the decoder's complaint is in the one-line error, nothing before it.
+  std::ofstream(d / "cut.pgm") << "P5\n10 10\n255\nabc";
+  testing::internal::CaptureStderr();
+  expectError("image: cut.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "cannot read");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_THROW(readMapServerYaml("/nonexistent/map.yaml"), InputError);
 }
 
@@ -194,6 +209,35 @@ TEST(GridPaths, UnreachableAcrossAFullWallAndCoarsening) {
   const GridPlanner bp(big, traversableMask(big, t), o);
   EXPECT_EQ(bp.factor(), 6);  // ceil(sqrt(4e6 / 150e3))
   EXPECT_NEAR(bp.planningResolution(), 0.3, 1e-12);
+}
+
+// issue 25: loops sized by metres / resolution hung (the snap loop at 1e-9 m per cell ran 1e18
+// steps): such a resolution is refused, and the snap radius never exceeds the grid.
+TEST(GridPaths, InsaneResolutionsAreRefusedAndTheSnapStaysWithinTheGrid) {
+  TraversabilityOptions t;
+  t.robot_radius = 0.0;
+  for (double res : {1e-9, 1e-4, 1e3}) {
+    const OccupancyGrid g = emptyGrid(100, 100, res);
+    EXPECT_THROW(
+        try { validateGrid(g); } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+          throw;
+        },
+        InputError)
+        << res;
+    EXPECT_THROW(GridPlanner(g, std::vector<std::uint8_t>(g.data.size(), 1)), InputError) << res;
+  }
+  // A snap radius of 1e9 cells is cut to the grid: the nearest free cell is still found.
+  OccupancyGrid g = emptyGrid(20, 20, 0.1);
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x)
+      if (x != 19 || y != 19) setCell(g, x, y);
+  GridPathOptions o;
+  o.snap_radius = 1e8;
+  const GridPlanner p(g, traversableMask(g, t), o);
+  EXPECT_EQ(p.cellOf({0.05, 0.05}), 19 * 20 + 19);
+  // An OcTree voxel a million times finer than the map cell is refused, not sampled for hours.
+  EXPECT_THROW(OctomapWorld::fromGrid(g, 1.0, 1e-7), InputError);
 }
 
 // On a planning grid coarser than the map, cell centre to cell centre can be shorter than the

@@ -167,7 +167,8 @@ TEST(ParameterTable, YamlErrorsNameTheKeyAndLine) {
   EXPECT_NE(yamlError("min_range: abc\n").find(":1: min_range: wrong type"), std::string::npos);
   EXPECT_NE(yamlError("p_max: 1.5\n").find("p_max: must be in (0, 1]"), std::string::npos);
   EXPECT_NE(yamlError("solver: nope\n").find("solver"), std::string::npos);
-  EXPECT_NE(yamlError("planning_timeout: 0\n").find("planning_timeout: must be a finite number > 0"), std::string::npos);
+  EXPECT_NE(yamlError("planning_timeout: 0\n").find("planning_timeout: must be in (0, 1000000]"), std::string::npos);
+  EXPECT_NE(yamlError("planning_timeout: 1e10\n").find("planning_timeout: must be in (0, 1000000]"), std::string::npos);
   EXPECT_NE(yamlError("start_from_tf: maybe\n").find("start_from_tf: wrong type"), std::string::npos);
   // Across fields: min_range above max_range.
   EXPECT_NE(yamlError("min_range: 3.0\n").find("min_range: must be in [0, max_range]"), std::string::npos);
@@ -192,13 +193,29 @@ CliRun runParamsCli(const std::string& args) {
 
 }  // namespace
 
+// The node warns about each of these at start-up (issue 25: misspellings were silent).
+TEST(ParameterTable, UnknownPrivateParametersAreListedOnce) {
+  const std::vector<std::string> names = {"/object_search_planner/planning_timeot", "/object_search_planner/speed",
+                                          "/object_search_planner/start", "/object_search_planner/typo/nested",
+                                          "/object_search_planner/typo/other", "/other_node/planning_timeot",
+                                          "/object_search_planner_x/nope", "/rosdistro"};
+  EXPECT_EQ(unknownPrivateParams(names, "/object_search_planner"), (std::vector<std::string>{"planning_timeot", "typo"}));
+  EXPECT_EQ(unknownPrivateParams(names, "/object_search_planner/"), (std::vector<std::string>{"planning_timeot", "typo"}));
+}
+
 TEST(ParamsCli, PrintsTheTableAndChecksFiles) {
   const CliRun md = runParamsCli("--markdown");
   EXPECT_EQ(md.exit_code, 0) << md.err;
   EXPECT_EQ(md.out, parameterTableMarkdown());
   const CliRun ok = runParamsCli("--check " + std::string(OSP_CONFIG_DIR) + "/planner.yaml");
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
-  for (const std::string bad : {"speed: -1\n", "speed: 1\nno_such_key: 3\n"}) {
+  // issue 25: the documented ~start and the shipped config/demo.yaml (one section per node).
+  for (const std::string file : {std::string(OSP_CONFIG_DIR) + "/demo.yaml", writeTemp("start.yaml", "start: [1.5, -2, 0.3]\nspeed: 1\n")}) {
+    const CliRun r = runParamsCli("--check " + file);
+    EXPECT_EQ(r.exit_code, 0) << file << ": " << r.err;
+  }
+  for (const std::string bad : {"speed: -1\n", "speed: 1\nno_such_key: 3\n", "start: [1]\n", "start: [1, x]\n",
+                                "object_search_planner: {planning_timeot: 3}\n"}) {
     const CliRun r = runParamsCli("--check " + writeTemp("bad.yaml", bad));
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_EQ(r.err.rfind("object_search_params: ", 0), 0u) << r.err;

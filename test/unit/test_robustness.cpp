@@ -10,7 +10,9 @@
 #include "object_search_planner/core/solvers/compact_milp.h"
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
+#include "object_search_planner/core/random_problem.h"
 #include "object_search_planner/core/solvers/heuristic.h"
+#include "object_search_planner/core/solvers/insertion.h"
 #include "object_search_planner/core/solvers/solver.h"
 #include "test_support.h"
 
@@ -137,6 +139,38 @@ TEST(SolverRegistry, EveryNameMakesThatSolver) {
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());  // no duplicates
   EXPECT_TRUE(solverDescription("magic").empty());
   EXPECT_TRUE(test::throwsInputError([] { makeSolver("magic"); }, {"unknown solver 'magic'", "heuristic"}));
+}
+
+// issue 25: 1e10 s overflowed steady_clock into a past deadline (an empty plan, "time limit
+// reached", at once); every solver refuses a limit above kMaxTimeLimitS and names it.
+TEST(TimeLimits, AboveTheMaximumEverySolverRefusesIt) {
+  const SearchProblem p = faultTestProblem(1);
+  for (const std::string& name : solverNames()) {
+    SolveOptions o;
+    o.budget = 10;
+    o.time_limit_s = 1e10;
+    EXPECT_TRUE(test::throwsInputError([&] { makeSolver(name)->solve(p, o); }, {"time_limit", "1e6"})) << name;
+  }
+}
+
+// The heuristic's construction (greedy insertion, O(objects^3)) stops with the deadline: a
+// cancel before the solve gives a feasible plan without the full greedy tour behind it.
+TEST(HeuristicSetUp, GreedyInsertionStopsWhenAsked) {
+  const SearchProblem p = gridMission(60, 2, 5);
+  const double budget = 1e9;  // every object fits: the full greedy tour has 60
+  EXPECT_EQ(greedyInsertion(p, budget).size(), 60u);
+  int polls = 0;
+  const std::vector<int> cut = greedyInsertion(p, budget, {}, [&] { return ++polls > 500; });
+  EXPECT_LT(cut.size(), 60u);
+  EXPECT_GT(cut.size(), 0u);
+  EXPECT_TRUE(fitsBudget(tourTime(p, cut), budget));
+  std::atomic<bool> cancel{true};
+  SolveOptions o;
+  o.budget = budget;
+  o.cancel = &cancel;
+  const SolveResult r = HeuristicSolver().solve(p, o);
+  EXPECT_LE(r.mission_time, budget);
+  EXPECT_LT(r.plan.steps.size(), 60u) << "the set-up ran to its end despite the cancel";
 }
 
 }  // namespace

@@ -95,6 +95,30 @@ TEST(StochasticSim, MonteCarloIsReproducibleForASeed) {
   EXPECT_EQ(ra.decisions, rb.decisions);
 }
 
+// issue 25: object_search_evaluate --runs 1e8 grew past 1 GB keeping every run's reward. The
+// streamed statistics (keep_run_rewards false) equal those computed from the kept rewards.
+TEST(StochasticSim, StreamedStatisticsEqualTheOnesFromEveryRun) {
+  std::mt19937 rng(9);
+  const SearchProblem p = test::randomProblem(rng, {4, 3});
+  const double budget = 30.0;
+  SimulationOptions s;
+  s.budget = budget;
+  s.runs = 500;
+  auto a = makeOnlinePolicy("replan", p, exactOptions(budget));
+  const SimulationResult kept = simulate(p, *a, s);
+  ASSERT_EQ(kept.run_rewards.size(), 500u);
+  s.keep_run_rewards = false;
+  auto b = makeOnlinePolicy("replan", p, exactOptions(budget));
+  const SimulationResult streamed = simulate(p, *b, s);
+  EXPECT_TRUE(streamed.run_rewards.empty());
+  double mean = 0.0, ss = 0.0;  // two-pass, from the kept rewards
+  for (double x : kept.run_rewards) mean += x / 500.0;
+  for (double x : kept.run_rewards) ss += (x - mean) * (x - mean);
+  EXPECT_NEAR(streamed.mean_reward, mean, 1e-12);
+  EXPECT_NEAR(streamed.std_error, std::sqrt(ss / 499.0 / 500.0), 1e-12);
+  EXPECT_EQ(streamed.mean_mission_time, kept.mean_mission_time);
+}
+
 TEST(StochasticSim, NoPolicyEverExceedsTheBudgetOnNonMetricMatrices) {
   std::mt19937 rng(23);
   for (int trial = 0; trial < 24; ++trial) {

@@ -64,6 +64,10 @@ struct ParamSpec {
 const std::vector<ParamSpec>& plannerParamTable();
 /// nullptr for a name not in the table.
 const ParamSpec* findParam(const std::string& name);
+/// The private parameters (names under `private_ns`, e.g. "/object_search_planner") that are
+/// neither in the table nor `start`, each once and without the namespace: what the node warns
+/// about at start-up (a misspelled `_planning_timeot:=3` was ignored in silence).
+std::vector<std::string> unknownPrivateParams(const std::vector<std::string>& param_names, const std::string& private_ns);
 
 /// The value the field holds now, as the table's type.
 ParamValue paramValue(const PlannerParams& params, const ParamSpec& spec);

@@ -9,9 +9,11 @@
 
 namespace osp {
 
-/// Reads the parameters of plannerParamTable() from a planner.yaml; absent keys keep their
-/// defaults, bad values name the key (and line), the result is validated. Keys not in the table
-/// are allowed (other nodes' parameters) and listed in `unknown_keys` when given.
+/// Reads the parameters of plannerParamTable() from a planner.yaml (or from the
+/// `object_search_planner` section of a file of several nodes, as config/demo.yaml); absent keys
+/// keep their defaults, bad values name the key (and line), the result is validated; `start`
+/// ([x, y] or [x, y, yaw], outside the table) is checked. Keys not in the table are allowed
+/// (other nodes' parameters) and listed in `unknown_keys` when given.
 PlannerParams readPlannerParams(const std::string& path, std::vector<std::string>* unknown_keys = nullptr);
 
 /// readPlannerParams(path).build: the problem-building parameters.

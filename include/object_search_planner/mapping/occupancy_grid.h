@@ -30,7 +30,12 @@ struct OccupancyGrid {
   void cellCenter(int cx, int cy, double& x, double& y) const;
 };
 
-/// Throws InputError naming the field when the grid is inconsistent.
+/// Map resolutions accepted (m per cell): loops sized by metres / resolution (snapping,
+/// inflation, the OcTree's sampling) stay bounded.
+constexpr double kMinMapResolution = 1e-3, kMaxMapResolution = 100.0;
+
+/// Throws InputError naming the field when the grid is inconsistent or its resolution is
+/// outside [kMinMapResolution, kMaxMapResolution].
 void validateGrid(const OccupancyGrid& grid);
 
 /// Reads a map_server YAML (image, resolution, origin, negate, occupied_thresh, free_thresh,

@@ -36,8 +36,14 @@ struct Candidate {
   std::string label;
   double x = 0.0, y = 0.0, z = 0.0;
   double score = 1.0;   ///< detector confidence in [0, 1]
-  double reward = 1.0;  ///< > 0
+  double reward = 1.0;  ///< in [kMinCandidateReward, kMaxCandidateReward]
 };
+
+/// Candidate rewards accepted: a ratio above 1e6 made the optimum visit the largest alone (1e30
+/// swallowed every other reward in floating point); NaN, <= 0 and inf are no rewards.
+constexpr double kMinCandidateReward = 1e-3, kMaxCandidateReward = 1e3;
+constexpr const char* kCandidateRewardRange = "[0.001, 1000]";
+inline bool validCandidateReward(double r) { return r >= kMinCandidateReward && r <= kMaxCandidateReward; }
 
 struct ViewpointParams {
   double min_range = 0.6;          ///< m

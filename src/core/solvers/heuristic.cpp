@@ -88,7 +88,7 @@ class Vns {
       : p_(p), o_(o), rng_(o.seed), deadline_(o), index_(p), moves_(index_, o.budget, deadline_, rng_) {}
 
   Tour run(std::size_t& iterations) {
-    Tour current = make(greedyInsertion(p_, o_.budget));
+    Tour current = make(greedyInsertion(p_, o_.budget, {}, [this] { return deadline_.timeUp(); }));
     if (o_.initial_plan) {
       Tour given = make(nodesOfPlan(p_, *o_.initial_plan));
       if (fitsBudget(given.time, o_.budget) && vns::better(given, current)) current = given;

@@ -43,7 +43,8 @@ struct Insertion {
 };
 
 // Best reward-per-added-time insertion of an unvisited object's viewpoint (within max_added).
-Insertion bestInsertion(const SearchProblem& p, const std::vector<int>& nodes, double max_added) {
+Insertion bestInsertion(const SearchProblem& p, const std::vector<int>& nodes, double max_added,
+                        const std::function<bool()>& stop = {}) {
   std::vector<char> used(p.numObjects(), 0);
   for (int w : nodes) used[p.objectOf(w)] = 1;
   Insertion best;
@@ -51,6 +52,7 @@ Insertion bestInsertion(const SearchProblem& p, const std::vector<int>& nodes, d
   const int n = static_cast<int>(p.numNodes());
   for (int w = 1; w < n; ++w) {
     if (used[p.objectOf(w)]) continue;
+    if (stop && stop()) return {};
     for (std::size_t pos = 0; pos <= nodes.size(); ++pos) {
       const double added = insertionDelta(p, nodes, w, pos);
       if (added > max_added + toleranceFor(max_added)) continue;
@@ -67,10 +69,11 @@ Insertion bestInsertion(const SearchProblem& p, const std::vector<int>& nodes, d
 
 }  // namespace
 
-std::vector<int> greedyInsertion(const SearchProblem& p, double budget, std::vector<int> nodes) {
+std::vector<int> greedyInsertion(const SearchProblem& p, double budget, std::vector<int> nodes,
+                                 const std::function<bool()>& stop) {
   double t = tourTime(p, nodes);
   for (;;) {
-    const Insertion ins = bestInsertion(p, nodes, budget - t);
+    const Insertion ins = bestInsertion(p, nodes, budget - t, stop);
     if (ins.node < 0) return nodes;
     nodes.insert(nodes.begin() + static_cast<std::ptrdiff_t>(ins.position), ins.node);
     t = tourTime(p, nodes);  // recomputed: insertion deltas can drift with non-metric matrices

@@ -293,6 +293,7 @@ void validateOptions(const SolveOptions& o) {
   if (!std::isfinite(o.budget) || o.budget < 0) throw InputError("budget: must be a finite number >= 0");
   if (!std::isfinite(o.min_reward) || o.min_reward < 0) throw InputError("min_reward: must be a finite number >= 0");
   if (!std::isfinite(o.time_limit_s) || !(o.time_limit_s > 0)) throw InputError("time_limit: must be a finite number > 0");
+  if (o.time_limit_s > kMaxTimeLimitS) throw InputError("time_limit: must be at most 1e6 s (got " + std::to_string(o.time_limit_s) + ")");
   cbcFault(o);  // throws for an unknown fault name
 }
 

@@ -57,21 +57,23 @@ TourIndex::TourIndex(const SearchProblem& p) : p_(p), symmetric_(p.isSymmetric()
     obs_[w] = p_.observeTime(static_cast<int>(w)), reward_[w] = p_.nodeReward(static_cast<int>(w));
   position_of_object_.assign(m, -1);
   // Every node's list of all objects, nearest (round trip to their nearest viewpoint) first;
-  // only tours longer than kFullScanTour read it, so small problems (the node's replans) skip
-  // its O(n^2) set-up.
-  if (m <= kFullScanTour) return;
-  nearest_objects_.resize(n * m);
-  std::vector<double> dist(m);
-  for (std::size_t w = 0; w < n; ++w) {
-    std::fill(dist.begin(), dist.end(), std::numeric_limits<double>::infinity());
-    for (std::size_t v = 1; v < n; ++v) {
-      const int j = p_.objectOf(static_cast<int>(v));
-      dist[j] = std::min(dist[j], p_.travel(static_cast<int>(w), static_cast<int>(v)) + p_.travel(static_cast<int>(v), static_cast<int>(w)));
-    }
-    const auto row = nearest_objects_.begin() + static_cast<std::ptrdiff_t>(w * m);
-    std::iota(row, row + static_cast<std::ptrdiff_t>(m), 0);
-    std::stable_sort(row, row + static_cast<std::ptrdiff_t>(m), [&](int x, int y) { return dist[x] < dist[y]; });
+  // only tours longer than kFullScanTour read it, row by row (nearestObjects).
+  if (m > kFullScanTour) nearest_objects_.resize(n);
+}
+
+const int* TourIndex::nearestObjects(int w) const {
+  std::vector<int>& row = nearest_objects_[static_cast<std::size_t>(w)];
+  if (!row.empty()) return row.data();
+  const std::size_t n = p_.numNodes(), m = p_.numObjects();
+  std::vector<double> dist(m, std::numeric_limits<double>::infinity());
+  for (std::size_t v = 1; v < n; ++v) {
+    const int j = p_.objectOf(static_cast<int>(v));
+    dist[j] = std::min(dist[j], p_.travel(w, static_cast<int>(v)) + p_.travel(static_cast<int>(v), w));
   }
+  row.resize(m);
+  std::iota(row.begin(), row.end(), 0);
+  std::stable_sort(row.begin(), row.end(), [&](int x, int y) { return dist[x] < dist[y]; });
+  return row.data();
 }
 
 bool twoOpt(TourIndex& ix, Tour& t, Deadline& deadline) {

@@ -429,6 +429,9 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     mdp = std::make_unique<HistoryMdp>(problem, o, !expected_mode, max_states, out_of_time);
   } catch (const Stopped&) {
     return fallback(std::string(cancelled(o) ? "cancelled" : "the time limit stopped") + " the enumeration of the history states");
+  } catch (const ProblemTooLarge& e) {
+    // The same answer as a shorter limit that stopped the enumeration: more time never gives less.
+    return fallback(e.what());
   }
   res.stats["enumerated_states"] = static_cast<double>(mdp->visited());
   res.stats["mdp_states"] = static_cast<double>(mdp->states().size());

@@ -85,14 +85,16 @@ SimulationResult simulate(const SearchProblem& p, OnlinePolicy& policy, const Si
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::vector<double> draw(p.numNodes());
-  double sum = 0.0, sum_sq = 0.0, time_sum = 0.0, identified_sum = 0.0, looks_sum = 0.0, decision_sum = 0.0;
+  // Streamed: Welford's mean and squared deviations (a sum of squares cancels over 1e8 runs).
+  double mean = 0.0, m2 = 0.0, time_sum = 0.0, identified_sum = 0.0, looks_sum = 0.0, decision_sum = 0.0;
   for (int run = 0; run < o.runs; ++run) {
     for (double& d : draw) d = u01(rng);
     const MissionRecord m =
         runMission(p, policy, o.max_looks, [&](int node) { return draw[node] < p.viewpointAt(node).p_success; });
-    sum += m.reward;
-    r.run_rewards.push_back(m.reward);
-    sum_sq += m.reward * m.reward;
+    const double delta = m.reward - mean;
+    mean += delta / static_cast<double>(run + 1);
+    m2 += delta * (m.reward - mean);
+    if (o.keep_run_rewards) r.run_rewards.push_back(m.reward);
     time_sum += m.mission_time;
     r.max_mission_time = std::max(r.max_mission_time, m.mission_time);
     if (!fitsBudget(m.mission_time, o.budget)) ++r.budget_violations;
@@ -103,8 +105,8 @@ SimulationResult simulate(const SearchProblem& p, OnlinePolicy& policy, const Si
     r.max_decision_time_s = std::max(r.max_decision_time_s, m.max_decision_time_s);
   }
   const double n = o.runs;
-  r.mean_reward = sum / n;
-  const double var = o.runs > 1 ? std::max(0.0, (sum_sq - n * r.mean_reward * r.mean_reward) / (n - 1)) : 0.0;
+  r.mean_reward = mean;
+  const double var = o.runs > 1 ? std::max(0.0, m2 / (n - 1)) : 0.0;
   r.std_error = std::sqrt(var / n);
   r.mean_mission_time = time_sum / n;
   r.identified_fraction = identified_sum / n;

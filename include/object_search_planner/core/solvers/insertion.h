@@ -1,6 +1,7 @@
 // Cheapest-insertion construction shared by the MILP warm starts and the heuristic.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "object_search_planner/core/problem.h"
@@ -17,8 +18,11 @@ double insertionDelta(const SearchProblem& problem, const std::vector<int>& node
 double removalSaving(const SearchProblem& problem, const std::vector<int>& nodes, std::size_t i);
 
 /// Greedy insertion: repeatedly inserts the unvisited object's viewpoint, at the position, with
-/// the best reward per added second, while the mission time stays within the budget.
-std::vector<int> greedyInsertion(const SearchProblem& problem, double budget, std::vector<int> nodes = {});
+/// the best reward per added second, while the mission time stays within the budget. `stop`
+/// (polled once per viewpoint considered) ends it early with the tour built so far: its
+/// O(objects^3) steps took seconds at 5000 objects.
+std::vector<int> greedyInsertion(const SearchProblem& problem, double budget, std::vector<int> nodes = {},
+                                 const std::function<bool()>& stop = {});
 
 /// Extends a tour (ignoring any budget) by cheapest reward-per-time insertions until its reward
 /// reaches min_reward. Returns false when even all objects cannot reach it.

@@ -113,6 +113,9 @@ std::unique_ptr<Solver> makeSolver(const std::string& name);
 
 /// Checks the options against the problem (budget, min_reward, time limit); throws InputError.
 void validateOptions(const SolveOptions& options);
+/// The longest time limit accepted (11.6 days): steady_clock::now() + 1e10 s overflowed into a
+/// deadline in the past, and an empty plan "time limit reached" in 0.04 s.
+constexpr double kMaxTimeLimitS = 1e6;
 
 /// Fills reward, mission_time from evaluatePlan and checks the plan against the options; throws
 /// SolverError if a solver produced an invalid or over-budget plan (a bug, never silent).

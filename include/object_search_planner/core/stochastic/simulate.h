@@ -16,6 +16,8 @@ struct SimulationOptions {
   int max_looks = kUnlimitedLooks;
   int runs = 1000;
   std::uint64_t seed = 1;
+  /// false: statistics only, in constant memory (the CLI's --runs 1e8 grew to 1.1 GB with them)
+  bool keep_run_rewards = true;
 };
 
 struct SimulationResult {
@@ -30,7 +32,7 @@ struct SimulationResult {
   std::size_t decisions = 0;         ///< calls of OnlinePolicy::next over all runs
   double mean_decision_time_s = 0.0;
   double max_decision_time_s = 0.0;
-  std::vector<double> run_rewards;  ///< per run, in run order (for paired comparisons)
+  std::vector<double> run_rewards;  ///< per run, in run order (for paired comparisons); empty unless keep_run_rewards
 };
 
 /// Runs `runs` missions. Run k draws one uniform number per node from a std::mt19937_64 seeded

@@ -90,7 +90,7 @@ class TourIndex {
   template <class F>
   void forNearPositions(int w, std::size_t count, F&& f) const {
     const std::size_t m = p_.numObjects();
-    const int* near = nearest_objects_.data() + static_cast<std::size_t>(w) * m;
+    const int* near = nearestObjects(w);
     for (std::size_t q = 0, found = 0; q < m && found < count; ++q) {
       const int pos = position_of_object_[near[q]];
       if (pos < 0) continue;
@@ -103,7 +103,10 @@ class TourIndex {
   const SearchProblem& p_;
   const bool symmetric_;
   std::vector<double> obs_, reward_;     // observation time and reward per node
-  std::vector<int> nearest_objects_;     // per node: all objects, nearest first (long tours only)
+  // Node w's objects, nearest first, sorted on first use: the O(n^2 log n) set-up of every row
+  // took seconds at 5000 objects before the search (and its deadline) began.
+  const int* nearestObjects(int w) const;
+  mutable std::vector<std::vector<int>> nearest_objects_;  // per node, empty until used (long tours only)
   std::vector<int> position_of_object_;  // in the tour last indexed, -1 if not in it
   std::vector<int> indexed_objects_;
   std::vector<double> edge_time_;        // travel time into each position of that tour
