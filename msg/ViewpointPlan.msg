@@ -5,4 +5,4 @@ float64 mission_time           # s, including the return to the start
 float64 expected_reward
 uint32 objects
 string solver
-string status                  # optimal | feasible | infeasible
+string status                  # optimal | feasible | infeasible | not solved (refused, or no plan before a limit)

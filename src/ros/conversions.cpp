@@ -81,7 +81,7 @@ Candidate fromCandidateMsg(const object_search_planner::CandidateObject& c) {
   k.y = c.position.y;
   k.z = c.position.z;
   k.score = std::isfinite(c.score) ? std::clamp(static_cast<double>(c.score), 0.0, 1.0) : 0.0;
-  k.reward = c.reward > 0 && std::isfinite(c.reward) ? c.reward : 1.0;
+  k.reward = c.reward == 0 ? 1.0 : c.reward;  // 0 means 1; anything else is checked by the caller
   return k;
 }
 

@@ -58,6 +58,14 @@ PlannerParams readParams(const ros::NodeHandle& pnh) {
   return params;
 }
 
+// "3 x: a, b, c" with the first few ids only: a message of 100,000 candidates made 5 MB answers.
+constexpr std::size_t kIdsShown = 5;
+std::string countWithFirstIds(const std::vector<std::string>& ids) {
+  std::string s = std::to_string(ids.size()) + " (";
+  for (std::size_t i = 0; i < ids.size() && i < kIdsShown; ++i) s += (i ? ", " : "") + ids[i];
+  return s + (ids.size() > kIdsShown ? ", ...)" : ")");
+}
+
 }  // namespace
 
 PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
@@ -67,6 +75,10 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
     ROS_FATAL("object_search_planner: bad parameter: %s", e.what());
     throw;
   }
+  std::vector<std::string> names;
+  if (pnh_.getParamNames(names))
+    for (const std::string& key : unknownPrivateParams(names, pnh_.getNamespace()))
+      ROS_WARN("object_search_planner: ~%s is not a planner parameter (misspelled?): ignored", key.c_str());
   std::vector<double> start;  // a list: not in the parameter table
   if (pnh_.getParam("start", start)) {
     if (start.size() < 2) ROS_WARN("~start: expected [x, y] or [x, y, yaw]; ignored");
@@ -126,7 +138,7 @@ void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
 void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) {
   std::vector<Candidate> out;
   std::vector<std::string> dropped;
-  std::string reason;
+  std::string reason;  // of the transform
   const std::string frame = msg->header.frame_id.empty() ? params_.map_frame : msg->header.frame_id;
   // One lookup per message, with a short wait: the callback must not stall the spinner threads.
   std::optional<geometry_msgs::TransformStamped> tf;
@@ -134,26 +146,46 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
     try {
       tf = tf_buffer_.lookupTransform(params_.map_frame, frame, msg->header.stamp, ros::Duration(params_.candidate_tf_timeout));
     } catch (const tf2::TransformException& e) {
-      reason = "no transform " + frame + " -> " + params_.map_frame + ": " + e.what();
+      reason = "without a transform " + frame + " -> " + params_.map_frame + ": " + e.what();
     }
   }
+  // Dropped with a note, never failing every call: no transform, a repeated id (the first is
+  // kept), a reward outside [kMinCandidateReward, kMaxCandidateReward].
+  std::vector<std::string> no_tf, duplicate, bad_reward;
+  std::set<std::string> ids;
+  std::size_t index = 0;
   for (const auto& c : msg->candidates) {
-    const std::string id = c.id.empty() ? c.label + "_" + std::to_string(out.size() + dropped.size()) : c.id;
+    const std::string id = c.id.empty() ? c.label + "_" + std::to_string(index) : c.id;
+    ++index;
     if (frame != params_.map_frame && !tf) {
-      dropped.push_back(id);
+      no_tf.push_back(id);
+      continue;
+    }
+    if (!ids.insert(id).second) {
+      duplicate.push_back(id);
+      continue;
+    }
+    Candidate k = fromCandidateMsg(c);
+    if (!validCandidateReward(k.reward)) {
+      bad_reward.push_back(id + "=" + std::to_string(k.reward));
       continue;
     }
     geometry_msgs::Point mapped = c.position;
     if (tf) tf2::doTransform(c.position, mapped, *tf);
-    Candidate k = fromCandidateMsg(c);
     k.id = id;
     k.x = mapped.x;
     k.y = mapped.y;
     k.z = mapped.z;
     out.push_back(k);
   }
-  if (!dropped.empty())
-    ROS_WARN_THROTTLE(5, "candidates: dropped %zu candidate(s): %s", dropped.size(), reason.c_str());
+  std::vector<std::string> why;
+  if (!no_tf.empty()) why.push_back(countWithFirstIds(no_tf) + " " + reason);
+  if (!duplicate.empty()) why.push_back(countWithFirstIds(duplicate) + " repeated an earlier id (the first kept)");
+  if (!bad_reward.empty()) why.push_back(countWithFirstIds(bad_reward) + " with a reward outside " + kCandidateRewardRange);
+  for (auto* list : {&no_tf, &duplicate, &bad_reward}) dropped.insert(dropped.end(), list->begin(), list->end());
+  reason.clear();
+  for (const auto& w : why) reason += (reason.empty() ? "" : "; ") + w;
+  if (!dropped.empty()) ROS_WARN_THROTTLE(5, "candidates: dropped %zu candidate(s): %s", dropped.size(), reason.c_str());
   std::lock_guard<std::mutex> l(state_mutex_);
   state_.candidates = std::move(out);
   state_.dropped_candidates = std::move(dropped);
@@ -264,6 +296,7 @@ bool PlannerNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Respon
   state_.failed_views.clear();
   state_.have_last_request = false;
   state_.policy.reset();
+  ++state_.resets;  // a solve in progress keeps none of its state when it returns
   res.success = true;
   ROS_INFO("object_search_planner: reset: %s", res.message.c_str());
   return true;
@@ -288,6 +321,7 @@ std::string PlannerNode::validate(const PlanRequest& r) const {
   if (!std::isfinite(r.budget) || !(r.budget > 0)) return "time_budget must be a finite number > 0 (got " + std::to_string(r.budget) + ")";
   if (!std::isfinite(r.min_reward) || r.min_reward < 0) return "min_reward must be a finite number >= 0";
   if (!std::isfinite(r.timeout) || r.timeout < 0) return "planning_timeout must be a finite number >= 0";
+  if (r.timeout > kMaxTimeLimitS) return "planning_timeout must be at most 1e6 s (got " + std::to_string(r.timeout) + ")";
   const std::string solver = r.solver.empty() ? params_.solver : r.solver;
   if (solver == "dmdp-lp")
     return "solver dmdp-lp is an offline diagnostic of the LP relaxation (its plan may break the budget); use it with "
@@ -313,6 +347,7 @@ PlannerNode::PlanRequest PlannerNode::requestOf(const Request& g) {
 void PlannerNode::remember(const PlanRequest& r, const PlanOutcome& out) {
   if (!out.success) return;
   std::lock_guard<std::mutex> l(state_mutex_);
+  if (out.resets != state_.resets) return;  // ~reset during the solve: it stays reset
   state_.last_request = r;
   state_.last_request.home = out.home;
   state_.have_last_request = true;
@@ -326,7 +361,7 @@ bool PlannerNode::onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch:
   if (!bad.empty()) {
     res.success = false;
     res.message = bad;
-    res.plan.status = "infeasible";
+    res.plan.status = "not solved";
     ROS_WARN("object_search_planner: plan_search: %s", bad.c_str());
     return true;
   }
@@ -346,7 +381,7 @@ void PlannerNode::onSearchGoal(const msgs::PlanSearchGoalConstPtr& goal) {
   if (!bad.empty()) {
     result.success = false;
     result.message = bad;
-    result.plan.status = "infeasible";
+    result.plan.status = "not solved";
     action_->setAborted(result, bad);
     return;
   }
@@ -390,7 +425,10 @@ void PlannerNode::replanLoop() {
     PlanRequest r;
     {
       std::lock_guard<std::mutex> sl(state_mutex_);
-      if (!state_.have_last_request) continue;
+      if (!state_.have_last_request) {
+        ROS_INFO("object_search_planner: observation: no replan, no plan_search call since the start or the last ~reset");
+        continue;
+      }
       r = state_.last_request;
       r.budget = state_.last_request.budget - (ros::Time::now() - state_.last_call).toSec();
     }
@@ -399,27 +437,37 @@ void PlannerNode::replanLoop() {
       continue;
     }
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r)));
-    const PlanOutcome out = plan(r, deadline);
+    replan_cancel_ = false;
+    const PlanOutcome out = plan(r, deadline, &replan_cancel_, true);
     if (!out.success) ROS_WARN("object_search_planner: replan failed: %s", out.message.c_str());
   }
 }
 
 // One call: wait for the solver, snapshot the state, build the problem, solve, publish. A step
 // that cannot go on throws Refusal with the answer's message.
-PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_point deadline, const std::atomic<bool>* cancel) {
+PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_point deadline, const std::atomic<bool>* cancel,
+                                           bool background_replan) {
   PlanOutcome out;
-  out.plan.status = "infeasible";
+  out.plan.status = "not solved";  // a refusal: no solver said anything about feasibility
   if (isAdaptive(req.solver.empty() ? params_.solver : req.solver) && req.min_reward <= 0)
     if (std::optional<PlanOutcome> served = answerFromPolicy(req, deadline)) return *served;
   try {
-    const std::unique_lock<std::timed_mutex> serial = waitForSolver(deadline, cancel);
+    const std::unique_lock<std::timed_mutex> serial = waitForSolver(deadline, cancel, background_replan);
+    struct Release {  // solving_until_ and replan_solving_ describe the holder of solve_mutex_
+      PlannerNode& node;
+      ~Release() { node.solving_until_ = 0, node.replan_solving_ = false; }
+    } release{*this};
+    solving_until_ = deadline.time_since_epoch().count();
+    replan_solving_ = background_replan;
     const auto t_call = Clock::now();
     const ProgressScope in_progress(progress_);
     Snapshot snap = snapshotState(req);
+    out.resets = snap.resets;
     BuiltProblem built = buildProblem(req, snap, deadline);
     out.home = built.home;
     const double build_s = std::chrono::duration<double>(Clock::now() - t_call).count();
     Solved solved = solve(req, built.problem, snap.notes, deadline, cancel);
+    if (background_replan && replan_cancel_) throw Refusal("replan superseded by a plan_search call; nothing published");
     publishOutcome(snap, built, solved, t_call, build_s, out);
   } catch (const Refusal& r) {
     out.success = false;
@@ -441,11 +489,25 @@ PlannerNode::ProgressScope::~ProgressScope() {
 }
 
 // Solves are serialised; waiting for the one in progress counts against this call's deadline.
-std::unique_lock<std::timed_mutex> PlannerNode::waitForSolver(Clock::time_point deadline, const std::atomic<bool>* cancel) {
+// A call that could only start with less than kMinSolveS left answers at once (it would hold a
+// spinner thread while calls behind it queue unseen); a background replan gives way to a call.
+constexpr double kMinSolveS = 0.5;
+std::unique_lock<std::timed_mutex> PlannerNode::waitForSolver(Clock::time_point deadline, const std::atomic<bool>* cancel,
+                                                              bool background_replan) {
   std::unique_lock<std::timed_mutex> serial(solve_mutex_, std::defer_lock);
+  const auto min_solve = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kMinSolveS));
   while (!serial.try_lock_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(50)))) {
     if (Clock::now() >= deadline) throw Refusal("another solve was still running when this call's planning_timeout ran out");
     if (cancel && cancel->load()) throw Refusal("cancelled while waiting for another solve");
+    if (!background_replan && replan_solving_) {
+      replan_cancel_ = true;
+      continue;
+    }
+    const Clock::rep until = solving_until_;
+    if (until != 0 && Clock::time_point(Clock::duration(until)) + min_solve > deadline)
+      throw Refusal("another solve may run until " +
+                    std::to_string(std::chrono::duration<double>(Clock::time_point(Clock::duration(until)) - Clock::now()).count()) +
+                    " s from now, and this call's planning_timeout ends before it could solve: answered at once");
   }
   return serial;
 }
@@ -458,6 +520,7 @@ PlannerNode::Snapshot PlannerNode::snapshotState(const PlanRequest& req) {
   std::vector<std::string> dropped;
   std::string dropped_reason, map_error;
   std::set<std::string> finished;
+  unsigned resets = 0;
   {
     std::lock_guard<std::mutex> l(state_mutex_);
     snap.world = state_.world;
@@ -467,10 +530,12 @@ PlannerNode::Snapshot PlannerNode::snapshotState(const PlanRequest& req) {
     dropped_reason = state_.dropped_reason;
     finished = state_.finished_objects;
     snap.failed_views = state_.failed_views;
+    resets = state_.resets;
   }
   if (!map_error.empty()) snap.notes += " [" + map_error + "]";
   if (!snap.world) throw Refusal("no map received yet on " + map_sub_.getTopic() + snap.notes);
   if (!dropped.empty()) snap.notes += " [" + std::to_string(dropped.size()) + " candidate(s) dropped: " + dropped_reason + "]";
+  snap.resets = resets;
   if (candidates.empty())
     throw Refusal((dropped.empty() ? "no candidates received yet on " + cand_sub_.getTopic()
                                    : "every candidate on " + cand_sub_.getTopic() + " was dropped") + snap.notes);
@@ -524,8 +589,12 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
       snap.notes += " [adaptive: the " + std::to_string(keep) + " most probable viewpoints per object, " +
                     std::to_string(b.problem.numViewpoints()) + " of " + std::to_string(before) + "]";
   }
-  std::string skipped;
-  for (const auto& [id, why] : b.report.skipped) skipped += (skipped.empty() ? "" : "; ") + id + ": " + why;
+  std::string skipped;  // the first few with their reasons, then a count
+  for (std::size_t i = 0; i < b.report.skipped.size() && i < kIdsShown; ++i)
+    skipped += (skipped.empty() ? "" : "; ") + b.report.skipped[i].first + ": " + b.report.skipped[i].second;
+  if (b.report.skipped.size() > kIdsShown)
+    skipped += "; and " + std::to_string(b.report.skipped.size() - kIdsShown) + " more (" +
+               std::to_string(b.report.skipped.size()) + " skipped)";
   if (!skipped.empty()) ROS_WARN_THROTTLE(5, "candidates skipped: %s", skipped.c_str());
   if (!skipped.empty()) snap.notes += " (skipped: " + skipped + ")";
   for (const auto& w : b.report.warnings) snap.notes += " [" + w + "]";
@@ -590,6 +659,9 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
   } catch (const std::exception& e) {
     throw Refusal(std::string("solver ") + solver_name + ": " + e.what() + notes);
   }
+  // Solvers stopped by the cancel flag say "time limit reached": the caller asked.
+  if (cancel && cancel->load() && s.result.status != SolveStatus::Optimal)
+    s.result.message = "cancelled: the best plan found before the cancel";
   return s;
 }
 
@@ -605,6 +677,9 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
   out.plan.header.frame_id = params_.map_frame;
   out.plan.header.stamp = stamp;
   out.success = result.status != SolveStatus::Infeasible;
+  // An empty plan that is not proven optimal says only that a limit came first: not a plan.
+  const bool emptied_by_a_limit = result.plan.steps.empty() && result.status != SolveStatus::Optimal;
+  if (emptied_by_a_limit) out.success = false;
   if (built.report.cut_by_deadline && result.status == SolveStatus::Optimal) {
     // Optimal for what was measured in time, not for every candidate: say so.
     result.status = SolveStatus::Feasible;
@@ -613,8 +688,8 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
   }
   out.message = (result.status == SolveStatus::Optimal ? std::string("optimal") : result.message) + snap.notes;
   if (!out.success) {
-    // A what-if query without a plan (infeasible min_reward) leaves ~plan and the plan the
-    // identifier follows as they were.
+    // A what-if query without a plan (infeasible min_reward), or a limit that left none, leaves
+    // ~plan and the plan the identifier follows as they were.
     out.message = "no plan: " + out.message + "; ~plan unchanged";
     ROS_WARN("object_search_planner: plan_search: %s", out.message.c_str());
     return;
@@ -626,9 +701,10 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
   publish(*snap.world, problem, result.plan, problem.start, out.plan, out.home);
   {
     // Serve an exact policy; a fallback (not proven) is a one-look plan: replanning does better.
+    // A ~reset during the solve keeps the node reset: no policy from before it.
     std::lock_guard<std::mutex> l(state_mutex_);
     state_.policy.reset();
-    if (result.policy && !result.policy->empty() && result.status == SolveStatus::Optimal && so.min_reward <= 0) {
+    if (snap.resets == state_.resets && result.policy && !result.policy->empty() && result.status == SolveStatus::Optimal && so.min_reward <= 0) {
       ServedPolicy sp;
       sp.follower = std::make_shared<PolicyFollower>(std::make_shared<const SearchProblem>(problem), result.policy, so.budget);
       sp.world = snap.world;

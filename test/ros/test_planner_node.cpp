@@ -262,6 +262,103 @@ TEST(PlannerNode, NoMapNoCandidatesOutsideAndUnknownFrames) {
   EXPECT_EQ(fine.plan.objects, 1u);
 }
 
+// issue 25: repeated ids failed every call ("duplicate object id"); NaN, -5 and inf rewards
+// silently became 1 and 1e30 swallowed the others. They are dropped with a note, counted.
+TEST(PlannerNode, RepeatedIdsAndBadRewardsAreDroppedWithANote) {
+  waitUntilReady("/planner_isolated", false);
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<object_search_planner::CandidateObjectArray>("/test_candidates", 1, true);
+  object_search_planner::CandidateObjectArray msg;
+  msg.header.frame_id = "map";
+  auto add = [&](const std::string& id, float reward) {
+    object_search_planner::CandidateObject c;
+    c.id = id;
+    c.position.x = 0.62;
+    c.position.y = 2.03;
+    c.position.z = 0.75;
+    c.score = 0.8;
+    c.reward = reward;
+    msg.candidates.push_back(c);
+  };
+  add("mug", 0);  // 0 means 1
+  add("mug", 2);
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), -5.0f, std::numeric_limits<float>::infinity(), 1e30f})
+    add("bad_" + std::to_string(msg.candidates.size()), bad);
+  pub.publish(msg);
+  PlanSearch::Response r;
+  waitFor([&] {
+    r = call("/planner_isolated", 60.0);
+    return r.message.find("repeated") != std::string::npos;
+  }, 30.0);
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.plan.objects, 1u);
+  EXPECT_NE(r.message.find("5 candidate(s) dropped"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("1 (mug) repeated an earlier id"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("4 (bad_2=nan, bad_3=-5"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("reward outside [0.001, 1000]"), std::string::npos) << r.message;
+  // 2000 candidates, all off the map: the answer names a few and counts the rest.
+  msg.candidates.clear();
+  for (int k = 0; k < 2000; ++k) {
+    add("far_" + std::to_string(k), 1);
+    msg.candidates.back().position.x = 500 + k;
+  }
+  pub.publish(msg);
+  waitFor([&] {
+    r = call("/planner_isolated", 60.0);
+    return r.message.find("far_") != std::string::npos;
+  }, 30.0);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("and 1995 more (2000 skipped)"), std::string::npos) << r.message.substr(0, 500);
+  EXPECT_LT(r.message.size(), 1000u) << r.message.substr(0, 500);
+  // The mug alone again, as the tests after this one expect.
+  msg.candidates.clear();
+  add("mug", 0);
+  pub.publish(msg);
+  waitFor([&] {
+    r = call("/planner_isolated", 60.0);
+    return r.success;
+  }, 30.0);
+  EXPECT_TRUE(r.success) << r.message;
+}
+
+// issue 25: 1e10 s overflowed the clock: an empty plan, "time limit reached", published on ~plan.
+TEST(PlannerNode, AHugeTimeoutIsRefused) {
+  PlanSearch::Request req;
+  req.time_budget = 60.0;
+  req.planning_timeout = 1e10;
+  const PlanSearch::Response r = call(g_planner, req);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("planning_timeout must be at most 1e6 s"), std::string::npos) << r.message;
+  EXPECT_EQ(r.plan.status, "not solved");
+}
+
+// issue 25: eight concurrent calls waited in the spinner's queue and answered after 5.6-6.1 s of
+// a 3 s planning_timeout. Each answers within its timeout (+1 s, the README's promise) of its
+// sending: one solves, the others say at once that they cannot start in time.
+TEST(PlannerNode, ConcurrentCallsAnswerWithinTheirTimeout) {
+  constexpr int kCalls = 8;
+  constexpr double kTimeout = 3.0;
+  std::vector<std::future<std::pair<double, PlanSearch::Response>>> calls;
+  for (int k = 0; k < kCalls; ++k)
+    calls.push_back(std::async(std::launch::async, [] {
+      PlanSearch::Request req;
+      req.time_budget = 40.0;  // not every object fits: the heuristic searches until its limit
+      req.solver = "heuristic";
+      req.planning_timeout = kTimeout;
+      const ros::WallTime t0 = ros::WallTime::now();
+      const PlanSearch::Response r = call(g_planner, req);
+      return std::make_pair((ros::WallTime::now() - t0).toSec(), r);
+    }));
+  int planned = 0;
+  for (auto& f : calls) {
+    const auto [seconds, r] = f.get();
+    EXPECT_LE(seconds, kTimeout + 1.0) << r.message;
+    planned += r.success;
+    if (!r.success) EXPECT_NE(r.message.find("another solve"), std::string::npos) << r.message;
+  }
+  EXPECT_GE(planned, 1);
+}
+
 TEST(PlannerNode, AnIdentifiedObjectLeavesAndTheReplanUsesTheRemainingBudget) {
   const PlanSearch::Response r = call(g_planner, 150.0);
   ASSERT_TRUE(r.success) << r.message;

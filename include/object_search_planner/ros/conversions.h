@@ -25,7 +25,8 @@ object_search_planner::ViewpointPlan toPlanMsg(const SearchProblem& problem, con
                                                const SolveResult& result);
 
 /// A candidate message in its own frame: score clamped to [0, 1] (0 when not finite), reward 1
-/// when not a finite number > 0. The caller transforms the position.
+/// when 0, else as sent (validCandidateReward says whether to keep it). The caller transforms
+/// the position.
 Candidate fromCandidateMsg(const object_search_planner::CandidateObject& msg);
 /// The core candidate as a message (position as is, in the caller's frame).
 object_search_planner::CandidateObject toCandidateMsg(const Candidate& candidate);

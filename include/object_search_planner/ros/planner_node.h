@@ -67,6 +67,7 @@ class PlannerNode {
     std::string message;
     msgs::ViewpointPlan plan;
     Point2 home;
+    unsigned resets = 0;  ///< State::resets when the call's snapshot was taken
   };
 
   // An exact adaptive policy being served: observations advance it, and the next call answers
@@ -89,8 +90,8 @@ class PlannerNode {
     std::shared_ptr<const World> world;
     std::string map_error;                          ///< why the last map was rejected ("" = none)
     std::vector<Candidate> candidates;
-    std::vector<std::string> dropped_candidates;    ///< last message: ids without a transform
-    std::string dropped_reason;
+    std::vector<std::string> dropped_candidates;    ///< last message: ids without a transform, duplicates, bad rewards
+    std::string dropped_reason;                     ///< a summary: counts and the first few ids
     std::set<std::string> finished_objects;         ///< IDENTIFIED or REJECTED
     std::vector<std::pair<std::string, Pose2D>> failed_views;
     std::vector<msgs::Viewpoint> last_plan;         ///< the plan last published on ~plan
@@ -98,6 +99,7 @@ class PlannerNode {
     PlanRequest last_request;
     bool have_last_request = false;
     unsigned map_versions = 0;
+    unsigned resets = 0;                            ///< ~reset calls: a solve begun before one keeps none of its state
     std::optional<ServedPolicy> policy;
   };
 
@@ -131,6 +133,7 @@ class PlannerNode {
     std::vector<std::pair<std::string, Pose2D>> failed_views;
     Pose2D start;
     std::string notes;            ///< said with every answer of this call
+    unsigned resets = 0;          ///< State::resets when taken
   };
   struct BuiltProblem {
     SearchProblem problem;
@@ -155,8 +158,12 @@ class PlannerNode {
 
   /// Wait, snapshot, build, solve, publish, all within `deadline`; a what-if query that finds no
   /// plan (infeasible min_reward) leaves ~plan as it was.
-  PlanOutcome plan(const PlanRequest& request, Clock::time_point deadline, const std::atomic<bool>* cancel = nullptr);
-  std::unique_lock<std::timed_mutex> waitForSolver(Clock::time_point deadline, const std::atomic<bool>* cancel);
+  PlanOutcome plan(const PlanRequest& request, Clock::time_point deadline, const std::atomic<bool>* cancel = nullptr,
+                   bool background_replan = false);
+  /// Takes solve_mutex_; refuses at once when the solve in progress may run until this call's
+  /// deadline (less kMinSolveS), and cancels a background replan, which a call supersedes.
+  std::unique_lock<std::timed_mutex> waitForSolver(Clock::time_point deadline, const std::atomic<bool>* cancel,
+                                                   bool background_replan);
   Snapshot snapshotState(const PlanRequest& request);
   BuiltProblem buildProblem(const PlanRequest& request, Snapshot& snap, Clock::time_point deadline);
   Solved solve(const PlanRequest& request, const SearchProblem& problem, const std::string& notes, Clock::time_point deadline,
@@ -200,6 +207,8 @@ class PlannerNode {
   std::condition_variable policy_cv_;  // with state_mutex_: an observation advanced the policy
 
   std::timed_mutex solve_mutex_;  // one solve at a time; waiting counts against the deadline
+  std::atomic<Clock::rep> solving_until_{0};        // deadline of the solve holding solve_mutex_
+  std::atomic<bool> replan_solving_{false}, replan_cancel_{false};
   Progress progress_;
 
   std::mutex replan_mutex_;
