@@ -9,7 +9,7 @@ map_frame: map                 # frame of the map, candidates are transformed in
 base_frame: base_link          # robot frame; map -> base_frame from tf2 is the start
 start_from_tf: true            # false: use ~start (or the map origin)
 solver: auto                   # auto | dp | compact-milp | heuristic | dmdp-milp | adaptive | adaptive-milp
-planning_timeout: 10.0         # [s] solver wall-clock limit per plan
+planning_timeout: 10.0         # [s] wall-clock limit of a whole call: waiting, building, solving, publishing
 candidate_tf_timeout: 0.05     # [s] how long a candidates message waits for its transform
 replan_on_result: true         # replan with the remaining budget on every ObservationResult
 dump_dir: ""                   # write problem YAML + plan JSON of every plan here ("" = off)

@@ -10,6 +10,9 @@
   <arg name="base_frame" default="base_link"/>
   <arg name="dump_dir" default=""/>
   <arg name="solver" default="auto"/>
+  <!-- "" keeps the config file's value -->
+  <arg name="start_from_tf" default="" doc="false: the start is ~start (or the map origin)"/>
+  <arg name="planning_timeout" default="" doc="[s] wall-clock limit of a whole call (waiting, building, solving, publishing)"/>
   <arg name="output" default="screen"/>
   <arg name="respawn" default="false"/>
 
@@ -20,6 +23,8 @@
     <param name="base_frame" value="$(arg base_frame)"/>
     <param name="dump_dir" value="$(arg dump_dir)"/>
     <param name="solver" value="$(arg solver)"/>
+    <param if="$(eval arg('start_from_tf') != '')" name="start_from_tf" value="$(arg start_from_tf)"/>
+    <param if="$(eval arg('planning_timeout') != '')" name="planning_timeout" value="$(arg planning_timeout)"/>
     <remap from="map" to="$(arg map_topic)"/>
     <remap from="candidates" to="$(arg candidates_topic)"/>
     <remap from="observation_results" to="$(arg observation_topic)"/>

@@ -31,6 +31,7 @@
 #include <optional>
 
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/problem.h"
 #include "object_search_planner/ros/conversions.h"
 #include "object_search_planner/sim/mission_report.h"
 #include "object_search_planner/sim/mission_state_machine.h"
@@ -62,6 +63,10 @@ class ExecutorNode::Impl {
     pnh.param("observe_settle_time", observe_settle_, 0.8);
     pnh.param("planning_timeout", planning_timeout_, 5.0);
     pnh.param("planner_wait", planner_wait_, 120.0);
+    pnh.param("budget_margin", budget_margin_, 0.03);
+    pnh.param("budget_reserve", budget_reserve_, 0.5);
+    if (!(budget_margin_ >= 0 && budget_margin_ < 1) || !(budget_reserve_ >= 0) || !std::isfinite(budget_reserve_))
+      throw InputError("~budget_margin must be in [0, 1) and ~budget_reserve a finite number >= 0 (s)");
     int max_failures = 2;
     pnh.param("max_failures_per_object", max_failures, 2);
     mission_ = MissionStateMachine(max_failures);
@@ -162,8 +167,9 @@ class ExecutorNode::Impl {
     home.plan = cmd.plan_index;
     // Home at the start's yaw: the final turn sweeps the camera over the start's view, where new
     // candidates (the office's hall tin) are often first seen, for another round. The planner does
-    // not plan that turn (PlanSearch's home has no yaw): 1-2 s the report shows as drive error.
-    log_.returned_home = drive(home_, 300.0);
+    // not plan that turn (PlanSearch's home has no yaw), so it stops where the budget ends: the
+    // budget is hard (it ran 0.5-1.4 s over in tight demos).
+    log_.returned_home = drive(home_, 300.0, /*stop_turning_at_budget=*/true);
     home.drive = (ros::Time::now() - leg_start_).toSec();
     home.reached = log_.returned_home;
     endLeg(home, d0);
@@ -261,18 +267,32 @@ class ExecutorNode::Impl {
     if (started_ && currentPose(p)) recordPose(p, 0.05);
   }
 
-  // false when move_base aborts, rejects or times out (the goal is cancelled then).
-  bool drive(const Pose2D& target, double timeout) {
+  // false when move_base aborts, rejects or times out (the goal is cancelled then). With
+  // stop_turning_at_budget, a robot at the target's position that is still turning to its yaw
+  // stops when the budget has kReserveForStop s left: arrived.
+  bool drive(const Pose2D& target, double timeout, bool stop_turning_at_budget = false) {
+    constexpr double kPositionTolerance = 0.05, kReserveForStop = 0.2;  // m; s of ROS time for the cancel
     started_ = true;
     move_base_msgs::MoveBaseGoal goal;
     goal.target_pose.header.frame_id = map_frame_;
     goal.target_pose.header.stamp = ros::Time::now();
     goal.target_pose.pose = toPoseMsg(target);
     move_base_.sendGoal(goal);
-    if (!move_base_.waitForResult(ros::Duration(timeout))) {
-      move_base_.cancelGoal();
-      ROS_WARN("executor: move_base timed out after %.0f s", timeout);
-      return false;
+    const ros::Time give_up = ros::Time::now() + ros::Duration(timeout);
+    for (;;) {
+      if (move_base_.waitForResult(ros::Duration(stop_turning_at_budget ? 0.02 : timeout))) break;
+      if (ros::Time::now() >= give_up || !ros::ok()) {
+        move_base_.cancelGoal();
+        ROS_WARN("executor: move_base timed out after %.0f s", timeout);
+        return false;
+      }
+      Pose2D here;
+      if (stop_turning_at_budget && budgetLeft() <= kReserveForStop && currentPose(here) &&
+          std::hypot(here.x - target.x, here.y - target.y) <= kPositionTolerance) {
+        move_base_.cancelGoal();
+        ROS_INFO("executor: home; the turn to the start's yaw stopped where the budget ends");
+        return true;
+      }
     }
     const auto state = move_base_.getState();
     if (state != actionlib::SimpleClientGoalState::SUCCEEDED) {
@@ -302,9 +322,36 @@ class ExecutorNode::Impl {
 
   // Carries out RequestPlan: waits (counted in the report) while plan_search is away; the plan
   // (an unsuccessful call is an empty plan) or its absence goes to the state machine.
-  MissionCommand requestPlan(const MissionCommand& cmd) {
+  // What a plan may use of the budget left: less the longest plan call so far (the robot waits
+  // for it, in ROS time), budget_reserve (drive and observation latency of the next leg) and
+  // budget_margin of it (the drives' error against the plan: -8% to +7% measured in the demo).
+  double plannableBudget() const {
+    const double left = budgetLeft();
+    return left - longest_call_ - budget_reserve_ - budget_margin_ * left;
+  }
+
+  MissionCommand requestPlan(const MissionCommand& first) {
+    // A plan that no longer fits when it arrives (the call took longer than reserved) is asked
+    // for again with what is left; then, still too long, it is not followed.
+    constexpr int kAttempts = 3;
+    MissionCommand cmd = first;
+    for (int attempt = 1;; ++attempt) {
+      const MissionCommand next = requestPlanOnce(cmd);
+      if (next.type != Command::DriveToViewpoint || fitsBudget(current_plan_.mission_time, budgetLeft() - budget_reserve_))
+        return next;
+      ROS_WARN("executor: a plan of %.1f s arrived with %.1f s left%s", current_plan_.mission_time, budgetLeft(),
+               attempt < kAttempts ? ": asking again" : ": going home");
+      if (attempt >= kAttempts)
+        return withMission([](MissionStateMachine& m) { return m.abandonPlan("no plan fits the budget left"); });
+      cmd = withMission([&](MissionStateMachine& m) { return m.replanInstead(budgetLeft()); });
+      if (cmd.type != Command::RequestPlan) return cmd;
+    }
+  }
+
+  MissionCommand requestPlanOnce(const MissionCommand& cmd) {
     msgs::PlanSearch srv;
-    srv.request.time_budget = cmd.budget_left;
+    // The planner refuses a budget <= 0: a tiny one gives the empty plan (home from here).
+    srv.request.time_budget = std::max(1e-3, std::min(cmd.budget_left, plannableBudget()));
     srv.request.planning_timeout = planning_timeout_;
     srv.request.return_home = true;
     srv.request.home.x = home_.x;
@@ -316,7 +363,9 @@ class ExecutorNode::Impl {
       if (!ros::ok()) return withMission([](MissionStateMachine& m) { return m.onNoPlan("no plan"); });
       if (ros::service::exists(plan_service_, false)) {
         const ros::WallTime t0 = ros::WallTime::now();
+        const ros::Time t0_ros = ros::Time::now();
         if (ros::service::call(plan_service_, srv)) {
+          longest_call_ = std::max(longest_call_, (ros::Time::now() - t0_ros).toSec());
           record(srv, (ros::WallTime::now() - t0).toSec(), cmd.budget_left);
           if (!srv.response.success) {
             ROS_INFO("executor: no plan: %s", srv.response.message.c_str());
@@ -389,6 +438,8 @@ class ExecutorNode::Impl {
   ros::Subscriber cand_sub_, map_sub_;
   ros::Timer traj_timer_;
   double budget_ = 300, settle_time_ = 1, observe_settle_ = 0.8, planning_timeout_ = 5, planner_wait_ = 120;
+  double budget_margin_ = 0.03, budget_reserve_ = 0.5;
+  double longest_call_ = 0;  // ROS seconds of the longest plan_search call so far
   bool look_around_ = true, shutdown_when_done_ = true, plan_ = true;
   int look_around_steps_ = 4;
   std::string plan_service_, identify_service_, map_frame_, base_frame_, world_file_, output_dir_;

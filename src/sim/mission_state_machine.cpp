@@ -71,6 +71,16 @@ MissionCommand MissionStateMachine::onNoPlan(const std::string& reason) {
   return goHome(reason);
 }
 
+MissionCommand MissionStateMachine::replanInstead(double budget_left) {
+  if (state_ != State::Driving) return {};
+  return requestPlan(budget_left);
+}
+
+MissionCommand MissionStateMachine::abandonPlan(const std::string& reason) {
+  if (state_ != State::Driving) return {};
+  return goHome(reason);
+}
+
 MissionCommand MissionStateMachine::onArrived() {
   if (state_ != State::Driving) return {};
   state_ = State::Observing;

@@ -4,6 +4,7 @@
 //                    true objects, a plan within the budget whose viewpoints see them
 //   WholeMission...  the whole simulated mission, with the planner killed and respawned after the
 //                    first observation: every target identified, no decoy identified
+//   ATightBudget...  a budget for two or three viewpoints: executed <= budget
 //   TinyBudget...    a budget too small for any viewpoint: an empty plan, the robot stays home
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -169,6 +170,18 @@ TEST(Mission, WholeMissionSurvivesAPlannerRestart) {
   EXPECT_NEAR(executed, r["time_used"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(r["timing"]["executed"].get<double>(), r["time_used"].get<double>());
   EXPECT_EQ(r["timing"]["within_budget"].get<bool>(), r["time_used"].get<double>() <= g_budget);
+}
+
+// The budget is hard: the executed mission time (from the first plan request to home, the
+// final turn included) never exceeds it, and no plan asked for more than was left.
+TEST(Mission, ATightBudgetIsKept) {
+  const nlohmann::json r = waitForReport();
+  ASSERT_FALSE(r.is_null()) << "no mission report";
+  EXPECT_TRUE(r["returned_home"].get<bool>());
+  EXPECT_LE(r["time_used"].get<double>(), g_budget) << r["timing"].dump();
+  EXPECT_TRUE(r["timing"]["within_budget"].get<bool>());
+  for (const auto& p : r["plans"]) EXPECT_LE(p["mission_time"].get<double>(), p["budget_left"].get<double>() + 1e-6);
+  EXPECT_FALSE(r["observations"].empty()) << "the budget fits at least one viewpoint";
 }
 
 TEST(Mission, TinyBudgetKeepsTheRobotHome) {

@@ -91,6 +91,29 @@ TEST(MissionStateMachine, PlanArrivingWhenTheBudgetIsSpentGoesHome) {
   EXPECT_EQ(c.reason, "budget spent");
 }
 
+// A plan that arrived too late for the budget left (issue 25: the demo ran over): planned
+// again from here, or given up for home; neither once the drive has begun.
+TEST(MissionStateMachine, ALatePlanIsReplannedOrGivenUpBeforeItsDrive) {
+  MissionStateMachine m;
+  m.start(20);
+  ASSERT_EQ(m.onPlan(plan({"cup_1"}, 19.5), 19).type, Type::DriveToViewpoint);
+  const MissionCommand again = m.replanInstead(18.5);
+  EXPECT_EQ(again.type, Type::RequestPlan);
+  EXPECT_DOUBLE_EQ(again.budget_left, 18.5);
+  EXPECT_EQ(m.state(), State::Planning);
+  EXPECT_EQ(m.abandonPlan("late").type, Type::None) << "not while planning";
+  ASSERT_EQ(m.onPlan(plan({"cup_1"}, 18.9), 18).type, Type::DriveToViewpoint);
+  const MissionCommand home = m.abandonPlan("no plan fits the budget left");
+  EXPECT_EQ(home.type, Type::DriveHome);
+  EXPECT_EQ(home.reason, "no plan fits the budget left");
+  EXPECT_EQ(m.replanInstead(10).type, Type::None) << "not while going home";
+  MissionStateMachine driving;
+  driving.start(20);
+  driving.onPlan(plan({"cup_1"}, 10), 19);
+  driving.onArrived();
+  EXPECT_EQ(driving.replanInstead(15).type, Type::None) << "not after the drive";
+}
+
 TEST(MissionStateMachine, IdentifiedAndRejectedAreExcludedFromTheNextPlan) {
   for (const ObservationOutcome o : {ObservationOutcome::Identified, ObservationOutcome::Rejected}) {
     MissionStateMachine m = observing({"cup_1", "box_1"});

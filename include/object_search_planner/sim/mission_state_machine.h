@@ -62,6 +62,10 @@ class MissionStateMachine {
   MissionCommand onPlan(const MissionPlan& plan, double budget_left);
   /// No plan will come (planner unavailable, shut down): home, with this reason.
   MissionCommand onNoPlan(const std::string& reason);
+  /// The plan just taken (onPlan) no longer fits the budget left (it arrived late): plan again
+  /// from here (replanInstead), or give it up and go home (abandonPlan). Only before its drive.
+  MissionCommand replanInstead(double budget_left);
+  MissionCommand abandonPlan(const std::string& reason);
   /// At the viewpoint.
   MissionCommand onArrived();
   /// The drive to the viewpoint failed (navigation aborted or timed out): the object is left out.
