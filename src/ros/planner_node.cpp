@@ -410,7 +410,7 @@ void PlannerNode::onSearchGoal(const msgs::PlanSearchGoalConstPtr& goal) {
   result.success = out.success;
   result.message = out.message;
   result.plan = out.plan;
-  if (cancel && action_->isPreemptRequested()) action_->setPreempted(result, "cancelled: " + out.message);
+  if (cancel && action_->isPreemptRequested()) action_->setPreempted(result, out.message);
   else if (out.success) action_->setSucceeded(result, out.message);
   else action_->setAborted(result, out.message);
 }

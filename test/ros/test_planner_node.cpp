@@ -678,6 +678,9 @@ TEST(PlannerNode, CancelReturnsTheBestPlanSoFar) {
   ASSERT_TRUE(result);
   EXPECT_TRUE(result->success) << result->message;
   EXPECT_GT(result->plan.objects, 0u);
+  // issue 25: it said "time limit reached".
+  EXPECT_EQ(result->message.rfind("cancelled", 0), 0u) << result->message;
+  EXPECT_EQ(result->message.find("time limit"), std::string::npos) << result->message;
 }
 
 // Several threads for a while: maps (good and broken), candidates (map frame and unknown frames),
