@@ -325,6 +325,7 @@ void validateOptions(const SolveOptions& o) {
   if (!std::isfinite(o.time_limit_s) || !(o.time_limit_s > 0)) throw InputError("time_limit: must be a finite number > 0");
   if (o.max_memory_mb < 1 || o.max_memory_mb > (std::size_t{1} << 30))
     throw InputError("max_memory_mb: must be between 1 and 2^30 MiB");
+  if (o.time_limit_s > kMaxTimeLimitS) throw InputError("time_limit: must be at most 1e6 s (got " + std::to_string(o.time_limit_s) + ")");
   cbcFault(o);  // throws for an unknown fault name
 }
 
