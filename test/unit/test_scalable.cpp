@@ -278,7 +278,9 @@ TEST(AutoOnLargeMissions, KeepsTimeForTheLpBoundAfterTheDp) {
   EXPECT_GE(a.stats.at("lp_bound_seconds"), 0.5 * 0.3 * limit) << a.auto_choice;  // half its share at least
   ASSERT_TRUE(a.bound.has_value());
   EXPECT_GE(*a.bound, a.reward - 1e-9);
-  if (a.stats.count("lp_bound")) EXPECT_LT(*a.bound, knapsackRewardBound(p, gridMissionBudget(p)) - 1e-6) << a.auto_choice;
+  if (a.stats.count("lp_bound")) {
+    EXPECT_LT(*a.bound, knapsackRewardBound(p, gridMissionBudget(p)) - 1e-6) << a.auto_choice;
+  }
 }
 
 TEST(AutoProperty, EqualsTheDpAndSaysWhatItChose) {
