@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "object_search_planner/core/solvers/detail/vns.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/team_solver.h"
 #include "object_search_planner/core/stochastic/team_simulate.h"
@@ -198,6 +199,37 @@ TEST(TeamHeuristic, NeverAboveTheBruteForceAndAtItOnTinyTeams) {
   // A local search may miss a few (the one-robot heuristic, which a team of one is, misses 4
   // of the 150 by a viewpoint of higher p; non-metric times hide pairs that fit only together).
   EXPECT_GE(at_optimum, trials * 95 / 100) << at_optimum << " of " << trials;
+}
+
+// The team heuristic's restricted index filters the full problem's neighbour lists instead of
+// sorting anew: the same lists.
+TEST(TeamHeuristic, RestrictedTourIndexEqualsAFreshOne) {
+  std::mt19937 rng(41);
+  test::RandomSpec spec;
+  spec.max_objects = 40;
+  for (int trial = 0; trial < 10; ++trial) {
+    SearchProblem p;
+    do p = test::randomProblem(rng, spec);
+    while (p.numObjects() < 25);
+    std::vector<int> node_to_full{0};
+    SearchProblem sub = withoutViewpoints(p, [&](int obj, const Viewpoint&) { return obj % 3 == 1; });
+    for (std::size_t w = 1; w < p.numNodes(); ++w)
+      if (p.objectOf(static_cast<int>(w)) % 3 != 1) node_to_full.push_back(static_cast<int>(w));
+    ASSERT_EQ(node_to_full.size(), sub.numNodes());
+    const vns::TourIndex full(p);
+    vns::TourIndex filtered(sub, full, node_to_full);
+    vns::TourIndex fresh_copy(sub);
+    std::vector<int> tour;
+    for (std::size_t i = 0; i < sub.numObjects(); i += 2) tour.push_back(sub.node(static_cast<int>(i), 0));
+    filtered.index(tour);
+    fresh_copy.index(tour);
+    for (std::size_t w = 0; w < sub.numNodes(); ++w) {
+      std::vector<std::size_t> a, b;
+      filtered.forNearPositions(static_cast<int>(w), sub.numObjects(), [&](std::size_t pos) { a.push_back(pos); });
+      fresh_copy.forNearPositions(static_cast<int>(w), sub.numObjects(), [&](std::size_t pos) { b.push_back(pos); });
+      EXPECT_EQ(a, b) << "trial " << trial << " node " << w;
+    }
+  }
 }
 
 TEST(TeamHeuristic, DeterministicForASeedAndAnIterationCap) {
