@@ -531,8 +531,10 @@ class TeamSearch {
     Tour t = vns::makeTour(r.problem, std::move(local));
     const Tour before = t;
     if (force > 0) moves.forceIn(t, force);
+    // A tour shorten() returned on the full problem is a local optimum of the route moves here too.
+    const bool shortened = force == 0 && s.tours[k].nodes == shortened_[k];
     for (int round = 0; round < 50 && !deadline_.timeUp(); ++round) {
-      vns::shorten(ix, t, deadline_);
+      if (round > 0 || !shortened) vns::shorten(ix, t, deadline_);
       const bool added = moves.insertAll(t);
       const bool swapped = moves.swapIn(t);
       if (!added && !swapped && !(deep && moves.swapTwoForOne(t))) break;
