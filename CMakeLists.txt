@@ -18,7 +18,13 @@ if(OSP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# The project's own targets build without warnings (CI would fail on one); OSP_WERROR=OFF to try a
+# newer compiler.
+option(OSP_WERROR "Treat warnings as errors" ON)
+add_compile_options(-Wall -Wextra -Wshadow)
+if(OSP_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)

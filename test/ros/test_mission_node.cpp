@@ -164,7 +164,9 @@ TEST(Mission, WholeMissionSurvivesAPlannerRestart) {
   for (const auto& l : r["legs"]) {
     EXPECT_GE(l["executed"]["drive"].get<double>(), 0) << l.dump();
     EXPECT_GE(l["replan"].get<double>(), 0) << l.dump();
-    if (!l["home"].get<bool>()) EXPECT_GT(l["planned"]["drive"].get<double>(), 0) << l.dump();
+    if (!l["home"].get<bool>()) {
+      EXPECT_GT(l["planned"]["drive"].get<double>(), 0) << l.dump();
+    }
     executed += l["replan"].get<double>() + l["executed"]["total"].get<double>();
   }
   EXPECT_NEAR(executed, r["time_used"].get<double>(), 0.5);

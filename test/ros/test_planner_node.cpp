@@ -354,7 +354,9 @@ TEST(PlannerNode, ConcurrentCallsAnswerWithinTheirTimeout) {
     const auto [seconds, r] = f.get();
     EXPECT_LE(seconds, kTimeout + 1.0) << r.message;
     planned += r.success;
-    if (!r.success) EXPECT_NE(r.message.find("another solve"), std::string::npos) << r.message;
+    if (!r.success) {
+      EXPECT_NE(r.message.find("another solve"), std::string::npos) << r.message;
+    }
   }
   EXPECT_GE(planned, 1);
 }

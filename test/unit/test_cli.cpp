@@ -508,7 +508,9 @@ TEST(TeamCli, EvaluateRunsATeamReplanningAndOpenLoop) {
     EXPECT_EQ(j["budget_violations"], 0);
     EXPECT_GT(j["mean_reward"].get<double>(), 0.0);
     EXPECT_LE(j["mean_reward"].get<double>(), 4.0);
-    if (std::string(policy) == "open-loop") EXPECT_EQ(j["replans"], 0);
+    if (std::string(policy) == "open-loop") {
+      EXPECT_EQ(j["replans"], 0);
+    }
   }
   const CliRun sop = runTool(evaluate, kExample + " --robots 2 --policy replan --solver heuristic --runs 20 --time-limit 0.2");
   ASSERT_EQ(sop.exit_code, 0) << sop.err;

@@ -37,7 +37,9 @@ bool expectSameAsBruteForce(const SearchProblem& p, double budget, double min_re
   const PlanEvaluation ev = evaluatePlan(p, dp.plan);
   EXPECT_TRUE(ev.valid);
   EXPECT_TRUE(fitsBudget(ev.mission_time, budget)) << what;
-  if (min_reward > 0) EXPECT_TRUE(rewardReaches(ev.reward, min_reward)) << what;
+  if (min_reward > 0) {
+    EXPECT_TRUE(rewardReaches(ev.reward, min_reward)) << what;
+  }
   return true;
 }
 

@@ -450,7 +450,9 @@ TEST(ProblemBuilder, TravelTimesAddTheTurnBetweenTheYaws) {
       EXPECT_GE(t, e / o.speed + turn / o.angular_speed - 1e-9) << i << " -> " << j;
       EXPECT_LE(t, (octile * e + slack) / o.speed + turn / o.angular_speed + 1e-9) << i << " -> " << j;
       EXPECT_GE(t, e / o.speed - 1e-9);
-      if (j != 0) EXPECT_GE(turn + 1e-12, angleBetween(a.yaw, b.yaw));  // at least the least rotation
+      if (j != 0) {
+        EXPECT_GE(turn + 1e-12, angleBetween(a.yaw, b.yaw));  // at least the least rotation
+      }
       turned += turn > 0.3;
     }
   EXPECT_GT(turned, 4);
@@ -575,9 +577,9 @@ TEST(ProblemBuilder, ADeadlineStopsSamplingAndGridSearchesWithTheBestFirst) {
 // geometry; any other drops in through ViewpointParams::identification.
 namespace {
 struct ConstantModel : IdentificationModel {
-  double p;
-  explicit ConstantModel(double p) : p(p) {}
-  double successProbability(const ViewGeometry&) const override { return p; }
+  double probability;
+  explicit ConstantModel(double p) : probability(p) {}
+  double successProbability(const ViewGeometry&) const override { return probability; }
 };
 struct NotTooCloseModel : IdentificationModel {  // nothing closer than min_range, nothing of label "box"
   double min_range;

@@ -47,7 +47,9 @@ TEST(ObjectBound, AtLeastTheBruteForceOptimum) {
       const std::optional<LpBound> r = objectRewardBound(p, b, 30.0, s);
       ASSERT_TRUE(r.has_value()) << "trial " << trial << " variant " << variant;
       EXPECT_GE(r->value, best.reward - 1e-9) << "trial " << trial << " variant " << variant << " budget " << b;
-      if (s.model == ObjectBoundModel::Objects && !s.branch_and_cut) EXPECT_LE(r->value, lp + 1e-6) << "trial " << trial;  // y <= out(start) rows
+      if (s.model == ObjectBoundModel::Objects && !s.branch_and_cut) {
+        EXPECT_LE(r->value, lp + 1e-6) << "trial " << trial;  // y <= out(start) rows
+      }
       branched += r->branched;
       below_lp += r->value < lp - 1e-6;
     }

@@ -210,7 +210,7 @@ TEST(ParamsCli, PrintsTheTableAndChecksFiles) {
   const CliRun ok = runParamsCli("--check " + std::string(OSP_CONFIG_DIR) + "/planner.yaml");
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   // issue 25: the documented ~start and the shipped config/demo.yaml (one section per node).
-  for (const std::string file : {std::string(OSP_CONFIG_DIR) + "/demo.yaml", writeTemp("start.yaml", "start: [1.5, -2, 0.3]\nspeed: 1\n")}) {
+  for (const std::string& file : {std::string(OSP_CONFIG_DIR) + "/demo.yaml", writeTemp("start.yaml", "start: [1.5, -2, 0.3]\nspeed: 1\n")}) {
     const CliRun r = runParamsCli("--check " + file);
     EXPECT_EQ(r.exit_code, 0) << file << ": " << r.err;
   }

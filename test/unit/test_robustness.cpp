@@ -100,7 +100,9 @@ TEST_P(CbcFaults, CompactMilpKeepsTheWarmStart) {
     const SolveResult dp = DpSolver().solve(p, o);
     EXPECT_LE(r.reward, dp.reward + 1e-9);
     const SolveResult h = HeuristicSolver().solve(p, ho);
-    if (h.reward > 0) EXPECT_GT(r.reward, 0.0);
+    if (h.reward > 0) {
+      EXPECT_GT(r.reward, 0.0);
+    }
   }
 }
 

@@ -369,7 +369,7 @@ TEST(MapImage, CellsAreDrawnRowsUpWithTheThresholdOfTheMap) {
   EXPECT_EQ(grey(2, 1), free);
   EXPECT_GT(free[0], unknown[0]);
   EXPECT_GT(unknown[0], occupied[0]);
-  for (const cv::Vec3b c : {unknown, free, occupied}) EXPECT_TRUE(c[0] == c[1] && c[1] == c[2]);
+  for (const cv::Vec3b& c : {unknown, free, occupied}) EXPECT_TRUE(c[0] == c[1] && c[1] == c[2]);
   EXPECT_EQ(cv::Scalar(occupied[0], occupied[1], occupied[2]), mapCellColour(kOccupiedValue));
   // Another threshold; a window of the grid starts at the image's corner.
   cv::Mat part(2, 2, CV_8UC3, cv::Scalar(1, 2, 3));

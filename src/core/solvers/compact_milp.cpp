@@ -202,7 +202,7 @@ class SubtourCutGenerator : public CglCutGenerator {
   explicit SubtourCutGenerator(const Layout& layout) : L_(layout) {}
   CglCutGenerator* clone() const override { return new SubtourCutGenerator(*this); }
   bool needsOptimalBasis() const override { return false; }
-  void generateCuts(const OsiSolverInterface& si, OsiCuts& cs, const CglTreeInfo info = CglTreeInfo()) override {
+  void generateCuts(const OsiSolverInterface& si, OsiCuts& cs, const CglTreeInfo /*info*/ = CglTreeInfo()) override {
     // CBC's sub-MIP heuristics call clones on reduced models whose columns differ: skip those
     // (their solutions are checked against the full model, and tourOf re-checks at the end).
     if (si.getNumCols() != L_.cols) return;

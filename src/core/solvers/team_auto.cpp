@@ -56,8 +56,8 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
         best.auto_choice += "; " + std::string(kExactTeamSolver) + " found no better plan";
       }
       best.bound = bound ? std::optional<double>(std::max(*bound, best.reward)) : best.bound;
-    } catch (const ProblemTooLarge& e) {
-      best.auto_choice += std::string("; ") + kExactTeamSolver + " refused: " + e.what();
+    } catch (const ProblemTooLarge& refused) {
+      best.auto_choice += std::string("; ") + kExactTeamSolver + " refused: " + refused.what();
     }
   }
   best.solver = name();

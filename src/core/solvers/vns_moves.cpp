@@ -58,16 +58,11 @@ TourIndex::TourIndex(const SearchProblem& sub, const TourIndex& full, const std:
     obs_[w] = p_.observeTime(static_cast<int>(w)), reward_[w] = p_.nodeReward(static_cast<int>(w));
   position_of_object_.assign(m, -1);
   if (m <= kFullScanTour) return;
-  const std::size_t full_m = full.p_.numObjects();
-  std::vector<int> local_object(full_m, -1);
-  for (std::size_t w = 1; w < n; ++w) local_object[full.p_.objectOf(node_to_full[w])] = p_.objectOf(static_cast<int>(w));
-  nearest_objects_.resize(n * m);
-  for (std::size_t w = 0; w < n; ++w) {
-    const int* row = full.nearest_objects_.data() + static_cast<std::size_t>(node_to_full[w]) * full_m;
-    int* out = nearest_objects_.data() + w * m;
-    for (std::size_t q = 0; q < full_m; ++q)
-      if (local_object[row[q]] >= 0) *out++ = local_object[row[q]];
-  }
+  full_ = &full;
+  node_to_full_ = node_to_full;
+  local_object_.assign(full.p_.numObjects(), -1);
+  for (std::size_t w = 1; w < n; ++w) local_object_[full.p_.objectOf(node_to_full[w])] = p_.objectOf(static_cast<int>(w));
+  nearest_objects_.resize(n);
 }
 
 TourIndex::TourIndex(const SearchProblem& p) : p_(p), symmetric_(p.isSymmetric()) {
@@ -86,6 +81,14 @@ const int* TourIndex::nearestObjects(int w) const {
   std::vector<int>& row = nearest_objects_[static_cast<std::size_t>(w)];
   if (!row.empty()) return row.data();
   const std::size_t n = p_.numNodes(), m = p_.numObjects();
+  if (full_) {  // the full index's row, filtered to this problem's objects: the same order
+    const std::size_t full_m = full_->p_.numObjects();
+    const int* full_row = full_->nearestObjects(node_to_full_[static_cast<std::size_t>(w)]);
+    row.reserve(m);
+    for (std::size_t q = 0; q < full_m; ++q)
+      if (local_object_[full_row[q]] >= 0) row.push_back(local_object_[full_row[q]]);
+    return row.data();
+  }
   std::vector<double> dist(m, std::numeric_limits<double>::infinity());
   for (std::size_t v = 1; v < n; ++v) {
     const int j = p_.objectOf(static_cast<int>(v));

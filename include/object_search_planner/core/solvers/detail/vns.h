@@ -112,6 +112,9 @@ class TourIndex {
   // took seconds at 5000 objects before the search (and its deadline) began.
   const int* nearestObjects(int w) const;
   mutable std::vector<std::vector<int>> nearest_objects_;  // per node, empty until used (long tours only)
+  // A restricted index filters the full index's rows (its own rows are built from them on use).
+  const TourIndex* full_ = nullptr;
+  std::vector<int> node_to_full_, local_object_;  // sub node -> full node; full object -> sub object or -1
   std::vector<int> position_of_object_;  // in the tour last indexed, -1 if not in it
   std::vector<int> indexed_objects_;
   std::vector<double> edge_time_;        // travel time into each position of that tour
