@@ -232,7 +232,7 @@ class Pricer {
     std::size_t popped = 0;
     bool stopped = false;
     while (!open.empty()) {
-      if (labels_.size() >= max_labels || ((++popped & 255) == 0 && deadline.up())) {
+      if (labels_.size() >= max_labels || ((++popped & 31) == 0 && deadline.up())) {
         stopped = true;
         break;
       }
@@ -1028,7 +1028,7 @@ class BranchPrice {
   // process; with `node`, only its columns (its forbidden objects out, its forced ones in).
   void restrictedMasterIp(const BbNode* node = nullptr, bool final_run = false) {
     // CBC's child is killed kCbcGrace after its own limit: keep that inside the call's limit.
-    constexpr double kCbcGrace = 0.6;
+    constexpr double kCbcGrace = 1.0;
     const double final_left = std::chrono::duration<double>(final_end_ - Clock::now()).count() - kCbcGrace;
     const double left = final_run ? final_left : std::min(final_left, 0.25 * deadline_.left());
     if (left < 0.05 || columns_.empty() || cancelled(o_.base)) return;
