@@ -76,5 +76,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   cat bench/README.team.md
   echo
+  cat bench/README.team_exact.md
+  echo
   cat bench/README.notes.md
 } > bench/README.md
