@@ -138,6 +138,36 @@ TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
   EXPECT_GE(equal, total * 4 / 5);
 }
 
+// A shake that removes viewpoints can make a tour longer when times break the triangle
+// inequality (start -> a -> v -> start shorter than start -> v -> start): the heuristic then kept an
+// over-budget tour as its current one and returned it (SolverError "plan over the budget" on seed
+// 4 of this loop before the fix). Every removal now ends with the budget repaired.
+TEST(HeuristicProperty, NeverOverTheBudgetAfterRemovalsOnNonMetricTimes) {
+  int runs = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    std::mt19937 rng(seed);
+    RandomSpec spec;
+    spec.max_objects = 6;
+    spec.max_viewpoints = 2;
+    spec.symmetric = seed % 2 == 1;
+    for (int trial = 0; trial < 40; ++trial) {
+      const SearchProblem p = randomProblem(rng, spec);
+      for (double budget : {3.0, 6.0, 12.0, 25.0}) {
+        SolveOptions o;
+        o.budget = budget;
+        o.time_limit_s = 60;          // a guard: stagnation (an iteration count) ends each solve
+        o.stop_on_stagnation = true;
+        o.seed = seed;
+        SolveResult r;
+        ASSERT_NO_THROW(r = makeSolver("heuristic")->solve(p, o)) << "seed " << seed << " trial " << trial << " budget " << budget;
+        EXPECT_TRUE(fitsBudget(r.mission_time, budget));
+        ++runs;
+      }
+    }
+  }
+  EXPECT_EQ(runs, 12 * 40 * 4);
+}
+
 // 28pr136_T40_p2's optimum drops two visited objects for one unvisited one; the VNS without
 // its 2-for-1 swap stalled 2.7% below it on every seed, for 175,000 iterations.
 TEST(HeuristicOnSop, FindsTheTwoForOneOptimumOf28pr136T40p2) {

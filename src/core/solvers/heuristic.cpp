@@ -182,6 +182,7 @@ class Vns {
         t.nodes.erase(t.nodes.begin() + std::uniform_int_distribution<std::size_t>(0, t.nodes.size() - 1)(rng_));
     }
     t = make(std::move(t.nodes));
+    vns::fitBudget(p_, o_.budget, t);  // with non-metric times the shorter tour may take longer
   }
 
   const SearchProblem& p_;

@@ -526,7 +526,8 @@ class BranchPrice {
       }
       std::vector<Fix> sides;
       if (pick >= 0) {
-        sides = {Fix{Fix::Kind::ObjectIn, pick}, Fix{Fix::Kind::ObjectOut, pick}};
+        sides.push_back(Fix{Fix::Kind::ObjectIn, pick});
+        sides.push_back(Fix{Fix::Kind::ObjectOut, pick});
       } else {
         const Fix arc = fractionalArc();
         if (arc.cls < 0) {  // cannot happen (see above); keep the node's bound rather than loop
@@ -536,7 +537,8 @@ class BranchPrice {
         Fix in = arc, outf = arc;
         in.kind = Fix::Kind::ArcIn;
         outf.kind = Fix::Kind::ArcOut;
-        sides = {in, outf};
+        sides.push_back(in);
+        sides.push_back(outf);
       }
       for (const Fix& f : sides) {
         BbNode child = node;

@@ -614,7 +614,10 @@ class TeamSearch {
       const int each = std::max(1, k / static_cast<int>(s.tours.size()));
       for (std::size_t r = 0; r < s.tours.size(); ++r) removeRun(r, each);
     }
-    for (std::size_t r = 0; r < s.tours.size(); ++r) s.tours[r] = vns::makeTour(view(r), std::move(s.tours[r].nodes));
+    for (std::size_t r = 0; r < s.tours.size(); ++r) {
+      s.tours[r] = vns::makeTour(view(r), std::move(s.tours[r].nodes));
+      vns::fitBudget(view(r), budget_[r], s.tours[r]);  // with non-metric times a shorter tour may take longer
+    }
     total(s);
   }
 

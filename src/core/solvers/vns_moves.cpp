@@ -477,25 +477,30 @@ void ObjectMoves::forceIn(Tour& t, int k) {
     free.erase(std::remove_if(free.begin(), free.end(), [&](int v) { return p_.objectOf(v) == obj; }), free.end());
   }
   t = makeTour(p_, std::move(t.nodes));
-  while (!fitsBudget(t.time, budget_) && !t.nodes.empty()) {
+  fitBudget(p_, budget_, t, std::move(forced));
+}
+
+void fitBudget(const SearchProblem& problem, double budget, Tour& t, std::vector<char> keep) {
+  if (keep.empty()) keep.assign(problem.numNodes(), 0);
+  while (!fitsBudget(t.time, budget) && !t.nodes.empty()) {
     std::size_t worst = 0;
     double worst_score = std::numeric_limits<double>::infinity();
     bool any = false;
     for (std::size_t i = 0; i < t.nodes.size(); ++i) {
-      if (forced[t.nodes[i]] && t.nodes.size() > 1) continue;
-      const double score = p_.nodeReward(t.nodes[i]) / std::max(removalSaving(p_, t.nodes, i), 1e-12);
+      if (keep[t.nodes[i]] && t.nodes.size() > 1) continue;
+      const double score = problem.nodeReward(t.nodes[i]) / std::max(removalSaving(problem, t.nodes, i), 1e-12);
       if (score < worst_score) worst_score = score, worst = i, any = true;
     }
-    if (!any) {  // only forced objects left: drop the last one forced
+    if (!any) {  // only kept objects left: drop the last one
       for (std::size_t i = t.nodes.size(); i-- > 0;)
-        if (forced[t.nodes[i]]) {
+        if (keep[t.nodes[i]]) {
           worst = i;
           break;
         }
     }
-    forced[t.nodes[worst]] = 0;
+    keep[t.nodes[worst]] = 0;
     t.nodes.erase(t.nodes.begin() + static_cast<std::ptrdiff_t>(worst));
-    t = makeTour(p_, std::move(t.nodes));
+    t = makeTour(problem, std::move(t.nodes));
   }
 }
 

@@ -135,6 +135,11 @@ void shorten(TourIndex& index, Tour& t, Deadline& deadline);
 
 // ---- object moves: other objects, within the budget
 
+/// Drops the objects that save the most time per reward lost until t fits `budget` (never one
+/// of `keep` (per node) while others are left; `keep` empty: none kept). Removing a viewpoint can
+/// make a tour longer when times break the triangle inequality, so every removal ends here.
+void fitBudget(const SearchProblem& problem, double budget, Tour& t, std::vector<char> keep = {});
+
 class ObjectMoves {
  public:
   ObjectMoves(TourIndex& index, double budget, Deadline& deadline, std::mt19937& rng)
