@@ -3,12 +3,16 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 
 namespace osp {
 
@@ -25,12 +29,35 @@ bool writeAll(int fd, const char* data, std::size_t n) {
   return true;
 }
 
+// VmData of this process (bytes), what RLIMIT_DATA counts; 0 when unreadable.
+std::uint64_t dataBytes() {
+  const int fd = ::open("/proc/self/status", O_RDONLY);
+  if (fd < 0) return 0;
+  char buf[4096];
+  const ssize_t n = ::read(fd, buf, sizeof buf - 1);
+  ::close(fd);
+  if (n <= 0) return 0;
+  buf[n] = 0;
+  const char* at = std::strstr(buf, "VmData:");
+  return at ? std::strtoull(at + 7, nullptr, 10) * 1024 : 0;
+}
+
 // Child: [1 byte: 'R' result | 'E' exception message][payload].
-[[noreturn]] void childMain(int fd, const std::function<std::string()>& work) {
+[[noreturn]] void childMain(int fd, const std::function<std::string()>& work, pid_t parent, std::size_t memory_limit_mb) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(4);  // the parent died before the line above
+  if (memory_limit_mb > 0) {
+    const rlim_t limit = static_cast<rlim_t>(dataBytes() + (static_cast<std::uint64_t>(memory_limit_mb) << 20));
+    const rlimit r{limit, limit};
+    ::setrlimit(RLIMIT_DATA, &r);
+  }
   char tag = 'R';
   std::string bytes;
   try {
     bytes = work();
+  } catch (const std::bad_alloc&) {
+    tag = 'E';
+    bytes = "out of memory: the limit of " + std::to_string(memory_limit_mb) + " MiB (max_memory_mb) was reached";
   } catch (const std::exception& e) {
     tag = 'E';
     bytes = e.what();
@@ -55,7 +82,9 @@ std::string describeStatus(int status) {
 
 }  // namespace
 
-IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout_s, const std::atomic<bool>* cancel) {
+IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout_s, const std::atomic<bool>* cancel,
+                        std::size_t memory_limit_mb) {
+  const pid_t parent = ::getpid();
   IsolatedRun run;
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
@@ -71,7 +100,7 @@ IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout
   }
   if (pid == 0) {
     ::close(fds[0]);
-    childMain(fds[1], work);
+    childMain(fds[1], work, parent, memory_limit_mb);
   }
   ::close(fds[1]);
   using Clock = std::chrono::steady_clock;

@@ -118,9 +118,13 @@ class Reader {
       p.budget = number(root["budget"], "budget");
       if (*p.budget < 0) fail(root["budget"], "budget", "must be >= 0");
     }
-    if (!root["start"]) fail(root, "start", "missing");
+    // A team whose robots all give their start needs none of its own (the first robot's stands in).
+    bool every_robot_starts = team && root["robots"] && root["robots"].IsSequence() && root["robots"].size() > 0;
+    if (every_robot_starts)
+      for (const auto& r : root["robots"]) every_robot_starts = every_robot_starts && r.IsMap() && r["start"];
+    if (!root["start"] && !every_robot_starts) fail(root, "start", "missing");
     {
-      const YAML::Node s = root["start"];
+      const YAML::Node s = root["start"] ? root["start"] : root["robots"][0]["start"];
       requireMap(s, "start");
       allowOnly(s, "start", {"x", "y", "yaw"});
       p.start = pose(s, "start");

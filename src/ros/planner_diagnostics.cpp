@@ -22,9 +22,9 @@ bool mentionsSolverFault(const std::string& message) {
          message.find("was killed") != std::string::npos;
 }
 
-double peakRssMb() {
+double peakRssMb(bool children) {
   rusage u{};
-  getrusage(RUSAGE_SELF, &u);
+  getrusage(children ? RUSAGE_CHILDREN : RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
@@ -67,6 +67,8 @@ void reportHealth(const PlannerHealth& h, double now_s, diagnostic_updater::Diag
     if (s.status == "refused") raise(Status::WARN, "the last call was refused: " + s.message);
   }
   stat.add("peak memory [MB]", fixed(peakRssMb(), 1));
+  // The largest finished solver child (CBC, CLP): each is held to max_memory_mb.
+  stat.add("peak memory of a solver child [MB]", fixed(peakRssMb(true), 1));
   stat.summary(level, summary);
 }
 

@@ -382,6 +382,7 @@ bool PlannerNode::onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch:
     res.message = bad;
     res.plan.status = "not solved";
     ROS_WARN("object_search_planner: plan_search: %s", bad.c_str());
+    noteRefusal(bad);
     return true;
   }
   const PlanOutcome out = plan(r, t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r))));
@@ -401,6 +402,7 @@ void PlannerNode::onSearchGoal(const msgs::PlanSearchGoalConstPtr& goal) {
     result.success = false;
     result.message = bad;
     result.plan.status = "not solved";
+    noteRefusal(bad);
     action_->setAborted(result, bad);
     return;
   }
@@ -492,17 +494,22 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
     out.success = false;
     out.message = r.what();
     ROS_WARN("object_search_planner: plan_search: %s", r.what());
-    PlannerHealth::Solve refused;
-    refused.at_s = wallSeconds();
-    refused.status = "refused";
-    refused.message = out.message;
-    std::lock_guard<std::mutex> l(state_mutex_);
-    ++state_.health.refused_calls;
-    state_.health.last_solve = refused;
+    noteRefusal(out.message, false);
   }
   std::lock_guard<std::mutex> l(state_mutex_);
   ++state_.health.calls;
   return out;
+}
+
+void PlannerNode::noteRefusal(const std::string& message, bool count_call) {
+  PlannerHealth::Solve refused;
+  refused.at_s = wallSeconds();
+  refused.status = "refused";
+  refused.message = message;
+  std::lock_guard<std::mutex> l(state_mutex_);
+  ++state_.health.refused_calls;
+  if (count_call) ++state_.health.calls;  // a request refused before plan() counts here
+  state_.health.last_solve = refused;
 }
 
 std::shared_ptr<PlannerNode::World> PlannerNode::makeWorld(const OccupancyGrid& grid, const PlannerParams& p) {

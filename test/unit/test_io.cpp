@@ -349,6 +349,15 @@ robots: [{id: slow, budget: 20}, {id: fast, budget: 20, speed: 2, home: {x: 3, y
   ASSERT_EQ(one.numRobots(), 1u);
   EXPECT_EQ(one.robots[0].budget, 9.0);
   EXPECT_DOUBLE_EQ(one.travel(0, 1, 0), 5.0);
+  // Every robot with its own start: the file needs none (a user's team file was refused).
+  const TeamProblem own = parseTeamProblemYaml(R"(speed: 1
+objects: [{id: a, viewpoints: [{x: 3, y: 4}]}]
+robots: [{id: r, budget: 20, start: {x: 3, y: 0}}, {id: s, budget: 20, start: {x: 0, y: 4}}]
+)", "s.yaml");
+  EXPECT_DOUBLE_EQ(own.travel(0, 0, 1), 4.0);
+  EXPECT_DOUBLE_EQ(own.travel(1, 0, 1), 3.0);
+  EXPECT_TRUE(test::throwsInputError(
+      [] { parseTeamProblemYaml("speed: 1\nobjects: []\nrobots: [{id: r, budget: 2}]\n", "n.yaml"); }, {"start: missing"}));
 }
 
 TEST(TeamYaml, BadRobotsNameTheField) {

@@ -32,6 +32,25 @@ TEST(RunIsolated, LargePayloadsArriveWhole) {
   EXPECT_EQ(r.payload.size(), 5'000'000u);
 }
 
+// issue 26: a CBC child grew to 10 GB in the node whose max_memory_mb was 1024. The child's
+// allocations past the limit fail (here: a work that touches 256 MiB under a 64 MiB limit), the
+// caller hears why, and the same work without a limit succeeds.
+TEST(Isolation, TheChildsMemoryLimitHolds) {
+  auto work = [] {
+    std::vector<char> big(std::size_t{256} << 20, 1);
+    return std::string(1, big[12345]);
+  };
+  const IsolatedRun limited = runIsolated(work, 60.0, nullptr, 64);
+  EXPECT_FALSE(limited.ok());
+  // std::bad_alloc says so; under AddressSanitizer its allocator ends the child instead.
+  if (limited.outcome == IsolatedRun::Outcome::Threw)
+    EXPECT_NE(limited.error.find("out of memory"), std::string::npos) << limited.error;
+  else
+    EXPECT_EQ(limited.outcome, IsolatedRun::Outcome::Crashed) << limited.error;
+  const IsolatedRun free_run = runIsolated(work, 60.0);
+  EXPECT_TRUE(free_run.ok()) << free_run.error;
+}
+
 TEST(RunIsolated, AnAbortEndsTheChildOnly) {
   const IsolatedRun r = runIsolated([]() -> std::string { std::abort(); }, 30.0);
   EXPECT_EQ(r.outcome, IsolatedRun::Outcome::Crashed);

@@ -24,9 +24,13 @@ struct IsolatedRun {
 
 /// Calls `work` in a forked child and returns its bytes. The child never returns into the
 /// caller's code: it ends with _exit. `cancel` (optional) is polled every 10 ms; set, the child
-/// is killed and the outcome is Cancelled. Never throws for a fault of the child.
+/// is killed and the outcome is Cancelled. With `memory_limit_mb` > 0 the child may allocate at
+/// most that much more than the caller had (RLIMIT_DATA: heap and private mappings); past it
+/// the work fails (Threw, "out of memory: ...", or Crashed). The child dies with the thread
+/// that started it (PR_SET_PDEATHSIG), so a killed node leaves no solver running. Never throws
+/// for a fault of the child.
 IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout_s,
-                        const std::atomic<bool>* cancel = nullptr);
+                        const std::atomic<bool>* cancel = nullptr, std::size_t memory_limit_mb = 0);
 
 /// Little helpers for the byte payload (native layout: parent and child are the same binary).
 class ByteWriter {

@@ -37,7 +37,8 @@ void reportHealth(const PlannerHealth& health, double now_s, diagnostic_updater:
 /// True when a solve's message says a third-party child process failed (core/isolation.h).
 bool mentionsSolverFault(const std::string& message);
 
-/// Peak resident set size of this process (MB), from getrusage.
-double peakRssMb();
+/// Peak resident set size of this process (MB), or of its largest finished child process
+/// (`children`: the CBC/CLP children of core/isolation.h), from getrusage.
+double peakRssMb(bool children = false);
 
 }  // namespace osp

@@ -213,6 +213,8 @@ class PlannerNode {
   /// parameters rebuild the world from the current map.
   void applyParams(const PlannerParams& next);
   static std::shared_ptr<World> makeWorld(const OccupancyGrid& grid, const PlannerParams& params);
+  /// For /diagnostics: a call answered success false without a plan (bad request, no map, ...).
+  void noteRefusal(const std::string& message, bool count_call = true);
   static double wallSeconds() { return ros::WallTime::now().toSec(); }
   std::unique_ptr<ParameterReconfigureServer> reconfigure_;
   diagnostic_updater::Updater diagnostics_{ros::NodeHandle(), ros::NodeHandle("~")};

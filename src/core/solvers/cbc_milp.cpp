@@ -124,7 +124,7 @@ constexpr double kCbcGraceSeconds = 0.5;
 CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s) {
   const auto t0 = std::chrono::steady_clock::now();
   const IsolatedRun run = runIsolated([&] { return encode(solveInProcess(base, s)); },
-                                      std::max(0.01, s.time_limit_s) + kCbcGraceSeconds, s.cancel);
+                                      std::max(0.01, s.time_limit_s) + kCbcGraceSeconds, s.cancel, s.memory_limit_mb);
   CbcOutcome out;
   if (run.ok()) {
     try {

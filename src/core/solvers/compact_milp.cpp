@@ -425,6 +425,7 @@ CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStar
     s.cut_generators.push_back({&gsec, "GSEC", true});
     s.cancel = o.cancel;
     s.fault = cbcFault(o);
+    s.memory_limit_mb = o.max_memory_mb;
     s.extra_args = o.cbc_extra_args;
     if (use_start) s.start = startVector(L, start.nodes);
     loop.out = solveWithCbc(model, s);

@@ -124,7 +124,7 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
                 encodeLpBound(objectRewardBound(p, o.budget, strong_s, s), sw);
                 return sw.take();
               },
-              strong_s + 0.05);
+              strong_s + 0.05, nullptr, o.max_memory_mb);
           if (strong.ok() && strong_s > 0)
             if (const std::optional<LpBound> sb = decodeLpBound(strong.payload); sb && (!b || sb->value < b->value))
               b = sb, which = static_cast<char>(*model);
@@ -133,7 +133,7 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
         w.put(which);
         return w.take();
       },
-      seconds + kGrace, o.cancel);
+      seconds + kGrace, o.cancel, o.max_memory_mb);
   if (!run.ok()) return std::nullopt;
   try {
     ByteReader r(run.payload);

@@ -29,7 +29,8 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const std::vector<std::string> names = teamSolverNames();
-  const bool exact = std::find(names.begin(), names.end(), kExactTeamSolver) != names.end();
+  // branch-price maximises the reward: the least-time query (min_reward) is the heuristic's alone.
+  const bool exact = options.base.min_reward <= 0 && std::find(names.begin(), names.end(), kExactTeamSolver) != names.end();
   TeamSolveOptions h = options;
   if (exact) {
     h.base.time_limit_s = options.base.time_limit_s * kHeuristicShare;
@@ -37,7 +38,8 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
   }
   TeamSolveResult best = makeTeamSolver("heuristic")->solve(problem, h);
   best.auto_choice = "heuristic (" + std::to_string(problem.numRobots()) + " robots, " + std::to_string(problem.numObjects()) +
-                     " objects" + (exact ? "" : "; no exact team solver registered") + ")";
+                     " objects" +
+                     (exact ? "" : options.base.min_reward > 0 ? "; a min_reward query" : "; no exact team solver registered") + ")";
   const double left = options.base.time_limit_s - elapsed();
   if (exact && left > 0 && !cancelled(options.base)) {
     TeamSolveOptions e = options;

@@ -1069,6 +1069,7 @@ class BranchPrice {
     s.time_limit_s = left;
     s.cancel = o_.base.cancel;
     s.fault = cbcFault(o_.base);
+    s.memory_limit_mb = o_.base.max_memory_mb;
     if (!node) {
       s.start.assign(columns_.size(), 0.0);
       for (int c : incumbent_) s.start[c] += 1.0;

@@ -447,6 +447,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   settings.verbose = o.verbose;
   settings.cancel = o.cancel;
   settings.fault = cbcFault(o);
+  settings.memory_limit_mb = o.max_memory_mb;
   settings.preprocess = false;  // as for MILP.7: the probing of many flow binaries costs more than it saves
   auto remaining = [&] { return o.time_limit_s - elapsed(); };
   // The expected-time MILP branches, and CBC's heuristics overran its limit by half of it there.

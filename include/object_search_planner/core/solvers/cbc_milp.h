@@ -28,6 +28,9 @@ struct CbcSettings {
   bool preprocess = true;     ///< CBC preprocessing; off when lazy cuts complete the model
   std::vector<std::string> extra_args;  ///< more CbcMain1 arguments (before -solve)
   const std::atomic<bool>* cancel = nullptr;  ///< set: the child is killed, NoSolution
+  /// The child's memory beyond the caller's (SolveOptions::max_memory_mb; past it CBC fails and
+  /// the solver answers with the best plan it knows).
+  std::size_t memory_limit_mb = 1024;
   /// For tests of the isolation: the child aborts, raises SIGSEGV or hangs before solving.
   enum class Fault { None, Abort, Segfault, Hang };
   Fault fault = Fault::None;
