@@ -95,9 +95,9 @@ void writeCsv(const std::string& path) {
   csv << "objects,viewpoints_per_object,seed,budget_s,status,time_s,states,value_pieces,memory_mb,expected_reward,"
          "one_look_reward,expected_mission_time_s,worst_mission_time_s,policy_nodes\n";
   for (const Row& r : rows)
-    csv << r.objects << ",3," << r.seed << "," << r.budget << "," << r.status << "," << r.seconds << "," << r.states << ","
-        << r.pieces << "," << r.memory_mb << "," << r.expected_reward << "," << r.one_look << "," << r.expected_time << ","
-        << r.worst << "," << r.policy_nodes << "\n";
+    csv << r.objects << ",3," << r.seed << "," << r.budget << "," << r.status << "," << r.seconds << "," << r.states
+        << "," << r.pieces << "," << r.memory_mb << "," << r.expected_reward << "," << r.one_look << ","
+        << r.expected_time << "," << r.worst << "," << r.policy_nodes << "\n";
 }
 
 void writeMarkdown(const std::string& path) {
@@ -107,17 +107,19 @@ void writeMarkdown(const std::string& path) {
   std::map<int, std::vector<double>> times;
   char buf[512];
   for (const Row& r : rows) {
-    std::snprintf(buf, sizeof buf, "| %dx3 s%u | %.0f | %s | %.3f | %.0f | %.0f | %.1f | %.3f | %.3f | %+.1f%% | %.1f | %.0f | %.0f |\n",
+    std::snprintf(buf, sizeof buf,
+                  "| %dx3 s%u | %.0f | %s | %.3f | %.0f | %.0f | %.1f | %.3f | %.3f | %+.1f%% | %.1f | %.0f | %.0f |\n",
                   r.objects, r.seed, r.budget, r.status.c_str(), r.seconds, r.states, r.pieces, r.memory_mb,
-                  r.expected_reward, r.one_look, 100.0 * (r.expected_reward / r.one_look - 1.0), r.expected_time, r.worst,
-                  r.policy_nodes);
+                  r.expected_reward, r.one_look, 100.0 * (r.expected_reward / r.one_look - 1.0), r.expected_time,
+                  r.worst, r.policy_nodes);
     md << buf;
     times[r.objects].push_back(r.seconds);
   }
   md << "\n";
   for (auto& [n, t] : times) {
     std::sort(t.begin(), t.end());
-    std::snprintf(buf, sizeof buf, "%dx3: median %.3f s, max %.3f s over %zu seeds\n", n, t[t.size() / 2], t.back(), t.size());
+    std::snprintf(buf, sizeof buf, "%dx3: median %.3f s, max %.3f s over %zu seeds\n", n, t[t.size() / 2], t.back(),
+                  t.size());
     md << "- " << buf;
   }
 }
@@ -129,14 +131,19 @@ int main(int argc, char** argv) {
   int seeds = 5;
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--md") && i + 1 < argc) md_path = argv[++i];
-    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv_path = argv[++i];
-    else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) seeds = std::max(1, std::atoi(argv[++i]));
-    else rest.push_back(argv[i]);
+    if (!std::strcmp(argv[i], "--md") && i + 1 < argc)
+      md_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc)
+      csv_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
+      seeds = std::max(1, std::atoi(argv[++i]));
+    else
+      rest.push_back(argv[i]);
   }
   for (int objects : {6, 8, 10})
     for (int seed = 1; seed <= seeds; ++seed)
-      benchmark::RegisterBenchmark(("adaptive/" + std::to_string(objects) + "x3/seed:" + std::to_string(seed)).c_str(), BM_Adaptive)
+      benchmark::RegisterBenchmark(("adaptive/" + std::to_string(objects) + "x3/seed:" + std::to_string(seed)).c_str(),
+                                   BM_Adaptive)
           ->Args({objects, seed})
           ->Iterations(1)
           ->Unit(benchmark::kMillisecond)

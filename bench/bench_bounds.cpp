@@ -1,7 +1,8 @@
 // The reward bounds side by side on bench_missions' random robot missions: how far each lies
 // above the proven optimum (dp, where it finishes) or above the heuristic's reward, and its time.
 //   bench_bounds [--sizes 20x4,50x8,...] [--time-limit S (each bound)] [--dp-limit S] [--seeds K]
-//                [--cbc-args '-cuts off ...'] [--variants objects-lp,objects-milp,arcends-lp,arcends-milp,viewpoints-lp,viewpoints-milp]
+//                [--cbc-args '-cuts off ...'] [--variants
+//                objects-lp,objects-milp,arcends-lp,arcends-milp,viewpoints-lp,viewpoints-milp]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,11 +34,16 @@ int main(int argc, char** argv) {
   // objects-lp, objects-milp, arcends-lp, arcends-milp, viewpoints-lp, viewpoints-milp
   std::string variant_list = "objects-milp,arcends-lp,arcends-milp,viewpoints-lp,viewpoints-milp";
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--sizes")) sizes = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--time-limit")) limit = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--dp-limit")) dp_limit = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--variants")) variant_list = argv[i + 1];
+    if (!std::strcmp(argv[i], "--sizes"))
+      sizes = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--time-limit"))
+      limit = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--dp-limit"))
+      dp_limit = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--seeds"))
+      seeds = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--variants"))
+      variant_list = argv[i + 1];
     else if (!std::strcmp(argv[i], "--cbc-args")) {
       std::stringstream a(argv[i + 1]);
       std::string w;
@@ -76,8 +82,7 @@ int main(int argc, char** argv) {
         try {
           const SolveResult dp = makeSolver("dp")->solve(p, d);
           if (dp.status == SolveStatus::Optimal) ref = dp.reward, ref_name = "dp optimum";
-        } catch (const std::exception&) {
-        }
+        } catch (const std::exception&) {}
       }
       std::printf("| %d x %d | %u | %s %.2f |", n, m, 100 * n + m + 7919 * k, ref_name.c_str(), ref);
       auto cell = [&](const std::optional<LpBound>& b, double t) {
@@ -90,7 +95,9 @@ int main(int argc, char** argv) {
       cell(lp, seconds(t0));
       for (const std::string& v : variants) {
         ObjectBoundSettings s;
-        s.model = v[0] == 'o' ? ObjectBoundModel::Objects : v[0] == 'a' ? ObjectBoundModel::ArcEnds : ObjectBoundModel::Viewpoints;
+        s.model = v[0] == 'o'   ? ObjectBoundModel::Objects
+                  : v[0] == 'a' ? ObjectBoundModel::ArcEnds
+                                : ObjectBoundModel::Viewpoints;
         s.branch_and_cut = v.find("milp") != std::string::npos;
         s.start = h.plan;
         s.cbc_args = cbc_args;

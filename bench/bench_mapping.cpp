@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
   csv << "map,candidates,load_s,inflation_s,octree_s,viewpoints_s,travel_times_s,viewpoints,total_s\n";
   const std::string map = root + "/test/data/maps/willow_garage/willow-2010-02-18-0.10.yaml";
   const ProblemBuildOptions opts = readBuildOptions(root + "/config/planner.yaml");
-  std::printf("| map | candidates | load s | inflation s | OcTree s | viewpoints s | travel times s | viewpoints | total s |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| map | candidates | load s | inflation s | OcTree s | viewpoints s | travel times s | viewpoints | total s "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
   for (int n : {10, 50, 200}) {
     auto t0 = Clock::now();
     const OccupancyGrid g = readMapServerYaml(map);
@@ -52,13 +54,15 @@ int main(int argc, char** argv) {
                 report.seconds["inflation"], octree, report.seconds["viewpoints"], report.seconds["travel_times"],
                 p.numViewpoints(), total);
     csv << "willow," << n << "," << load << "," << report.seconds["inflation"] << "," << octree << ","
-        << report.seconds["viewpoints"] << "," << report.seconds["travel_times"] << "," << p.numViewpoints() << "," << total << "\n";
+        << report.seconds["viewpoints"] << "," << report.seconds["travel_times"] << "," << p.numViewpoints() << ","
+        << total << "\n";
   }
   // A kept ProblemBuilder: the cold build of 1000 candidates, then replans after an observation
   // (the robot elsewhere, one candidate fewer): only the robot's cell is searched again.
   {
     const OccupancyGrid g = readMapServerYaml(map);
-    auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, opts.obstacle_height, opts.octomap_resolution));
+    auto world =
+        std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, opts.obstacle_height, opts.octomap_resolution));
     const ProblemBuilder builder(g, world, opts);
     const Pose2D start{20.65, 22.85, 0.0};
     const auto reach = builder.planner().reachableFrom({start.x, start.y});
@@ -69,7 +73,8 @@ int main(int argc, char** argv) {
       const int x = ux(rng), y = uy(rng);
       double wx, wy;
       g.cellCenter(x, y, wx, wy);
-      if (!builder.traversable()[static_cast<std::size_t>(y) * g.width + x] || !builder.planner().isReachable(reach, {wx, wy}))
+      if (!builder.traversable()[static_cast<std::size_t>(y) * g.width + x] ||
+          !builder.planner().isReachable(reach, {wx, wy}))
         continue;
       cands.push_back({"c" + std::to_string(cands.size()), "obj", wx, wy, 0.8, 0.9, 1.0});
     }
@@ -77,8 +82,10 @@ int main(int argc, char** argv) {
     auto t0 = Clock::now();
     const SearchProblem p = builder.build(start, cands, Point2{start.x, start.y}, cold);
     const double cold_s = since(t0);
-    std::printf("\nProblemBuilder, willow, 1000 candidates (%zu viewpoints): cold build %.3f s (grid searches from %zu cells)\n",
-                p.numViewpoints(), cold_s, cold.cells_searched);
+    std::printf(
+        "\nProblemBuilder, willow, 1000 candidates (%zu viewpoints): cold build %.3f s (grid searches from %zu "
+        "cells)\n",
+        p.numViewpoints(), cold_s, cold.cells_searched);
     csv << "willow_builder_cold,1000,0,0,0," << cold.seconds["viewpoints"] << "," << cold.seconds["travel_times"] << ","
         << p.numViewpoints() << "," << cold_s << "\n";
     for (int k = 1; k <= 3; ++k) {
@@ -88,12 +95,13 @@ int main(int argc, char** argv) {
       t0 = Clock::now();
       const SearchProblem q = builder.build(robot, cands, Point2{start.x, start.y}, warm);
       const double warm_s = since(t0);
-      std::printf("  replan %d: %.3f s (%zu of %zu candidates cached, grid searches from %zu cells; viewpoints %.3f s, "
-                  "travel times %.3f s)\n",
-                  k, warm_s, warm.candidates_cached, cands.size(), warm.cells_searched, warm.seconds["viewpoints"],
-                  warm.seconds["travel_times"]);
-      csv << "willow_builder_replan" << k << ",999,0,0,0," << warm.seconds["viewpoints"] << "," << warm.seconds["travel_times"]
-          << "," << q.numViewpoints() << "," << warm_s << "\n";
+      std::printf(
+          "  replan %d: %.3f s (%zu of %zu candidates cached, grid searches from %zu cells; viewpoints %.3f s, "
+          "travel times %.3f s)\n",
+          k, warm_s, warm.candidates_cached, cands.size(), warm.cells_searched, warm.seconds["viewpoints"],
+          warm.seconds["travel_times"]);
+      csv << "willow_builder_replan" << k << ",999,0,0,0," << warm.seconds["viewpoints"] << ","
+          << warm.seconds["travel_times"] << "," << q.numViewpoints() << "," << warm_s << "\n";
     }
   }
   // 300 viewpoints on a 2000 x 2000 grid (0.05 m, 100 m x 100 m) with walls every 10 m, doors.
@@ -104,7 +112,8 @@ int main(int argc, char** argv) {
   for (int k = 200; k < 2000; k += 200)
     for (int i = 0; i < 2000; ++i) {
       const bool door = (i % 200) > 90 && (i % 200) < 110;
-      if (!door) big.data[static_cast<std::size_t>(i) * 2000 + k] = big.data[static_cast<std::size_t>(k) * 2000 + i] = 100;
+      if (!door)
+        big.data[static_cast<std::size_t>(i) * 2000 + k] = big.data[static_cast<std::size_t>(k) * 2000 + i] = 100;
     }
   TraversabilityOptions t;
   auto t0 = Clock::now();
@@ -124,9 +133,11 @@ int main(int argc, char** argv) {
     }
     const auto d = planner.distanceMatrix(pts);
     const double secs = since(t0);
-    std::printf("\n2000x2000 grid, 300 viewpoints + start, planning resolution %.2f m (factor %d): %.3f s (inflation %.3f s)\n",
-                planner.planningResolution(), planner.factor(), secs, infl);
-    csv << "grid2000_res" << planner.planningResolution() << ",300,0," << infl << ",0,0," << secs << ",300," << secs + infl << "\n";
+    std::printf(
+        "\n2000x2000 grid, 300 viewpoints + start, planning resolution %.2f m (factor %d): %.3f s (inflation %.3f s)\n",
+        planner.planningResolution(), planner.factor(), secs, infl);
+    csv << "grid2000_res" << planner.planningResolution() << ",300,0," << infl << ",0,0," << secs << ",300,"
+        << secs + infl << "\n";
     (void)d;
   }
   return 0;

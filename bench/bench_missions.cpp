@@ -31,9 +31,12 @@ int main(int argc, char** argv) {
       for (int m : {4, 8, 12}) sizes.push_back({n, m});
   }
   std::ofstream csv(out);
-  csv << "objects,viewpoints,budget,solver,choice,status,reward,bound,gap_pct,time_s,heuristic_reward,heuristic_time_s,lp_bound,lp_bound_model\n";
-  std::printf("| objects | viewpoints | budget s | auto: status | reward | bound | gap %% | time s | chose | heuristic (10 s) reward |\n"
-              "|---|---|---|---|---|---|---|---|---|---|\n");
+  csv << "objects,viewpoints,budget,solver,choice,status,reward,bound,gap_pct,time_s,heuristic_reward,heuristic_time_s,"
+         "lp_bound,lp_bound_model\n";
+  std::printf(
+      "| objects | viewpoints | budget s | auto: status | reward | bound | gap %% | time s | chose | heuristic (10 s) "
+      "reward |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [n, m] : sizes) {
     const SearchProblem p = gridMission(n, m, benchMissionSeed(n, m));
     SolveOptions o;
@@ -49,11 +52,12 @@ int main(int argc, char** argv) {
     const double gap = bound > 0 ? 100.0 * (bound - a.reward) / bound : 0.0;
     auto stat = [&](const char* key) { return a.stats.count(key) ? std::to_string(a.stats.at(key)) : std::string(); };
     std::string choice = a.auto_choice.substr(0, a.auto_choice.find(' '));
-    std::printf("| %d | %d | %.0f | %s | %.2f | %.2f | %.2f | %.1f | %s | %.2f |\n", n, m, o.budget, toString(a.status).c_str(),
-                a.reward, bound, gap, ta, choice.c_str(), hr.reward);
+    std::printf("| %d | %d | %.0f | %s | %.2f | %.2f | %.2f | %.1f | %s | %.2f |\n", n, m, o.budget,
+                toString(a.status).c_str(), a.reward, bound, gap, ta, choice.c_str(), hr.reward);
     std::fflush(stdout);
-    csv << n << "," << m << "," << o.budget << ",auto," << choice << "," << toString(a.status) << "," << a.reward << "," << bound
-        << "," << gap << "," << ta << "," << hr.reward << "," << hr.solve_time_s << "," << stat("lp_bound") << "," << stat("lp_bound_model") << "\n";
+    csv << n << "," << m << "," << o.budget << ",auto," << choice << "," << toString(a.status) << "," << a.reward << ","
+        << bound << "," << gap << "," << ta << "," << hr.reward << "," << hr.solve_time_s << "," << stat("lp_bound")
+        << "," << stat("lp_bound_model") << "\n";
   }
   return 0;
 }

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds);
   app.add_option("--max-viewpoints", max_vps);
   app.add_option("--time-limit", time_limit, "per MILP");
-  app.add_option("--budget-fraction", budget_fraction, "budget for the strategy runs, as a fraction of the all-objects tour");
+  app.add_option("--budget-fraction", budget_fraction,
+                 "budget for the strategy runs, as a fraction of the all-objects tour");
   std::vector<int> object_counts{6, 7};
   bool append = false;
   app.add_option("--objects", object_counts, "candidate object counts to run");

@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / reps;
     std::printf("| %d | %.2f | %.1f |\n", n, ms, 1000.0 / ms);
   }
-  const cv::Mat box = cv::imread(root + "/test/data/images/box.png"), scene = cv::imread(root + "/test/data/images/box_in_scene.png");
+  const cv::Mat box = cv::imread(root + "/test/data/images/box.png"),
+                scene = cv::imread(root + "/test/data/images/box_in_scene.png");
   const auto t0 = Clock::now();
   const osp::SiftIdentifier id(std::vector<cv::Mat>{box});
   const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -47,7 +48,8 @@ int main(int argc, char** argv) {
   int ok = 0;
   for (int r = 0; r < reps; ++r) ok += id.identify(scene).identified;
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count() / reps;
-  std::printf("\nSIFT identifier: model features %.1f ms once; %.1f ms per viewpoint (512x384 scene), identified %d/%d\n",
-              build_ms, ms, ok, reps);
+  std::printf(
+      "\nSIFT identifier: model features %.1f ms once; %.1f ms per viewpoint (512x384 scene), identified %d/%d\n",
+      build_ms, ms, ok, reps);
   return 0;
 }

@@ -66,9 +66,8 @@ int main(int argc, char** argv) {
     if (static_cast<int>(nodes) > max_nodes || static_cast<int>(nodes) < min_nodes) continue;
     files.push_back({nodes, name});
   }
-  std::sort(files.begin(), files.end(), [](const Entry& a, const Entry& b) {
-    return a.nodes != b.nodes ? a.nodes < b.nodes : a.name < b.name;
-  });
+  std::sort(files.begin(), files.end(),
+            [](const Entry& a, const Entry& b) { return a.nodes != b.nodes ? a.nodes < b.nodes : a.name < b.name; });
 
   std::ofstream csv;
   if (!csv_path.empty()) {
@@ -119,7 +118,8 @@ int main(int argc, char** argv) {
           << proven << "," << secs << "," << message << "\n";
     }
   }
-  std::cout << "\n" << files.size() << " files: " << proven_count << " proven optimal, " << at_best
+  std::cout << "\n"
+            << files.size() << " files: " << proven_count << " proven optimal, " << at_best
             << " at the best known reward\n";
   return 0;
 }

@@ -119,7 +119,8 @@ int small(int argc, char** argv) {
         }
         const double exact_time = since(t0);
         std::printf("| %dx%d | %u | %.1f | %.4f | %.2f |", n, m, seed, budget, exact_reward, exact_time);
-        csv << n << "," << m << "," << seed << "," << budget << "," << exact << "," << exact_reward << "," << exact_time;
+        csv << n << "," << m << "," << seed << "," << budget << "," << exact << "," << exact_reward << ","
+            << exact_time;
         for (std::size_t k = 0; k < kPolicies.size(); ++k) {
           OnlinePolicyOptions o;
           o.budget = budget;
@@ -140,11 +141,12 @@ int small(int argc, char** argv) {
         ++instances;
       }
   std::printf("| **mean** (%d instances) | | | | |", instances);
-  for (std::size_t k = 0; k < kPolicies.size(); ++k) std::printf(" **%.2f** |", instances ? pct_sum[k] / instances : 0.0);
+  for (std::size_t k = 0; k < kPolicies.size(); ++k)
+    std::printf(" **%.2f** |", instances ? pct_sum[k] / instances : 0.0);
   std::printf("\n| **min** | | | | |");
   for (std::size_t k = 0; k < kPolicies.size(); ++k) std::printf(instances ? " %.2f |" : " - |", pct_min[k]);
-  std::printf("\n\nBranches over the budget: %d (of %d policy-instance pairs, every outcome branch enumerated).\n", violations,
-              instances * static_cast<int>(kPolicies.size()));
+  std::printf("\n\nBranches over the budget: %d (of %d policy-instance pairs, every outcome branch enumerated).\n",
+              violations, instances * static_cast<int>(kPolicies.size()));
   return 0;
 }
 
@@ -165,9 +167,12 @@ int large(int argc, char** argv) {
   const bool metric = arg(argc, argv, "--metric", "1") == "1";
   std::ofstream csv(csv_path);
   csv << "objects,viewpoints,budget,policy,solver,runs,mean_reward,std_error,mean_mission_time,max_mission_time,"
-         "budget_violations,identified_fraction,mean_looks,mean_decision_s,max_decision_s,wall_s,diff_vs_replan,diff_std_error\n";
-  std::printf("| objects x viewpoints | budget s | policy | runs | mean reward +- s.e. | - replan (paired) +- s.e. | identified %% | looks | mission s (max) | over budget | decision s mean (max) |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+         "budget_violations,identified_fraction,mean_looks,mean_decision_s,max_decision_s,wall_s,diff_vs_replan,diff_"
+         "std_error\n";
+  std::printf(
+      "| objects x viewpoints | budget s | policy | runs | mean reward +- s.e. | - replan (paired) +- s.e. | "
+      "identified %% | looks | mission s (max) | over budget | decision s mean (max) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   const std::vector<int> sizes = parseSizes(arg(argc, argv, "--sizes", "20,50,100"));
   std::vector<std::string> policies;  // replan first: the others are compared with it run by run
   {
@@ -183,7 +188,9 @@ int large(int argc, char** argv) {
     const double budget = budgetFor(p, fraction);
     std::vector<double> replan_rewards;
     for (const auto& name : policies) {
-      const int runs = name == "rollout" ? std::min(policy_runs, rollout_runs[std::min(size_index, rollout_runs.size() - 1)]) : policy_runs;
+      const int runs = name == "rollout"
+                           ? std::min(policy_runs, rollout_runs[std::min(size_index, rollout_runs.size() - 1)])
+                           : policy_runs;
       OnlinePolicyOptions o;
       o.budget = budget;
       o.solver = solver;
@@ -205,15 +212,18 @@ int large(int argc, char** argv) {
         diff_sq += d * d;
       }
       diff /= runs;
-      const double diff_se = runs > 1 ? std::sqrt(std::max(0.0, (diff_sq - runs * diff * diff) / (runs - 1)) / runs) : 0.0;
-      std::printf("| %dx%d | %.0f | %s | %d | %.3f +- %.3f | %+.3f +- %.3f | %.1f | %.1f | %.1f (%.1f) | %d | %.4f (%.3f) |\n", n,
-                  viewpoints, budget, name.c_str(), runs, r.mean_reward, r.std_error, diff, diff_se, 100.0 * r.identified_fraction, r.mean_looks,
-                  r.mean_mission_time, r.max_mission_time, r.budget_violations, r.mean_decision_time_s, r.max_decision_time_s);
+      const double diff_se =
+          runs > 1 ? std::sqrt(std::max(0.0, (diff_sq - runs * diff * diff) / (runs - 1)) / runs) : 0.0;
+      std::printf(
+          "| %dx%d | %.0f | %s | %d | %.3f +- %.3f | %+.3f +- %.3f | %.1f | %.1f | %.1f (%.1f) | %d | %.4f (%.3f) |\n",
+          n, viewpoints, budget, name.c_str(), runs, r.mean_reward, r.std_error, diff, diff_se,
+          100.0 * r.identified_fraction, r.mean_looks, r.mean_mission_time, r.max_mission_time, r.budget_violations,
+          r.mean_decision_time_s, r.max_decision_time_s);
       std::fflush(stdout);
-      csv << n << "," << viewpoints << "," << budget << "," << name << "," << solver << "," << runs << "," << r.mean_reward << ","
-          << r.std_error << "," << r.mean_mission_time << "," << r.max_mission_time << "," << r.budget_violations << ","
-          << r.identified_fraction << "," << r.mean_looks << "," << r.mean_decision_time_s << "," << r.max_decision_time_s << ","
-          << wall << "," << diff << "," << diff_se << std::endl;
+      csv << n << "," << viewpoints << "," << budget << "," << name << "," << solver << "," << runs << ","
+          << r.mean_reward << "," << r.std_error << "," << r.mean_mission_time << "," << r.max_mission_time << ","
+          << r.budget_violations << "," << r.identified_fraction << "," << r.mean_looks << "," << r.mean_decision_time_s
+          << "," << r.max_decision_time_s << "," << wall << "," << diff << "," << diff_se << std::endl;
     }
   }
   return 0;

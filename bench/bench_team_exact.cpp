@@ -61,16 +61,17 @@ int main(int argc, char** argv) {
     std::cerr << "bench_team_exact: " << e.what() << "\n";
     return 2;
   }
-  std::sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) {
-    return std::tie(a.nodes, a.file, a.m) < std::tie(b.nodes, b.file, b.m);
-  });
+  std::sort(jobs.begin(), jobs.end(),
+            [](const Job& a, const Job& b) { return std::tie(a.nodes, a.file, a.m) < std::tie(b.nodes, b.file, b.m); });
 
   std::ofstream csv;
   if (!csv_path.empty()) {
     csv.open(csv_path);
-    csv << "file,robots,objects,budget,solver,status,reward,best,best_proven,chao1996,bound,gap_pct,time_s,nodes,columns,message\n";
+    csv << "file,robots,objects,budget,solver,status,reward,best,best_proven,chao1996,bound,gap_pct,time_s,nodes,"
+           "columns,message\n";
   }
-  std::cout << "| file | M | reward | best | bound | gap % | proven | time s | B&B nodes |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::cout << "| file | M | reward | best | bound | gap % | proven | time s | B&B nodes "
+               "|\n|---|---|---|---|---|---|---|---|---|\n";
   for (const Job& j : jobs) {
     osp::TeamProblem team;
     double best = 0, chao = 0;
@@ -104,12 +105,12 @@ int main(int argc, char** argv) {
     std::replace(message.begin(), message.end(), ',', ';');
     if (csv.is_open())
       csv << j.file << "," << team.numRobots() << "," << team.numObjects() << "," << team.robots.front().budget << ","
-          << solver << "," << osp::toString(r.status) << "," << r.reward << "," << best << "," << best_proven << "," << chao
-          << "," << bound << "," << gap << "," << r.solve_time_s << "," << r.stats["nodes"] << "," << r.stats["columns"]
-          << "," << message << std::endl;
-    std::cout << "| " << j.file << " | " << team.numRobots() << " | " << r.reward << " | " << best << " | " << bound << " | "
-              << gap << " | " << (proven ? "yes" : "no") << " | " << r.solve_time_s << " | " << r.stats["nodes"] << " |"
-              << std::endl;
+          << solver << "," << osp::toString(r.status) << "," << r.reward << "," << best << "," << best_proven << ","
+          << chao << "," << bound << "," << gap << "," << r.solve_time_s << "," << r.stats["nodes"] << ","
+          << r.stats["columns"] << "," << message << std::endl;
+    std::cout << "| " << j.file << " | " << team.numRobots() << " | " << r.reward << " | " << best << " | " << bound
+              << " | " << gap << " | " << (proven ? "yes" : "no") << " | " << r.solve_time_s << " | "
+              << r.stats["nodes"] << " |" << std::endl;
   }
   return 0;
 }

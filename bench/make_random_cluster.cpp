@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
       const int t = levels[(i + seed - 1) % 3], profit = seed;
       double tour = 0;
       const std::string sop = osp::random_cluster::makeFile(base, seed, t, profit, iterations, &tour);
-      const std::string file = name + "_rc" + std::to_string(seed) + "_T" + std::to_string(t) + "_p" +
-                               std::to_string(profit) + ".sop";
+      const std::string file =
+          name + "_rc" + std::to_string(seed) + "_T" + std::to_string(t) + "_p" + std::to_string(profit) + ".sop";
       std::ofstream(out_dir + "/" + file) << sop;
       index << file << "," << base.coord_lines.size() << "," << base.num_sets << "," << seed << "," << t << ",p"
             << profit << "," << tour << "," << static_cast<long long>(std::floor(t * tour / 100.0 + 1e-9)) << "\n";

@@ -25,10 +25,10 @@ namespace osp::random_cluster {
 
 /// The parts of a Set 1 file a random clustering keeps.
 struct BaseInstance {
-  std::string name;                     ///< NAME without the _T.._p. suffix, e.g. 20kroA100
-  std::string edge_weight_type;         ///< CEIL_2D in Set 1
-  std::vector<std::string> coord_lines; ///< NODE_COORD_SECTION lines, verbatim, node 1 first
-  std::size_t num_sets = 0;             ///< sets besides the depot's (the number in the name)
+  std::string name;                      ///< NAME without the _T.._p. suffix, e.g. 20kroA100
+  std::string edge_weight_type;          ///< CEIL_2D in Set 1
+  std::vector<std::string> coord_lines;  ///< NODE_COORD_SECTION lines, verbatim, node 1 first
+  std::size_t num_sets = 0;              ///< sets besides the depot's (the number in the name)
 };
 
 inline std::string trim(const std::string& s) {
@@ -120,8 +120,9 @@ inline std::string sopText(const BaseInstance& b, const std::string& file_name, 
 }
 
 /// Full-scan 2-opt, or-opt (segments of 1-3 nodes) and relocation of one object to its best place
-/// and viewpoint on a tour with the depot fixed, then the exact viewpoint choice for the order (bestViewpointsForOrder), until none shortens it. Its own
-/// code, not the heuristic's moves, so the suite's TMAX does not change when the heuristic does.
+/// and viewpoint on a tour with the depot fixed, then the exact viewpoint choice for the order
+/// (bestViewpointsForOrder), until none shortens it. Its own code, not the heuristic's moves, so the suite's TMAX does
+/// not change when the heuristic does.
 inline void localSearch(const SearchProblem& p, std::vector<int>& t) {
   auto at = [&](std::ptrdiff_t i) { return i < 0 || i >= static_cast<std::ptrdiff_t>(t.size()) ? 0 : t[i]; };
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(t.size());
@@ -183,7 +184,8 @@ inline void localSearch(const SearchProblem& p, std::vector<int>& t) {
 /// then `iterations` steps of iterated local search (double-bridge kick and one random viewpoint,
 /// then localSearch), keeping the shortest. Deterministic: no clock, random numbers from
 /// mt19937_64 used raw.
-inline double gtspTourTime(const SearchProblem& p, int iterations, std::uint64_t seed, std::vector<int>* tour = nullptr) {
+inline double gtspTourTime(const SearchProblem& p, int iterations, std::uint64_t seed,
+                           std::vector<int>* tour = nullptr) {
   std::vector<int> best = greedyInsertion(p, std::numeric_limits<double>::infinity());
   if (best.size() != p.numObjects()) throw std::logic_error("random_cluster: greedy insertion missed a set");
   localSearch(p, best);
@@ -215,17 +217,17 @@ inline double gtspTourTime(const SearchProblem& p, int iterations, std::uint64_t
 inline std::string makeFile(const BaseInstance& b, std::uint64_t seed, int t_percent, int profit_kind,
                             int gtsp_iterations, double* gtsp_time = nullptr) {
   const auto sets = randomSets(b.coord_lines.size(), b.num_sets, clusteringSeed(b.name, seed));
-  const std::string file_name = b.name + "_rc" + std::to_string(seed) + "_T" + std::to_string(t_percent) + "_p" +
-                                std::to_string(profit_kind);
+  const std::string file_name =
+      b.name + "_rc" + std::to_string(seed) + "_T" + std::to_string(t_percent) + "_p" + std::to_string(profit_kind);
   // The tour does not depend on T or the profits: all sets, travel time only.
   const SearchProblem all = parseSop(sopText(b, file_name, "", 1e12, sets, profit_kind), file_name);
   const double tour = gtspTourTime(all, gtsp_iterations, seed);
   if (gtsp_time) *gtsp_time = tour;
   const double tmax = std::floor(t_percent * tour / 100.0 + 1e-9);
   std::ostringstream comment;
-  comment << "random clustering of " << b.name << " (bench/make_random_cluster, seed " << seed << "); TMAX = "
-          << t_percent << "% of a GTSP tour of " << static_cast<long long>(tour) << " (" << gtsp_iterations
-          << " local-search iterations)";
+  comment << "random clustering of " << b.name << " (bench/make_random_cluster, seed " << seed
+          << "); TMAX = " << t_percent << "% of a GTSP tour of " << static_cast<long long>(tour) << " ("
+          << gtsp_iterations << " local-search iterations)";
   return sopText(b, file_name, comment.str(), tmax, sets, profit_kind);
 }
 

@@ -63,7 +63,8 @@ Dmdp::Dmdp(const SearchProblem& p, std::size_t max_states) {
         const int w = p.node(static_cast<int>(j), static_cast<int>(v));
         auto [it, fresh] = index.try_emplace(Key{mask, w}, static_cast<int>(states_.size()));
         if (fresh) states_.push_back({mask, w, 0, 0});
-        actions_.push_back({static_cast<int>(s), it->second, w, p.travel(st.node, w) + p.observeTime(w), p.nodeReward(w)});
+        actions_.push_back(
+            {static_cast<int>(s), it->second, w, p.travel(st.node, w) + p.observeTime(w), p.nodeReward(w)});
       }
     }
     stops.push_back({static_cast<int>(actions_.size()), static_cast<int>(s)});

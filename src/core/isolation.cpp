@@ -43,7 +43,8 @@ std::uint64_t dataBytes() {
 }
 
 // Child: [1 byte: 'R' result | 'E' exception message][payload].
-[[noreturn]] void childMain(int fd, const std::function<std::string()>& work, pid_t parent, std::size_t memory_limit_mb) {
+[[noreturn]] void childMain(int fd, const std::function<std::string()>& work, pid_t parent,
+                            std::size_t memory_limit_mb) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(4);  // the parent died before the line above
   if (memory_limit_mb > 0) {
@@ -104,7 +105,8 @@ IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout
   }
   ::close(fds[1]);
   using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   std::string bytes;
   bool eof = false, killed = false;
   char buf[1 << 16];
@@ -129,14 +131,15 @@ IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout
     if (r <= 0) continue;
     const ssize_t k = ::read(fds[0], buf, sizeof buf);
     if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) eof = true;
-    else bytes.append(buf, static_cast<std::size_t>(k));
+    if (k <= 0)
+      eof = true;
+    else
+      bytes.append(buf, static_cast<std::size_t>(k));
   }
   ::close(fds[0]);
   if (killed) ::kill(pid, SIGKILL);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
   if (killed) return run;
   if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) || bytes.empty()) {
     run.outcome = IsolatedRun::Outcome::Crashed;

@@ -48,8 +48,12 @@ namespace {
 class IterativeMilp {
  public:
   IterativeMilp(const SearchProblem& p, const SolveOptions& o, const IterativeLimits& limits)
-      : p_(p), o_(o), limits_(limits), milp_(p, o.max_states),
-        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
+      : p_(p),
+        o_(o),
+        limits_(limits),
+        milp_(p, o.max_states),
+        deadline_(Clock::now() +
+                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
     milp_.setRunControls(o.cancel, cbcFault(o), o.cbc_extra_args);
   }
 
@@ -66,16 +70,23 @@ class IterativeMilp {
       const double reachable = reachableReward();
       for (double l : all)
         if (l > 0 && l <= reachable + toleranceFor(reachable)) levels_.push_back(l);
-      if (res_.strategy == "ascending") ascending();
-      else if (res_.strategy == "descending") descending();
-      else if (res_.strategy == "bisect") bisect();
-      else if (res_.strategy == "direct") direct();
-      else throw InputError("strategy: unknown strategy '" + res_.strategy + "' (ascending, descending, bisect, direct)");
+      if (res_.strategy == "ascending")
+        ascending();
+      else if (res_.strategy == "descending")
+        descending();
+      else if (res_.strategy == "bisect")
+        bisect();
+      else if (res_.strategy == "direct")
+        direct();
+      else
+        throw InputError("strategy: unknown strategy '" + res_.strategy + "' (ascending, descending, bisect, direct)");
       if (!proven_) keepFallbacks();
       res_.plan = planFromNodes(p_, best_);
       res_.status = proven_ ? SolveStatus::Optimal : SolveStatus::Feasible;
-      if (proven_) res_.bound = tourReward(p_, best_);
-      else if (res_.message.empty()) res_.message = "dmdp-milp: time limit reached; the plan is the best found, not proven optimal";
+      if (proven_)
+        res_.bound = tourReward(p_, best_);
+      else if (res_.message.empty())
+        res_.message = "dmdp-milp: time limit reached; the plan is the best found, not proven optimal";
     }
     if (!failure_.empty()) {
       res_.message = "dmdp-milp: " + failure_ + "; the plan is the best found before it, not proven optimal";
@@ -162,7 +173,8 @@ class IterativeMilp {
           lexBetter(tourReward(p_, c), tourTime(p_, c), tourReward(p_, best_), tourTime(p_, best_))) {
         best_ = std::move(c);
         best_exact_ = false;
-        res_.message = "dmdp-milp: stopped before the MILPs beat the greedy-insertion or initial plan; not proven optimal";
+        res_.message =
+            "dmdp-milp: stopped before the MILPs beat the greedy-insertion or initial plan; not proven optimal";
       }
   }
 
@@ -246,7 +258,7 @@ class IterativeMilp {
       if (fitsBudget(ev.mission_time, o_.budget)) {
         accept(s);
         lo = std::max(mid, firstLevelAbove(ev.reward));  // levels 1..lo are reached
-        if (lo >= hi) {  // only when an unproven (time-limited) MILP set hi
+        if (lo >= hi) {                                  // only when an unproven (time-limited) MILP set hi
           complete = false;
           break;
         }
@@ -331,8 +343,8 @@ class IterativeMilp {
   const Clock::time_point deadline_;
   SolveResult res_;
   std::vector<double> levels_;
-  std::vector<int> best_;     // incumbent within the budget (starts as the empty plan)
-  bool best_exact_ = true;    // the incumbent is the proven-fastest plan of its level
+  std::vector<int> best_;   // incumbent within the budget (starts as the empty plan)
+  bool best_exact_ = true;  // the incumbent is the proven-fastest plan of its level
   bool proven_ = false;
 };
 
@@ -342,7 +354,8 @@ SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions&
   return solveIterativeMilp(problem, options, IterativeLimits{});
 }
 
-SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions& options, const IterativeLimits& limits) {
+SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions& options,
+                               const IterativeLimits& limits) {
   const auto t0 = Clock::now();
   SolveResult r = IterativeMilp(problem, options, limits).run();
   r.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();

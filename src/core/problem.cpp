@@ -82,7 +82,8 @@ void validateProblem(const SearchProblem& p) {
   requireFinite(p.start.x, "start.x");
   requireFinite(p.start.y, "start.y");
   requireFinite(p.start.yaw, "start.yaw");
-  if (p.budget && (!std::isfinite(*p.budget) || *p.budget < 0)) throw InputError("budget: must be a finite number >= 0");
+  if (p.budget && (!std::isfinite(*p.budget) || *p.budget < 0))
+    throw InputError("budget: must be a finite number >= 0");
   validateObjects(p.objects);
   const std::size_t n = p.numNodes();
   if (p.travelMatrix().size() != n * n) {

@@ -43,7 +43,8 @@ void TeamProblem::finalize() {
       p.between.assign(nv * nv, 0.0);
       for (std::size_t a = 0; a < nv; ++a)
         for (std::size_t b = 0; b < nv; ++b)
-          p.between[a * nv + b] = euclid(viewpointAt(static_cast<int>(a + 1)).pose, viewpointAt(static_cast<int>(b + 1)).pose) / r.speed;
+          p.between[a * nv + b] =
+              euclid(viewpointAt(static_cast<int>(a + 1)).pose, viewpointAt(static_cast<int>(b + 1)).pose) / r.speed;
       profiles.push_back(std::move(p));
     }
     RobotTravel& rt = robot_travel[k];
@@ -99,7 +100,8 @@ TeamProblem teamOfOne(const SearchProblem& problem, double budget, const std::st
   prof.name = "default";
   prof.between.resize(nv * nv);
   for (std::size_t a = 1; a < n; ++a)
-    for (std::size_t b = 1; b < n; ++b) prof.between[(a - 1) * nv + (b - 1)] = problem.travel(static_cast<int>(a), static_cast<int>(b));
+    for (std::size_t b = 1; b < n; ++b)
+      prof.between[(a - 1) * nv + (b - 1)] = problem.travel(static_cast<int>(a), static_cast<int>(b));
   t.profiles.push_back(std::move(prof));
   RobotTravel rt;
   rt.from_start.resize(nv);
@@ -154,7 +156,8 @@ void validateTeamProblem(const TeamProblem& p) {
     if (rt.profile < 0 || rt.profile >= static_cast<int>(p.profiles.size()))
       throw InputError(where + ": no travel profile " + std::to_string(rt.profile));
     if (rt.from_start.size() != nv || rt.to_home.size() != nv)
-      throw InputError(where + ": start and home travel times must have one entry per viewpoint (" + std::to_string(nv) + ")");
+      throw InputError(where + ": start and home travel times must have one entry per viewpoint (" +
+                       std::to_string(nv) + ")");
     auto check = [&](double t, const std::string& what) {
       if (!std::isfinite(t) || t < 0) throw InputError(where + "." + what + ": must be a finite number >= 0");
     };
@@ -167,12 +170,12 @@ void validateTeamProblem(const TeamProblem& p) {
   for (std::size_t q = 0; q < p.profiles.size(); ++q) {
     const TravelProfile& prof = p.profiles[q];
     if (prof.between.size() != nv * nv)
-      throw InputError("profiles[" + std::to_string(q) + "]: expected a " + std::to_string(nv) + "x" + std::to_string(nv) +
-                       " viewpoint matrix");
+      throw InputError("profiles[" + std::to_string(q) + "]: expected a " + std::to_string(nv) + "x" +
+                       std::to_string(nv) + " viewpoint matrix");
     for (std::size_t i = 0; i < prof.between.size(); ++i)
       if (!std::isfinite(prof.between[i]) || prof.between[i] < 0)
-        throw InputError("profiles[" + std::to_string(q) + "][" + std::to_string(i / nv) + "][" + std::to_string(i % nv) +
-                         "]: must be a finite number >= 0");
+        throw InputError("profiles[" + std::to_string(q) + "][" + std::to_string(i / nv) + "][" +
+                         std::to_string(i % nv) + "]: must be a finite number >= 0");
   }
 }
 
@@ -180,7 +183,8 @@ TeamPlanEvaluation evaluateTeamPlan(const TeamProblem& p, const TeamPlan& plan) 
   TeamPlanEvaluation ev;
   if (plan.tours.size() != p.numRobots()) {
     ev.valid = false;
-    ev.error = "plan has " + std::to_string(plan.tours.size()) + " tours for " + std::to_string(p.numRobots()) + " robots";
+    ev.error =
+        "plan has " + std::to_string(plan.tours.size()) + " tours for " + std::to_string(p.numRobots()) + " robots";
     return ev;
   }
   std::vector<int> taken_by(p.numObjects(), -1);

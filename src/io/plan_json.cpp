@@ -19,7 +19,8 @@ int missedBranch(const SearchProblem& p, const PolicyNode& n) {
 
 // Nodes of the unfolded tree per depth (saturating), and the deepest depth that fits `cap`
 // nodes in total (-1: the whole tree fits).
-int printedDepth(const SearchProblem& p, const Policy& pol, std::size_t cap, std::size_t& printed, std::size_t& unfolded) {
+int printedDepth(const SearchProblem& p, const Policy& pol, std::size_t cap, std::size_t& printed,
+                 std::size_t& unfolded) {
   std::map<int, double> level;  // DAG node -> paths into it at this depth
   if (pol.root >= 0) level[pol.root] = 1.0;
   double total = 0.0, kept = 0.0;
@@ -63,8 +64,8 @@ double statOr(const SolveResult& r, const std::string& key, double fallback) {
   return it == r.stats.end() ? fallback : it->second;
 }
 
-void policyLines(const SearchProblem& p, const Policy& pol, int index, int depth, int max_depth, const std::string& label,
-                 std::ostringstream& os) {
+void policyLines(const SearchProblem& p, const Policy& pol, int index, int depth, int max_depth,
+                 const std::string& label, std::ostringstream& os) {
   const std::string indent(2 * static_cast<std::size_t>(depth), ' ');
   if (index < 0) {
     os << indent << label << "home\n";
@@ -138,8 +139,8 @@ nlohmann::json planToJson(const SearchProblem& p, const SolveOptions& o, const S
     j["policy"] = policyNodeJson(p, *r.policy, r.policy->root, 0, max_depth);
     j["policy_nodes"] = unfolded;  // of the unfolded tree
     if (max_depth >= 0) {
-      j["policy_truncated"] = "printed to depth " + std::to_string(max_depth) + " (" + std::to_string(printed) + " of " +
-                              std::to_string(unfolded) + " nodes); deeper decisions are {\"truncated\": true}";
+      j["policy_truncated"] = "printed to depth " + std::to_string(max_depth) + " (" + std::to_string(printed) +
+                              " of " + std::to_string(unfolded) + " nodes); deeper decisions are {\"truncated\": true}";
     }
   }
   return j;
@@ -162,7 +163,8 @@ std::string planToTable(const SearchProblem& p, const SolveOptions& o, const Sol
                   ev.arrival[k], ev.departure[k]);
     os << buf;
   }
-  std::snprintf(buf, sizeof buf, "status %s | reward %.4g | %zu of %zu objects | mission %.2f / %.2f s | %s in %.3f s\n",
+  std::snprintf(buf, sizeof buf,
+                "status %s | reward %.4g | %zu of %zu objects | mission %.2f / %.2f s | %s in %.3f s\n",
                 toString(r.status).c_str(), r.reward, r.plan.steps.size(), p.numObjects(), r.mission_time, o.budget,
                 r.solver.c_str(), r.solve_time_s);
   os << buf;
@@ -227,21 +229,23 @@ std::string teamPlanToTable(const TeamProblem& p, const TeamSolveResult& r) {
   const TeamPlanEvaluation ev = evaluateTeamPlan(p, r.plan);
   std::ostringstream os;
   char buf[256];
-  os << "problem " << (p.name.empty() ? "(unnamed)" : p.name) << ": " << p.numObjects() << " objects, " << p.numViewpoints()
-     << " viewpoints, " << p.numRobots() << " robots\n";
+  os << "problem " << (p.name.empty() ? "(unnamed)" : p.name) << ": " << p.numObjects() << " objects, "
+     << p.numViewpoints() << " viewpoints, " << p.numRobots() << " robots\n";
   for (std::size_t k = 0; k < p.numRobots() && k < r.plan.tours.size(); ++k) {
     const Plan& tour = r.plan.tours[k];
-    std::snprintf(buf, sizeof buf, "robot %s: reward %.4g | %zu objects | mission %.2f / %.2f s\n", p.robots[k].id.c_str(),
-                  ev.robots.at(k).reward, tour.steps.size(), ev.robots.at(k).mission_time, p.robots[k].budget);
+    std::snprintf(buf, sizeof buf, "robot %s: reward %.4g | %zu objects | mission %.2f / %.2f s\n",
+                  p.robots[k].id.c_str(), ev.robots.at(k).reward, tour.steps.size(), ev.robots.at(k).mission_time,
+                  p.robots[k].budget);
     os << buf;
-    std::snprintf(buf, sizeof buf, "  %-4s %-16s %-4s %9s %9s %9s %6s %10s %10s\n", "#", "object", "vp", "x", "y", "yaw", "p",
-                  "arrive_s", "leave_s");
+    std::snprintf(buf, sizeof buf, "  %-4s %-16s %-4s %9s %9s %9s %6s %10s %10s\n", "#", "object", "vp", "x", "y",
+                  "yaw", "p", "arrive_s", "leave_s");
     os << buf;
     for (std::size_t i = 0; i < tour.steps.size(); ++i) {
       const PlanStep& s = tour.steps[i];
       const Viewpoint& v = p.objects[s.object].viewpoints[s.viewpoint];
-      std::snprintf(buf, sizeof buf, "  %-4zu %-16s %-4d %9.2f %9.2f %9.2f %6.2f %10.2f %10.2f\n", i + 1, p.objects[s.object].id.c_str(),
-                    s.viewpoint, v.pose.x, v.pose.y, v.pose.yaw, v.p_success, ev.robots.at(k).arrival[i], ev.robots.at(k).departure[i]);
+      std::snprintf(buf, sizeof buf, "  %-4zu %-16s %-4d %9.2f %9.2f %9.2f %6.2f %10.2f %10.2f\n", i + 1,
+                    p.objects[s.object].id.c_str(), s.viewpoint, v.pose.x, v.pose.y, v.pose.yaw, v.p_success,
+                    ev.robots.at(k).arrival[i], ev.robots.at(k).departure[i]);
       os << buf;
     }
   }

@@ -38,9 +38,7 @@ void get(const YAML::Node& root, const char* key, T& value, const std::string& p
 ParamValue yamlValue(const YAML::Node& n, const ParamSpec& spec) {
   switch (spec.type) {
     case ParamType::Bool: return n.as<bool>();
-    case ParamType::Int:
-      try {
-        return n.as<long long>();
+    case ParamType::Int: try { return n.as<long long>();
       } catch (const YAML::Exception&) {
         return n.as<double>();  // 1.5e5; setParam refuses a fraction
       }

@@ -64,9 +64,12 @@ class Reader {
     if (!n.IsScalar()) fail(n, field, "expected a number");
     const std::string& s = n.Scalar();
     double v = 0.0;
-    if (s == ".nan" || s == ".NaN" || s == ".NAN" || s == "nan" || s == "NaN") v = std::numeric_limits<double>::quiet_NaN();
-    else if (s == ".inf" || s == ".Inf" || s == "+.inf" || s == "inf") v = std::numeric_limits<double>::infinity();
-    else if (s == "-.inf" || s == "-.Inf" || s == "-inf") v = -std::numeric_limits<double>::infinity();
+    if (s == ".nan" || s == ".NaN" || s == ".NAN" || s == "nan" || s == "NaN")
+      v = std::numeric_limits<double>::quiet_NaN();
+    else if (s == ".inf" || s == ".Inf" || s == "+.inf" || s == "inf")
+      v = std::numeric_limits<double>::infinity();
+    else if (s == "-.inf" || s == "-.Inf" || s == "-inf")
+      v = -std::numeric_limits<double>::infinity();
     else {
       std::size_t used = 0;
       try {
@@ -175,8 +178,9 @@ class Reader {
     } else if (const YAML::Node tt = root["travel_time"]) {
       requireSeq(tt, "travel_time");
       if (tt.size() != nodes)
-        fail(tt, "travel_time", "expected " + std::to_string(nodes) + " rows (start + " + std::to_string(nodes - 1) +
-                                    " viewpoints), got " + std::to_string(tt.size()));
+        fail(tt, "travel_time",
+             "expected " + std::to_string(nodes) + " rows (start + " + std::to_string(nodes - 1) +
+                 " viewpoints), got " + std::to_string(tt.size()));
       std::vector<double>& m = p.travelMatrix();
       m.reserve(nodes * nodes);
       for (std::size_t a = 0; a < nodes; ++a) {
@@ -224,7 +228,9 @@ class Reader {
       const YAML::Node r = rs[k];
       const std::string f = "robots[" + std::to_string(k) + "]";
       requireMap(r, f);
-      allowOnly(r, f, {"id", "budget", "start", "home", "speed", "angular_speed", "motion_profile", "travel_from_start", "travel_to_home"});
+      allowOnly(r, f,
+                {"id", "budget", "start", "home", "speed", "angular_speed", "motion_profile", "travel_from_start",
+                 "travel_to_home"});
       RobotSpec spec;
       if (!r["id"]) fail(r, f + ".id", "missing");
       spec.id = string(r["id"], f + ".id");
@@ -255,14 +261,18 @@ class Reader {
           const YAML::Node l = r[key];
           const std::string g = f + "." + key;
           requireSeq(l, g);
-          if (l.size() != nv) fail(l, g, "expected " + std::to_string(nv) + " entries (one per viewpoint), got " + std::to_string(l.size()));
+          if (l.size() != nv)
+            fail(l, g,
+                 "expected " + std::to_string(nv) + " entries (one per viewpoint), got " + std::to_string(l.size()));
           for (std::size_t v = 0; v < nv; ++v) {
             out[v] = number(l[v], g + "[" + std::to_string(v) + "]");
             if (out[v] < 0) fail(l[v], g + "[" + std::to_string(v) + "]", "must be >= 0");
           }
         };
-        if (r["start"] && !r["travel_from_start"]) fail(r["start"], f + ".travel_from_start", "required with a start of its own and travel_time");
-        if (r["home"] && !r["travel_to_home"]) fail(r["home"], f + ".travel_to_home", "required with a home of its own and travel_time");
+        if (r["start"] && !r["travel_from_start"])
+          fail(r["start"], f + ".travel_from_start", "required with a start of its own and travel_time");
+        if (r["home"] && !r["travel_to_home"])
+          fail(r["home"], f + ".travel_to_home", "required with a home of its own and travel_time");
         if (r["travel_from_start"]) list("travel_from_start", rt.from_start);
         if (r["travel_to_home"]) list("travel_to_home", rt.to_home);
         if (r["travel_from_start"] || r["travel_to_home"]) rt.start_to_home = 0.0;  // an empty tour takes 0 s anyway
@@ -331,7 +341,8 @@ TeamProblem parseTeamProblemYaml(const std::string& text, const std::string& sou
     const Reader reader(source, base_dir);
     if (!root.IsMap() || !root["robots"]) {
       SearchProblem p = reader.problem(root);
-      if (!p.budget) throw InputError(source + ": budget: missing (a one-robot problem needs one; teams give robots[].budget)");
+      if (!p.budget)
+        throw InputError(source + ": budget: missing (a one-robot problem needs one; teams give robots[].budget)");
       return teamOfOne(p, *p.budget);
     }
     return reader.team(root);
@@ -351,7 +362,8 @@ bool hasRobots(const std::string& text) {
 
 SearchProblem readProblemYaml(const std::string& path) {
   const auto dir_end = path.find_last_of('/');
-  SearchProblem p = parseProblemYaml(readTextFile(path), path, dir_end == std::string::npos ? "." : path.substr(0, dir_end));
+  SearchProblem p =
+      parseProblemYaml(readTextFile(path), path, dir_end == std::string::npos ? "." : path.substr(0, dir_end));
   if (p.name.empty()) {
     const auto slash = path.find_last_of('/');
     std::string stem = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -371,13 +383,12 @@ void writeProblemYaml(const SearchProblem& p, std::ostream& out, const std::stri
     << YAML::EndMap;
   e << YAML::Key << "objects" << YAML::Value << YAML::BeginSeq;
   for (const auto& o : p.objects) {
-    e << YAML::BeginMap << YAML::Key << "id" << YAML::Value << o.id << YAML::Key << "reward" << YAML::Value
-      << o.reward << YAML::Key << "viewpoints" << YAML::Value << YAML::BeginSeq;
+    e << YAML::BeginMap << YAML::Key << "id" << YAML::Value << o.id << YAML::Key << "reward" << YAML::Value << o.reward
+      << YAML::Key << "viewpoints" << YAML::Value << YAML::BeginSeq;
     for (const auto& v : o.viewpoints)
       e << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value << v.pose.x << YAML::Key << "y"
-        << YAML::Value << v.pose.y << YAML::Key << "yaw" << YAML::Value << v.pose.yaw << YAML::Key
-        << "observe_time" << YAML::Value << v.observe_time << YAML::Key << "p_success" << YAML::Value << v.p_success
-        << YAML::EndMap;
+        << YAML::Value << v.pose.y << YAML::Key << "yaw" << YAML::Value << v.pose.yaw << YAML::Key << "observe_time"
+        << YAML::Value << v.observe_time << YAML::Key << "p_success" << YAML::Value << v.p_success << YAML::EndMap;
     e << YAML::EndSeq << YAML::EndMap;
   }
   e << YAML::EndSeq;
@@ -398,8 +409,8 @@ void writeProblemYaml(const SearchProblem& p, std::ostream& out, const std::stri
 }
 
 void writeProblemYamlFile(const SearchProblem& p, const std::string& path, MatrixEncoding encoding) {
-  const bool binary = encoding == MatrixEncoding::Binary ||
-                      (encoding == MatrixEncoding::Auto && p.numNodes() > kInlineMatrixMaxNodes);
+  const bool binary =
+      encoding == MatrixEncoding::Binary || (encoding == MatrixEncoding::Auto && p.numNodes() > kInlineMatrixMaxNodes);
   std::string side;
   if (binary) {
     const auto slash = path.find_last_of('/');

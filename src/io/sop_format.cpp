@@ -79,7 +79,8 @@ class SopParser {
         continue;
       }
       const auto colon = t.find(':');
-      if (section == Section::Header || (colon != std::string::npos && std::isalpha(static_cast<unsigned char>(t[0])))) {
+      if (section == Section::Header ||
+          (colon != std::string::npos && std::isalpha(static_cast<unsigned char>(t[0])))) {
         if (colon == std::string::npos) fail("expected 'KEY: value' in the header, got '" + t + "'");
         header[trim(t.substr(0, colon))] = trim(t.substr(colon + 1));
         header_line_[trim(t.substr(0, colon))] = line_no_;
@@ -115,7 +116,8 @@ class SopParser {
     if (tmax < 0) fail("TMAX: must be >= 0");
     const long dim = integer(need("DIMENSION"), "DIMENSION");
     if (static_cast<long>(coords.size()) != dim)
-      fail("DIMENSION: says " + std::to_string(dim) + " nodes, NODE_COORD_SECTION lists " + std::to_string(coords.size()));
+      fail("DIMENSION: says " + std::to_string(dim) + " nodes, NODE_COORD_SECTION lists " +
+           std::to_string(coords.size()));
     if (header.count("SETS")) line_no_ = header_line_["SETS"];
     if (header.count("SETS") && integer(header["SETS"], "SETS") != static_cast<long>(sets.size()))
       fail("SETS: says " + header["SETS"] + " sets, GTSP_SET_SECTION lists " + std::to_string(sets.size()));
@@ -198,9 +200,7 @@ std::map<std::string, BestKnown> parseBestKnownCsv(const std::string& text, cons
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
-  auto fail = [&](const std::string& what) {
-    throw InputError(source + ":" + std::to_string(line_no) + ": " + what);
-  };
+  auto fail = [&](const std::string& what) { throw InputError(source + ":" + std::to_string(line_no) + ": " + what); };
   std::getline(in, line);  // the header
   ++line_no;
   while (std::getline(in, line)) {
@@ -218,7 +218,8 @@ std::map<std::string, BestKnown> parseBestKnownCsv(const std::string& text, cons
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != f[1].size() || !std::isfinite(b.reward)) fail("best_known: expected a number, got '" + f[1] + "'");
+    if (used == 0 || used != f[1].size() || !std::isfinite(b.reward))
+      fail("best_known: expected a number, got '" + f[1] + "'");
     if (f[4] != "0" && f[4] != "1") fail("proven_optimal: expected 0 or 1, got '" + f[4] + "'");
     b.proven = f[4] == "1";
     best[f[0]] = b;

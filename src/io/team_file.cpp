@@ -12,21 +12,25 @@ namespace {
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
-bool isYaml(const std::string& path) { return endsWith(path, ".yaml") || endsWith(path, ".yml") || endsWith(path, ".json"); }
+bool isYaml(const std::string& path) {
+  return endsWith(path, ".yaml") || endsWith(path, ".yml") || endsWith(path, ".json");
+}
 }  // namespace
 
 TeamProblem readTeamProblemFile(const std::string& path) {
   if (endsWith(path, ".txt")) return readTop(path);
   if (isYaml(path)) {
     const auto dir_end = path.find_last_of('/');
-    TeamProblem t = parseTeamProblemYaml(readTextFile(path), path, dir_end == std::string::npos ? "." : path.substr(0, dir_end));
+    TeamProblem t =
+        parseTeamProblemYaml(readTextFile(path), path, dir_end == std::string::npos ? "." : path.substr(0, dir_end));
     if (t.name.empty()) {
       const std::string stem = dir_end == std::string::npos ? path : path.substr(dir_end + 1);
       t.name = stem.substr(0, stem.find_last_of('.'));
     }
     return t;
   }
-  throw InputError(path + ": unknown team problem format (expected .txt (TOP), .yaml, .yml or .json; a .sop file with --robots)");
+  throw InputError(
+      path + ": unknown team problem format (expected .txt (TOP), .yaml, .yml or .json; a .sop file with --robots)");
 }
 
 bool isTeamProblemFile(const std::string& path) {

@@ -65,11 +65,13 @@ class TopParser {
     std::vector<Point> points;
     std::vector<std::string> t;
     while (next(t)) {
-      if (t.size() != 3) fail("point " + std::to_string(points.size() + 1) + ": expected 'x y score', got '" + joined(t) + "'");
+      if (t.size() != 3)
+        fail("point " + std::to_string(points.size() + 1) + ": expected 'x y score', got '" + joined(t) + "'");
       const std::string where = "point " + std::to_string(points.size() + 1);
       Point p{number(t[0], where + ".x"), number(t[1], where + ".y"), number(t[2], where + ".score")};
       if (p.score < 0) fail(where + ".score: must be >= 0");
-      if (points.size() >= static_cast<std::size_t>(n)) fail("n: the file has more than n = " + std::to_string(long(n)) + " points");
+      if (points.size() >= static_cast<std::size_t>(n))
+        fail("n: the file has more than n = " + std::to_string(long(n)) + " points");
       points.push_back(p);
     }
     if (points.size() != static_cast<std::size_t>(n))

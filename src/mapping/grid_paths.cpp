@@ -13,7 +13,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
-GridPlanner::GridPlanner(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable, const GridPathOptions& o)
+GridPlanner::GridPlanner(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
+                         const GridPathOptions& o)
     : snap_radius_(o.snap_radius) {
   validateGrid(grid);
   if (traversable.size() != grid.data.size()) throw InputError("grid_paths: traversable mask does not match the map");
@@ -33,7 +34,8 @@ GridPlanner::GridPlanner(const OccupancyGrid& grid, const std::vector<std::uint8
     for (int cx = 0; cx < coarse_.width; ++cx) {
       const int fx = std::min(grid.width - 1, cx * factor_ + factor_ / 2);
       const int fy = std::min(grid.height - 1, cy * factor_ + factor_ / 2);
-      free_[static_cast<std::size_t>(cy) * coarse_.width + cx] = traversable[static_cast<std::size_t>(fy) * grid.width + fx];
+      free_[static_cast<std::size_t>(cy) * coarse_.width + cx] =
+          traversable[static_cast<std::size_t>(fy) * grid.width + fx];
     }
   coarse_.data.assign(free_.size(), 0);
   for (std::size_t i = 0; i < free_.size(); ++i) coarse_.data[i] = free_[i] ? 0 : 100;
@@ -47,7 +49,8 @@ int GridPlanner::cellOf(const Point2& p) const {
   if (free_[idx]) return idx;
   // Snap: the nearest free planning cell within snap_radius (the point was free on the map).
   // Never wider than the grid, whatever snap_radius / resolution says.
-  const int r = static_cast<int>(std::min<double>(std::ceil(snap_radius_ / res_), std::max(coarse_.width, coarse_.height)));
+  const int r =
+      static_cast<int>(std::min<double>(std::ceil(snap_radius_ / res_), std::max(coarse_.width, coarse_.height)));
   int best = -1;
   double best_d = kInf;
   for (int dy = -r; dy <= r; ++dy)
@@ -60,7 +63,8 @@ int GridPlanner::cellOf(const Point2& p) const {
   return best;
 }
 
-void GridPlanner::dijkstra(int source, const std::vector<int>& targets, std::vector<double>& dist, std::vector<int>* parent) const {
+void GridPlanner::dijkstra(int source, const std::vector<int>& targets, std::vector<double>& dist,
+                           std::vector<int>* parent) const {
   const int w = coarse_.width, h = coarse_.height;
   dist.assign(free_.size(), kInf);
   if (parent) parent->assign(free_.size(), -1);
@@ -204,8 +208,9 @@ std::size_t GridPlanner::fillCache(const std::vector<int>& cells, CellDistanceCa
         std::vector<double>& row = cache.rows_[s];
         row.assign(s, kInf);
         if (s > 0) {
-          dijkstra(cache.cells_[s], std::vector<int>(cache.cells_.begin(), cache.cells_.begin() + static_cast<std::ptrdiff_t>(s)),
-                   dist, nullptr);
+          dijkstra(cache.cells_[s],
+                   std::vector<int>(cache.cells_.begin(), cache.cells_.begin() + static_cast<std::ptrdiff_t>(s)), dist,
+                   nullptr);
           for (std::size_t t = 0; t < s; ++t) row[t] = dist[cache.cells_[t]];
         }
         done[s] = 1;

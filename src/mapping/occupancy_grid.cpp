@@ -35,7 +35,8 @@ void OccupancyGrid::cellCenter(int cx, int cy, double& x, double& y) const {
 
 void validateGrid(const OccupancyGrid& g) {
   if (g.width <= 0 || g.height <= 0) throw InputError("map: width and height must be > 0");
-  if (!std::isfinite(g.resolution) || !(g.resolution > 0)) throw InputError("map: resolution must be a finite number > 0");
+  if (!std::isfinite(g.resolution) || !(g.resolution > 0))
+    throw InputError("map: resolution must be a finite number > 0");
   if (g.resolution < kMinMapResolution || g.resolution > kMaxMapResolution)
     throw InputError("map: resolution " + std::to_string(g.resolution) + " m is outside [0.001, 100] m per cell");
   if (!std::isfinite(g.origin.x) || !std::isfinite(g.origin.y) || !std::isfinite(g.origin.yaw))
@@ -78,7 +79,8 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
   OccupancyGrid g;
   g.resolution = yamlNumber(root, "resolution", yaml_path, true, 0);
   if (!(g.resolution >= kMinMapResolution && g.resolution <= kMaxMapResolution))
-    throw InputError(yaml_path + ": resolution: " + std::to_string(g.resolution) + " m is outside [0.001, 100] m per cell");
+    throw InputError(yaml_path + ": resolution: " + std::to_string(g.resolution) +
+                     " m is outside [0.001, 100] m per cell");
   const YAML::Node origin = root["origin"];
   if (!origin || !origin.IsSequence() || origin.size() != 3)
     throw InputError(yaml_path + ": origin: expected [x, y, yaw]");
@@ -90,7 +92,8 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
   const bool negate = yamlNumber(root, "negate", yaml_path, false, 0) != 0;
   const double occ = yamlNumber(root, "occupied_thresh", yaml_path, false, 0.65);
   const double fre = yamlNumber(root, "free_thresh", yaml_path, false, 0.196);
-  if (!(fre >= 0 && fre < occ && occ <= 1)) throw InputError(yaml_path + ": free_thresh/occupied_thresh: need 0 <= free < occupied <= 1");
+  if (!(fre >= 0 && fre < occ && occ <= 1))
+    throw InputError(yaml_path + ": free_thresh/occupied_thresh: need 0 <= free < occupied <= 1");
   const std::string mode = root["mode"] ? root["mode"].as<std::string>() : "trinary";
   if (mode != "trinary" && mode != "scale" && mode != "raw")
     throw InputError(yaml_path + ": mode: '" + mode + "' is not trinary, scale or raw");
@@ -102,8 +105,10 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
     image = dir / image;
   } else if (!fs::exists(image)) {
     const fs::path beside = dir / image.filename();
-    if (!fs::exists(beside)) throw InputError(yaml_path + ": image: " + image.string() + " does not exist (nor " + beside.string() + ")");
-    if (warnings) warnings->push_back(yaml_path + ": image " + image.string() + " does not exist; using " + beside.string());
+    if (!fs::exists(beside))
+      throw InputError(yaml_path + ": image: " + image.string() + " does not exist (nor " + beside.string() + ")");
+    if (warnings)
+      warnings->push_back(yaml_path + ": image " + image.string() + " does not exist; using " + beside.string());
     image = beside;
   }
   // OpenCV's decoders print their complaint on std::cerr before returning an empty image: it
@@ -149,11 +154,16 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
         value = static_cast<std::int8_t>(std::lround(avg) > 100 ? -1 : std::lround(avg));
       } else {
         const double p = negate ? avg / 255.0 : (255.0 - avg) / 255.0;
-        if (transparent) value = -1;
-        else if (p > occ) value = 100;
-        else if (p < fre) value = 0;
-        else if (mode == "scale") value = static_cast<std::int8_t>(std::lround(99.0 * (p - fre) / (occ - fre)));
-        else value = -1;
+        if (transparent)
+          value = -1;
+        else if (p > occ)
+          value = 100;
+        else if (p < fre)
+          value = 0;
+        else if (mode == "scale")
+          value = static_cast<std::int8_t>(std::lround(99.0 * (p - fre) / (occ - fre)));
+        else
+          value = -1;
       }
       // Image row 0 is the top of the map; grid row 0 is the bottom.
       g.data[static_cast<std::size_t>(img.rows - 1 - r) * g.width + c] = value;
@@ -165,7 +175,8 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
 
 std::vector<std::uint8_t> traversableMask(const OccupancyGrid& g, const TraversabilityOptions& o) {
   validateGrid(g);
-  if (!std::isfinite(o.robot_radius) || o.robot_radius < 0) throw InputError("robot_radius: must be a finite number >= 0");
+  if (!std::isfinite(o.robot_radius) || o.robot_radius < 0)
+    throw InputError("robot_radius: must be a finite number >= 0");
   cv::Mat free_space(g.height, g.width, CV_8U);  // 0 at obstacles: distanceTransform measures to them
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x) free_space.at<std::uint8_t>(y, x) = g.at(x, y) >= o.occupied_value ? 0 : 255;

@@ -10,14 +10,16 @@
 namespace osp {
 
 OctomapWorld::OctomapWorld(double resolution) {
-  if (!std::isfinite(resolution) || !(resolution > 0)) throw InputError("octomap resolution: must be a finite number > 0");
+  if (!std::isfinite(resolution) || !(resolution > 0))
+    throw InputError("octomap resolution: must be a finite number > 0");
   tree_ = std::make_shared<octomap::OcTree>(resolution);
 }
 
-OctomapWorld OctomapWorld::fromGrid(const OccupancyGrid& g, double obstacle_height, double resolution, int occupied_value,
-                                    bool unknown_boundary_blocks) {
+OctomapWorld OctomapWorld::fromGrid(const OccupancyGrid& g, double obstacle_height, double resolution,
+                                    int occupied_value, bool unknown_boundary_blocks) {
   validateGrid(g);
-  if (!std::isfinite(obstacle_height) || !(obstacle_height > 0)) throw InputError("obstacle_height: must be a finite number > 0");
+  if (!std::isfinite(obstacle_height) || !(obstacle_height > 0))
+    throw InputError("obstacle_height: must be a finite number > 0");
   OctomapWorld w(resolution);
   // Sample each occupied cell at the octree's resolution so thin walls stay closed; the samples
   // per cell are bounded, so a far finer voxel than cell is refused rather than run for hours.
@@ -34,7 +36,8 @@ OctomapWorld OctomapWorld::fromGrid(const OccupancyGrid& g, double obstacle_heig
     if (v >= 0 || !unknown_boundary_blocks) return false;
     for (int dy = -2; dy <= 2; ++dy)
       for (int dx = -2; dx <= 2; ++dx)
-        if (g.inBounds(cx + dx, cy + dy) && g.at(cx + dx, cy + dy) >= 0 && g.at(cx + dx, cy + dy) < occupied_value) return true;
+        if (g.inBounds(cx + dx, cy + dy) && g.at(cx + dx, cy + dy) >= 0 && g.at(cx + dx, cy + dy) < occupied_value)
+          return true;
     return false;
   };
   for (int cy = 0; cy < g.height; ++cy)
@@ -46,7 +49,8 @@ OctomapWorld OctomapWorld::fromGrid(const OccupancyGrid& g, double obstacle_heig
           const double c = std::cos(g.origin.yaw), s = std::sin(g.origin.yaw);
           const double x = g.origin.x + c * gx - s * gy, y = g.origin.y + s * gx + c * gy;
           for (double z = resolution / 2; z < obstacle_height; z += resolution)
-            w.tree_->updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)), true, true);
+            w.tree_->updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)),
+                                true, true);
         }
     }
   w.tree_->updateInnerOccupancy();
@@ -82,10 +86,12 @@ void OctomapWorld::insertCloud(const std::vector<Point3>& points, const Point3& 
   for (const Point3& p : points)
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
       cloud.push_back(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
-  tree_->insertPointCloud(cloud, octomap::point3d(static_cast<float>(o.x), static_cast<float>(o.y), static_cast<float>(o.z)), max_range);
+  tree_->insertPointCloud(
+      cloud, octomap::point3d(static_cast<float>(o.x), static_cast<float>(o.y), static_cast<float>(o.z)), max_range);
 }
 
-bool OctomapWorld::lineOfSight(const Point3& eye, const Point3& target, double ignore_radius, bool ignore_unknown) const {
+bool OctomapWorld::lineOfSight(const Point3& eye, const Point3& target, double ignore_radius,
+                               bool ignore_unknown) const {
   const octomap::point3d from(static_cast<float>(eye.x), static_cast<float>(eye.y), static_cast<float>(eye.z));
   const octomap::point3d to(static_cast<float>(target.x), static_cast<float>(target.y), static_cast<float>(target.z));
   const octomap::point3d dir = to - from;

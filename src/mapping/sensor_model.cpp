@@ -19,7 +19,8 @@ ViewGeometry viewGeometry(const Point3& eye, const Point3& target, double horizo
 
 double RangeElevationModel::successProbability(const ViewGeometry& v) const {
   const Params& P = params_;
-  double p = P.p_max * std::exp(-0.5 * std::pow((v.range - P.optimal_range) / P.range_sigma, 2)) * std::cos(v.elevation);
+  double p =
+      P.p_max * std::exp(-0.5 * std::pow((v.range - P.optimal_range) / P.range_sigma, 2)) * std::cos(v.elevation);
   if (P.use_detection_score) p *= std::clamp(v.detection_score, 0.0, 1.0);
   return p;
 }

@@ -19,8 +19,10 @@ namespace {
 // slower, and a 4000-viewpoint matrix computes 32M of these).
 double wrappedDiff(double a, double b) {
   double d = a - b;
-  if (d > M_PI) d -= 2 * M_PI;
-  else if (d < -M_PI) d += 2 * M_PI;
+  if (d > M_PI)
+    d -= 2 * M_PI;
+  else if (d < -M_PI)
+    d += 2 * M_PI;
   return std::abs(d);
 }
 double normalized(double a) { return a >= -M_PI && a <= M_PI ? a : std::remainder(a, 2 * M_PI); }
@@ -77,7 +79,8 @@ void validateBuildOptions(const ProblemBuildOptions& o) {
   if (!std::isfinite(v.observe_time) || v.observe_time < 0) throw InputError("observe_time: must be >= 0");
   if (v.max_viewpoints_per_object < 1) throw InputError("max_viewpoints_per_object: must be >= 1");
   if (v.max_viewpoints_total < 1) throw InputError("max_viewpoints_total: must be >= 1");
-  if (!std::isfinite(v.min_separation_deg) || v.min_separation_deg < 0) throw InputError("min_separation: must be >= 0");
+  if (!std::isfinite(v.min_separation_deg) || v.min_separation_deg < 0)
+    throw InputError("min_separation: must be >= 0");
   if (!std::isfinite(v.max_elevation_deg) || v.max_elevation_deg <= 0 || v.max_elevation_deg > 90)
     throw InputError("max_elevation: must be in (0, 90]");
 }
@@ -162,8 +165,9 @@ std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candi
       sp.cell = planning_cell;
       out->valid.push_back(sp);
     }
-    std::stable_sort(out->valid.begin(), out->valid.end(),
-                     [](const ScoredPose& a, const ScoredPose& b) { return a.viewpoint.p_success > b.viewpoint.p_success; });
+    std::stable_sort(out->valid.begin(), out->valid.end(), [](const ScoredPose& a, const ScoredPose& b) {
+      return a.viewpoint.p_success > b.viewpoint.p_success;
+    });
   }
   std::lock_guard<std::mutex> l(poses_->mutex);
   return poses_->by_candidate.emplace(k, std::move(out)).first->second;
@@ -191,7 +195,8 @@ void ProblemBuilder::checkHome(const Point2& home, const std::vector<std::uint8_
     throw InputError(field + ": (" + std::to_string(home.x) + ", " + std::to_string(home.y) +
                      ") is outside the map or in an obstacle");
   if (planner.cellOf(home) < 0 || !planner.isReachable(reachable, home))
-    throw InputError(field + ": (" + std::to_string(home.x) + ", " + std::to_string(home.y) + ") is not reachable from " + from);
+    throw InputError(field + ": (" + std::to_string(home.x) + ", " + std::to_string(home.y) +
+                     ") is not reachable from " + from);
 }
 
 // Per candidate: the reachable poses, best first, spread out in bearing around it; then the
@@ -232,7 +237,8 @@ ProblemBuilder::Kept ProblemBuilder::selectViewpoints(const std::vector<Candidat
       for (const ScoredPose* k : kept[i]) far = far && angleDistance(k->bearing, v.bearing) >= sep - 1e-9;
       if (far) kept[i].push_back(&v);
     }
-    if (kept[i].empty()) report.skipped.push_back({candidates[i].id, "no valid viewpoint (free, reachable, in line of sight)"});
+    if (kept[i].empty())
+      report.skipped.push_back({candidates[i].id, "no valid viewpoint (free, reachable, in line of sight)"});
     total += kept[i].size();
   }
   // Too many: every object keeps its best, then its second best, ... up to the cap.
@@ -305,7 +311,8 @@ void ProblemBuilder::measureViewpoints(std::vector<Point2> order, const std::vec
 
 // The kept viewpoints as objects (in candidate order) and their positions, appended to `points`.
 std::vector<SearchObject> ProblemBuilder::objectsOf(const std::vector<Candidate>& candidates, const Kept& kept,
-                                                    std::vector<Point2>& points, std::vector<GeneratedViewpoint>& vps) const {
+                                                    std::vector<Point2>& points,
+                                                    std::vector<GeneratedViewpoint>& vps) const {
   std::vector<SearchObject> objects;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     if (kept[i].empty()) continue;
@@ -377,7 +384,8 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
   // Legs out of and into node 0 (into it: home when set, no final yaw).
   for (std::size_t k = 0; k < n; ++k) {
     const Point2& end = home ? points[n] : points[0];
-    if (k > 0 || home) T[k * n] = motion.legTime(dist[k * m + (home ? n : 0)], turnAngle(points[k], yaw[k], end, std::nullopt));
+    if (k > 0 || home)
+      T[k * n] = motion.legTime(dist[k * m + (home ? n : 0)], turnAngle(points[k], yaw[k], end, std::nullopt));
     if (k > 0) T[k] = motion.legTime(dist[k], turnAngle(points[0], yaw[0], points[k], yaw[k]));
   }
   for (std::size_t i = 1; i < n; ++i)
@@ -415,7 +423,8 @@ TeamProblem ProblemBuilder::buildTeam(const std::vector<RobotSpec>& robots, cons
       profile[k] = r.motion_profile;
     } else {
       try {
-        motion[k] = std::make_shared<TurnThenDriveModel>(r.speed, r.angular_speed, options_.traversability.robot_radius);
+        motion[k] =
+            std::make_shared<TurnThenDriveModel>(r.speed, r.angular_speed, options_.traversability.robot_radius);
       } catch (const InputError& e) {
         throw InputError(where + "." + e.what());
       }
@@ -426,7 +435,8 @@ TeamProblem ProblemBuilder::buildTeam(const std::vector<RobotSpec>& robots, cons
     }
     if (motion[k]->footprintRadius() > options_.traversability.robot_radius + 1e-9)
       throw InputError(where + ": footprint radius " + std::to_string(motion[k]->footprintRadius()) +
-                       " m is larger than the map's robot_radius " + std::to_string(options_.traversability.robot_radius) +
+                       " m is larger than the map's robot_radius " +
+                       std::to_string(options_.traversability.robot_radius) +
                        " m (inflate the map for the largest robot)");
   }
   auto t0 = Clock::now();
@@ -435,7 +445,8 @@ TeamProblem ProblemBuilder::buildTeam(const std::vector<RobotSpec>& robots, cons
   for (std::size_t k = 0; k < robots.size(); ++k) {
     const std::string where = "robots[" + std::to_string(k) + "]";
     checkHome({robots[k].start.x, robots[k].start.y}, reachable, where + ".start", "robots[0].start");
-    if (robots[k].home) checkHome({robots[k].home->x, robots[k].home->y}, reachable, where + ".home", "robots[0].start");
+    if (robots[k].home)
+      checkHome({robots[k].home->x, robots[k].home->y}, reachable, where + ".home", "robots[0].start");
   }
   Kept kept = selectViewpoints(candidates, reachable, report, deadline);
   report.seconds["viewpoints"] = seconds(t0);
@@ -452,7 +463,8 @@ TeamProblem ProblemBuilder::buildTeam(const std::vector<RobotSpec>& robots, cons
   team.objects = objectsOf(candidates, kept, points, vps);
   const std::size_t nv = points.size();
   std::vector<std::size_t> start_at(robots.size()), home_at(robots.size());
-  for (std::size_t k = 0; k < robots.size(); ++k) start_at[k] = points.size(), points.push_back({robots[k].start.x, robots[k].start.y});
+  for (std::size_t k = 0; k < robots.size(); ++k)
+    start_at[k] = points.size(), points.push_back({robots[k].start.x, robots[k].start.y});
   for (std::size_t k = 0; k < robots.size(); ++k) {
     home_at[k] = robots[k].home ? points.size() : start_at[k];
     if (robots[k].home) points.push_back({robots[k].home->x, robots[k].home->y});
@@ -497,7 +509,9 @@ TeamProblem ProblemBuilder::buildTeam(const std::vector<RobotSpec>& robots, cons
       rt.from_start[v] = motion[k]->legTime(dist[start_at[k] * m + v], turnAngle(s, start_yaw, points[v], yaw[v]));
       rt.to_home[v] = motion[k]->legTime(dist[v * m + home_at[k]], turnAngle(points[v], yaw[v], h, std::nullopt));
     }
-    rt.start_to_home = robots[k].home ? motion[k]->legTime(dist[start_at[k] * m + home_at[k]], turnAngle(s, start_yaw, h, std::nullopt)) : 0.0;
+    rt.start_to_home = robots[k].home ? motion[k]->legTime(dist[start_at[k] * m + home_at[k]],
+                                                           turnAngle(s, start_yaw, h, std::nullopt))
+                                      : 0.0;
   }
   team.finalize();
   validateTeamProblem(team);

@@ -10,7 +10,8 @@ std::string CandidateFusion::add(const std::string& label, const Point3& p, doub
   double best_d = std::numeric_limits<double>::infinity();
   for (auto& c : candidates_) {
     if (c.label != label) continue;
-    const double d = std::sqrt(std::pow(c.position.x - p.x, 2) + std::pow(c.position.y - p.y, 2) + std::pow(c.position.z - p.z, 2));
+    const double d =
+        std::sqrt(std::pow(c.position.x - p.x, 2) + std::pow(c.position.y - p.y, 2) + std::pow(c.position.z - p.z, 2));
     if (d <= radius_ && d < best_d) best_d = d, best = &c;
   }
   if (best) {

@@ -29,7 +29,8 @@ void field(const YAML::Node& parent, const char* key, T& value, const std::strin
   try {
     value = n.as<T>();
   } catch (const YAML::Exception&) {
-    throw InputError(path + ": " + key + ": expected " + (std::is_integral_v<T> ? "an integer" : "a number") + ", got '" +
+    throw InputError(path + ": " + key + ": expected " + (std::is_integral_v<T> ? "an integer" : "a number") +
+                     ", got '" +
                      (n.IsScalar() ? n.Scalar() : std::string("a ") + (n.IsSequence() ? "list" : "mapping")) + "'");
   }
 }
@@ -64,12 +65,14 @@ ColourHistogramDetector::ColourHistogramDetector(std::vector<ColourModel> models
     bool any = false;
     for (std::size_t i = 0; i < m.images.size(); ++i) {
       const cv::Mat& img = m.images[i];
-      if (img.empty() || img.type() != CV_8UC3) throw InputError("model '" + m.label + "': image " + std::to_string(i) + " is not a BGR image");
+      if (img.empty() || img.type() != CV_8UC3)
+        throw InputError("model '" + m.label + "': image " + std::to_string(i) + " is not a BGR image");
       cv::Mat hsv;
       cv::cvtColor(img, hsv, cv::COLOR_BGR2HSV);
       cv::Mat mask = colourMask(hsv, m.params);
       if (i < m.masks.size() && !m.masks[i].empty()) {
-        if (m.masks[i].size() != img.size()) throw InputError("model '" + m.label + "': mask " + std::to_string(i) + " size differs from its image");
+        if (m.masks[i].size() != img.size())
+          throw InputError("model '" + m.label + "': mask " + std::to_string(i) + " size differs from its image");
         cv::Mat given = m.masks[i];
         if (given.channels() > 1) cv::cvtColor(given, given, cv::COLOR_BGR2GRAY);
         mask &= given > 0;
@@ -78,7 +81,8 @@ ColourHistogramDetector::ColourHistogramDetector(std::vector<ColourModel> models
       any = true;
       cv::calcHist(&hsv, 1, channels, mask, hist, 2, sizes, ranges, true, !hist.empty());
     }
-    if (!any) throw InputError("model '" + m.label + "': no coloured pixel in its images (all below min_saturation/min_value)");
+    if (!any)
+      throw InputError("model '" + m.label + "': no coloured pixel in its images (all below min_saturation/min_value)");
     cv::normalize(hist, hist, 0, 255, cv::NORM_MINMAX);
     histograms_.push_back(hist);
   }
@@ -96,14 +100,17 @@ cv::Mat ColourHistogramDetector::backProjectHsv(const cv::Mat& hsv, std::size_t 
 }
 
 std::vector<ColourDetection> ColourHistogramDetector::detect(const cv::Mat& bgr, const cv::Mat* depth,
-                                                            const PinholeIntrinsics* K) const {
+                                                             const PinholeIntrinsics* K) const {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw InputError("image: expected a non-empty 8-bit BGR image");
   cv::Mat depth_m;
   if (depth && !depth->empty()) {
     if (depth->size() != bgr.size()) throw InputError("depth: size differs from the image");
-    if (depth->type() == CV_16UC1) depth->convertTo(depth_m, CV_32F, 1e-3);
-    else if (depth->type() == CV_32FC1) depth_m = *depth;
-    else throw InputError("depth: expected 16UC1 (mm) or 32FC1 (m)");
+    if (depth->type() == CV_16UC1)
+      depth->convertTo(depth_m, CV_32F, 1e-3);
+    else if (depth->type() == CV_32FC1)
+      depth_m = *depth;
+    else
+      throw InputError("depth: expected 16UC1 (mm) or 32FC1 (m)");
     if (!K || !(K->fx > 0) || !(K->fy > 0)) throw InputError("intrinsics: fx and fy must be > 0 with a depth image");
   }
   std::vector<ColourDetection> out;
@@ -125,8 +132,8 @@ std::vector<ColourDetection> ColourHistogramDetector::detect(const cv::Mat& bgr,
     for (int c = 1; c < n; ++c) {
       const double area = stats.at<int>(c, cv::CC_STAT_AREA);
       if (area < p.min_area || area > p.max_area) continue;
-      const cv::Rect box(stats.at<int>(c, cv::CC_STAT_LEFT), stats.at<int>(c, cv::CC_STAT_TOP), stats.at<int>(c, cv::CC_STAT_WIDTH),
-                         stats.at<int>(c, cv::CC_STAT_HEIGHT));
+      const cv::Rect box(stats.at<int>(c, cv::CC_STAT_LEFT), stats.at<int>(c, cv::CC_STAT_TOP),
+                         stats.at<int>(c, cv::CC_STAT_WIDTH), stats.at<int>(c, cv::CC_STAT_HEIGHT));
       const cv::Mat blob = labels(box) == c;
       ColourDetection d;
       d.label = models_[k].label;
@@ -157,7 +164,8 @@ std::vector<ColourDetection> ColourHistogramDetector::detect(const cv::Mat& bgr,
       out.push_back(d);
     }
   }
-  std::sort(out.begin(), out.end(), [](const ColourDetection& a, const ColourDetection& b) { return a.score > b.score; });
+  std::sort(out.begin(), out.end(),
+            [](const ColourDetection& a, const ColourDetection& b) { return a.score > b.score; });
   return out;
 }
 
@@ -172,9 +180,12 @@ std::vector<ColourModel> readColourModels(const std::string& yaml_path, const st
   }
   const YAML::Node list = root["objects"] ? root["objects"] : root;
   std::vector<YAML::Node> items;
-  if (list.IsSequence()) for (const auto& n : list) items.push_back(n);
-  else if (list.IsMap()) items.push_back(list);
-  else throw InputError(yaml_path + ": expected an object model or a list of them under 'objects'");
+  if (list.IsSequence())
+    for (const auto& n : list) items.push_back(n);
+  else if (list.IsMap())
+    items.push_back(list);
+  else
+    throw InputError(yaml_path + ": expected an object model or a list of them under 'objects'");
   std::vector<ColourModel> models;
   auto path = [&](const std::string& p) {
     return std::filesystem::path(p).is_absolute() ? p : (std::filesystem::path(base_dir) / p).string();
@@ -190,7 +201,8 @@ std::vector<ColourModel> readColourModels(const std::string& yaml_path, const st
         m.images.push_back(im);
       }
       if (n["masks"])
-        for (const auto& mk : n["masks"]) m.masks.push_back(cv::imread(path(mk.as<std::string>()), cv::IMREAD_GRAYSCALE));
+        for (const auto& mk : n["masks"])
+          m.masks.push_back(cv::imread(path(mk.as<std::string>()), cv::IMREAD_GRAYSCALE));
       ColourModelParams& p = m.params;
       if (const YAML::Node h = n["histogram"]) {
         field(h, "hue_bins", p.hue_bins, yaml_path);

@@ -25,7 +25,8 @@ SiftIdentifier::SiftIdentifier(const std::vector<cv::Mat>& models, SiftParams pa
     cv::Mat desc;
     sift_->detectAndCompute(grey(models[i]), cv::noArray(), kp, desc);
     if (static_cast<int>(kp.size()) < params_.min_inliers)
-      throw InputError("identifier: model image " + std::to_string(i) + " has only " + std::to_string(kp.size()) + " SIFT features");
+      throw InputError("identifier: model image " + std::to_string(i) + " has only " + std::to_string(kp.size()) +
+                       " SIFT features");
     keypoints_.push_back(kp);
     descriptors_.push_back(desc);
     sizes_.push_back(models[i].size());

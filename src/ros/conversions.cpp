@@ -21,9 +21,7 @@ geometry_msgs::Pose toPoseMsg(const Pose2D& pose, double z) {
   return m;
 }
 
-Pose2D fromPoseMsg(const geometry_msgs::Pose& m) {
-  return {m.position.x, m.position.y, tf2::getYaw(m.orientation)};
-}
+Pose2D fromPoseMsg(const geometry_msgs::Pose& m) { return {m.position.x, m.position.y, tf2::getYaw(m.orientation)}; }
 
 object_search_planner::Viewpoint toViewpointMsg(const SearchProblem& p, int obj, int vp, double arrival) {
   const Viewpoint& v = p.objects[obj].viewpoints[vp];

@@ -35,10 +35,15 @@ using SyncPolicy = message_filters::sync_policies::ApproximateTime<ImageMsg, Ima
 class DetectorNode::Impl {
  public:
   Impl(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : nh_(nh), tf_listener_(tf_), image_sub_(nh, "image", 5), depth_sub_(nh, "depth", 5), info_sub_(nh, "camera_info", 5),
+      : nh_(nh),
+        tf_listener_(tf_),
+        image_sub_(nh, "image", 5),
+        depth_sub_(nh, "depth", 5),
+        info_sub_(nh, "camera_info", 5),
         sync_(SyncPolicy(10), image_sub_, depth_sub_, info_sub_) {
     std::string objects;
-    pnh.param<std::string>("objects", objects, ros::package::getPath("object_search_planner") + "/config/objects/red_cup.yaml");
+    pnh.param<std::string>("objects", objects,
+                           ros::package::getPath("object_search_planner") + "/config/objects/red_cup.yaml");
     pnh.param<std::string>("map_frame", map_frame_, "map");
     pnh.param("fusion_radius", fusion_radius_, 0.3);
     pnh.param("min_hits", min_hits_, 3);
@@ -62,12 +67,14 @@ class DetectorNode::Impl {
   }
 
  private:
-  void onFrame(const ImageMsg::ConstPtr& image, const ImageMsg::ConstPtr& depth, const sensor_msgs::CameraInfo::ConstPtr& info) {
+  void onFrame(const ImageMsg::ConstPtr& image, const ImageMsg::ConstPtr& depth,
+               const sensor_msgs::CameraInfo::ConstPtr& info) {
     cv::Mat bgr, depth_img;
     try {
       if (image->width == 0 || image->height == 0) throw std::runtime_error("empty image");
       bgr = cv_bridge::toCvShare(image, "bgr8")->image;
-      if (depth->encoding != "16UC1" && depth->encoding != "32FC1") throw std::runtime_error("depth encoding '" + depth->encoding + "'");
+      if (depth->encoding != "16UC1" && depth->encoding != "32FC1")
+        throw std::runtime_error("depth encoding '" + depth->encoding + "'");
       depth_img = cv_bridge::toCvShare(depth)->image;
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(5, "detector: frame skipped: %s", e.what());
@@ -85,7 +92,8 @@ class DetectorNode::Impl {
     try {
       tf = tf_.lookupTransform(map_frame_, image->header.frame_id, image->header.stamp, ros::Duration(0.2));
     } catch (const tf2::TransformException& e) {
-      ROS_WARN_THROTTLE(5, "detector: frame skipped: no transform %s -> %s: %s", image->header.frame_id.c_str(), map_frame_.c_str(), e.what());
+      ROS_WARN_THROTTLE(5, "detector: frame skipped: no transform %s -> %s: %s", image->header.frame_id.c_str(),
+                        map_frame_.c_str(), e.what());
       return;
     }
     for (const auto& d : found) {
@@ -112,7 +120,8 @@ class DetectorNode::Impl {
       cv::Mat vis = bgr.clone();
       for (const auto& d : found) {
         cv::rectangle(vis, d.bbox, cv::Scalar(0, 255, 0), 2);
-        cv::putText(vis, d.label, d.bbox.tl() + cv::Point(2, 12), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 255, 0), 1);
+        cv::putText(vis, d.label, d.bbox.tl() + cv::Point(2, 12), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 255, 0),
+                    1);
       }
       debug_pub_.publish(cv_bridge::CvImage(image->header, "bgr8", vis).toImageMsg());
     }
@@ -131,7 +140,6 @@ class DetectorNode::Impl {
   double fusion_radius_ = 0.3;
   int min_hits_ = 3;
 };
-
 
 DetectorNode::DetectorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : impl_(std::make_unique<Impl>(nh, pnh)) {}
 DetectorNode::~DetectorNode() = default;

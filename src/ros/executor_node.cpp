@@ -91,8 +91,7 @@ class ExecutorNode::Impl {
     log_.world = world_ ? world_->name : "robot";
     log_.budget = budget_;
     ROS_INFO("executor: waiting for move_base and %s", plan_service_.c_str());
-    while (ros::ok() && !move_base_.waitForServer(ros::Duration(1.0))) {
-    }
+    while (ros::ok() && !move_base_.waitForServer(ros::Duration(1.0))) {}
     if (!waitForPose(log_.start)) return;
     home_ = log_.start;
     recordPose(log_.start);
@@ -156,7 +155,8 @@ class ExecutorNode::Impl {
     const ObservationOutcome outcome = observe(observe_cmd.object_id);
     leg.observe = (ros::Time::now() - arrived_at).toSec();
     endLeg(leg, d0);
-    return withMission([&](MissionStateMachine& m) { return m.onObservation(observe_cmd.object_id, outcome, budgetLeft()); });
+    return withMission(
+        [&](MissionStateMachine& m) { return m.onObservation(observe_cmd.object_id, outcome, budgetLeft()); });
   }
 
   MissionCommand driveHome(const MissionCommand& cmd) {
@@ -256,7 +256,8 @@ class ExecutorNode::Impl {
   // Appends to the trajectory unless closer than min_step to its last pose.
   void recordPose(const Pose2D& p, double min_step = 0.0) {
     std::lock_guard<std::mutex> l(mutex_);
-    const double step = log_.trajectory.empty() ? 0.0 : std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y);
+    const double step =
+        log_.trajectory.empty() ? 0.0 : std::hypot(p.x - log_.trajectory.back().x, p.y - log_.trajectory.back().y);
     if (!log_.trajectory.empty() && step < min_step) return;
     log_.distance += step;
     log_.trajectory.push_back(p);
@@ -307,7 +308,8 @@ class ExecutorNode::Impl {
     msgs::Identify srv;
     srv.request.object_id = object_id;
     ObservationOutcome outcome = ObservationOutcome::Failed;
-    if (ros::service::waitForService(identify_service_, ros::Duration(10.0)) && ros::service::call(identify_service_, srv)) {
+    if (ros::service::waitForService(identify_service_, ros::Duration(10.0)) &&
+        ros::service::call(identify_service_, srv)) {
       outcome = fromObservationResult(srv.response.result);
       ROS_INFO("executor: %s %s (%s)", object_id.c_str(), toString(outcome), srv.response.message.c_str());
     } else {
@@ -337,7 +339,8 @@ class ExecutorNode::Impl {
     MissionCommand cmd = first;
     for (int attempt = 1;; ++attempt) {
       const MissionCommand next = requestPlanOnce(cmd);
-      if (next.type != Command::DriveToViewpoint || fitsBudget(current_plan_.mission_time, budgetLeft() - budget_reserve_))
+      if (next.type != Command::DriveToViewpoint ||
+          fitsBudget(current_plan_.mission_time, budgetLeft() - budget_reserve_))
         return next;
       ROS_WARN("executor: a plan of %.1f s arrived with %.1f s left%s", current_plan_.mission_time, budgetLeft(),
                attempt < kAttempts ? ": asking again" : ": going home");
@@ -373,7 +376,8 @@ class ExecutorNode::Impl {
           } else {
             current_plan_ = srv.response.plan;
           }
-          return withMission([&](MissionStateMachine& m) { return m.onPlan(toMissionPlan(current_plan_), budgetLeft()); });
+          return withMission(
+              [&](MissionStateMachine& m) { return m.onPlan(toMissionPlan(current_plan_), budgetLeft()); });
         }
       }
       if (!waited) {
@@ -403,8 +407,8 @@ class ExecutorNode::Impl {
       r.candidates_open = mission_.openCandidates();
       log_.plans.push_back(r);
     }
-    ROS_INFO("executor: plan %zu: %d viewpoints, %.1f of %.1f s, %s, %.3f s", log_.plans.size(), r.viewpoints, r.mission_time, left,
-             r.status.c_str(), seconds);
+    ROS_INFO("executor: plan %zu: %d viewpoints, %.1f of %.1f s, %s, %.3f s", log_.plans.size(), r.viewpoints,
+             r.mission_time, left, r.status.c_str(), seconds);
   }
 
   void finish() {
@@ -418,8 +422,10 @@ class ExecutorNode::Impl {
         std::filesystem::create_directories(output_dir_);
         std::ofstream(output_dir_ + "/mission.json") << j.dump(2) << "\n";
         std::ofstream(output_dir_ + "/mission_report.txt") << text;
-        if (grid_.width > 0) cv::imwrite(output_dir_ + "/mission.png", drawMission(grid_, log_, w));
-        else ROS_WARN("executor: no map received; mission.png not written");
+        if (grid_.width > 0)
+          cv::imwrite(output_dir_ + "/mission.png", drawMission(grid_, log_, w));
+        else
+          ROS_WARN("executor: no map received; mission.png not written");
         ROS_INFO("executor: wrote %s/mission.json, mission.png, mission_report.txt", output_dir_.c_str());
       } catch (const std::exception& e) {
         ROS_ERROR("executor: output_dir %s: %s", output_dir_.c_str(), e.what());
@@ -450,9 +456,9 @@ class ExecutorNode::Impl {
   OccupancyGrid grid_;
   MissionStateMachine mission_;
   Pose2D home_;
-  msgs::ViewpointPlan current_plan_;  // the plan last received (mission thread only)
+  msgs::ViewpointPlan current_plan_;               // the plan last received (mission thread only)
   ros::Time mission_start_, leg_start_, leg_end_;  // leg_*: the mission thread's current leg
-  std::atomic<bool> started_{false};  // set by the mission thread, read by the timer
+  std::atomic<bool> started_{false};               // set by the mission thread, read by the timer
 };
 
 ExecutorNode::ExecutorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : impl_(std::make_unique<Impl>(nh, pnh)) {}

@@ -43,7 +43,8 @@ class IdentifierNode::Impl {
   Impl(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), tf_listener_(tf_) {
     const std::string base = ros::package::getPath("object_search_planner");
     std::vector<std::string> files;
-    if (!pnh.getParam("object_files", files)) files = {base + "/config/objects/red_cup.yaml", base + "/config/objects/box.yaml"};
+    if (!pnh.getParam("object_files", files))
+      files = {base + "/config/objects/red_cup.yaml", base + "/config/objects/box.yaml"};
     pnh.param<std::string>("map_frame", map_frame_, "map");
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     pnh.param("arrival_tolerance", arrival_tolerance_, 0.3);
@@ -105,7 +106,8 @@ class IdentifierNode::Impl {
         geometry_msgs::PointStamped in, out;
         in.header.frame_id = cands->header.frame_id.empty() ? map_frame_ : cands->header.frame_id;
         in.point = c.position;
-        const auto tf = tf_.lookupTransform(img.header.frame_id, in.header.frame_id, img.header.stamp, ros::Duration(0.2));
+        const auto tf =
+            tf_.lookupTransform(img.header.frame_id, in.header.frame_id, img.header.stamp, ros::Duration(0.2));
         tf2::doTransform(in, out, tf);
         if (out.point.z <= 0.05) return cv::Point2f(-1e6f, -1e6f);  // behind the camera
         return cv::Point2f(static_cast<float>(info->K[0] * out.point.x / out.point.z + info->K[2]),
@@ -129,7 +131,8 @@ class IdentifierNode::Impl {
     return us == std::string::npos ? object_id : object_id.substr(0, us);
   }
 
-  ObservationResult identify(const std::string& object_id, const std::string& label_in, int& inliers, std::string& message) {
+  ObservationResult identify(const std::string& object_id, const std::string& label_in, int& inliers,
+                             std::string& message) {
     ObservationResult r;
     r.header.stamp = ros::Time::now();
     r.object_id = object_id;
@@ -164,7 +167,8 @@ class IdentifierNode::Impl {
             const double d = cv::pointPolygonTest(id.outline, *p, true);
             if (d < -location_margin_ * img->width) {
               r.result = ObservationResult::REJECTED;
-              message += ", but the match is not at the candidate (" + std::to_string(static_cast<int>(-d)) + " px away)";
+              message +=
+                  ", but the match is not at the candidate (" + std::to_string(static_cast<int>(-d)) + " px away)";
             }
           }
         }
@@ -174,8 +178,7 @@ class IdentifierNode::Impl {
       }
     }
     result_pub_.publish(r);
-    ROS_INFO("object_search_identifier: %s: %s (%s)", object_id.c_str(),
-             observationResultToString(r.result),
+    ROS_INFO("object_search_identifier: %s: %s (%s)", object_id.c_str(), observationResultToString(r.result),
              message.c_str());
     return r;
   }
@@ -204,7 +207,8 @@ class IdentifierNode::Impl {
     }
     for (const auto& v : plan->viewpoints) {
       if (done_.count(v.object_id)) continue;
-      const double d = std::hypot(v.pose.position.x - tf.transform.translation.x, v.pose.position.y - tf.transform.translation.y);
+      const double d =
+          std::hypot(v.pose.position.x - tf.transform.translation.x, v.pose.position.y - tf.transform.translation.y);
       if (d > arrival_tolerance_) continue;
       done_.insert(v.object_id);
       int inliers = 0;
@@ -234,7 +238,6 @@ class IdentifierNode::Impl {
   double arrival_tolerance_ = 0.3, image_timeout_ = 2.0;
   bool identify_on_arrival_ = true;
 };
-
 
 IdentifierNode::IdentifierNode(ros::NodeHandle nh, ros::NodeHandle pnh) : impl_(std::make_unique<Impl>(nh, pnh)) {}
 IdentifierNode::~IdentifierNode() = default;

@@ -158,10 +158,14 @@ bool ParameterReconfigureServer::onSet(dynamic_reconfigure::Reconfigure::Request
     // The parameter server shows what the node uses (rosparam get agrees with dynparam get).
     for (const ParamSpec& spec : plannerParamTable()) {
       const ParamValue v = paramValue(current_, spec);
-      if (auto b = std::get_if<bool>(&v)) pnh_.setParam(spec.name, *b);
-      else if (auto i = std::get_if<long long>(&v)) pnh_.setParam(spec.name, static_cast<int>(std::clamp<long long>(*i, INT_MIN, INT_MAX)));
-      else if (auto d = std::get_if<double>(&v)) pnh_.setParam(spec.name, *d);
-      else pnh_.setParam(spec.name, std::get<std::string>(v));
+      if (auto b = std::get_if<bool>(&v))
+        pnh_.setParam(spec.name, *b);
+      else if (auto i = std::get_if<long long>(&v))
+        pnh_.setParam(spec.name, static_cast<int>(std::clamp<long long>(*i, INT_MIN, INT_MAX)));
+      else if (auto d = std::get_if<double>(&v))
+        pnh_.setParam(spec.name, *d);
+      else
+        pnh_.setParam(spec.name, std::get<std::string>(v));
     }
     apply_(current_);
     ROS_INFO("reconfigure: applied (%zu bools, %zu ints, %zu doubles, %zu strings)", req.config.bools.size(),

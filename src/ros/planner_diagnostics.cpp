@@ -63,7 +63,8 @@ void reportHealth(const PlannerHealth& h, double now_s, diagnostic_updater::Diag
     stat.add("last solve: solve time [s]", fixed(s.solve_s, 3));
     stat.add("last solve: call time [s]", fixed(s.call_s, 3));
     stat.add("last solve: message", s.message);
-    if (mentionsSolverFault(s.message)) raise(Status::WARN, "the last solve had a solver fault (the answer is the best plan known)");
+    if (mentionsSolverFault(s.message))
+      raise(Status::WARN, "the last solve had a solver fault (the answer is the best plan known)");
     if (s.status == "refused") raise(Status::WARN, "the last call was refused: " + s.message);
   }
   stat.add("peak memory [MB]", fixed(peakRssMb(), 1));

@@ -82,10 +82,14 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       ROS_WARN("object_search_planner: ~%s is not a planner parameter (misspelled?): ignored", key.c_str());
   std::vector<double> start;  // a list: not in the parameter table
   if (pnh_.getParam("start", start)) {
-    if (start.size() < 2) ROS_WARN("~start: expected [x, y] or [x, y, yaw]; ignored");
-    else start_param_ = {start[0], start[1], start.size() > 2 ? start[2] : 0.0}, have_start_param_ = true;
+    if (start.size() < 2)
+      ROS_WARN("~start: expected [x, y] or [x, y, yaw]; ignored");
+    else
+      start_param_ = {start[0], start[1], start.size() > 2 ? start[2] : 0.0}, have_start_param_ = true;
   }
-  if (!params_.inject_cbc_fault.empty()) ROS_WARN("object_search_planner: ~inject_cbc_fault=%s: every CBC solve will fail (tests only)", params_.inject_cbc_fault.c_str());
+  if (!params_.inject_cbc_fault.empty())
+    ROS_WARN("object_search_planner: ~inject_cbc_fault=%s: every CBC solve will fail (tests only)",
+             params_.inject_cbc_fault.c_str());
 
   plan_pub_ = pnh_.advertise<msgs::ViewpointPlan>("plan", 1, true);
   path_pub_ = pnh_.advertise<nav_msgs::Path>("plan_path", 1, true);
@@ -100,7 +104,8 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       pnh_, "search", [this](const msgs::PlanSearchGoalConstPtr& g) { onSearchGoal(g); }, false);
   action_->start();
   replan_thread_ = std::thread(&PlannerNode::replanLoop, this);
-  reconfigure_ = std::make_unique<ParameterReconfigureServer>(pnh_, params_, [this](const PlannerParams& p) { applyParams(p); });
+  reconfigure_ =
+      std::make_unique<ParameterReconfigureServer>(pnh_, params_, [this](const PlannerParams& p) { applyParams(p); });
   diagnostics_.setHardwareID("none");
   diagnostics_.add("planner", [this](diagnostic_updater::DiagnosticStatusWrapper& stat) {
     PlannerHealth h;
@@ -110,9 +115,10 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
     }
     reportHealth(h, wallSeconds(), stat);
   });
-  diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_.update(); });
-  ROS_INFO("object_search_planner: ready (solver %s, map frame %s, base frame %s)", params_.solver.c_str(), params_.map_frame.c_str(),
-           params_.base_frame.c_str());
+  diagnostics_timer_ =
+      nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_.update(); });
+  ROS_INFO("object_search_planner: ready (solver %s, map frame %s, base frame %s)", params_.solver.c_str(),
+           params_.map_frame.c_str(), params_.base_frame.c_str());
 }
 
 PlannerNode::~PlannerNode() {
@@ -130,7 +136,8 @@ void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     const OccupancyGrid grid = fromGridMsg(*msg);
     const PlannerParams p = params();
     if (!msg->header.frame_id.empty() && msg->header.frame_id != p.map_frame)
-      ROS_WARN_THROTTLE(10, "map: frame '%s' differs from map_frame '%s'", msg->header.frame_id.c_str(), p.map_frame.c_str());
+      ROS_WARN_THROTTLE(10, "map: frame '%s' differs from map_frame '%s'", msg->header.frame_id.c_str(),
+                        p.map_frame.c_str());
     const std::shared_ptr<World> w = makeWorld(grid, p);
     std::lock_guard<std::mutex> l(state_mutex_);
     w->version = ++state_.map_versions;
@@ -161,7 +168,8 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
   std::optional<geometry_msgs::TransformStamped> tf;
   if (frame != params().map_frame) {
     try {
-      tf = tf_buffer_.lookupTransform(params().map_frame, frame, msg->header.stamp, ros::Duration(params().candidate_tf_timeout));
+      tf = tf_buffer_.lookupTransform(params().map_frame, frame, msg->header.stamp,
+                                      ros::Duration(params().candidate_tf_timeout));
     } catch (const tf2::TransformException& e) {
       reason = "without a transform " + frame + " -> " + params().map_frame + ": " + e.what();
     }
@@ -198,11 +206,13 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
   std::vector<std::string> why;
   if (!no_tf.empty()) why.push_back(countWithFirstIds(no_tf) + " " + reason);
   if (!duplicate.empty()) why.push_back(countWithFirstIds(duplicate) + " repeated an earlier id (the first kept)");
-  if (!bad_reward.empty()) why.push_back(countWithFirstIds(bad_reward) + " with a reward outside " + kCandidateRewardRange);
+  if (!bad_reward.empty())
+    why.push_back(countWithFirstIds(bad_reward) + " with a reward outside " + kCandidateRewardRange);
   for (auto* list : {&no_tf, &duplicate, &bad_reward}) dropped.insert(dropped.end(), list->begin(), list->end());
   reason.clear();
   for (const auto& w : why) reason += (reason.empty() ? "" : "; ") + w;
-  if (!dropped.empty()) ROS_WARN_THROTTLE(5, "candidates: dropped %zu candidate(s): %s", dropped.size(), reason.c_str());
+  if (!dropped.empty())
+    ROS_WARN_THROTTLE(5, "candidates: dropped %zu candidate(s): %s", dropped.size(), reason.c_str());
   std::lock_guard<std::mutex> l(state_mutex_);
   state_.candidates = std::move(out);
   state_.dropped_candidates = std::move(dropped);
@@ -230,7 +240,8 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
       for (const auto& v : state_.last_plan)
         if (v.object_id == msg->object_id) state_.failed_views.push_back({v.object_id, fromPoseMsg(v.pose)});
     } else {
-      ROS_WARN_THROTTLE(5, "observation_results: unknown result %d for '%s' ignored", msg->result, msg->object_id.c_str());
+      ROS_WARN_THROTTLE(5, "observation_results: unknown result %d for '%s' ignored", msg->result,
+                        msg->object_id.c_str());
       return;
     }
     if (state_.policy) {
@@ -265,8 +276,8 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
     // The outcome is in the policy: its next decisions go out at once, no replan.
     const SearchProblem& p = served->follower->problem();
     const PolicyNode& observed = served->follower->policy().nodes[served->observed];
-    publish(*served->world, p, served->last.remaining, p.objects[observed.object].viewpoints[observed.viewpoint].pose, next,
-            served->home);
+    publish(*served->world, p, served->last.remaining, p.objects[observed.object].viewpoints[observed.viewpoint].pose,
+            next, served->home);
     return;
   }
   if (params().replan_on_result) {
@@ -284,7 +295,8 @@ void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   }
   if (!w) return;
   try {
-    const auto tf = tf_buffer_.lookupTransform(params().map_frame, msg->header.frame_id, msg->header.stamp, ros::Duration(0.2));
+    const auto tf =
+        tf_buffer_.lookupTransform(params().map_frame, msg->header.frame_id, msg->header.stamp, ros::Duration(0.2));
     std::vector<Point3> pts;
     sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z");
     for (; x != x.end(); ++x, ++y, ++z) {
@@ -324,7 +336,8 @@ bool PlannerNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Respon
 bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& error) {
   if (params().start_from_tf) {
     try {
-      const auto tf = tf_buffer_.lookupTransform(params().map_frame, params().base_frame, ros::Time(0), ros::Duration(0.5));
+      const auto tf =
+          tf_buffer_.lookupTransform(params().map_frame, params().base_frame, ros::Time(0), ros::Duration(0.5));
       start = {tf.transform.translation.x, tf.transform.translation.y, tf2::getYaw(tf.transform.rotation)};
       return true;
     } catch (const tf2::TransformException& e) {
@@ -337,10 +350,12 @@ bool PlannerNode::startPose(const World& world, Pose2D& start, std::string& erro
 }
 
 std::string PlannerNode::validate(const PlanRequest& r) const {
-  if (!std::isfinite(r.budget) || !(r.budget > 0)) return "time_budget must be a finite number > 0 (got " + std::to_string(r.budget) + ")";
+  if (!std::isfinite(r.budget) || !(r.budget > 0))
+    return "time_budget must be a finite number > 0 (got " + std::to_string(r.budget) + ")";
   if (!std::isfinite(r.min_reward) || r.min_reward < 0) return "min_reward must be a finite number >= 0";
   if (!std::isfinite(r.timeout) || r.timeout < 0) return "planning_timeout must be a finite number >= 0";
-  if (r.timeout > kMaxTimeLimitS) return "planning_timeout must be at most 1e6 s (got " + std::to_string(r.timeout) + ")";
+  if (r.timeout > kMaxTimeLimitS)
+    return "planning_timeout must be at most 1e6 s (got " + std::to_string(r.timeout) + ")";
   const std::string solver = r.solver.empty() ? params().solver : r.solver;
   if (solver == "dmdp-lp")
     return "solver dmdp-lp is an offline diagnostic of the LP relaxation (its plan may break the budget); use it with "
@@ -385,7 +400,8 @@ bool PlannerNode::onPlanSearch(msgs::PlanSearch::Request& req, msgs::PlanSearch:
     noteRefusal(bad);
     return true;
   }
-  const PlanOutcome out = plan(r, t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r))));
+  const PlanOutcome out =
+      plan(r, t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r))));
   res.success = out.success;
   res.message = out.message;
   res.plan = out.plan;
@@ -431,9 +447,12 @@ void PlannerNode::onSearchGoal(const msgs::PlanSearchGoalConstPtr& goal) {
   result.success = out.success;
   result.message = out.message;
   result.plan = out.plan;
-  if (cancel && action_->isPreemptRequested()) action_->setPreempted(result, out.message);
-  else if (out.success) action_->setSucceeded(result, out.message);
-  else action_->setAborted(result, out.message);
+  if (cancel && action_->isPreemptRequested())
+    action_->setPreempted(result, out.message);
+  else if (out.success)
+    action_->setSucceeded(result, out.message);
+  else
+    action_->setAborted(result, out.message);
 }
 
 void PlannerNode::replanLoop() {
@@ -447,7 +466,8 @@ void PlannerNode::replanLoop() {
     {
       std::lock_guard<std::mutex> sl(state_mutex_);
       if (!state_.have_last_request) {
-        ROS_INFO("object_search_planner: observation: no replan, no plan_search call since the start or the last ~reset");
+        ROS_INFO(
+            "object_search_planner: observation: no replan, no plan_search call since the start or the last ~reset");
         continue;
       }
       r = state_.last_request;
@@ -457,7 +477,8 @@ void PlannerNode::replanLoop() {
       ROS_INFO("object_search_planner: budget spent; no replan");
       continue;
     }
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r)));
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutOf(r)));
     replan_cancel_ = false;
     const PlanOutcome out = plan(r, deadline, &replan_cancel_, true);
     if (!out.success) ROS_WARN("object_search_planner: replan failed: %s", out.message.c_str());
@@ -466,8 +487,8 @@ void PlannerNode::replanLoop() {
 
 // One call: wait for the solver, snapshot the state, build the problem, solve, publish. A step
 // that cannot go on throws Refusal with the answer's message.
-PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_point deadline, const std::atomic<bool>* cancel,
-                                           bool background_replan) {
+PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_point deadline,
+                                           const std::atomic<bool>* cancel, bool background_replan) {
   PlanOutcome out;
   out.plan.status = "not solved";  // a refusal: no solver said anything about feasibility
   if (isAdaptive(req.solver.empty() ? params().solver : req.solver) && req.min_reward <= 0)
@@ -488,7 +509,8 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
     out.home = built.home;
     const double build_s = std::chrono::duration<double>(Clock::now() - t_call).count();
     Solved solved = solve(req, built.problem, snap.notes, deadline, cancel);
-    if (background_replan && replan_cancel_) throw Refusal("replan superseded by a plan_search call; nothing published");
+    if (background_replan && replan_cancel_)
+      throw Refusal("replan superseded by a plan_search call; nothing published");
     publishOutcome(snap, built, solved, t_call, build_s, out);
   } catch (const Refusal& r) {
     out.success = false;
@@ -514,7 +536,8 @@ void PlannerNode::noteRefusal(const std::string& message, bool count_call) {
 
 std::shared_ptr<PlannerNode::World> PlannerNode::makeWorld(const OccupancyGrid& grid, const PlannerParams& p) {
   auto w = std::make_shared<World>();
-  w->octomap = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, p.build.obstacle_height, p.build.octomap_resolution));
+  w->octomap =
+      std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, p.build.obstacle_height, p.build.octomap_resolution));
   w->builder = std::make_shared<ProblemBuilder>(grid, w->octomap, p.build);
   return w;
 }
@@ -542,7 +565,8 @@ void PlannerNode::applyParams(const PlannerParams& next) {
     state_.world = w;
     ROS_INFO("object_search_planner: problem-building parameters changed: the map's world was rebuilt");
   } catch (const std::exception& e) {
-    ROS_WARN("object_search_planner: rebuilding the world with the new parameters failed: %s (the old one is kept)", e.what());
+    ROS_WARN("object_search_planner: rebuilding the world with the new parameters failed: %s (the old one is kept)",
+             e.what());
   }
 }
 
@@ -561,12 +585,13 @@ PlannerNode::ProgressScope::~ProgressScope() {
 // A call that could only start with less than kMinSolveS left answers at once (it would hold a
 // spinner thread while calls behind it queue unseen); a background replan gives way to a call.
 constexpr double kMinSolveS = 0.5;
-std::unique_lock<std::timed_mutex> PlannerNode::waitForSolver(Clock::time_point deadline, const std::atomic<bool>* cancel,
-                                                              bool background_replan) {
+std::unique_lock<std::timed_mutex> PlannerNode::waitForSolver(Clock::time_point deadline,
+                                                              const std::atomic<bool>* cancel, bool background_replan) {
   std::unique_lock<std::timed_mutex> serial(solve_mutex_, std::defer_lock);
   const auto min_solve = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kMinSolveS));
   while (!serial.try_lock_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(50)))) {
-    if (Clock::now() >= deadline) throw Refusal("another solve was still running when this call's planning_timeout ran out");
+    if (Clock::now() >= deadline)
+      throw Refusal("another solve was still running when this call's planning_timeout ran out");
     if (cancel && cancel->load()) throw Refusal("cancelled while waiting for another solve");
     if (!background_replan && replan_solving_) {
       replan_cancel_ = true;
@@ -574,9 +599,11 @@ std::unique_lock<std::timed_mutex> PlannerNode::waitForSolver(Clock::time_point 
     }
     const Clock::rep until = solving_until_;
     if (until != 0 && Clock::time_point(Clock::duration(until)) + min_solve > deadline)
-      throw Refusal("another solve may run until " +
-                    std::to_string(std::chrono::duration<double>(Clock::time_point(Clock::duration(until)) - Clock::now()).count()) +
-                    " s from now, and this call's planning_timeout ends before it could solve: answered at once");
+      throw Refusal(
+          "another solve may run until " +
+          std::to_string(
+              std::chrono::duration<double>(Clock::time_point(Clock::duration(until)) - Clock::now()).count()) +
+          " s from now, and this call's planning_timeout ends before it could solve: answered at once");
   }
   return serial;
 }
@@ -603,11 +630,13 @@ PlannerNode::Snapshot PlannerNode::snapshotState(const PlanRequest& req) {
   }
   if (!map_error.empty()) snap.notes += " [" + map_error + "]";
   if (!snap.world) throw Refusal("no map received yet on " + map_sub_.getTopic() + snap.notes);
-  if (!dropped.empty()) snap.notes += " [" + std::to_string(dropped.size()) + " candidate(s) dropped: " + dropped_reason + "]";
+  if (!dropped.empty())
+    snap.notes += " [" + std::to_string(dropped.size()) + " candidate(s) dropped: " + dropped_reason + "]";
   snap.resets = resets;
   if (candidates.empty())
     throw Refusal((dropped.empty() ? "no candidates received yet on " + cand_sub_.getTopic()
-                                   : "every candidate on " + cand_sub_.getTopic() + " was dropped") + snap.notes);
+                                   : "every candidate on " + cand_sub_.getTopic() + " was dropped") +
+                  snap.notes);
   for (const auto& c : candidates)
     if (!finished.count(c.id) && !req.exclude.count(c.id)) snap.open.push_back(c);
   std::string error;
@@ -620,7 +649,8 @@ constexpr double kBuildShare = 0.5;
 
 // The problem of the open candidates on the snapshot's world, less the viewpoints whose
 // observation failed; skipped candidates and build warnings go into snap.notes.
-PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snapshot& snap, Clock::time_point deadline) {
+PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snapshot& snap,
+                                                    Clock::time_point deadline) {
   BuiltProblem b;
   // Replans keep the first call's destination, so the robot still ends the mission at home.
   b.home = req.home ? *req.home : Point2{snap.start.x, snap.start.y};
@@ -628,8 +658,8 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
     // Half of what is left for building at the most (sampling and grid searches stop there,
     // keeping every object's best viewpoints first); the solver gets the rest.
     const double seconds_left = std::chrono::duration<double>(deadline - Clock::now()).count();
-    const auto build_deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kBuildShare * seconds_left));
+    const auto build_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                   std::chrono::duration<double>(kBuildShare * seconds_left));
     b.problem = snap.world->builder->build(snap.start, snap.open, b.home, b.report, nullptr, build_deadline);
   } catch (const std::exception& e) {
     throw Refusal(std::string("cannot build the problem: ") + e.what() + snap.notes);
@@ -648,7 +678,8 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
     for (const SearchObject& o : b.problem.objects) {
       std::vector<const Viewpoint*> best;
       for (const Viewpoint& v : o.viewpoints) best.push_back(&v);
-      std::stable_sort(best.begin(), best.end(), [](const Viewpoint* a, const Viewpoint* c) { return a->p_success > c->p_success; });
+      std::stable_sort(best.begin(), best.end(),
+                       [](const Viewpoint* a, const Viewpoint* c) { return a->p_success > c->p_success; });
       best.resize(std::min(best.size(), keep));
       kept.insert(best.begin(), best.end());
     }
@@ -669,7 +700,8 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
   for (const auto& w : b.report.warnings) snap.notes += " [" + w + "]";
   if (b.problem.numObjects() == 0) {
     throw Refusal((snap.open.empty() ? std::string("every candidate is already identified or rejected")
-                                     : "no candidate has a valid viewpoint") + snap.notes);
+                                     : "no candidate has a valid viewpoint") +
+                  snap.notes);
   }
   b.problem.name = "plan_search";
   b.problem.budget = req.budget;
@@ -710,7 +742,8 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
   {
     std::lock_guard<std::mutex> l(progress_.mutex);
     progress_.latest.solver = solver_name;
-    if (so.min_reward <= 0) progress_.latest.bound = knapsackRewardBound(problem, so.budget);  // until a solver says better
+    if (so.min_reward <= 0)
+      progress_.latest.bound = knapsackRewardBound(problem, so.budget);  // until a solver says better
   }
   try {
     try {
@@ -722,8 +755,8 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
       if (!isAdaptive(solver_name)) throw;
       so.time_limit_s = time_left();
       s.result = makeSolver("auto")->solve(problem, so);
-      s.result.message = std::string(solver_name) + " refused the problem (" + e.what() + "); auto's one-look plan instead" +
-                         (s.result.message.empty() ? "" : ": " + s.result.message);
+      s.result.message = std::string(solver_name) + " refused the problem (" + e.what() +
+                         "); auto's one-look plan instead" + (s.result.message.empty() ? "" : ": " + s.result.message);
       if (s.result.status == SolveStatus::Optimal) s.result.status = SolveStatus::Feasible;  // not the adaptive optimum
     }
   } catch (const std::exception& e) {
@@ -737,8 +770,8 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
 
 // The answer: the plan message, then (when there is a plan) ~plan, its path and markers, the
 // dump and one log line. A what-if query without a plan leaves ~plan as it was.
-void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved, Clock::time_point t_call,
-                                 double build_s, PlanOutcome& out) {
+void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved,
+                                 Clock::time_point t_call, double build_s, PlanOutcome& out) {
   const SearchProblem& problem = built.problem;
   const SolveOptions& so = solved.options;
   SolveResult& result = solved.result;
@@ -753,7 +786,8 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
   if (built.report.cut_by_deadline && result.status == SolveStatus::Optimal) {
     // Optimal for what was measured in time, not for every candidate: say so.
     result.status = SolveStatus::Feasible;
-    result.message = "optimal for the candidates and viewpoints measured before the deadline, not proven optimal for all";
+    result.message =
+        "optimal for the candidates and viewpoints measured before the deadline, not proven optimal for all";
     out.plan.status = toString(result.status);
   }
   out.message = (result.status == SolveStatus::Optimal ? std::string("optimal") : result.message) + snap.notes;
@@ -788,9 +822,11 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
     // A ~reset during the solve keeps the node reset: no policy from before it.
     std::lock_guard<std::mutex> l(state_mutex_);
     state_.policy.reset();
-    if (snap.resets == state_.resets && result.policy && !result.policy->empty() && result.status == SolveStatus::Optimal && so.min_reward <= 0) {
+    if (snap.resets == state_.resets && result.policy && !result.policy->empty() &&
+        result.status == SolveStatus::Optimal && so.min_reward <= 0) {
       ServedPolicy sp;
-      sp.follower = std::make_shared<PolicyFollower>(std::make_shared<const SearchProblem>(problem), result.policy, so.budget);
+      sp.follower =
+          std::make_shared<PolicyFollower>(std::make_shared<const SearchProblem>(problem), result.policy, so.budget);
       sp.world = snap.world;
       sp.origin = stamp;
       sp.solver = result.solver;
@@ -802,14 +838,16 @@ void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built
   std::string proof = "proven optimal";
   if (result.status != SolveStatus::Optimal) {
     proof = "not proven optimal: " + result.message;
-    if (result.bound) proof += " (reward " + std::to_string(result.reward) + ", bound " + std::to_string(*result.bound) + ")";
+    if (result.bound)
+      proof += " (reward " + std::to_string(result.reward) + ", bound " + std::to_string(*result.bound) + ")";
   }
   const double call_s = std::chrono::duration<double>(Clock::now() - t_call).count();
-  ROS_INFO("object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, built in %.3f s (%zu of %zu candidates "
-           "cached, %zu grid searches), solved in %.3f s, answered in %.3f s, %s",
-           result.plan.steps.size(), problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), build_s,
-           built.report.candidates_cached, snap.open.size(), built.report.cells_searched, result.solve_time_s, call_s,
-           proof.c_str());
+  ROS_INFO(
+      "object_search_planner: plan: %zu of %zu objects, %.1f / %.1f s, %s, built in %.3f s (%zu of %zu candidates "
+      "cached, %zu grid searches), solved in %.3f s, answered in %.3f s, %s",
+      result.plan.steps.size(), problem.numObjects(), result.mission_time, so.budget, result.solver.c_str(), build_s,
+      built.report.candidates_cached, snap.open.size(), built.report.cells_searched, result.solve_time_s, call_s,
+      proof.c_str());
 }
 
 void PlannerNode::publish(const World& world, const SearchProblem& p, const Plan& steps, const Pose2D& from,
@@ -841,7 +879,8 @@ void PlannerNode::publish(const World& world, const SearchProblem& p, const Plan
   markers.markers.push_back(clear);
   int id = 0;
   std::map<std::pair<int, int>, int> order;
-  for (std::size_t k = 0; k < steps.steps.size(); ++k) order[{steps.steps[k].object, steps.steps[k].viewpoint}] = static_cast<int>(k) + 1;
+  for (std::size_t k = 0; k < steps.steps.size(); ++k)
+    order[{steps.steps[k].object, steps.steps[k].viewpoint}] = static_cast<int>(k) + 1;
   for (std::size_t i = 0; i < p.numObjects(); ++i)
     for (std::size_t v = 0; v < p.objects[i].viewpoints.size(); ++v) {
       const auto it = order.find({static_cast<int>(i), static_cast<int>(v)});
@@ -881,15 +920,17 @@ std::string PlannerNode::newCandidateFor(const ServedPolicy& sp, const std::set<
   std::set<std::string> known;
   for (const SearchObject& o : sp.follower->problem().objects) known.insert(o.id);
   for (const Candidate& c : state_.candidates)
-    if (!known.count(c.id) && !state_.finished_objects.count(c.id) && !exclude.count(c.id)) return "a new candidate '" + c.id + "'";
+    if (!known.count(c.id) && !state_.finished_objects.count(c.id) && !exclude.count(c.id))
+      return "a new candidate '" + c.id + "'";
   return "";
 }
 
-std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const PlanRequest& req, Clock::time_point deadline) {
+std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const PlanRequest& req,
+                                                                      Clock::time_point deadline) {
   std::unique_lock<std::mutex> l(state_mutex_);
   if (!state_.policy) return std::nullopt;
   const auto wait_end = std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                               std::chrono::duration<double>(kPolicyResultWait)));
+                                                              std::chrono::duration<double>(kPolicyResultWait)));
   policy_cv_.wait_until(l, wait_end, [&] { return !state_.policy || state_.policy->advanced; });
   if (!state_.policy) return std::nullopt;
   ServedPolicy& sp = *state_.policy;
@@ -899,8 +940,8 @@ std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const Plan
   } else if (sp.world != state_.world) {
     why = "a new map arrived";
   } else if (!fitsBudget(sp.last.planned_return - sp.last.planned_now, req.budget)) {
-    why = "its longest branch needs " + std::to_string(sp.last.planned_return - sp.last.planned_now) + " s, the call gives " +
-          std::to_string(req.budget) + " s";
+    why = "its longest branch needs " + std::to_string(sp.last.planned_return - sp.last.planned_now) +
+          " s, the call gives " + std::to_string(req.budget) + " s";
   } else {
     for (const PlanStep& s : sp.last.remaining.steps) {
       const std::string& id = sp.follower->problem().objects[s.object].id;
@@ -925,7 +966,8 @@ std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const Plan
   out.message = "optimal: from the adaptive policy, no re-solve (" + served.last.reason + ")";
   // ~plan, its path and markers went out when the observation advanced the policy.
   ROS_INFO("object_search_planner: plan: %zu objects from the adaptive policy, %.1f / %.1f s (longest branch %.1f s)",
-           out.plan.viewpoints.size(), out.plan.mission_time, req.budget, served.last.planned_return - served.last.planned_now);
+           out.plan.viewpoints.size(), out.plan.mission_time, req.budget,
+           served.last.planned_return - served.last.planned_now);
   return out;
 }
 
@@ -955,8 +997,9 @@ msgs::ViewpointPlan PlannerNode::policyPlanMsg(const ServedPolicy& served, doubl
 void PlannerNode::dump(const SearchProblem& p, const SolveOptions& so, const SolveResult& r) {
   try {
     std::filesystem::create_directories(params().dump_dir);
-    const auto stamp = std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                          std::chrono::system_clock::now().time_since_epoch()).count());
+    const auto stamp = std::to_string(
+        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count());
     writeProblemYamlFile(p, params().dump_dir + "/problem_" + stamp + ".yaml");
     std::ofstream(params().dump_dir + "/plan_" + stamp + ".json") << planToJson(p, so, r).dump(2) << "\n";
   } catch (const std::exception& e) {

@@ -37,7 +37,6 @@ namespace {
 
 using MoveBaseServer = actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>;
 
-
 }  // namespace
 
 class SimNode::Impl {
@@ -80,7 +79,8 @@ class SimNode::Impl {
     pose_ = world_.start;
     if (pnh.getParam("start", start)) {
       osp::Cell cell;
-      if (start.size() < 2 || start.size() > 3 || !std::all_of(start.begin(), start.end(), [](double v) { return std::isfinite(v); }) ||
+      if (start.size() < 2 || start.size() > 3 ||
+          !std::all_of(start.begin(), start.end(), [](double v) { return std::isfinite(v); }) ||
           !world_.grid.worldToCell(start[0], start[1], cell))
         throw osp::InputError("~start: expected finite [x, y] or [x, y, yaw] inside the map");
       pose_ = {start[0], start[1], start.size() > 2 ? start[2] : 0.0};
@@ -98,10 +98,12 @@ class SimNode::Impl {
     map.header.stamp = map.info.map_load_time = now_;
     map_pub_.publish(map);
     publishStaticTf();
-    server_ = std::make_unique<MoveBaseServer>(nh_, "move_base", [this](const move_base_msgs::MoveBaseGoalConstPtr& g) { execute(g); }, false);
+    server_ = std::make_unique<MoveBaseServer>(
+        nh_, "move_base", [this](const move_base_msgs::MoveBaseGoalConstPtr& g) { execute(g); }, false);
     server_->start();
-    ROS_INFO("object_search_sim: world '%s' (%zu objects) on %s, camera %dx%d at %.1f Hz, %.1fx real time", world_.name.c_str(),
-             world_.objects.size(), world_.map_yaml.c_str(), camera_.width, camera_.height, camera_rate_, time_factor_);
+    ROS_INFO("object_search_sim: world '%s' (%zu objects) on %s, camera %dx%d at %.1f Hz, %.1fx real time",
+             world_.name.c_str(), world_.objects.size(), world_.map_yaml.c_str(), camera_.width, camera_.height,
+             camera_rate_, time_factor_);
   }
 
   // The clock: advances simulated time in steps, moves the robot, publishes tf and the camera.
@@ -122,8 +124,10 @@ class SimNode::Impl {
       // Lockstep: if rendering is slow, simulated time waits for it rather than running ahead.
       wall_next += ros::WallDuration(step_ / time_factor_);
       const ros::WallTime w = ros::WallTime::now();
-      if (wall_next > w) (wall_next - w).sleep();
-      else wall_next = w;
+      if (wall_next > w)
+        (wall_next - w).sleep();
+      else
+        wall_next = w;
     }
   }
 
@@ -146,7 +150,8 @@ class SimNode::Impl {
     b2c.transform.translation.z = camera_.mount_height;
     tf2::Quaternion q;
     q.setRPY(-M_PI / 2, 0, -M_PI / 2);  // optical frame: z forward, x right, y down
-    b2c.transform.rotation.x = q.x(), b2c.transform.rotation.y = q.y(), b2c.transform.rotation.z = q.z(), b2c.transform.rotation.w = q.w();
+    b2c.transform.rotation.x = q.x(), b2c.transform.rotation.y = q.y(), b2c.transform.rotation.z = q.z(),
+    b2c.transform.rotation.w = q.w();
     static_tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{m2o, b2c});
   }
 
@@ -227,7 +232,8 @@ class SimNode::Impl {
   void execute(const move_base_msgs::MoveBaseGoalConstPtr& goal) {
     const auto& gp = goal->target_pose;
     if (!gp.header.frame_id.empty() && gp.header.frame_id != map_frame_) {
-      server_->setAborted(move_base_msgs::MoveBaseResult(), "goal frame '" + gp.header.frame_id + "' is not " + map_frame_);
+      server_->setAborted(move_base_msgs::MoveBaseResult(),
+                          "goal frame '" + gp.header.frame_id + "' is not " + map_frame_);
       return;
     }
     const osp::Pose2D target = osp::fromPoseMsg(gp.pose);
@@ -241,8 +247,10 @@ class SimNode::Impl {
       from = pose_;
     }
     std::vector<osp::Point2> path;
-    if (std::hypot(target.x - from.x, target.y - from.y) < 1e-3) path = {{target.x, target.y}};
-    else path = planner_->path({from.x, from.y}, {target.x, target.y});
+    if (std::hypot(target.x - from.x, target.y - from.y) < 1e-3)
+      path = {{target.x, target.y}};
+    else
+      path = planner_->path({from.x, from.y}, {target.x, target.y});
     if (path.empty()) {
       ROS_WARN("object_search_sim: no path to (%.2f, %.2f)", target.x, target.y);
       server_->setAborted(move_base_msgs::MoveBaseResult(), "no path to the goal");
@@ -299,7 +307,6 @@ class SimNode::Impl {
   double goal_yaw_ = 0;
   bool moving_ = false, arrived_ = false;
 };
-
 
 SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : impl_(std::make_unique<Impl>(nh, pnh)) {}
 SimNode::~SimNode() = default;

@@ -35,9 +35,12 @@ SecondLooks secondLooks(const MissionLog& log) {
   for (const auto& o : log.observations) {
     if (missed.count(o.object_id)) {
       ++s.taken;
-      if (o.result == "identified") ++s.identified;
-      else if (o.result == "rejected") ++s.rejected;
-      else ++s.failed;
+      if (o.result == "identified")
+        ++s.identified;
+      else if (o.result == "rejected")
+        ++s.rejected;
+      else
+        ++s.failed;
     }
     if (o.result == "failed") missed.insert(o.object_id);
   }
@@ -135,36 +138,58 @@ nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
   j["planner_restarts_waited"] = log.planner_restarts_waited;
   j["observations"] = nlohmann::json::array();
   for (const auto& o : log.observations)
-    j["observations"].push_back({{"object_id", o.object_id}, {"result", o.result}, {"time", o.time}, {"where", poseJson(o.where)}});
+    j["observations"].push_back(
+        {{"object_id", o.object_id}, {"result", o.result}, {"time", o.time}, {"where", poseJson(o.where)}});
   const SecondLooks again = secondLooks(log);
-  j["second_looks"] = {{"taken", again.taken}, {"identified", again.identified}, {"rejected", again.rejected}, {"failed", again.failed}};
+  j["second_looks"] = {
+      {"taken", again.taken}, {"identified", again.identified}, {"rejected", again.rejected}, {"failed", again.failed}};
   j["identified"] = countResults(log, "identified");
   j["rejected"] = countResults(log, "rejected");
   j["failed"] = countResults(log, "failed");
   j["candidates"] = nlohmann::json::array();
   for (const auto& c : log.candidates)
-    j["candidates"].push_back({{"id", c.id}, {"label", c.label}, {"x", c.position.x}, {"y", c.position.y}, {"z", c.position.z}});
+    j["candidates"].push_back(
+        {{"id", c.id}, {"label", c.label}, {"x", c.position.x}, {"y", c.position.y}, {"z", c.position.z}});
   j["plans"] = nlohmann::json::array();
   for (const auto& p : log.plans)
-    j["plans"].push_back({{"time", p.time}, {"budget_left", p.budget_left}, {"viewpoints", p.viewpoints},
-                          {"candidates_open", p.candidates_open}, {"mission_time", p.mission_time},
-                          {"expected_reward", p.expected_reward}, {"call_seconds", p.call_seconds}, {"status", p.status},
-                          {"solver", p.solver}, {"message", p.message}});
+    j["plans"].push_back({{"time", p.time},
+                          {"budget_left", p.budget_left},
+                          {"viewpoints", p.viewpoints},
+                          {"candidates_open", p.candidates_open},
+                          {"mission_time", p.mission_time},
+                          {"expected_reward", p.expected_reward},
+                          {"call_seconds", p.call_seconds},
+                          {"status", p.status},
+                          {"solver", p.solver},
+                          {"message", p.message}});
   j["legs"] = nlohmann::json::array();
   for (const auto& l : log.legs) {
     const bool k = known(l);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double planned = k ? plannedTotal(l) : nan, error = k ? executedTotal(l) - planned : nan;
-    j["legs"].push_back({{"object_id", l.object_id}, {"home", l.object_id.empty()}, {"plan", l.plan}, {"start", l.start},
-                         {"reached", l.reached}, {"distance", l.distance}, {"replan", l.replan},
-                         {"planned", {{"drive", num(l.planned_drive)}, {"observe", num(l.planned_observe)}, {"total", num(planned)}}},
-                         {"executed", {{"drive", l.drive}, {"observe", l.observe}, {"total", executedTotal(l)}}},
-                         {"error", num(error)}, {"error_percent", k && planned > 0 ? num(percent(error, planned)) : nlohmann::json(nullptr)}});
+    j["legs"].push_back(
+        {{"object_id", l.object_id},
+         {"home", l.object_id.empty()},
+         {"plan", l.plan},
+         {"start", l.start},
+         {"reached", l.reached},
+         {"distance", l.distance},
+         {"replan", l.replan},
+         {"planned", {{"drive", num(l.planned_drive)}, {"observe", num(l.planned_observe)}, {"total", num(planned)}}},
+         {"executed", {{"drive", l.drive}, {"observe", l.observe}, {"total", executedTotal(l)}}},
+         {"error", num(error)},
+         {"error_percent", k && planned > 0 ? num(percent(error, planned)) : nlohmann::json(nullptr)}});
   }
   const MissionTiming t = missionTiming(log);
-  j["timing"] = {{"planned", t.planned}, {"executed", t.executed}, {"compared", t.compared}, {"error", t.error},
-                 {"error_percent", t.error_percent}, {"legs_unknown", t.legs_unknown}, {"unknown_executed", t.unknown_executed},
-                 {"replan", t.replan}, {"other", t.other},
+  j["timing"] = {{"planned", t.planned},
+                 {"executed", t.executed},
+                 {"compared", t.compared},
+                 {"error", t.error},
+                 {"error_percent", t.error_percent},
+                 {"legs_unknown", t.legs_unknown},
+                 {"unknown_executed", t.unknown_executed},
+                 {"replan", t.replan},
+                 {"other", t.other},
                  {"drive", {{"planned", t.drive_planned}, {"executed", t.drive_executed}}},
                  {"observe", {{"planned", t.observe_planned}, {"executed", t.observe_executed}}},
                  {"within_budget", t.within_budget}};
@@ -173,8 +198,12 @@ nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
   if (world) {
     j["truth"] = nlohmann::json::array();
     for (const TruthRow& r : matchTruth(log, *world))
-      j["truth"].push_back({{"object_id", r.object_id}, {"label", r.label}, {"role", r.decoy ? "decoy" : "target"},
-                            {"candidate", r.candidate}, {"error", r.error}, {"result", r.result}});
+      j["truth"].push_back({{"object_id", r.object_id},
+                            {"label", r.label},
+                            {"role", r.decoy ? "decoy" : "target"},
+                            {"candidate", r.candidate},
+                            {"error", r.error},
+                            {"result", r.result}});
   }
   return j;
 }
@@ -185,50 +214,59 @@ std::string formatMissionReport(const MissionLog& log, const SimWorld* world) {
   s << "=== Mission report: " << log.world << " ===\n";
   const int identified = countResults(log, "identified"), rejected = countResults(log, "rejected"),
             failed = countResults(log, "failed");
-  s << "time used      " << log.time_used << " s of a " << log.budget << " s budget (" << (log.budget > 0 ? 100 * log.time_used / log.budget : 0)
-    << "%), plus " << log.look_around_time << " s looking around first\n";
-  s << "driven         " << log.distance << " m, " << (log.returned_home ? "back home" : "NOT back home") << " (" << log.end_reason << ")\n";
-  s << "candidates     " << log.candidates.size() << " proposed; " << log.observations.size() << " observed: " << identified
-    << " identified, " << rejected << " rejected, " << failed << " failed\n";
+  s << "time used      " << log.time_used << " s of a " << log.budget << " s budget ("
+    << (log.budget > 0 ? 100 * log.time_used / log.budget : 0) << "%), plus " << log.look_around_time
+    << " s looking around first\n";
+  s << "driven         " << log.distance << " m, " << (log.returned_home ? "back home" : "NOT back home") << " ("
+    << log.end_reason << ")\n";
+  s << "candidates     " << log.candidates.size() << " proposed; " << log.observations.size()
+    << " observed: " << identified << " identified, " << rejected << " rejected, " << failed << " failed\n";
   const SecondLooks again = secondLooks(log);
   s << "second looks   " << again.taken << " (at objects a look had missed): " << again.identified << " identified, "
     << again.rejected << " rejected, " << again.failed << " failed\n";
-  if (log.planner_restarts_waited) s << "planner        waited " << log.planner_restarts_waited << " time(s) for plan_search to come back\n";
+  if (log.planner_restarts_waited)
+    s << "planner        waited " << log.planner_restarts_waited << " time(s) for plan_search to come back\n";
   s << "\nplans (" << log.plans.size() << "):\n";
   s << "     t [s]  budget left  open  viewpoints  planned [s]  call [s]  status\n";
   for (const auto& p : log.plans)
-    s << std::setw(10) << p.time << std::setw(13) << p.budget_left << std::setw(6) << p.candidates_open << std::setw(12) << p.viewpoints
-      << std::setw(13) << p.mission_time << std::setprecision(3) << std::setw(10) << p.call_seconds << std::setprecision(1) << "  "
-      << p.status << (p.message.empty() || p.message == "optimal" ? "" : " (" + p.message + ")") << "\n";
+    s << std::setw(10) << p.time << std::setw(13) << p.budget_left << std::setw(6) << p.candidates_open << std::setw(12)
+      << p.viewpoints << std::setw(13) << p.mission_time << std::setprecision(3) << std::setw(10) << p.call_seconds
+      << std::setprecision(1) << "  " << p.status
+      << (p.message.empty() || p.message == "optimal" ? "" : " (" + p.message + ")") << "\n";
   if (!log.legs.empty()) {
     const MissionTiming t = missionTiming(log);
     s << "\nplanned vs executed time (" << log.legs.size() << " legs; error = executed - planned):\n";
-    s << "     t [s]  leg              m driven  replan  drive plan  exec  observe plan  exec   total plan  exec    error [s]      [%]\n";
+    s << "     t [s]  leg              m driven  replan  drive plan  exec  observe plan  exec   total plan  exec    "
+         "error [s]      [%]\n";
     for (const auto& l : log.legs) {
       const bool k = known(l);
       const double planned = plannedTotal(l), error = executedTotal(l) - planned;
-      s << std::setw(10) << l.start << "  " << std::left << std::setw(16) << (l.object_id.empty() ? "(home)" : l.object_id) << std::right
-        << std::setw(9) << l.distance << std::setw(8) << l.replan;
-      if (k) s << std::setw(12) << l.planned_drive;
-      else s << std::setw(12) << "?";
+      s << std::setw(10) << l.start << "  " << std::left << std::setw(16)
+        << (l.object_id.empty() ? "(home)" : l.object_id) << std::right << std::setw(9) << l.distance << std::setw(8)
+        << l.replan;
+      if (k)
+        s << std::setw(12) << l.planned_drive;
+      else
+        s << std::setw(12) << "?";
       s << std::setw(6) << l.drive << std::setw(14) << l.planned_observe << std::setw(6) << l.observe;
       if (k)
-        s << std::setw(13) << planned << std::setw(6) << executedTotal(l) << std::setw(13) << signedFixed(error, 1) << std::setw(9)
-          << (planned > 0 ? signedFixed(percent(error, planned), 1) : std::string("-"));
+        s << std::setw(13) << planned << std::setw(6) << executedTotal(l) << std::setw(13) << signedFixed(error, 1)
+          << std::setw(9) << (planned > 0 ? signedFixed(percent(error, planned), 1) : std::string("-"));
       else
         s << std::setw(13) << "?" << std::setw(6) << executedTotal(l) << std::setw(13) << "?" << std::setw(9) << "?";
       s << (l.reached ? "" : "  not reached") << "\n";
     }
     s << "mission time   planned " << t.planned << " s, executed " << t.executed << " s";
-    if (t.legs_unknown) s << " (" << t.compared << " s without the " << t.legs_unknown << " leg(s) with no planned time)";
+    if (t.legs_unknown)
+      s << " (" << t.compared << " s without the " << t.legs_unknown << " leg(s) with no planned time)";
     s << ": error " << signedFixed(t.error, 1) << " s (" << signedFixed(t.error_percent, 1) << "%); "
       << (t.within_budget ? "within" : "OVER") << " the " << log.budget << " s budget";
     if (!t.within_budget) s << " by " << log.time_used - log.budget << " s";
     s << "\n";
-    s << "  error from   drives " << signedFixed(t.drive_executed - t.drive_planned, 1) << " s (" << t.drive_executed << " of "
-      << t.drive_planned << "), observations " << signedFixed(t.observe_executed - t.observe_planned, 1) << " s ("
-      << t.observe_executed << " of " << t.observe_planned << "), replanning " << signedFixed(t.replan, 1) << " s, other "
-      << signedFixed(t.other, 1) << " s\n";
+    s << "  error from   drives " << signedFixed(t.drive_executed - t.drive_planned, 1) << " s (" << t.drive_executed
+      << " of " << t.drive_planned << "), observations " << signedFixed(t.observe_executed - t.observe_planned, 1)
+      << " s (" << t.observe_executed << " of " << t.observe_planned << "), replanning " << signedFixed(t.replan, 1)
+      << " s, other " << signedFixed(t.other, 1) << " s\n";
     if (t.legs_unknown)
       s << "  ? = no planned time: the drive home is planned only when the last plan followed had one viewpoint left\n";
   }
@@ -240,13 +278,16 @@ std::string formatMissionReport(const MissionLog& log, const SimWorld* world) {
     s << "  object          role    candidate        error [m]  result\n";
     int targets = 0, found = 0, decoys_ok = 0, decoys = 0;
     for (const TruthRow& r : matchTruth(log, *world)) {
-      s << "  " << std::left << std::setw(16) << r.object_id << std::setw(8) << (r.decoy ? "decoy" : "target") << std::setw(17)
-        << (r.candidate.empty() ? "-" : r.candidate) << std::right << std::setprecision(2) << std::setw(9)
-        << (r.candidate.empty() ? 0.0 : r.error) << std::setprecision(1) << "  " << r.result << "\n";
-      if (r.decoy) ++decoys, decoys_ok += r.result != "identified";
-      else ++targets, found += r.result == "identified";
+      s << "  " << std::left << std::setw(16) << r.object_id << std::setw(8) << (r.decoy ? "decoy" : "target")
+        << std::setw(17) << (r.candidate.empty() ? "-" : r.candidate) << std::right << std::setprecision(2)
+        << std::setw(9) << (r.candidate.empty() ? 0.0 : r.error) << std::setprecision(1) << "  " << r.result << "\n";
+      if (r.decoy)
+        ++decoys, decoys_ok += r.result != "identified";
+      else
+        ++targets, found += r.result == "identified";
     }
-    s << "targets identified " << found << "/" << targets << "; decoys not identified " << decoys_ok << "/" << decoys << "\n";
+    s << "targets identified " << found << "/" << targets << "; decoys not identified " << decoys_ok << "/" << decoys
+      << "\n";
   }
   return s.str();
 }
@@ -258,7 +299,8 @@ cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimW
     for (int x = 0; x < grid.width; ++x)
       if (grid.at(x, y) >= 0) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   if (x1 < 0) x0 = 0, y0 = 0, x1 = std::max(0, grid.width - 1), y1 = std::max(0, grid.height - 1);
-  x0 = std::max(0, x0 - 5), y0 = std::max(0, y0 - 5), x1 = std::min(grid.width - 1, x1 + 5), y1 = std::min(grid.height - 1, y1 + 5);
+  x0 = std::max(0, x0 - 5), y0 = std::max(0, y0 - 5), x1 = std::min(grid.width - 1, x1 + 5),
+  y1 = std::min(grid.height - 1, y1 + 5);
   const int w = x1 - x0 + 1, h = y1 - y0 + 1;
   const double scale = std::max(1.0, 900.0 / std::max(w, h));
   const int legend = 150;
@@ -271,14 +313,17 @@ cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimW
     return cv::Point(static_cast<int>((gx - x0) * scale), static_cast<int>((y1 + 1 - gy) * scale));
   };
   const int r = std::max(4, static_cast<int>(0.15 / grid.resolution * scale));
-  const cv::Scalar blue(200, 90, 20), green(40, 170, 40), red(40, 40, 220), orange(0, 140, 255), purple(160, 40, 160), black(0, 0, 0);
+  const cv::Scalar blue(200, 90, 20), green(40, 170, 40), red(40, 40, 220), orange(0, 140, 255), purple(160, 40, 160),
+      black(0, 0, 0);
   for (std::size_t i = 1; i < log.trajectory.size(); ++i)
-    cv::line(img, toPx(log.trajectory[i - 1].x, log.trajectory[i - 1].y), toPx(log.trajectory[i].x, log.trajectory[i].y), blue, 2, cv::LINE_AA);
+    cv::line(img, toPx(log.trajectory[i - 1].x, log.trajectory[i - 1].y),
+             toPx(log.trajectory[i].x, log.trajectory[i].y), blue, 2, cv::LINE_AA);
   if (world)
     for (const auto& o : world->objects) {
       const cv::Point p = toPx(o.position.x, o.position.y);
       if (o.decoy) {
-        const std::vector<cv::Point> dia{p + cv::Point(0, -r), p + cv::Point(r, 0), p + cv::Point(0, r), p + cv::Point(-r, 0)};
+        const std::vector<cv::Point> dia{p + cv::Point(0, -r), p + cv::Point(r, 0), p + cv::Point(0, r),
+                                         p + cv::Point(-r, 0)};
         cv::fillConvexPoly(img, dia, orange, cv::LINE_AA);
       } else {
         cv::rectangle(img, cv::Rect(p.x - r, p.y - r, 2 * r, 2 * r), red, cv::FILLED);
@@ -295,7 +340,8 @@ cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimW
       cv::line(img, p + cv::Point(-r - 3, r + 3), p + cv::Point(r + 3, -r - 3), black, 2, cv::LINE_AA);
     }
   }
-  for (const auto& o : log.observations) cv::drawMarker(img, toPx(o.where.x, o.where.y), blue, cv::MARKER_TRIANGLE_UP, 2 * r, 2);
+  for (const auto& o : log.observations)
+    cv::drawMarker(img, toPx(o.where.x, o.where.y), blue, cv::MARKER_TRIANGLE_UP, 2 * r, 2);
   cv::circle(img, toPx(log.start.x, log.start.y), r + 2, green, cv::FILLED, cv::LINE_AA);
   // Legend.
   const int lx = img.cols - legend + 8;
@@ -303,7 +349,11 @@ cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimW
   auto entry = [&](const std::string& text, const cv::Scalar& c, int kind) {
     const cv::Point p(lx + 6, ly - 4);
     if (kind == 0) cv::rectangle(img, cv::Rect(p.x - 5, p.y - 5, 10, 10), c, cv::FILLED);
-    if (kind == 1) cv::fillConvexPoly(img, std::vector<cv::Point>{p + cv::Point(0, -6), p + cv::Point(6, 0), p + cv::Point(0, 6), p + cv::Point(-6, 0)}, c);
+    if (kind == 1)
+      cv::fillConvexPoly(
+          img,
+          std::vector<cv::Point>{p + cv::Point(0, -6), p + cv::Point(6, 0), p + cv::Point(0, 6), p + cv::Point(-6, 0)},
+          c);
     if (kind == 2) cv::circle(img, p, 4, c, 2);
     if (kind == 3) cv::circle(img, p, 7, c, 3);
     if (kind == 4) cv::line(img, p - cv::Point(6, 0), p + cv::Point(6, 0), c, 2);

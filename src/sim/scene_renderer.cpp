@@ -24,7 +24,8 @@ cv::Vec3b sample(const cv::Mat& tex, double u, double v) {
 
 double CameraModel::fx() const { return (width / 2.0) / std::tan(hfov_deg * M_PI / 360.0); }
 
-SceneRenderer::SceneRenderer(const SimWorld& world, int occupied_value) : world_(world), occupied_value_(occupied_value) {
+SceneRenderer::SceneRenderer(const SimWorld& world, int occupied_value)
+    : world_(world), occupied_value_(occupied_value) {
   validateGrid(world.grid);
 }
 
@@ -38,11 +39,13 @@ Point3 SceneRenderer::cameraPosition(const Pose2D& r, const CameraModel& c) {
   return {r.x + c.mount_x * std::cos(r.yaw), r.y + c.mount_x * std::sin(r.yaw), c.mount_height};
 }
 
-bool SceneRenderer::firstWall(double ox, double oy, double dx, double dy, double max_t, double& t_hit, bool& x_face) const {
+bool SceneRenderer::firstWall(double ox, double oy, double dx, double dy, double max_t, double& t_hit,
+                              bool& x_face) const {
   // Amanatides-Woo traversal in grid coordinates (rotated maps supported through the origin).
   const OccupancyGrid& g = world_.grid;
   const double c = std::cos(g.origin.yaw), s = std::sin(g.origin.yaw), res = g.resolution;
-  const double gx = (c * (ox - g.origin.x) + s * (oy - g.origin.y)) / res, gy = (-s * (ox - g.origin.x) + c * (oy - g.origin.y)) / res;
+  const double gx = (c * (ox - g.origin.x) + s * (oy - g.origin.y)) / res,
+               gy = (-s * (ox - g.origin.x) + c * (oy - g.origin.y)) / res;
   const double gdx = (c * dx + s * dy) / res, gdy = (-s * dx + c * dy) / res;
   int cx = static_cast<int>(std::floor(gx)), cy = static_cast<int>(std::floor(gy));
   const int sx = gdx > 0 ? 1 : -1, sy = gdy > 0 ? 1 : -1;
@@ -73,7 +76,8 @@ std::optional<RayHit> SceneRenderer::hitObject(std::size_t i, const Point3& o, c
   const SimObject& ob = world_.objects[i];
   // Into the object's frame: base centre at the origin, yaw removed.
   const double c = std::cos(-ob.yaw), s = std::sin(-ob.yaw);
-  const double lx = c * (o.x - ob.position.x) - s * (o.y - ob.position.y), ly = s * (o.x - ob.position.x) + c * (o.y - ob.position.y);
+  const double lx = c * (o.x - ob.position.x) - s * (o.y - ob.position.y),
+               ly = s * (o.x - ob.position.x) + c * (o.y - ob.position.y);
   const double lz = o.z - ob.position.z;
   const double dx = c * d.x - s * d.y, dy = s * d.x + c * d.y, dz = d.z;
   const double hx = ob.size.x / 2, hy = ob.size.y / 2, h = ob.size.z;
@@ -114,8 +118,10 @@ std::optional<RayHit> SceneRenderer::hitObject(std::size_t i, const Point3& o, c
   if (!ob.texture.empty() && axis != 2) {
     // u runs to the right of a viewer facing the face (mirror-free for SIFT).
     double u = 0.5;
-    if (axis == 0) u = px > 0 ? 0.5 + py / ob.size.y : 0.5 - py / ob.size.y;
-    else if (axis == 1) u = py > 0 ? 0.5 - px / ob.size.x : 0.5 + px / ob.size.x;
+    if (axis == 0)
+      u = px > 0 ? 0.5 + py / ob.size.y : 0.5 - py / ob.size.y;
+    else if (axis == 1)
+      u = py > 0 ? 0.5 - px / ob.size.x : 0.5 + px / ob.size.x;
     else {
       // Cylinders stand for rotationally symmetric objects (cups, tins): every side looks like
       // the texture, so u is the offset across the silhouette as this ray's origin sees it.
@@ -124,18 +130,22 @@ std::optional<RayHit> SceneRenderer::hitObject(std::size_t i, const Point3& o, c
     }
     hit.colour = sample(ob.texture, u, v);
   } else if (axis == 2) {
-    hit.colour = cv::Vec3b(static_cast<unsigned char>(ob.colour[0] * 0.8), static_cast<unsigned char>(ob.colour[1] * 0.8),
-                           static_cast<unsigned char>(ob.colour[2] * 0.8));
+    hit.colour =
+        cv::Vec3b(static_cast<unsigned char>(ob.colour[0] * 0.8), static_cast<unsigned char>(ob.colour[1] * 0.8),
+                  static_cast<unsigned char>(ob.colour[2] * 0.8));
   }
   return hit;
 }
 
-RayHit SceneRenderer::shadeEnvironment(const Point3& o, const Point3& d, double t_wall, bool wall_found, bool x_face) const {
+RayHit SceneRenderer::shadeEnvironment(const Point3& o, const Point3& d, double t_wall, bool wall_found,
+                                       bool x_face) const {
   RayHit hit;
   double t_plane = kInf;
   cv::Vec3b plane_colour;
-  if (d.z < 0) t_plane = -o.z / d.z, plane_colour = kFloor;
-  else if (d.z > 0) t_plane = (world_.wall_height - o.z) / d.z, plane_colour = kCeiling;
+  if (d.z < 0)
+    t_plane = -o.z / d.z, plane_colour = kFloor;
+  else if (d.z > 0)
+    t_plane = (world_.wall_height - o.z) / d.z, plane_colour = kCeiling;
   if (wall_found && t_wall <= t_plane) {
     hit.t = t_wall;
     hit.colour = x_face ? kWallX : kWallY;
@@ -144,7 +154,8 @@ RayHit SceneRenderer::shadeEnvironment(const Point3& o, const Point3& d, double 
     hit.colour = plane_colour;
     if (d.z < 0) {  // a faint 1 m floor grid: texture for the eye, not for the detectors
       const double px = o.x + t_plane * d.x, py = o.y + t_plane * d.y;
-      if (std::abs(px - std::round(px)) < 0.02 || std::abs(py - std::round(py)) < 0.02) hit.colour = cv::Vec3b(135, 150, 165);
+      if (std::abs(px - std::round(px)) < 0.02 || std::abs(py - std::round(py)) < 0.02)
+        hit.colour = cv::Vec3b(135, 150, 165);
     }
   }
   return hit;
@@ -167,10 +178,12 @@ std::optional<RayHit> SceneRenderer::cast(const Point3& o, const Point3& d, doub
 }
 
 void CameraModel::validate() const {
-  if (width <= 0 || height <= 0 || width > 4096 || height > 4096) throw InputError("camera: width and height must be in 1..4096");
+  if (width <= 0 || height <= 0 || width > 4096 || height > 4096)
+    throw InputError("camera: width and height must be in 1..4096");
   if (!(hfov_deg > 1 && hfov_deg < 170)) throw InputError("camera: hfov must be in (1, 170) degrees");
   if (!(max_range > 0)) throw InputError("camera: max_range must be > 0");
-  if (!std::isfinite(mount_x) || !std::isfinite(mount_height)) throw InputError("camera: mount_x and mount_height must be finite");
+  if (!std::isfinite(mount_x) || !std::isfinite(mount_height))
+    throw InputError("camera: mount_x and mount_height must be finite");
   if (!(noise_sigma >= 0) || !(depth_noise >= 0)) throw InputError("camera: noise and depth_noise must be >= 0");
 }
 

@@ -84,17 +84,23 @@ SimWorld readSimWorld(const std::string& path, const std::string& package_dir) {
     if (role != "target" && role != "decoy") throw InputError(where + ".role: 'target' or 'decoy', not '" + role + "'");
     o.decoy = role == "decoy";
     const std::string shape = n["shape"] ? n["shape"].as<std::string>() : "box";
-    if (shape == "box") o.shape = SimObject::Shape::Box;
-    else if (shape == "cylinder") o.shape = SimObject::Shape::Cylinder;
-    else throw InputError(where + ".shape: 'box' or 'cylinder', not '" + shape + "'");
-    o.position = {finite(n["x"], where + ".x"), finite(n["y"], where + ".y"), n["z"] ? finite(n["z"], where + ".z") : 0.0};
+    if (shape == "box")
+      o.shape = SimObject::Shape::Box;
+    else if (shape == "cylinder")
+      o.shape = SimObject::Shape::Cylinder;
+    else
+      throw InputError(where + ".shape: 'box' or 'cylinder', not '" + shape + "'");
+    o.position = {finite(n["x"], where + ".x"), finite(n["y"], where + ".y"),
+                  n["z"] ? finite(n["z"], where + ".z") : 0.0};
     if (n["yaw"]) o.yaw = finite(n["yaw"], where + ".yaw");
     if (const YAML::Node sz = n["size"]) {
       if (!sz.IsSequence() || sz.size() != 3) throw InputError(where + ".size: expected [x, y, z] in m");
       o.size = {finite(sz[0], where + ".size"), finite(sz[1], where + ".size"), finite(sz[2], where + ".size")};
     }
     if (!(o.size.x > 0 && o.size.y > 0 && o.size.z > 0)) throw InputError(where + ".size: every extent must be > 0");
-    if (!w.grid.worldToCell(o.position.x, o.position.y, c)) throw InputError(where + ": (" + std::to_string(o.position.x) + ", " + std::to_string(o.position.y) + ") is outside the map");
+    if (!w.grid.worldToCell(o.position.x, o.position.y, c))
+      throw InputError(where + ": (" + std::to_string(o.position.x) + ", " + std::to_string(o.position.y) +
+                       ") is outside the map");
     if (const YAML::Node col = n["colour"]) {
       if (!col.IsSequence() || col.size() != 3) throw InputError(where + ".colour: expected [r, g, b] in 0..255");
       for (int k = 0; k < 3; ++k) {
@@ -109,7 +115,8 @@ SimWorld readSimWorld(const std::string& path, const std::string& package_dir) {
       if (o.texture.empty()) throw InputError(where + ".texture: cannot read " + f);
       if (const YAML::Node tint = n["tint"]) {  // [r, g, b] gains, e.g. to colour a grey texture
         if (!tint.IsSequence() || tint.size() != 3) throw InputError(where + ".tint: expected [r, g, b] gains");
-        const cv::Scalar gain(finite(tint[2], where + ".tint"), finite(tint[1], where + ".tint"), finite(tint[0], where + ".tint"));
+        const cv::Scalar gain(finite(tint[2], where + ".tint"), finite(tint[1], where + ".tint"),
+                              finite(tint[0], where + ".tint"));
         cv::multiply(o.texture, gain, o.texture);
       }
       // A decoy wears a target's colours without its texture: blur them away.
@@ -118,7 +125,8 @@ SimWorld readSimWorld(const std::string& path, const std::string& package_dir) {
       if (blur > 0) cv::GaussianBlur(o.texture, o.texture, cv::Size(0, 0), blur);
       if (!n["colour"]) {
         const cv::Scalar mean = cv::mean(o.texture);
-        o.colour = cv::Vec3b(static_cast<unsigned char>(mean[0]), static_cast<unsigned char>(mean[1]), static_cast<unsigned char>(mean[2]));
+        o.colour = cv::Vec3b(static_cast<unsigned char>(mean[0]), static_cast<unsigned char>(mean[1]),
+                             static_cast<unsigned char>(mean[2]));
       }
     }
     w.objects.push_back(std::move(o));

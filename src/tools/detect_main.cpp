@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
       if (d.point) e["point"] = {d.point->x, d.point->y, d.point->z};
       j.push_back(e);
       cv::rectangle(vis, d.bbox, cv::Scalar(0, 255, 0), 2);
-      cv::putText(vis, d.label + " " + std::to_string(d.score).substr(0, 4), d.bbox.tl() + cv::Point(2, 14), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 255, 0), 1);
+      cv::putText(vis, d.label + " " + std::to_string(d.score).substr(0, 4), d.bbox.tl() + cv::Point(2, 14),
+                  cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 255, 0), 1);
     }
     if (!out_image.empty() && !cv::imwrite(out_image, vis)) throw osp::InputError(out_image + ": cannot write");
     std::cout << j.dump(2) << "\n";

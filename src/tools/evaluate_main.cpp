@@ -30,9 +30,13 @@ int main(int argc, char** argv) {
                  "adaptive: the solver whose policy tree is run (default adaptive; a deterministic solver's plan "
                  "runs as a tree that ignores outcomes); others: the solver of every (re)plan (default auto)");
   app.add_option("--runs", runs, "Monte-Carlo missions")->check(osp::integerIn(1, 1000000000))->capture_default_str();
-  app.add_option("--seed", seed, "seed of the outcome draws")->check(osp::integerIn(0, 9223372036854775807LL))->capture_default_str();
-  app.add_option("--budget", budget, "mission-time budget in s (overrides the file's budget)")->check(osp::finiteIn(0, DBL_MAX));
-  app.add_option("--time-limit", time_limit, "wall-clock limit in s: of the adaptive solve (default 60) or of each plan (default 1)")
+  app.add_option("--seed", seed, "seed of the outcome draws")
+      ->check(osp::integerIn(0, 9223372036854775807LL))
+      ->capture_default_str();
+  app.add_option("--budget", budget, "mission-time budget in s (overrides the file's budget)")
+      ->check(osp::finiteIn(0, DBL_MAX));
+  app.add_option("--time-limit", time_limit,
+                 "wall-clock limit in s: of the adaptive solve (default 60) or of each plan (default 1)")
       ->check(osp::finiteIn(0, 1e9, true));
   app.add_option("--max-looks", max_looks, "observations of one object at most (default: unlimited)")
       ->check(osp::integerIn(1, 1000000));
@@ -41,7 +45,8 @@ int main(int argc, char** argv) {
       ->check(osp::integerIn(1, 1LL << 30))
       ->capture_default_str();
   int robots = 0;
-  app.add_option("--robots", robots, "a team of this many identical robots from a one-robot file, each with ceil(budget / robots)")
+  app.add_option("--robots", robots,
+                 "a team of this many identical robots from a one-robot file, each with ceil(budget / robots)")
       ->check(osp::integerIn(1, 1000));
 
   // A team (a TOP file, a YAML with robots, or --robots): replan or open-loop, team_simulate.h.
@@ -52,7 +57,8 @@ int main(int argc, char** argv) {
     osp::TeamProblem team;
     if (osp::isTeamProblemFile(path)) {
       if (app.count("--robots")) throw osp::InputError("--robots: " + path + " has its robots already");
-      if (app.count("--budget")) throw osp::InputError("--budget: a team's budgets are per robot (robots[].budget, a TOP file's tmax)");
+      if (app.count("--budget"))
+        throw osp::InputError("--budget: a team's budgets are per robot (robots[].budget, a TOP file's tmax)");
       team = osp::readTeamProblemFile(path);
     } else {
       const osp::SearchProblem one = osp::readProblemFile(path);

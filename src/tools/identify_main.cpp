@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
       cv::Mat vis = s.clone();
       std::vector<cv::Point> poly;
       for (const auto& c : id.outline) poly.emplace_back(cvRound(c.x), cvRound(c.y));
-      if (!poly.empty()) cv::polylines(vis, poly, true, id.identified ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2);
+      if (!poly.empty())
+        cv::polylines(vis, poly, true, id.identified ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255), 2);
       if (!cv::imwrite(out_image, vis)) throw osp::InputError(out_image + ": cannot write");
     }
     std::cout << j.dump(2) << "\n";

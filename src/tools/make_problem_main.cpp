@@ -26,10 +26,13 @@ void drawProblem(const osp::OccupancyGrid& g, const osp::SearchProblem& p, const
   };
   for (const auto& v : vps) {
     const cv::Scalar col = osp::objectColour(v.object);
-    cv::line(img, px(v.eye.x, v.eye.y), px(v.target.x, v.target.y), col * 0.5 + cv::Scalar(127, 127, 127), 1, cv::LINE_AA);
+    cv::line(img, px(v.eye.x, v.eye.y), px(v.target.x, v.target.y), col * 0.5 + cv::Scalar(127, 127, 127), 1,
+             cv::LINE_AA);
     cv::circle(img, px(v.viewpoint.pose.x, v.viewpoint.pose.y), 3 * scale, col, 2, cv::LINE_AA);
   }
-  for (std::size_t i = 0; i < cands.size(); ++i) cv::drawMarker(img, px(cands[i].x, cands[i].y), osp::objectColour(static_cast<int>(i)), cv::MARKER_CROSS, 8 * scale, 2);
+  for (std::size_t i = 0; i < cands.size(); ++i)
+    cv::drawMarker(img, px(cands[i].x, cands[i].y), osp::objectColour(static_cast<int>(i)), cv::MARKER_CROSS, 8 * scale,
+                   2);
   cv::drawMarker(img, px(p.start.x, p.start.y), cv::Scalar(0, 0, 0), cv::MARKER_SQUARE, 10 * scale, 2);
   if (!cv::imwrite(out, img)) throw osp::InputError(out + ": cannot write image");
 }
@@ -42,36 +45,42 @@ int main(int argc, char** argv) {
   app.add_option("--map", map_path, "map_server YAML")->required()->check(osp::inputFile());
   app.add_option("--candidates", cands_path, "candidates YAML")->required()->check(osp::inputFile());
   app.add_option("--params", params_path, "planner parameters (config/planner.yaml)")->check(osp::inputFile());
-  app.add_option("--octomap", octomap_path, "OcTree (.bt/.ot) for line of sight instead of the extruded map")->check(osp::inputFile());
+  app.add_option("--octomap", octomap_path, "OcTree (.bt/.ot) for line of sight instead of the extruded map")
+      ->check(osp::inputFile());
   app.add_option("--out", out_path, "problem YAML (default: stdout)");
   app.add_option("--image", image_path, "PNG of the map, candidates, viewpoints and rays");
   return osp::runCli("object_search_make_problem", app, argc, argv, [&]() -> int {
     std::vector<std::string> warnings;
     const osp::OccupancyGrid grid = osp::readMapServerYaml(map_path, &warnings);
-    const osp::ProblemBuildOptions opts = params_path.empty() ? osp::ProblemBuildOptions{} : osp::readBuildOptions(params_path);
+    const osp::ProblemBuildOptions opts =
+        params_path.empty() ? osp::ProblemBuildOptions{} : osp::readBuildOptions(params_path);
     const osp::CandidatesFile cands = osp::readCandidatesFile(cands_path);
     if (cands.frame_id != "map")
-      throw osp::InputError(cands_path + ": frame_id: '" + cands.frame_id + "' (the CLI works in the map frame only; the node transforms with tf2)");
-    const osp::OctomapWorld world = octomap_path.empty()
-                                        ? osp::OctomapWorld::fromGrid(grid, opts.obstacle_height, opts.octomap_resolution,
-                                                                      opts.traversability.occupied_value)
-                                        : osp::OctomapWorld::fromFile(octomap_path);
+      throw osp::InputError(cands_path + ": frame_id: '" + cands.frame_id +
+                            "' (the CLI works in the map frame only; the node transforms with tf2)");
+    const osp::OctomapWorld world =
+        octomap_path.empty() ? osp::OctomapWorld::fromGrid(grid, opts.obstacle_height, opts.octomap_resolution,
+                                                           opts.traversability.occupied_value)
+                             : osp::OctomapWorld::fromFile(octomap_path);
     osp::ProblemBuildReport report;
     std::vector<osp::GeneratedViewpoint> vps;
     osp::SearchProblem p = osp::buildSearchProblem(grid, world, cands.start, cands.candidates, opts, report, &vps);
     p.name = cands_path.substr(cands_path.find_last_of('/') + 1);
     p.name = p.name.substr(0, p.name.find_last_of('.'));
     for (const auto& w : warnings) std::cerr << "object_search_make_problem: warning: " << w << "\n";
-    for (const auto& [id, why] : report.skipped) std::cerr << "object_search_make_problem: skipped candidate " << id << ": " << why << "\n";
-    std::cerr << "object_search_make_problem: " << p.numObjects() << " objects, " << p.numViewpoints() << " viewpoints ("
-              << report.poses_sampled << " poses sampled: " << report.poses_blocked << " not traversable, "
-              << report.poses_unreachable << " unreachable, " << report.poses_occluded << " occluded)\n";
+    for (const auto& [id, why] : report.skipped)
+      std::cerr << "object_search_make_problem: skipped candidate " << id << ": " << why << "\n";
+    std::cerr << "object_search_make_problem: " << p.numObjects() << " objects, " << p.numViewpoints()
+              << " viewpoints (" << report.poses_sampled << " poses sampled: " << report.poses_blocked
+              << " not traversable, " << report.poses_unreachable << " unreachable, " << report.poses_occluded
+              << " occluded)\n";
     if (out_path.empty()) {
       osp::writeProblemYaml(p, std::cout);
     } else {
       osp::writeProblemYamlFile(p, out_path);
     }
-    if (!image_path.empty()) drawProblem(grid, p, cands.candidates, vps, opts.traversability.occupied_value, image_path);
+    if (!image_path.empty())
+      drawProblem(grid, p, cands.candidates, vps, opts.traversability.occupied_value, image_path);
     return 0;
   });
 }

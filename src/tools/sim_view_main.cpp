@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   ox->needs(oy);
   oy->needs(ox);
   app.add_option("--yaw", yaw, "rad")->check(osp::finiteIn(-10, 10));
-  app.add_option("--facing", facing, "object id: look at it from --distance m, from the --bearing side (rad; default its yaw)")
+  app.add_option("--facing", facing,
+                 "object id: look at it from --distance m, from the --bearing side (rad; default its yaw)")
       ->excludes(ox)
       ->excludes(oy);
   app.add_option("--distance", distance, "m")->check(osp::finiteIn(0, 100, true));
@@ -48,8 +49,9 @@ int main(int argc, char** argv) {
     }
     osp::Cell cell;
     if (!w.grid.worldToCell(pose.x, pose.y, cell))
-      throw osp::InputError(std::string(facing.empty() ? "--x/--y" : "--distance") + ": the camera at (" + std::to_string(pose.x) + ", " +
-                            std::to_string(pose.y) + ") is outside the map of " + world_path);
+      throw osp::InputError(std::string(facing.empty() ? "--x/--y" : "--distance") + ": the camera at (" +
+                            std::to_string(pose.x) + ", " + std::to_string(pose.y) + ") is outside the map of " +
+                            world_path);
     const osp::SceneRenderer r(w);
     const osp::RgbdFrame f = r.render(pose, cam);
     if (!cv::imwrite(out, f.bgr)) throw osp::InputError("--out: cannot write " + out);
@@ -62,10 +64,11 @@ int main(int argc, char** argv) {
       osp::MissionLog log;
       log.world = w.name;
       log.start = pose;
-      if (!cv::imwrite(top_view, osp::drawMission(w.grid, log, &w))) throw osp::InputError("--top-view: cannot write " + top_view);
+      if (!cv::imwrite(top_view, osp::drawMission(w.grid, log, &w)))
+        throw osp::InputError("--top-view: cannot write " + top_view);
     }
-    std::cout << "pose " << pose.x << " " << pose.y << " " << pose.yaw << "  fx " << cam.fx() << " fy " << cam.fy() << " cx "
-              << cam.cx() << " cy " << cam.cy() << "\n";
+    std::cout << "pose " << pose.x << " " << pose.y << " " << pose.yaw << "  fx " << cam.fx() << " fy " << cam.fy()
+              << " cx " << cam.cx() << " cy " << cam.cy() << "\n";
     return 0;
   });
 }

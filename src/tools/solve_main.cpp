@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
       ->required()
       ->check(osp::inputFile());
   int robots = 0;
-  app.add_option("--robots", robots, "a team of this many identical robots from a one-robot file, each with ceil(budget / robots)")
+  app.add_option("--robots", robots,
+                 "a team of this many identical robots from a one-robot file, each with ceil(budget / robots)")
       ->check(osp::integerIn(1, 1000));
   app.add_option("--budget", budget_text, "mission-time budget in s (overrides the file's budget)");
   app.add_option("--min-reward", min_reward_text, "fastest plan with at least this reward (the CMDP query)");
@@ -30,16 +31,24 @@ int main(int argc, char** argv) {
   app.add_option("--solver", solver_name, "solver: " + solvers)->capture_default_str();
   app.add_option("--strategy", opts.strategy, "Alg. 1 strategy for dmdp-milp (ascending|descending|bisect|direct)");
   app.add_option("--time-limit", time_limit_text, "wall-clock limit in s")->capture_default_str();
-  app.add_option("--seed", opts.seed, "seed of randomised solvers")->check(osp::integerIn(0, 4294967295LL))->capture_default_str();
-  app.add_option("--max-states", opts.max_states, "size cap: DP labels (default: none but the memory limit), DMDP states (default 200k) or adaptive value pieces (default 20M); 0: default")
+  app.add_option("--seed", opts.seed, "seed of randomised solvers")
+      ->check(osp::integerIn(0, 4294967295LL))
+      ->capture_default_str();
+  app.add_option("--max-states", opts.max_states,
+                 "size cap: DP labels (default: none but the memory limit), DMDP states (default 200k) or adaptive "
+                 "value pieces (default 20M); 0: default")
       ->check(osp::integerIn(0, 1000000000000LL));
   opts.max_memory_mb = osp::kDefaultCliMaxMemoryMb;
-  app.add_option("--max-memory-mb", opts.max_memory_mb,
-                 "memory limit in MiB of what the solver stores (dp: labels; past it dp answers its best plan, not proven)")
+  app.add_option(
+         "--max-memory-mb", opts.max_memory_mb,
+         "memory limit in MiB of what the solver stores (dp: labels; past it dp answers its best plan, not proven)")
       ->check(osp::integerIn(1, 1LL << 30))
       ->capture_default_str();
-  app.add_option("--max-looks", max_looks_text, "adaptive solvers: observations of one object at most (default: no cap)");
-  app.add_option("--format", format, "output: json or table")->check(CLI::IsMember({"json", "table"}))->capture_default_str();
+  app.add_option("--max-looks", max_looks_text,
+                 "adaptive solvers: observations of one object at most (default: no cap)");
+  app.add_option("--format", format, "output: json or table")
+      ->check(CLI::IsMember({"json", "table"}))
+      ->capture_default_str();
   app.add_option("--out", out_path, "write the output here instead of stdout");
   app.add_flag("--verbose", opts.verbose, "solver log on stderr");
   std::string time_constraint = "every-branch";
@@ -69,7 +78,8 @@ int main(int argc, char** argv) {
     osp::TeamProblem team;
     if (osp::isTeamProblemFile(path)) {
       if (app.count("--robots")) throw osp::InputError("--robots: " + path + " has its robots already");
-      if (!budget_text.empty()) throw osp::InputError("--budget: a team's budgets are per robot (robots[].budget, a TOP file's tmax)");
+      if (!budget_text.empty())
+        throw osp::InputError("--budget: a team's budgets are per robot (robots[].budget, a TOP file's tmax)");
       team = osp::readTeamProblemFile(path);
     } else {
       const osp::SearchProblem one = osp::readProblemFile(path);
@@ -130,7 +140,8 @@ int main(int argc, char** argv) {
     if (!(opts.time_limit_s > 0)) throw osp::InputError("--time-limit: must be > 0");
     if (app.count("--max-looks")) {
       if (solver_name != "adaptive" && solver_name != "adaptive-milp")
-        throw osp::InputError("--max-looks: only for the adaptive solvers (adaptive, adaptive-milp), not '" + solver_name + "'");
+        throw osp::InputError("--max-looks: only for the adaptive solvers (adaptive, adaptive-milp), not '" +
+                              solver_name + "'");
       const bool digits = max_looks_text.find_first_not_of("0123456789") == std::string::npos;
       if (!digits || max_looks_text.empty() || max_looks_text.size() > 9 || std::stoi(max_looks_text) < 1)
         throw osp::InputError("--max-looks: expected an integer in [1, 999999999], got '" + max_looks_text + "'");

@@ -8,7 +8,6 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
     osp::parseSop(std::string(reinterpret_cast<const char*>(data), size), "fuzz.sop");
-  } catch (const osp::InputError&) {
-  }
+  } catch (const osp::InputError&) {}
   return 0;
 }

@@ -19,7 +19,8 @@ osp_test::Shared<object_search_planner::CandidateObjectArray::ConstPtr> g_last; 
 
 TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
   ros::NodeHandle nh;
-  ros::Publisher img_pub = nh.advertise<sensor_msgs::Image>("image", 5), depth_pub = nh.advertise<sensor_msgs::Image>("depth", 5);
+  ros::Publisher img_pub = nh.advertise<sensor_msgs::Image>("image", 5),
+                 depth_pub = nh.advertise<sensor_msgs::Image>("depth", 5);
   ros::Publisher info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera_info", 5);
   const boost::function<void(const object_search_planner::CandidateObjectArray::ConstPtr&)> keep =
       [](const object_search_planner::CandidateObjectArray::ConstPtr& m) { g_last.set(m); };
@@ -31,7 +32,8 @@ TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
   sensor_msgs::CameraInfo info;
   info.width = img.cols, info.height = img.rows;
   info.K = {500, 0, 300, 0, 500, 200, 0, 0, 1};
-  ASSERT_TRUE(osp_test::waitFor([&] { return img_pub.getNumSubscribers() > 0 && depth_pub.getNumSubscribers() > 0; }, 30.0));
+  ASSERT_TRUE(
+      osp_test::waitFor([&] { return img_pub.getNumSubscribers() > 0 && depth_pub.getNumSubscribers() > 0; }, 30.0));
   for (int frame = 0; frame < 12; ++frame) {
     std_msgs::Header h;
     h.stamp = ros::Time::now();
@@ -42,7 +44,8 @@ TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
       empty.header = h;
       empty.encoding = "bgr8";
       img_pub.publish(empty);
-      depth_pub.publish(*cv_bridge::CvImage(h, "mono8", cv::Mat(img.rows, img.cols, CV_8UC1, cv::Scalar(1))).toImageMsg());
+      depth_pub.publish(
+          *cv_bridge::CvImage(h, "mono8", cv::Mat(img.rows, img.cols, CV_8UC1, cv::Scalar(1))).toImageMsg());
       info_pub.publish(info);
     } else {
       img_pub.publish(*cv_bridge::CvImage(h, "bgr8", img).toImageMsg());
@@ -51,10 +54,13 @@ TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
     }
     ros::Duration(0.2).sleep();
   }
-  ASSERT_TRUE(osp_test::waitFor([] {
-    const auto m = g_last.get();
-    return m && !m->candidates.empty();
-  }, 30.0)) << "no candidates";
+  ASSERT_TRUE(osp_test::waitFor(
+      [] {
+        const auto m = g_last.get();
+        return m && !m->candidates.empty();
+      },
+      30.0))
+      << "no candidates";
   const auto last = g_last.get();
   EXPECT_EQ(last->header.frame_id, "map");
   const auto& c = last->candidates.front();

@@ -43,10 +43,12 @@ nlohmann::json waitForReport() {
     report = s->data;
   });
   ros::Subscriber sub = nh.subscribe<std_msgs::String>("/object_search_executor/report", 1, cb);
-  const bool got = waitFor([&] {
-    std::lock_guard<std::mutex> l(m);
-    return !report.empty();
-  }, g_timeout);
+  const bool got = waitFor(
+      [&] {
+        std::lock_guard<std::mutex> l(m);
+        return !report.empty();
+      },
+      g_timeout);
   if (!got) return {};
   std::lock_guard<std::mutex> l(m);
   return nlohmann::json::parse(report);
@@ -56,7 +58,8 @@ const osp::SimObject* nearest(const osp::SimWorld& w, const std::string& label, 
   const osp::SimObject* best = nullptr;
   d = 1e9;
   for (const auto& o : w.objects)
-    if (o.label == label && std::hypot(o.position.x - x, o.position.y - y) < d) d = std::hypot(o.position.x - x, o.position.y - y), best = &o;
+    if (o.label == label && std::hypot(o.position.x - x, o.position.y - y) < d)
+      d = std::hypot(o.position.x - x, o.position.y - y), best = &o;
   return best;
 }
 
@@ -65,10 +68,11 @@ TEST(Mission, BagDrivenCandidatesAndPlan) {
   ros::NodeHandle nh;
   std::mutex m;
   msgs::CandidateObjectArray last;
-  auto cb = boost::function<void(const msgs::CandidateObjectArray::ConstPtr&)>([&](const msgs::CandidateObjectArray::ConstPtr& c) {
-    std::lock_guard<std::mutex> l(m);
-    last = *c;
-  });
+  auto cb = boost::function<void(const msgs::CandidateObjectArray::ConstPtr&)>(
+      [&](const msgs::CandidateObjectArray::ConstPtr& c) {
+        std::lock_guard<std::mutex> l(m);
+        last = *c;
+      });
   ros::Subscriber sub = nh.subscribe<msgs::CandidateObjectArray>("/candidates", 1, cb);
   // By the bag's last camera frame the look-around has shown every object in view: wait until
   // the detector has answered a frame of the bag's last 1.5 s (the detector stamps candidates
@@ -80,17 +84,20 @@ TEST(Mission, BagDrivenCandidatesAndPlan) {
       if (const auto img = mi.instantiate<sensor_msgs::Image>()) last_frame = std::max(last_frame, img->header.stamp);
   }
   ASSERT_FALSE(last_frame.isZero()) << g_bag << " has no /camera/rgb/image_raw";
-  const bool bag_done = waitFor([&] {
-    std::lock_guard<std::mutex> l(m);
-    return !last.header.stamp.isZero() && last.header.stamp >= last_frame - ros::Duration(1.5);
-  }, 90.0);
+  const bool bag_done = waitFor(
+      [&] {
+        std::lock_guard<std::mutex> l(m);
+        return !last.header.stamp.isZero() && last.header.stamp >= last_frame - ros::Duration(1.5);
+      },
+      90.0);
   msgs::CandidateObjectArray cands;
   {
     std::lock_guard<std::mutex> l(m);
     cands = last;
   }
   // Not an assertion of its own: a detector that skipped the last frames is judged by what it found.
-  if (!bag_done) ADD_FAILURE() << "no candidates from the bag's last frames within 90 s (last at " << cands.header.stamp << ")";
+  if (!bag_done)
+    ADD_FAILURE() << "no candidates from the bag's last frames within 90 s (last at " << cands.header.stamp << ")";
   ASSERT_GE(cands.candidates.size(), 4u) << "too few candidates from the bag";
   std::map<std::string, const osp::SimObject*> truth_of;
   for (const auto& c : cands.candidates) {
@@ -117,8 +124,9 @@ TEST(Mission, BagDrivenCandidatesAndPlan) {
     const osp::Point3 eye{v.pose.position.x, v.pose.position.y, g_sensor_height}, c = o.centre();
     const double bx = c.x - eye.x, by = c.y - eye.y, b = std::hypot(bx, by), side = 0.4 * o.size.x;
     bool seen = false;
-    for (const osp::Point3& t : {c, osp::Point3{c.x - by / b * side, c.y + bx / b * side, c.z},
-                                 osp::Point3{c.x + by / b * side, c.y - bx / b * side, c.z}, osp::Point3{c.x, c.y, c.z + 0.4 * o.size.z}}) {
+    for (const osp::Point3& t :
+         {c, osp::Point3{c.x - by / b * side, c.y + bx / b * side, c.z},
+          osp::Point3{c.x + by / b * side, c.y - bx / b * side, c.z}, osp::Point3{c.x, c.y, c.z + 0.4 * o.size.z}}) {
       const auto hit = scene.cast(eye, {t.x - eye.x, t.y - eye.y, t.z - eye.z}, 1.01);
       seen = seen || (hit && hit->object >= 0 && world.objects[hit->object].id == o.id);
     }
@@ -132,15 +140,19 @@ TEST(Mission, WholeMissionSurvivesAPlannerRestart) {
   ros::NodeHandle nh;
   std::mutex m;
   int observations = 0;
-  auto cb = boost::function<void(const msgs::ObservationResult::ConstPtr&)>([&](const msgs::ObservationResult::ConstPtr&) {
-    std::lock_guard<std::mutex> l(m);
-    ++observations;
-  });
+  auto cb =
+      boost::function<void(const msgs::ObservationResult::ConstPtr&)>([&](const msgs::ObservationResult::ConstPtr&) {
+        std::lock_guard<std::mutex> l(m);
+        ++observations;
+      });
   ros::Subscriber sub = nh.subscribe<msgs::ObservationResult>("/observation_results", 10, cb);
-  ASSERT_TRUE(waitFor([&] {
-    std::lock_guard<std::mutex> l(m);
-    return observations > 0;
-  }, g_timeout)) << "no observation";
+  ASSERT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> l(m);
+        return observations > 0;
+      },
+      g_timeout))
+      << "no observation";
   ASSERT_EQ(std::system("rosnode kill /object_search_planner >/dev/null 2>&1"), 0);
   ASSERT_TRUE(waitFor([] { return !ros::service::exists("/object_search_planner/plan_search", false); }, 10.0));
   EXPECT_TRUE(waitFor([] { return ros::service::exists("/object_search_planner/plan_search", false); }, 30.0))
@@ -150,8 +162,10 @@ TEST(Mission, WholeMissionSurvivesAPlannerRestart) {
   EXPECT_TRUE(r["returned_home"].get<bool>());
   // Every target is reachable within this budget: each must be identified, no decoy may be.
   for (const auto& t : r["truth"]) {
-    if (t["role"] == "target") EXPECT_EQ(t["result"], "identified") << t.dump();
-    else EXPECT_NE(t["result"], "identified") << t.dump();
+    if (t["role"] == "target")
+      EXPECT_EQ(t["result"], "identified") << t.dump();
+    else
+      EXPECT_NE(t["result"], "identified") << t.dump();
   }
   // The plans keep the budget (the final turn on the spot at home may run a little over).
   EXPECT_LE(r["time_used"].get<double>(), g_budget + 5.0);

@@ -45,7 +45,8 @@ PlanSearch::Response call(const std::string& node, const PlanSearch::Request& re
   return srv.response;
 }
 
-PlanSearch::Response call(const std::string& node, double budget, const std::string& solver = "", double min_reward = 0) {
+PlanSearch::Response call(const std::string& node, double budget, const std::string& solver = "",
+                          double min_reward = 0) {
   PlanSearch::Request req;
   req.time_budget = budget;
   req.solver = solver;
@@ -55,12 +56,14 @@ PlanSearch::Response call(const std::string& node, double budget, const std::str
 
 // The nodes start in any order: wait until a planner has its map (and candidates when asked).
 void waitUntilReady(const std::string& node, bool need_candidates) {
-  const bool ready = waitFor([&] {
-    const PlanSearch::Response r = call(node, 1.0);
-    const bool no_map = r.message.find("no map") != std::string::npos;
-    const bool no_cands = r.message.find("no candidates") != std::string::npos;
-    return !no_map && (!need_candidates || !no_cands);
-  }, 60.0);
+  const bool ready = waitFor(
+      [&] {
+        const PlanSearch::Response r = call(node, 1.0);
+        const bool no_map = r.message.find("no map") != std::string::npos;
+        const bool no_cands = r.message.find("no candidates") != std::string::npos;
+        return !no_map && (!need_candidates || !no_cands);
+      },
+      60.0);
   if (!ready) ADD_FAILURE() << node << " never received its map/candidates";
 }
 
@@ -69,7 +72,8 @@ std::string newestDump(const std::string& prefix) {
   std::string best;
   for (const auto& e : fs::directory_iterator(g_dump_dir)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind(prefix, 0) == 0 && (best.empty() || name > fs::path(best).filename().string())) best = e.path().string();
+    if (name.rfind(prefix, 0) == 0 && (best.empty() || name > fs::path(best).filename().string()))
+      best = e.path().string();
   }
   return best;
 }
@@ -227,19 +231,23 @@ TEST(PlannerNode, NoMapNoCandidatesOutsideAndUnknownFrames) {
   outside.candidates.push_back(c);
   pub.publish(outside);
   PlanSearch::Response out;
-  waitFor([&] {
-    out = call("/planner_isolated", 60.0);
-    return out.message.find("no candidates") == std::string::npos;  // until the message is in
-  }, 30.0);
+  waitFor(
+      [&] {
+        out = call("/planner_isolated", 60.0);
+        return out.message.find("no candidates") == std::string::npos;  // until the message is in
+      },
+      30.0);
   EXPECT_FALSE(out.success);
   EXPECT_NE(out.message.find("outside the map"), std::string::npos) << out.message;
   outside.header.frame_id = "no_such_frame";
   pub.publish(outside);
   PlanSearch::Response frame;
-  waitFor([&] {
-    frame = call("/planner_isolated", 60.0);
-    return frame.message.find("outside the map") == std::string::npos;  // until the new frame is in
-  }, 30.0);
+  waitFor(
+      [&] {
+        frame = call("/planner_isolated", 60.0);
+        return frame.message.find("outside the map") == std::string::npos;  // until the new frame is in
+      },
+      30.0);
   EXPECT_FALSE(frame.success);
   EXPECT_NE(frame.message.find("dropped"), std::string::npos) << frame.message;
   EXPECT_NE(frame.message.find("no_such_frame"), std::string::npos) << frame.message;
@@ -254,10 +262,12 @@ TEST(PlannerNode, NoMapNoCandidatesOutsideAndUnknownFrames) {
   good.candidates.push_back(c);
   pub.publish(good);
   PlanSearch::Response fine;
-  waitFor([&] {
-    fine = call("/planner_isolated", 60.0);
-    return fine.message.find("dropped") == std::string::npos;  // until the good set is in
-  }, 30.0);
+  waitFor(
+      [&] {
+        fine = call("/planner_isolated", 60.0);
+        return fine.message.find("dropped") == std::string::npos;  // until the good set is in
+      },
+      30.0);
   EXPECT_TRUE(fine.success) << fine.message;
   EXPECT_EQ(fine.plan.objects, 1u);
 }
@@ -286,10 +296,12 @@ TEST(PlannerNode, RepeatedIdsAndBadRewardsAreDroppedWithANote) {
     add("bad_" + std::to_string(msg.candidates.size()), bad);
   pub.publish(msg);
   PlanSearch::Response r;
-  waitFor([&] {
-    r = call("/planner_isolated", 60.0);
-    return r.message.find("repeated") != std::string::npos;
-  }, 30.0);
+  waitFor(
+      [&] {
+        r = call("/planner_isolated", 60.0);
+        return r.message.find("repeated") != std::string::npos;
+      },
+      30.0);
   EXPECT_TRUE(r.success) << r.message;
   EXPECT_EQ(r.plan.objects, 1u);
   EXPECT_NE(r.message.find("5 candidate(s) dropped"), std::string::npos) << r.message;
@@ -303,10 +315,12 @@ TEST(PlannerNode, RepeatedIdsAndBadRewardsAreDroppedWithANote) {
     msg.candidates.back().position.x = 500 + k;
   }
   pub.publish(msg);
-  waitFor([&] {
-    r = call("/planner_isolated", 60.0);
-    return r.message.find("far_") != std::string::npos;
-  }, 30.0);
+  waitFor(
+      [&] {
+        r = call("/planner_isolated", 60.0);
+        return r.message.find("far_") != std::string::npos;
+      },
+      30.0);
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("and 1995 more (2000 skipped)"), std::string::npos) << r.message.substr(0, 500);
   EXPECT_LT(r.message.size(), 1000u) << r.message.substr(0, 500);
@@ -314,10 +328,12 @@ TEST(PlannerNode, RepeatedIdsAndBadRewardsAreDroppedWithANote) {
   msg.candidates.clear();
   add("mug", 0);
   pub.publish(msg);
-  waitFor([&] {
-    r = call("/planner_isolated", 60.0);
-    return r.success;
-  }, 30.0);
+  waitFor(
+      [&] {
+        r = call("/planner_isolated", 60.0);
+        return r.success;
+      },
+      30.0);
   EXPECT_TRUE(r.success) << r.message;
 }
 
@@ -381,10 +397,13 @@ TEST(PlannerNode, AnIdentifiedObjectLeavesAndTheReplanUsesTheRemainingBudget) {
   // above 0 does not say this one is connected yet, so the result is sent again until the
   // replan comes (IDENTIFIED twice is the same as once).
   ros::WallTime next_send;
-  waitFor([&] {
-    if (ros::WallTime::now() >= next_send) pub.publish(res), next_send = ros::WallTime::now() + ros::WallDuration(0.5);
-    return static_cast<bool>(replan.get());
-  }, 30.0);
+  waitFor(
+      [&] {
+        if (ros::WallTime::now() >= next_send)
+          pub.publish(res), next_send = ros::WallTime::now() + ros::WallDuration(0.5);
+        return static_cast<bool>(replan.get());
+      },
+      30.0);
   const auto replanned = replan.get();
   ASSERT_TRUE(replanned) << "no replanned plan published";
   EXPECT_LT(replanned->time_budget, 150.0);
@@ -398,7 +417,8 @@ TEST(PlannerNode, AnIdentifiedObjectLeavesAndTheReplanUsesTheRemainingBudget) {
 TEST(PlannerNode, MatchesTheOfflinePipeline) {
   ros::NodeHandle pnh("~");
   std::string map_yaml, cands_file, config;
-  if (!pnh.getParam("map_yaml", map_yaml) || !pnh.getParam("candidates_file", cands_file) || !pnh.getParam("config", config))
+  if (!pnh.getParam("map_yaml", map_yaml) || !pnh.getParam("candidates_file", cands_file) ||
+      !pnh.getParam("config", config))
     GTEST_SKIP() << "no map_yaml/candidates_file/config parameters";
   const PlanSearch::Response r = call(g_planner, 120.0);
   ASSERT_TRUE(r.success) << r.message;
@@ -494,10 +514,12 @@ TEST(PlannerNode, ResetForgetsIdentifiedObjects) {
   res.object_id = base.plan.viewpoints.front().object_id;
   pub.publish(res);
   PlanSearch::Response after;
-  waitFor([&] {
-    after = call("/planner_isolated", 60.0);
-    return !after.success;
-  }, 30.0);
+  waitFor(
+      [&] {
+        after = call("/planner_isolated", 60.0);
+        return !after.success;
+      },
+      30.0);
   EXPECT_FALSE(after.success);
   EXPECT_NE(after.message.find("already identified"), std::string::npos) << after.message;
   ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>("/planner_isolated/reset");
@@ -578,10 +600,13 @@ TEST(PlannerNode, AnAdaptivePolicyAnswersForeseenOutcomesWithoutASolve) {
   next.set(nullptr);
   results.publish(surprise);
   PlanSearch::Response resolved;
-  ASSERT_TRUE(waitFor([&] {
-    resolved = call(node, 100.0);
-    return resolved.success && resolved.message.find("from the adaptive policy") == std::string::npos;
-  }, 30.0)) << resolved.message;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        resolved = call(node, 100.0);
+        return resolved.success && resolved.message.find("from the adaptive policy") == std::string::npos;
+      },
+      30.0))
+      << resolved.message;
   for (const auto& v : resolved.plan.viewpoints) EXPECT_NE(v.object_id, other);
 
   // More viewpoints than the exact solver takes (21 objects x 3): the robot still gets a plan,
@@ -596,10 +621,13 @@ TEST(PlannerNode, AnAdaptivePolicyAnswersForeseenOutcomesWithoutASolve) {
   }
   cands.publish(many);
   PlanSearch::Response big;
-  ASSERT_TRUE(waitFor([&] {
-    big = call(node, 120.0);
-    return big.message.find("refused") != std::string::npos;  // once the 21 candidates are in
-  }, 30.0)) << big.message;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        big = call(node, 120.0);
+        return big.message.find("refused") != std::string::npos;  // once the 21 candidates are in
+      },
+      30.0))
+      << big.message;
   EXPECT_TRUE(big.success) << big.message;
   EXPECT_NE(big.message.find("auto's one-look plan instead"), std::string::npos) << big.message;
   EXPECT_EQ(big.plan.status, "feasible");
@@ -618,10 +646,12 @@ TEST(PlannerNode, ARejectedMapIsReported) {
   bad.data.assign(7, 0);  // not width x height
   pub.publish(bad);
   PlanSearch::Response r;
-  waitFor([&] {
-    r = call("/planner_nomap", 60.0);
-    return r.message.find("rejected") != std::string::npos;
-  }, 30.0);
+  waitFor(
+      [&] {
+        r = call("/planner_nomap", 60.0);
+        return r.message.find("rejected") != std::string::npos;
+      },
+      30.0);
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("rejected"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("/no_map_here"), std::string::npos) << r.message;
@@ -787,12 +817,14 @@ TEST(PlannerStress, ConcurrentInputsAndCalls) {
   // Until the good map and candidates are in (and observations still queued are forgotten).
   ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>("/planner_stress/reset");
   PlanSearch::Response fine;
-  waitFor([&] {
-    std_srvs::Trigger t;
-    EXPECT_TRUE(reset.call(t));
-    fine = call("/planner_stress", 60.0, "dp");
-    return fine.success;
-  }, 30.0);
+  waitFor(
+      [&] {
+        std_srvs::Trigger t;
+        EXPECT_TRUE(reset.call(t));
+        fine = call("/planner_stress", 60.0, "dp");
+        return fine.success;
+      },
+      30.0);
   EXPECT_TRUE(fine.success) << fine.message;
 }
 

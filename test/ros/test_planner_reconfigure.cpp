@@ -63,7 +63,8 @@ TEST(PlannerReconfigure, DescribesEveryParameterOfTheTable) {
   ros::NodeHandle nh;
   Shared<std::optional<dynamic_reconfigure::ConfigDescription>> got;
   ros::Subscriber sub = nh.subscribe<dynamic_reconfigure::ConfigDescription>(
-      kPlanner + "/parameter_descriptions", 1, [&](const dynamic_reconfigure::ConfigDescription::ConstPtr& m) { got.set(*m); });
+      kPlanner + "/parameter_descriptions", 1,
+      [&](const dynamic_reconfigure::ConfigDescription::ConstPtr& m) { got.set(*m); });
   ASSERT_TRUE(waitFor([&] { return got.get().has_value(); }, 60));
   const dynamic_reconfigure::ConfigDescription d = *got.get();
   ASSERT_EQ(d.groups.size(), 1u);
@@ -71,8 +72,10 @@ TEST(PlannerReconfigure, DescribesEveryParameterOfTheTable) {
   for (const auto& p : d.groups[0].parameters) types[p.name] = p.type;
   for (const osp::ParamSpec& spec : osp::plannerParamTable()) {
     ASSERT_TRUE(types.count(spec.name)) << spec.name;
-    const char* expected = spec.type == osp::ParamType::Bool ? "bool" : spec.type == osp::ParamType::Int ? "int"
-                           : spec.type == osp::ParamType::Double ? "double" : "str";
+    const char* expected = spec.type == osp::ParamType::Bool     ? "bool"
+                           : spec.type == osp::ParamType::Int    ? "int"
+                           : spec.type == osp::ParamType::Double ? "double"
+                                                                 : "str";
     EXPECT_EQ(types[spec.name], expected) << spec.name;
   }
   EXPECT_EQ(types.size(), osp::plannerParamTable().size());
@@ -125,10 +128,12 @@ TEST(PlannerReconfigure, DiagnosticsReportTheMapTheLastSolveAndAMissingMap) {
   srv.request.time_budget = 120;
   ASSERT_TRUE(ros::service::waitForService(kPlanner + "/plan_search", ros::Duration(60)));
   ASSERT_TRUE(waitFor([&] { return ros::service::call(kPlanner + "/plan_search", srv) && srv.response.success; }, 60));
-  ASSERT_TRUE(waitFor([&] {
-    const auto kv = statusOf(latest.get(), "object_search_planner: planner");
-    return kv.count("last solve: status") && kv.at("last solve: status") == srv.response.plan.status;
-  }, 30));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const auto kv = statusOf(latest.get(), "object_search_planner: planner");
+        return kv.count("last solve: status") && kv.at("last solve: status") == srv.response.plan.status;
+      },
+      30));
   const auto ok = statusOf(latest.get(), "object_search_planner: planner");
   EXPECT_EQ(ok.at("level"), "0") << ok.at("message");
   EXPECT_NE(ok.at("map"), "none yet");

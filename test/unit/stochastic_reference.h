@@ -32,7 +32,11 @@ struct History {
   std::vector<char> identified, used;
   std::vector<int> looks;
   History(const SearchProblem& prob, double b, int k)
-      : p(prob), budget(b), max_looks(k), identified(prob.numObjects(), 0), used(prob.numNodes(), 0),
+      : p(prob),
+        budget(b),
+        max_looks(k),
+        identified(prob.numObjects(), 0),
+        used(prob.numNodes(), 0),
         looks(prob.numObjects(), 0) {}
 
   double homeTime(int here, double t) const { return here == 0 ? t : t + p.travel(here, 0); }
@@ -119,7 +123,8 @@ inline ReferencePolicy bellmanReference(const SearchProblem& p, double budget, i
 }
 
 /// The values of all policies; the optimum is their lexicographic maximum.
-inline std::vector<StochasticValue> enumerateAllPolicies(const SearchProblem& p, double budget, int max_looks = kUnlimitedLooks) {
+inline std::vector<StochasticValue> enumerateAllPolicies(const SearchProblem& p, double budget,
+                                                         int max_looks = kUnlimitedLooks) {
   detail::History h(p, budget, max_looks);
   std::vector<StochasticValue> all;
   detail::enumerate(h, 0, 0.0, all);

@@ -30,7 +30,8 @@ SolveResult runAdaptive(const SearchProblem& p, double budget, int max_looks = k
 }
 
 // The result's policy obeys every rule on every branch and its stats are its own evaluation.
-void expectConsistent(const SearchProblem& p, const SolveResult& r, double budget, int max_looks, const std::string& what) {
+void expectConsistent(const SearchProblem& p, const SolveResult& r, double budget, int max_looks,
+                      const std::string& what) {
   ASSERT_TRUE(r.policy) << what;
   const PolicyEvaluation ev = evaluatePolicy(p, *r.policy, budget, max_looks);
   ASSERT_TRUE(ev.valid) << what << ": " << ev.error;
@@ -75,8 +76,8 @@ TEST(Adaptive, EqualsTheBellmanRecursionOnRandomNonMetricInstances) {
     const SearchProblem p = test::randomProblem(rng, spec);
     for (double budget : budgetsFor(p))
       for (int looks : {1, 2, kUnlimitedLooks}) {
-        const std::string what = "trial " + std::to_string(trial) + " budget " + std::to_string(budget) + " looks " +
-                                 std::to_string(looks);
+        const std::string what =
+            "trial " + std::to_string(trial) + " budget " + std::to_string(budget) + " looks " + std::to_string(looks);
         const test::ReferencePolicy ref = test::bellmanReference(p, budget, looks);
         const SolveResult r = runAdaptive(p, budget, looks);
         EXPECT_EQ(r.status, SolveStatus::Optimal) << what;
@@ -312,7 +313,8 @@ SearchProblem sopExcerpt(const SearchProblem& full, int objects) {
   p.travelMatrix().assign(n * n, 0.0);
   p.finalize();
   for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = 0; b < n; ++b) p.setTravel(static_cast<int>(a), static_cast<int>(b), full.travel(kept[a], kept[b]));
+    for (std::size_t b = 0; b < n; ++b)
+      p.setTravel(static_cast<int>(a), static_cast<int>(b), full.travel(kept[a], kept[b]));
   return p;
 }
 

@@ -51,13 +51,16 @@ TEST(AdaptiveMilp, EveryBranchOptimumEqualsTheBellmanRecursion) {
     const SearchProblem p = tinyProblem(seed);
     for (double budget : budgetsFor(p))
       for (int looks : {1, 2, kUnlimitedLooks}) {
-        SCOPED_TRACE("seed " + std::to_string(seed) + ", budget " + std::to_string(budget) + ", looks " + std::to_string(looks));
+        SCOPED_TRACE("seed " + std::to_string(seed) + ", budget " + std::to_string(budget) + ", looks " +
+                     std::to_string(looks));
         const test::ReferencePolicy ref = test::bellmanReference(p, budget, looks);
         const SolveResult r = solveAdaptive(p, budget, looks);
         ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
         ASSERT_TRUE(r.policy);
-        EXPECT_TRUE(close(r.stats.at("expected_reward"), ref.value.reward)) << r.stats.at("expected_reward") << " vs " << ref.value.reward;
-        EXPECT_TRUE(close(r.stats.at("expected_mission_time"), ref.value.time)) << r.stats.at("expected_mission_time") << " vs " << ref.value.time;
+        EXPECT_TRUE(close(r.stats.at("expected_reward"), ref.value.reward))
+            << r.stats.at("expected_reward") << " vs " << ref.value.reward;
+        EXPECT_TRUE(close(r.stats.at("expected_mission_time"), ref.value.time))
+            << r.stats.at("expected_mission_time") << " vs " << ref.value.time;
         const PolicyEvaluation ev = evaluatePolicy(p, *r.policy, budget, looks);
         ASSERT_TRUE(ev.valid) << ev.error;
         EXPECT_TRUE(test::near(ev.expected_reward, r.stats.at("expected_reward")));
@@ -86,8 +89,10 @@ TEST(AdaptiveMilp, IntegerTimesMergeHistoriesAndStayExact) {
       const test::ReferencePolicy ref = test::bellmanReference(p, budget);
       const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks);
       ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
-      EXPECT_TRUE(close(r.stats.at("expected_reward"), ref.value.reward)) << r.stats.at("expected_reward") << " vs " << ref.value.reward;
-      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), ref.value.time)) << r.stats.at("expected_mission_time") << " vs " << ref.value.time;
+      EXPECT_TRUE(close(r.stats.at("expected_reward"), ref.value.reward))
+          << r.stats.at("expected_reward") << " vs " << ref.value.reward;
+      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), ref.value.time))
+          << r.stats.at("expected_mission_time") << " vs " << ref.value.time;
       EXPECT_TRUE(evaluatePolicy(p, *r.policy, budget).valid);
       merged += r.stats.at("merged_histories") > 0;
     }
@@ -109,8 +114,10 @@ TEST(AdaptiveMilp, WithCertainObservationsTheOptimumIsTheDeterministicOne) {
       const test::BruteForceResult bf = test::bruteForce(p, budget);
       const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks);
       ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
-      EXPECT_TRUE(close(r.stats.at("expected_reward"), bf.reward)) << r.stats.at("expected_reward") << " vs " << bf.reward;
-      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), bf.time)) << r.stats.at("expected_mission_time") << " vs " << bf.time;
+      EXPECT_TRUE(close(r.stats.at("expected_reward"), bf.reward))
+          << r.stats.at("expected_reward") << " vs " << bf.reward;
+      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), bf.time))
+          << r.stats.at("expected_mission_time") << " vs " << bf.time;
       // Every observation succeeds: the all-success branch is the whole mission.
       const PlanEvaluation plan = evaluatePlan(p, r.plan);
       EXPECT_TRUE(close(plan.reward, bf.reward));
@@ -133,9 +140,12 @@ TEST(AdaptiveMilp, ExpectedTimeVariantIsTheBestPolicyWithinTheBudgetInExpectatio
       const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks, true);
       ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
       EXPECT_NE(r.message.find("expected mission time <= budget"), std::string::npos) << r.message;
-      EXPECT_TRUE(close(r.stats.at("expected_reward"), best.reward)) << r.stats.at("expected_reward") << " vs " << best.reward;
-      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), best.time)) << r.stats.at("expected_mission_time") << " vs " << best.time;
-      EXPECT_GE(r.stats.at("expected_reward"), hard.stats.at("expected_reward") - 1e-6 * (1.0 + hard.stats.at("expected_reward")));
+      EXPECT_TRUE(close(r.stats.at("expected_reward"), best.reward))
+          << r.stats.at("expected_reward") << " vs " << best.reward;
+      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), best.time))
+          << r.stats.at("expected_mission_time") << " vs " << best.time;
+      EXPECT_GE(r.stats.at("expected_reward"),
+                hard.stats.at("expected_reward") - 1e-6 * (1.0 + hard.stats.at("expected_reward")));
       EXPECT_LE(r.stats.at("expected_mission_time"), budget + 1e-6 * (1.0 + budget));
       const PolicyEvaluation ev = evaluatePolicy(p, *r.policy, kInfBudget);
       ASSERT_TRUE(ev.valid) << ev.error;
@@ -156,7 +166,8 @@ TEST(AdaptiveMilp, MinRewardGivesTheFastestPolicyReachingItInExpectation) {
       if (rewardReaches(v.reward, target)) fastest = std::min(fastest, v.time);
     const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks, false, target);
     ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
-    EXPECT_TRUE(close(r.stats.at("expected_mission_time"), fastest)) << r.stats.at("expected_mission_time") << " vs " << fastest;
+    EXPECT_TRUE(close(r.stats.at("expected_mission_time"), fastest))
+        << r.stats.at("expected_mission_time") << " vs " << fastest;
     EXPECT_GE(r.stats.at("expected_reward"), target - 1e-6 * (1.0 + target));
     // More than any policy collects: infeasible.
     const SolveResult none = solveAdaptive(p, budget, kUnlimitedLooks, false, p.maxReward() + 1.0);

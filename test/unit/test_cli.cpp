@@ -105,15 +105,22 @@ TEST(Cli, BadInputsExitTwoWithOneLine) {
   expectBadInput(kExample + " --budget 1e", "--budget");
   expectBadInput(kExample + " --min-reward -1", "--min-reward");
   expectBadInput(kExample + " --time-limit 0", "--time-limit");
-  expectBadInput(kExample + " --time-limit 1e10", "time_limit: must be at most 1e6 s");  // overflowed the clock (issue 25)
+  expectBadInput(kExample + " --time-limit 1e10",
+                 "time_limit: must be at most 1e6 s");  // overflowed the clock (issue 25)
   expectBadInput(kExample + " --solver magic", "unknown solver 'magic'");
   expectBadInput(kExample + " --format xml", "--format");
-  expectBadInput(writeTemp("p.yaml", "start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - {id: a, viewpoints: [{x: 1, y: 1, p_success: 2}]}\n"),
-                 "p_success");
-  expectBadInput(writeTemp("m.yaml", "start: {x: 0, y: 0}\nobjects:\n  - {id: a, viewpoints: [{x: 1, y: 1}]}\ntravel_time: [[0]]\n"),
-                 "travel_time");
-  expectBadInput(writeTemp("d.yaml", "start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - {id: a, viewpoints: []}\n  - {id: a, viewpoints: []}\n"),
-                 "duplicate object id");
+  expectBadInput(
+      writeTemp("p.yaml",
+                "start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - {id: a, viewpoints: [{x: 1, y: 1, p_success: 2}]}\n"),
+      "p_success");
+  expectBadInput(
+      writeTemp("m.yaml",
+                "start: {x: 0, y: 0}\nobjects:\n  - {id: a, viewpoints: [{x: 1, y: 1}]}\ntravel_time: [[0]]\n"),
+      "travel_time");
+  expectBadInput(
+      writeTemp("d.yaml",
+                "start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - {id: a, viewpoints: []}\n  - {id: a, viewpoints: []}\n"),
+      "duplicate object id");
   expectBadInput(writeTemp("n.sop", "NAME: x\nDIMENSION: 1\n"), "EDGE_WEIGHT_TYPE");
   expectBadInput(std::string(OSP_CONFIG_DIR) + "/examples/kitchen.yaml --max-states 3 --solver dp", "max_states");
 }
@@ -143,7 +150,8 @@ TEST(Cli, AdaptivePolicyJsonTableAndMaxLooks) {
     // Walk the tree: every decision has its fields, and its found-branch is the plan.
     std::size_t step = 0;
     for (auto node = j["policy"]; !node.is_null(); node = node["on_success"], ++step) {
-      for (const char* key : {"object", "viewpoint", "x", "y", "yaw", "p_success", "arrival", "on_success", "on_failure"})
+      for (const char* key :
+           {"object", "viewpoint", "x", "y", "yaw", "p_success", "arrival", "on_success", "on_failure"})
         EXPECT_TRUE(node.contains(key)) << key;
       ASSERT_LT(step, j["plan"].size());
       EXPECT_EQ(node["object"], j["plan"][step]["object"]);
@@ -179,17 +187,20 @@ TEST(MakeProblemCli, BuildsAProblemTheSolverTakesAndRejectsBadInput) {
   const std::string map = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml";
   const std::string cands = std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml";
   const std::string out = writeTemp("office_problem.yaml", "");
-  const std::string cmd = std::string(OSP_MAKE_PROBLEM_CLI) + " --map " + map + " --candidates " + cands + " --params " +
-                          OSP_CONFIG_DIR + "/planner.yaml --out " + out + " 2>/dev/null";
+  const std::string cmd = std::string(OSP_MAKE_PROBLEM_CLI) + " --map " + map + " --candidates " + cands +
+                          " --params " + OSP_CONFIG_DIR + "/planner.yaml --out " + out + " 2>/dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const CliRun r = runCli(out + " --budget 120");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "optimal");
-  auto bad = [](const std::string& args, const std::string& needle) { expectBadInput(OSP_MAKE_PROBLEM_CLI, args, needle); };
+  auto bad = [](const std::string& args, const std::string& needle) {
+    expectBadInput(OSP_MAKE_PROBLEM_CLI, args, needle);
+  };
   bad("--map /nonexistent.yaml --candidates " + cands, "cannot open");
   bad("--map " + map + " --candidates " + writeTemp("c1.yaml", "start: {x: 100, y: 0}\ncandidates: []\n"), "start");
   bad("--map " + map + " --candidates " + writeTemp("c2.yaml", "frame_id: odom\ncandidates: []\n"), "frame_id");
-  bad("--map " + map + " --candidates " + writeTemp("c3.yaml", "candidates: [{id: a, x: 1}]\n"), "x and y are required");
+  bad("--map " + map + " --candidates " + writeTemp("c3.yaml", "candidates: [{id: a, x: 1}]\n"),
+      "x and y are required");
   bad("--map " + map + " --candidates " + cands + " --params " + writeTemp("p.yaml", "speed: 0\n"), "speed");
   // issue 25: a map at 1e-9 m per cell hung in the snap loop (ceil(0.5 / resolution) cells).
   const std::string pgm = std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.pgm";
@@ -198,7 +209,8 @@ TEST(MakeProblemCli, BuildsAProblemTheSolverTakesAndRejectsBadInput) {
 }
 
 TEST(SimViewCli, RendersAWorldAndRejectsBadInput) {
-  const std::string world = std::string(OSP_CONFIG_DIR) + "/worlds/office.yaml", pkg = std::string(OSP_CONFIG_DIR) + "/..";
+  const std::string world = std::string(OSP_CONFIG_DIR) + "/worlds/office.yaml",
+                    pkg = std::string(OSP_CONFIG_DIR) + "/..";
   const std::string out = (fs::temp_directory_path() / "osp_view.png").string();
   fs::remove(out);
   const std::string cmd = std::string(OSP_SIM_VIEW_CLI) + " --world " + world + " --package-dir " + pkg +
@@ -237,7 +249,8 @@ void expectRejected(const std::string& tool, const std::string& args, const std:
   EXPECT_EQ(r.exit_code, 2) << name << " " << args << "\nstderr: " << r.err;
   EXPECT_NE(r.err.find(needle), std::string::npos) << name << " " << args << "\nstderr: " << r.err;
   EXPECT_EQ(r.err.rfind(name + ": ", 0), 0u) << name << " " << args << "\nstderr: " << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << " " << args << ": one line on stderr: " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+      << name << " " << args << ": one line on stderr: " << r.err;
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << name << " " << args << "\nstdout: " << r.out;
 }
@@ -264,7 +277,8 @@ TEST(CliInputs, ADirectoryAsInputIsBadInputNamingIt) {
   expectRejected(solve, yaml_dir, "is a directory");
   expectRejected(make, "--map " + dir + " --candidates " + kCands, "--map: " + dir + ": is a directory");
   expectRejected(make, "--map " + kMap + " --candidates " + dir, "--candidates: " + dir + ": is a directory");
-  expectRejected(make, "--map " + kMap + " --candidates " + kCands + " --params " + dir, "--params: " + dir + ": is a directory");
+  expectRejected(make, "--map " + kMap + " --candidates " + kCands + " --params " + dir,
+                 "--params: " + dir + ": is a directory");
   expectRejected(make, "--map " + kMap + " --candidates " + kCands + " --octomap " + dir, "--octomap");
   expectRejected(detect, "--model " + kCrop + " " + dir, dir + ": is a directory");
   expectRejected(detect, "--objects " + dir + " " + kImage, "--objects: " + dir + ": is a directory");
@@ -279,21 +293,23 @@ TEST(CliInputs, NumericFlagsOutOfRangeOrNotFiniteAreBadInput) {
   const std::string detect = toolPath("object_search_detect"), identify = toolPath("object_search_identify");
   const std::string view = OSP_SIM_VIEW_CLI;
   const std::string model = "--model " + kCrop + " ";
-  for (const char* t : {"-1", "0", "1", "nan", "inf", "0.5x"}) expectRejected(detect, model + "--threshold " + t + " " + kImage, "--threshold");
+  for (const char* t : {"-1", "0", "1", "nan", "inf", "0.5x"})
+    expectRejected(detect, model + "--threshold " + t + " " + kImage, "--threshold");
   expectRejected(detect, model + "--fx 0 " + kImage, "--fx");
   expectRejected(detect, model + "--fy -5 " + kImage, "--fy");
   expectRejected(detect, model + "--fx nan " + kImage, "--fx");
   expectRejected(detect, model + "--cx inf " + kImage, "--cx");
   expectRejected(detect, model + "--cy nan " + kImage, "--cy");
   expectRejected(detect, model + "--depth " + kImage + " " + kImage, "--fx");  // depth without intrinsics
-  for (const char* n : {"0", "-3", "1.5", "nan", "1e9"}) expectRejected(identify, "--model " + kCrop + " --scene " + kImage + " --min-inliers " + n, "--min-inliers");
+  for (const char* n : {"0", "-3", "1.5", "nan", "1e9"})
+    expectRejected(identify, "--model " + kCrop + " --scene " + kImage + " --min-inliers " + n, "--min-inliers");
 
-  const std::string base = "--world " + std::string(OSP_CONFIG_DIR) + "/worlds/office.yaml --package-dir " + OSP_CONFIG_DIR + "/.. --out " +
-                           writeTemp("v.png", "") + " ";
+  const std::string base = "--world " + std::string(OSP_CONFIG_DIR) + "/worlds/office.yaml --package-dir " +
+                           OSP_CONFIG_DIR + "/.. --out " + writeTemp("v.png", "") + " ";
   expectRejected(view, base + "--x 1e300 --y nan", "--x");
   expectRejected(view, base + "--x 1 --y nan", "--y");
-  expectRejected(view, base + "--x 1", "--y");                     // x without y would be ignored
-  expectRejected(view, base + "--x 100 --y 100", "--x/--y");       // finite, but outside the map
+  expectRejected(view, base + "--x 1", "--y");                // x without y would be ignored
+  expectRejected(view, base + "--x 100 --y 100", "--x/--y");  // finite, but outside the map
   expectRejected(view, base + "--x 1 --y 1 --yaw inf", "--yaw");
   expectRejected(view, base + "--facing cup_desk --distance 0", "--distance");
   expectRejected(view, base + "--facing cup_desk --distance nan", "--distance");
@@ -337,13 +353,26 @@ TEST(DemoScript, BadArgumentsExitTwoBeforeTheBuild) {
   ASSERT_TRUE(fs::exists(demo));
   const std::string dir = fs::temp_directory_path().string();
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--solver foo", "--solver"},          {"--solver dmdp-lp", "--solver"},   {"--solver", "--solver"},
-      {"--budget abc", "--budget"},          {"--budget", "--budget"},           {"--budget 0", "--budget"},
-      {"--budget -5", "--budget"},           {"--budget nan", "--budget"},       {"--budget inf", "--budget"},
-      {"--budget 1e999", "--budget"},        {"--budget 0x10", "--budget"},      {"--budget --solver dp", "--budget"},
-      {"--time-factor 0", "--time-factor"},  {"--time-factor nan", "--time-factor"}, {"--time-factor", "--time-factor"},
-      {"--world " + dir, "--world"},         {"--world /nonexistent.yaml", "--world"}, {"--world", "--world"},
-      {"--output", "--output"},              {"--solver dp --budget 60 --time-factor x", "--time-factor"},
+      {"--solver foo", "--solver"},
+      {"--solver dmdp-lp", "--solver"},
+      {"--solver", "--solver"},
+      {"--budget abc", "--budget"},
+      {"--budget", "--budget"},
+      {"--budget 0", "--budget"},
+      {"--budget -5", "--budget"},
+      {"--budget nan", "--budget"},
+      {"--budget inf", "--budget"},
+      {"--budget 1e999", "--budget"},
+      {"--budget 0x10", "--budget"},
+      {"--budget --solver dp", "--budget"},
+      {"--time-factor 0", "--time-factor"},
+      {"--time-factor nan", "--time-factor"},
+      {"--time-factor", "--time-factor"},
+      {"--world " + dir, "--world"},
+      {"--world /nonexistent.yaml", "--world"},
+      {"--world", "--world"},
+      {"--output", "--output"},
+      {"--solver dp --budget 60 --time-factor x", "--time-factor"},
       {"--bogus", "--bogus"}};
   for (const auto& [args, flag] : cases) {
     const CliRun r = runTool("bash " + demo, args);
@@ -431,7 +460,8 @@ void expectTeamJson(const nlohmann::json& j, std::size_t robots) {
     time += r["mission_time"].get<double>();
     makespan = std::max(makespan, r["mission_time"].get<double>());
     for (const auto& s : r["plan"]) {
-      for (const char* key : {"object", "viewpoint", "x", "y", "yaw", "p_success", "arrival", "departure"}) EXPECT_TRUE(s.contains(key)) << key;
+      for (const char* key : {"object", "viewpoint", "x", "y", "yaw", "p_success", "arrival", "departure"})
+        EXPECT_TRUE(s.contains(key)) << key;
       EXPECT_LE(s["arrival"].get<double>(), s["departure"].get<double>());
     }
   }
@@ -444,7 +474,8 @@ void expectTeamJson(const nlohmann::json& j, std::size_t robots) {
 }  // namespace
 
 TEST(TeamCli, SolvesATopFileAndAYamlTeam) {
-  const CliRun top = runCli(osp::test::sharedDir() + "/benchmarks/top/instances/p4.3.c.txt --solver heuristic --time-limit 0.5");
+  const CliRun top =
+      runCli(osp::test::sharedDir() + "/benchmarks/top/instances/p4.3.c.txt --solver heuristic --time-limit 0.5");
   ASSERT_EQ(top.exit_code, 0) << top.err;
   expectTeamJson(nlohmann::json::parse(top.out), 3);
   const CliRun yaml = runCli(writeTemp("two.yaml", kTwoRobots) + " --solver heuristic --time-limit 0.5");
@@ -455,7 +486,8 @@ TEST(TeamCli, SolvesATopFileAndAYamlTeam) {
   EXPECT_EQ(j["robots"][1]["budget"], 12.0);
   // Everything fits: 'right' takes c on its way home, 'left' the others.
   EXPECT_NEAR(j["reward"].get<double>(), 4.0, 1e-9);
-  const CliRun table = runCli(writeTemp("two.yaml", kTwoRobots) + " --solver heuristic --time-limit 0.5 --format table");
+  const CliRun table =
+      runCli(writeTemp("two.yaml", kTwoRobots) + " --solver heuristic --time-limit 0.5 --format table");
   ASSERT_EQ(table.exit_code, 0) << table.err;
   EXPECT_NE(table.out.find("robot left:"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("robot right:"), std::string::npos) << table.out;
@@ -490,11 +522,13 @@ TEST(TeamCli, BadTeamInputExitsTwoNamingTheField) {
     return writeTemp(name, text + robots);
   };
   expectBadInput(yaml("none.yaml", "robots: []\n"), "robots: at least one robot");
-  expectBadInput(yaml("dup.yaml", "robots: [{id: r, budget: 1}, {id: r, budget: 2}]\n"), "robots[1].id: duplicate robot id 'r'");
+  expectBadInput(yaml("dup.yaml", "robots: [{id: r, budget: 1}, {id: r, budget: 2}]\n"),
+                 "robots[1].id: duplicate robot id 'r'");
   expectBadInput(yaml("nobudget.yaml", "robots: [{id: r}]\n"), "robots[0].budget: missing");
   expectBadInput(yaml("negative.yaml", "robots: [{id: r, budget: -1}]\n"), "robots[0].budget: must be >= 0");
   expectBadInput(yaml("speed.yaml", "robots: [{id: r, budget: 1, speed: 0}]\n"), "robots[0].speed: must be > 0");
-  expectBadInput(writeTemp("short.txt", "n 4\nm 2\ntmax 5\n0 0 0\n1 1 1\n2 2 0\n"), "n: the file has 3 points, n says 4");
+  expectBadInput(writeTemp("short.txt", "n 4\nm 2\ntmax 5\n0 0 0\n1 1 1\n2 2 0\n"),
+                 "n: the file has 3 points, n says 4");
 }
 
 TEST(TeamCli, EvaluateRunsATeamReplanningAndOpenLoop) {
@@ -512,7 +546,8 @@ TEST(TeamCli, EvaluateRunsATeamReplanningAndOpenLoop) {
       EXPECT_EQ(j["replans"], 0);
     }
   }
-  const CliRun sop = runTool(evaluate, kExample + " --robots 2 --policy replan --solver heuristic --runs 20 --time-limit 0.2");
+  const CliRun sop =
+      runTool(evaluate, kExample + " --robots 2 --policy replan --solver heuristic --runs 20 --time-limit 0.2");
   ASSERT_EQ(sop.exit_code, 0) << sop.err;
   expectRejected(evaluate, yaml + " --policy rollout", "--policy: a team takes replan or open-loop");
   expectRejected(evaluate, kExample + " --robots 0 --policy replan", "--robots");

@@ -58,7 +58,8 @@ std::size_t levelsAtOrAbove(const std::vector<double>& levels, double reward) {
 double bestIterationLevel(const SolveResult& r, double budget) {
   double best = 0.0;
   for (const IterationRecord& it : r.iterations)
-    if (it.status != SolveStatus::Infeasible && fitsBudget(it.mission_time, budget)) best = std::max(best, it.min_reward);
+    if (it.status != SolveStatus::Infeasible && fitsBudget(it.mission_time, budget))
+      best = std::max(best, it.min_reward);
   return best;
 }
 
@@ -74,8 +75,10 @@ TEST(Dmdp, ReachableGraphIsAcyclicAndCountedExactly) {
       EXPECT_DOUBLE_EQ(pairs, static_cast<double>(d.actions().size())) << n << "x" << m;
       for (const DmdpAction& a : d.actions()) {
         EXPECT_GT(a.to, a.from);  // topological order: acyclic
-        if (a.viewpoint == 0) EXPECT_EQ(a.to, d.finalState());
-        else EXPECT_DOUBLE_EQ(a.reward, p.nodeReward(a.viewpoint));
+        if (a.viewpoint == 0)
+          EXPECT_EQ(a.to, d.finalState());
+        else
+          EXPECT_DOUBLE_EQ(a.reward, p.nodeReward(a.viewpoint));
       }
       EXPECT_EQ(d.states()[d.finalState()].num_actions, 0);
     }
@@ -135,11 +138,10 @@ TEST(DmdpMilpProperty, EveryStrategyEqualsTheDp) {
       for (const std::string& strategy : iterativeStrategies()) {
         const SolveResult m = solveWith("dmdp-milp", p, b, 0.0, 60.0, true, strategy);
         ASSERT_EQ(m.status, SolveStatus::Optimal) << "trial " << trial << " " << strategy;
-        EXPECT_TRUE(near(m.reward, dp.reward)) << "trial " << trial << " " << strategy << " budget " << b << ": "
-                                               << m.reward << " vs dp " << dp.reward;
-        EXPECT_TRUE(near(m.mission_time, dp.mission_time))
-            << "trial " << trial << " " << strategy << " budget " << b << ": " << m.mission_time << " vs dp "
-            << dp.mission_time;
+        EXPECT_TRUE(near(m.reward, dp.reward))
+            << "trial " << trial << " " << strategy << " budget " << b << ": " << m.reward << " vs dp " << dp.reward;
+        EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << "trial " << trial << " " << strategy << " budget " << b
+                                                           << ": " << m.mission_time << " vs dp " << dp.mission_time;
         EXPECT_FALSE(m.iterations.empty() && !m.plan.steps.empty());
         ++compared;
       }
@@ -258,7 +260,8 @@ TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkips
         const std::string what = "seed " + std::to_string(seed) + " budget " + std::to_string(budget) + " " + strategy;
         ASSERT_EQ(m.status, SolveStatus::Optimal) << what;
         EXPECT_TRUE(near(m.reward, dp.reward)) << what << ": " << m.reward << " vs dp " << dp.reward;
-        EXPECT_TRUE(near(m.mission_time, dp.mission_time)) << what << ": " << m.mission_time << " vs dp " << dp.mission_time;
+        EXPECT_TRUE(near(m.mission_time, dp.mission_time))
+            << what << ": " << m.mission_time << " vs dp " << dp.mission_time;
         if (strategy != "descending") continue;
         const std::size_t milps = m.iterations.size();
         const std::size_t log_bound = 2 * static_cast<std::size_t>(std::ceil(std::log2(above + 1.0))) + 2;

@@ -58,7 +58,8 @@ TEST(DpProperty, EqualsBruteForceOnRandomTinyInstances) {
     std::uniform_real_distribution<double> frac(0.0, 0.6);
     for (double budget : {0.0, frac(rng) * full, frac(rng) * full, full}) {
       std::size_t steps = 0;
-      expectSameAsBruteForce(p, budget, 0.0, "trial " + std::to_string(trial) + " budget " + std::to_string(budget), &steps);
+      expectSameAsBruteForce(p, budget, 0.0, "trial " + std::to_string(trial) + " budget " + std::to_string(budget),
+                             &steps);
       ordered += steps >= 3;
       ++instances;
     }
@@ -66,7 +67,9 @@ TEST(DpProperty, EqualsBruteForceOnRandomTinyInstances) {
     const BruteForceResult at = bruteForce(p, frac(rng) * full);
     if (at.found && at.time > 0) {
       const SolveResult dp = solveWith("dp", p, at.time);
-      EXPECT_TRUE(near(dp.reward, at.reward)) << "trial " << trial << " budget = optimal time " << at.time << " dp " << dp.reward << "/" << dp.mission_time << " bf " << at.reward << " " << toString(dp.status);
+      EXPECT_TRUE(near(dp.reward, at.reward))
+          << "trial " << trial << " budget = optimal time " << at.time << " dp " << dp.reward << "/" << dp.mission_time
+          << " bf " << at.reward << " " << toString(dp.status);
       EXPECT_TRUE(near(dp.mission_time, at.time)) << "trial " << trial << " budget = optimal time";
       ++instances;
     }
@@ -139,7 +142,8 @@ TEST(DpProperty, CompletionBoundsNeverCutOffTheOptimum) {
     for (double t : p.travelMatrix()) full += t;
     std::uniform_real_distribution<double> frac(0.05, 0.5);
     for (double budget : {frac(rng) * full / p.numNodes(), frac(rng) * full / std::sqrt(double(p.numNodes())), full}) {
-      const std::string what = "trial " + std::to_string(trial) + " kind " + std::to_string(kind) + " budget " + std::to_string(budget);
+      const std::string what =
+          "trial " + std::to_string(trial) + " kind " + std::to_string(kind) + " budget " + std::to_string(budget);
       const BruteForceResult bf = bruteForce(p, budget);
       ASSERT_TRUE(bf.found) << what;  // the empty plan
       SolveOptions o;
@@ -325,7 +329,7 @@ TEST(Dp, MemoryLimitStopsWithTheBestPlanKnown) {
   EXPECT_EQ(r.status, SolveStatus::Feasible);
   EXPECT_EQ(r.stats.at("memory_limit_hit"), 1.0);
   EXPECT_LE(r.stats.at("memory_mb"), 1.0);  // labels, states and table within the 1 MiB
-  EXPECT_GT(r.stats.at("labels"), 1000.0);   // and it used most of it
+  EXPECT_GT(r.stats.at("labels"), 1000.0);  // and it used most of it
   EXPECT_NE(r.message.find("max_memory_mb"), std::string::npos) << r.message;
   EXPECT_EQ(r.stats.at("fallback_heuristic"), 1.0);
   const PlanEvaluation greedy = evaluatePlan(p, planFromNodes(p, greedyInsertion(p, o.budget)));

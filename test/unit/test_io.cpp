@@ -181,10 +181,13 @@ TEST(ProblemYaml, MalformedInputsNameTheField) {
   expectYamlError(base + "objects:\n  - {id: a, viewpoints: []}\n  - {id: a, viewpoints: []}\n", "duplicate object id");
   expectYamlError(base + "objects:\n  - {id: a, reward: -1, viewpoints: []}\n", "objects[0].reward: must be > 0");
   expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: .nan}]}\n", "objects[0].viewpoints[0].y");
-  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, p_success: 0}]}\n", "p_success: must be in (0, 1]");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, p_success: 0}]}\n",
+                  "p_success: must be in (0, 1]");
   expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, p_success: 1.01}]}\n", "p_success");
-  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, observe_time: -2}]}\n", "observe_time: must be >= 0");
-  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, obsrve_time: 2}]}\n", "obsrve_time: unknown key");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, observe_time: -2}]}\n",
+                  "observe_time: must be >= 0");
+  expectYamlError(base + "objects:\n  - {id: a, viewpoints: [{x: 1, y: 1, obsrve_time: 2}]}\n",
+                  "obsrve_time: unknown key");
   expectYamlError(base + "budget: -5\nobjects: []\n", "budget: must be >= 0");
   expectYamlError(base + "budget: .inf\nobjects: []\n", "budget: must be a finite number");
   expectYamlError("start: {x: 0, y: 0}\nobjects: []\n", "speed: required when travel_time is absent");
@@ -199,7 +202,8 @@ TEST(ProblemYaml, MalformedInputsNameTheField) {
 
 TEST(ProblemYaml, ErrorsCarryLineNumbers) {
   const std::string msg = osp::test::inputErrorMessage([] {
-    parseProblemYaml("start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - id: a\n    reward: zero\n    viewpoints: []\n", "f.yaml");
+    parseProblemYaml("start: {x: 0, y: 0}\nspeed: 1\nobjects:\n  - id: a\n    reward: zero\n    viewpoints: []\n",
+                     "f.yaml");
   });
   EXPECT_EQ(msg.rfind("f.yaml:5:", 0), 0u) << msg;
 }
@@ -222,10 +226,10 @@ TEST(Sop, ParsesSetsAsObjects) {
   EXPECT_EQ(p.objects[0].id, "1");
   EXPECT_DOUBLE_EQ(p.objects[0].reward, 5.0);
   EXPECT_EQ(p.objects[0].viewpoints.size(), 2u);
-  EXPECT_DOUBLE_EQ(p.travel(0, 1), 5.0);   // (0,0)-(3,4)
-  EXPECT_DOUBLE_EQ(p.travel(0, 2), 2.0);   // ceil(1.414)
-  EXPECT_DOUBLE_EQ(p.travel(2, 3), 2.0);   // ceil(1.803)
-  EXPECT_DOUBLE_EQ(p.travel(0, 3), 3.0);   // ceil(2.5)
+  EXPECT_DOUBLE_EQ(p.travel(0, 1), 5.0);  // (0,0)-(3,4)
+  EXPECT_DOUBLE_EQ(p.travel(0, 2), 2.0);  // ceil(1.414)
+  EXPECT_DOUBLE_EQ(p.travel(2, 3), 2.0);  // ceil(1.803)
+  EXPECT_DOUBLE_EQ(p.travel(0, 3), 3.0);  // ceil(2.5)
   EXPECT_EQ(p.observeTime(1), 0.0);
 }
 
@@ -239,14 +243,20 @@ TEST(Sop, MalformedFilesNameTheProblem) {
   expectSopError(std::string(kSop).replace(s.find("2 2 4"), 5, "2 2 9"), "node 9 has no coordinates");
   expectSopError(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0"), "expected 'id x y'");
   expectSopError(std::string(kSop).replace(s.find("1 5 2 3"), 7, "1 -5 2 3"), "profit must be > 0");
-  const std::string msg =
-      osp::test::inputErrorMessage([&] { parseSop(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0 zz"), "bad.sop"); });
+  const std::string msg = osp::test::inputErrorMessage(
+      [&] { parseSop(std::string(kSop).replace(s.find("3 1.0 1.0"), 9, "3 1.0 zz"), "bad.sop"); });
   EXPECT_EQ(msg.rfind("bad.sop:10:", 0), 0u) << msg;
   // issue 25: header errors said "line 0"; a cut last line passed as a smaller set.
-  auto message = [&](const std::string& text) { return osp::test::inputErrorMessage([&] { parseSop(text, "bad.sop"); }); };
-  EXPECT_EQ(message(std::string(kSop).replace(s.find("DIMENSION: 4"), 12, "DIMENSION: 5")).rfind("bad.sop:3: DIMENSION", 0), 0u);
+  auto message = [&](const std::string& text) {
+    return osp::test::inputErrorMessage([&] { parseSop(text, "bad.sop"); });
+  };
+  EXPECT_EQ(
+      message(std::string(kSop).replace(s.find("DIMENSION: 4"), 12, "DIMENSION: 5")).rfind("bad.sop:3: DIMENSION", 0),
+      0u);
   EXPECT_EQ(message(std::string(kSop).replace(s.find("TMAX: 10\n"), 9, "")).rfind("bad.sop: TMAX: missing", 0), 0u);
-  EXPECT_EQ(message(std::string(kSop).replace(s.find("0 0 1\n"), 6, "3 1 1\n")).rfind("bad.sop: GTSP_SET_SECTION: no set 0", 0), 0u);
+  EXPECT_EQ(message(std::string(kSop).replace(s.find("0 0 1\n"), 6, "3 1 1\n"))
+                .rfind("bad.sop: GTSP_SET_SECTION: no set 0", 0),
+            0u);
   const std::string cut = std::string(kSop).substr(0, s.size() - 3);  // "2 2 4\n" cut to "2 2"
   EXPECT_EQ(message(cut).rfind("bad.sop:15: the last line has no newline", 0), 0u) << message(cut);
 }
@@ -259,10 +269,14 @@ TEST(BestKnownCsv, ReadsRowsAndNamesBadOnes) {
   EXPECT_FALSE(best.at("a.sop").proven);
   EXPECT_EQ(best.at("b.sop").reward, 13367.5);
   EXPECT_TRUE(best.at("b.sop").proven);
-  EXPECT_TRUE(osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,264\n", "bk.csv"); }, {"bk.csv:2:", "5 columns"}));
-  EXPECT_TRUE(osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,x,,,0\n", "bk.csv"); }, {"bk.csv:2:", "best_known"}));
-  EXPECT_TRUE(osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,1,,,2\n", "bk.csv"); }, {"proven_optimal"}));
-  EXPECT_TRUE(osp::test::throwsInputError([&] { readBestKnownCsv("/nonexistent/best_known.csv"); }, {"/nonexistent/best_known.csv"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,264\n", "bk.csv"); },
+                                          {"bk.csv:2:", "5 columns"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,x,,,0\n", "bk.csv"); },
+                                          {"bk.csv:2:", "best_known"}));
+  EXPECT_TRUE(
+      osp::test::throwsInputError([&] { parseBestKnownCsv(header + "a.sop,1,,,2\n", "bk.csv"); }, {"proven_optimal"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { readBestKnownCsv("/nonexistent/best_known.csv"); },
+                                          {"/nonexistent/best_known.csv"}));
 }
 
 TEST(Sop, ReadsARealBenchmarkFile) {
@@ -340,12 +354,14 @@ TEST(TeamYaml, EuclideanRobotsGetTheirSpeedsAndWithoutRobotsATeamOfOne) {
 start: {x: 0, y: 0}
 objects: [{id: a, viewpoints: [{x: 3, y: 4}]}]
 robots: [{id: slow, budget: 20}, {id: fast, budget: 20, speed: 2, home: {x: 3, y: 0}}, {id: other, budget: 1}]
-)", "e.yaml");
+)",
+                                             "e.yaml");
   EXPECT_EQ(t.profiles.size(), 2u);  // speeds 1 and 2
   EXPECT_DOUBLE_EQ(t.travel(0, 0, 1), 5.0);
   EXPECT_DOUBLE_EQ(t.travel(1, 0, 1), 2.5);
   EXPECT_DOUBLE_EQ(t.travel(1, 1, 0), 2.0);
-  const TeamProblem one = parseTeamProblemYaml("speed: 1\nbudget: 9\nstart: {x: 0, y: 0}\nobjects: [{id: a, viewpoints: [{x: 3, y: 4}]}]\n", "o.yaml");
+  const TeamProblem one = parseTeamProblemYaml(
+      "speed: 1\nbudget: 9\nstart: {x: 0, y: 0}\nobjects: [{id: a, viewpoints: [{x: 3, y: 4}]}]\n", "o.yaml");
   ASSERT_EQ(one.numRobots(), 1u);
   EXPECT_EQ(one.robots[0].budget, 9.0);
   EXPECT_DOUBLE_EQ(one.travel(0, 1, 0), 5.0);
@@ -353,11 +369,13 @@ robots: [{id: slow, budget: 20}, {id: fast, budget: 20, speed: 2, home: {x: 3, y
   const TeamProblem own = parseTeamProblemYaml(R"(speed: 1
 objects: [{id: a, viewpoints: [{x: 3, y: 4}]}]
 robots: [{id: r, budget: 20, start: {x: 3, y: 0}}, {id: s, budget: 20, start: {x: 0, y: 4}}]
-)", "s.yaml");
+)",
+                                               "s.yaml");
   EXPECT_DOUBLE_EQ(own.travel(0, 0, 1), 4.0);
   EXPECT_DOUBLE_EQ(own.travel(1, 0, 1), 3.0);
   EXPECT_TRUE(test::throwsInputError(
-      [] { parseTeamProblemYaml("speed: 1\nobjects: []\nrobots: [{id: r, budget: 2}]\n", "n.yaml"); }, {"start: missing"}));
+      [] { parseTeamProblemYaml("speed: 1\nobjects: []\nrobots: [{id: r, budget: 2}]\n", "n.yaml"); },
+      {"start: missing"}));
 }
 
 TEST(TeamYaml, BadRobotsNameTheField) {
@@ -371,7 +389,8 @@ TEST(TeamYaml, BadRobotsNameTheField) {
   EXPECT_TRUE(bad("robots: [{id: r}]\n", "robots[0].budget: missing"));
   EXPECT_TRUE(bad("robots: [{id: r, budget: -2}]\n", "robots[0].budget: must be >= 0"));
   EXPECT_TRUE(bad("robots: [{id: r, budget: 1, wheels: 4}]\n", "robots[0].wheels: unknown key"));
-  EXPECT_TRUE(bad("robots: [{id: r, budget: 1, travel_to_home: [1]}]\n", "robots[0].travel_to_home: only with travel_time"));
+  EXPECT_TRUE(
+      bad("robots: [{id: r, budget: 1, travel_to_home: [1]}]\n", "robots[0].travel_to_home: only with travel_time"));
   EXPECT_TRUE(bad("robots: [{id: r, budget: 1, motion_profile: p}, {id: s, budget: 1, speed: 3, motion_profile: p}]\n",
                   "robots[1].speed: robots of motion_profile 'p' must share one speed"));
   EXPECT_TRUE(bad("budget: 3\nrobots: [{id: r, budget: 1}]\n", "budget: with robots, each robot has its own budget"));

@@ -29,7 +29,9 @@ OccupancyGrid emptyGrid(int w, int h, double res = 0.1) {
   return g;
 }
 
-void setCell(OccupancyGrid& g, int x, int y, int v = 100) { g.data[static_cast<std::size_t>(y) * g.width + x] = static_cast<std::int8_t>(v); }
+void setCell(OccupancyGrid& g, int x, int y, int v = 100) {
+  g.data[static_cast<std::size_t>(y) * g.width + x] = static_cast<std::int8_t>(v);
+}
 
 // Two rooms split by a wall at x = 20 with a doorway at y in [9, 11].
 OccupancyGrid twoRooms(bool doorway) {
@@ -42,14 +44,15 @@ OccupancyGrid twoRooms(bool doorway) {
 double angleBetween(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
 
 // Random free points of a map: traversable map cells with a planning cell.
-std::vector<Point2> randomFreePoints(const OccupancyGrid& g, const std::vector<std::uint8_t>& mask, const GridPlanner& planner,
-                                     std::mt19937& rng, std::size_t n) {
+std::vector<Point2> randomFreePoints(const OccupancyGrid& g, const std::vector<std::uint8_t>& mask,
+                                     const GridPlanner& planner, std::mt19937& rng, std::size_t n) {
   std::uniform_real_distribution<double> ux(0.0, g.width * g.resolution), uy(0.0, g.height * g.resolution);
   std::vector<Point2> pts;
   for (int tries = 0; pts.size() < n && tries < 100000; ++tries) {
     const Point2 q{ux(rng), uy(rng)};
     Cell c;
-    if (!g.worldToCell(q.x, q.y, c) || !mask[static_cast<std::size_t>(c.y) * g.width + c.x] || planner.cellOf(q) < 0) continue;
+    if (!g.worldToCell(q.x, q.y, c) || !mask[static_cast<std::size_t>(c.y) * g.width + c.x] || planner.cellOf(q) < 0)
+      continue;
     pts.push_back(q);
   }
   return pts;
@@ -72,7 +75,8 @@ TEST(MapServer, ReadsTrinaryNegateScaleAndFlipsRows) {
   img.at<std::uint8_t>(1, 1) = 254;
   img.at<std::uint8_t>(1, 2) = 160;  // p = 0.37: unknown in trinary, scaled in scale mode
   ASSERT_TRUE(cv::imwrite((d / "m.pgm").string(), img));
-  std::ofstream(d / "m.yaml") << "image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  std::ofstream(d / "m.yaml") << "image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: "
+                                 "0.65\nfree_thresh: 0.196\n";
   const OccupancyGrid g = readMapServerYaml((d / "m.yaml").string());
   EXPECT_EQ(g.width, 3);
   EXPECT_EQ(g.height, 2);
@@ -112,7 +116,8 @@ TEST(MapServer, AbsoluteImagePathFallsBackBesideTheYamlWithAWarning) {
   EXPECT_DOUBLE_EQ(g.resolution, 0.05);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("does not exist"), std::string::npos);
-  const OccupancyGrid w = readMapServerYaml(std::string(OSP_TEST_DATA_DIR) + "/maps/willow_garage/willow-2010-02-18-0.10.yaml");
+  const OccupancyGrid w =
+      readMapServerYaml(std::string(OSP_TEST_DATA_DIR) + "/maps/willow_garage/willow-2010-02-18-0.10.yaml");
   EXPECT_EQ(w.width, 566);
   EXPECT_EQ(w.height, 608);
   int free = 0, occ = 0, unknown = 0;
@@ -173,8 +178,8 @@ TEST(GridPaths, ExactOctileLengthsAndDetours) {
   EXPECT_DOUBLE_EQ(planner.planningResolution(), 0.1);
   const std::vector<Point2> pts{{0.55, 0.55}, {1.55, 0.55}, {1.05, 1.05}, {2.05, 0.85}};
   const auto d = planner.distanceMatrix(pts);
-  EXPECT_NEAR(d[0 * 4 + 1], 1.0, 1e-9);                        // 10 straight steps
-  EXPECT_NEAR(d[0 * 4 + 2], 5 * std::sqrt(2.0) * 0.1, 1e-9);   // 5 diagonal steps
+  EXPECT_NEAR(d[0 * 4 + 1], 1.0, 1e-9);                                  // 10 straight steps
+  EXPECT_NEAR(d[0 * 4 + 2], 5 * std::sqrt(2.0) * 0.1, 1e-9);             // 5 diagonal steps
   EXPECT_NEAR(d[0 * 4 + 3], 12 * 0.1 + 3 * std::sqrt(2.0) * 0.1, 1e-9);  // 15 x 3 cells: octile
   EXPECT_DOUBLE_EQ(d[1 * 4 + 0], d[0 * 4 + 1]);
   // Wall with a doorway: the path goes through the door, never shorter than the straight line.
@@ -183,7 +188,7 @@ TEST(GridPaths, ExactOctileLengthsAndDetours) {
   const auto dd = rp.distanceMatrix({{0.55, 0.25}, {3.95, 0.25}});
   EXPECT_GT(dd[1], 3.4);
   EXPECT_TRUE(std::isfinite(dd[1]));
-  // From (5,2) to door cell (20,8): 6 diagonal + 9 straight; door to (39,2): 6 diagonal + 13 straight... 
+  // From (5,2) to door cell (20,8): 6 diagonal + 9 straight; door to (39,2): 6 diagonal + 13 straight...
   const double expected = (6 * std::sqrt(2.0) + 9) * 0.1 + 0.1 + (6 * std::sqrt(2.0) + 12) * 0.1;
   EXPECT_NEAR(dd[1], expected, 1e-9);
   const auto path = rp.path({0.55, 0.25}, {3.95, 0.25});
@@ -411,8 +416,8 @@ TEST(ProblemBuilder, ViewpointsAreFreeReachableVisibleAndTimesAreGridPaths) {
 }
 
 // Travel times model turning: leg a -> b = path / speed + (turn to face b, then to b's yaw) /
-// angular_speed, only the first turn on the leg back to the end; on an open map the path is the straight line within the
-// octile factor, and never shorter.
+// angular_speed, only the first turn on the leg back to the end; on an open map the path is the straight line within
+// the octile factor, and never shorter.
 TEST(ProblemBuilder, TravelTimesAddTheTurnBetweenTheYaws) {
   const OccupancyGrid g = emptyGrid(80, 80, 0.05);  // 4 x 4 m, no obstacles
   ProblemBuildOptions o;
@@ -464,7 +469,8 @@ TEST(ProblemBuilder, TravelTimesAddTheTurnBetweenTheYaws) {
   for (std::size_t j = 1; j < p.numNodes(); ++j) {
     const Pose2D& b = p.poseOf(static_cast<int>(j));
     const double bearing = std::atan2(b.y - start.y, b.x - start.x);
-    EXPECT_NEAR(q.travel(0, j) - p.travel(0, j), (angleBetween(turned_start.yaw, bearing) - angleBetween(start.yaw, bearing)) / o.angular_speed, 1e-9);
+    EXPECT_NEAR(q.travel(0, j) - p.travel(0, j),
+                (angleBetween(turned_start.yaw, bearing) - angleBetween(start.yaw, bearing)) / o.angular_speed, 1e-9);
     EXPECT_DOUBLE_EQ(q.travel(j, 0), p.travel(j, 0));
   }
   // With home set, the leg into home turns to face home and no further.
@@ -493,7 +499,8 @@ TEST(ProblemBuilder, CachedBuildsEqualFreshBuildsAndReplansSearchOneCell) {
   o.viewpoints.range_step = 0.3;
   o.octomap_resolution = 0.05;
   auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(rooms, o.obstacle_height, o.octomap_resolution));
-  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.0, 0.8, 0.9, 1.0}, {"b", "box", 3.0, 0.5, 0.5, 1.0, 2.0},
+  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.0, 0.8, 0.9, 1.0},
+                                     {"b", "box", 3.0, 0.5, 0.5, 1.0, 2.0},
                                      {"c", "box", 3.2, 1.5, 0.5, 0.7, 1.0}};
   const ProblemBuilder builder(rooms, world, o);
   ProblemBuildReport first;
@@ -559,7 +566,8 @@ TEST(ProblemBuilder, ADeadlineStopsSamplingAndGridSearchesWithTheBestFirst) {
   auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution));
   const ProblemBuilder late(g, world, o);
   ProblemBuildReport report;
-  const SearchProblem p = late.build({0.5, 0.5, 0.0}, cands, std::nullopt, report, nullptr, std::chrono::steady_clock::now());
+  const SearchProblem p =
+      late.build({0.5, 0.5, 0.0}, cands, std::nullopt, report, nullptr, std::chrono::steady_clock::now());
   ASSERT_EQ(p.numObjects(), 1u);
   EXPECT_EQ(p.numViewpoints(), 1u);
   EXPECT_EQ(report.skipped.size(), 3u);
@@ -584,7 +592,9 @@ struct ConstantModel : IdentificationModel {
 struct NotTooCloseModel : IdentificationModel {  // nothing closer than min_range, nothing of label "box"
   double min_range;
   explicit NotTooCloseModel(double r) : min_range(r) {}
-  double successProbability(const ViewGeometry& v) const override { return v.range < min_range || v.label == "box" ? 0.0 : 0.8; }
+  double successProbability(const ViewGeometry& v) const override {
+    return v.range < min_range || v.label == "box" ? 0.0 : 0.8;
+  }
 };
 
 ProblemBuildOptions twoRoomsOptions() {
@@ -598,7 +608,8 @@ ProblemBuildOptions twoRoomsOptions() {
 }
 
 double rangeOf(const GeneratedViewpoint& g) {
-  return std::sqrt(std::pow(g.target.x - g.eye.x, 2) + std::pow(g.target.y - g.eye.y, 2) + std::pow(g.target.z - g.eye.z, 2));
+  return std::sqrt(std::pow(g.target.x - g.eye.x, 2) + std::pow(g.target.y - g.eye.y, 2) +
+                   std::pow(g.target.z - g.eye.z, 2));
 }
 }  // namespace
 
@@ -618,7 +629,8 @@ TEST(IdentificationModel, TheDefaultIsTheRangeElevationFormula) {
   const ViewGeometry down = viewGeometry({0, 0, 1.0}, {1.0, 0, 0.0}, 1.0, M_PI);
   EXPECT_NEAR(down.elevation, M_PI / 4, 1e-15);
   EXPECT_NEAR(down.range, std::sqrt(2.0), 1e-15);
-  EXPECT_NEAR(m.successProbability(down), 0.9 * std::exp(-std::pow(std::sqrt(2.0) - 1.0, 2) / 0.72) * std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(m.successProbability(down), 0.9 * std::exp(-std::pow(std::sqrt(2.0) - 1.0, 2) / 0.72) * std::sqrt(0.5),
+              1e-15);
 
   // Every built viewpoint carries the default model's number for its own geometry.
   const OccupancyGrid rooms = twoRooms(true);
@@ -632,7 +644,8 @@ TEST(IdentificationModel, TheDefaultIsTheRangeElevationFormula) {
   const ViewpointParams& P = o.viewpoints;
   for (const GeneratedViewpoint& g : gen) {
     const double d = rangeOf(g), elevation = std::asin(std::abs(g.target.z - g.eye.z) / d);
-    const double expected = P.p_max * std::exp(-std::pow(d - P.optimal_range, 2) / (2 * P.range_sigma * P.range_sigma)) *
+    const double expected = P.p_max *
+                            std::exp(-std::pow(d - P.optimal_range, 2) / (2 * P.range_sigma * P.range_sigma)) *
                             std::cos(elevation) * cands[g.object].score;
     EXPECT_NEAR(g.viewpoint.p_success, expected, 1e-12);
   }
@@ -642,7 +655,8 @@ TEST(IdentificationModel, ACustomModelDropsIn) {
   const OccupancyGrid rooms = twoRooms(true);
   ProblemBuildOptions o = twoRoomsOptions();
   const OctomapWorld world = OctomapWorld::fromGrid(rooms, o.obstacle_height, o.octomap_resolution);
-  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.0, 0.8, 0.9, 1.0}, {"b", "box", 3.0, 0.5, 0.5, 1.0, 2.0},
+  const std::vector<Candidate> cands{{"a", "mug", 1.0, 1.0, 0.8, 0.9, 1.0},
+                                     {"b", "box", 3.0, 0.5, 0.5, 1.0, 2.0},
                                      {"c", "mug", 3.2, 1.5, 0.5, 0.7, 1.0}};
   o.viewpoints.identification = std::make_shared<ConstantModel>(0.5);
   ProblemBuildReport constant_report;
@@ -685,7 +699,8 @@ TEST(ViewpointSampling, RingsAroundTheCandidateAndVisibility) {
   P.max_elevation_deg = 60;
   EXPECT_TRUE(isVisible(world, viewGeometry({1.0, 1.0, 1.0}, {1.8, 1.0, 0.5}, 0.8, M_PI), P));
   EXPECT_FALSE(isVisible(world, viewGeometry({1.0, 1.0, 1.0}, {2.8, 1.0, 0.5}, 1.8, M_PI), P)) << "through the wall";
-  EXPECT_FALSE(isVisible(world, viewGeometry({1.0, 1.0, 1.0}, {1.2, 1.0, 0.1}, 0.2, M_PI), P)) << "steeper than 60 degrees";
+  EXPECT_FALSE(isVisible(world, viewGeometry({1.0, 1.0, 1.0}, {1.2, 1.0, 0.1}, 0.2, M_PI), P))
+      << "steeper than 60 degrees";
 }
 
 TEST(ProblemBuilder, BadStartIsAClearError) {
@@ -725,7 +740,8 @@ TEST(PlannerParams, ReadsTheShippedConfigAndRejectsBadValues) {
 
 TEST(ProblemBuilder, RealOfficeMapEndToEnd) {
   std::vector<std::string> warnings;
-  const OccupancyGrid g = readMapServerYaml(std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml", &warnings);
+  const OccupancyGrid g =
+      readMapServerYaml(std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml", &warnings);
   const ProblemBuildOptions o = readBuildOptions(std::string(OSP_CONFIG_DIR) + "/planner.yaml");
   const CandidatesFile c = readCandidatesFile(std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml");
   const OctomapWorld world = OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution);
@@ -736,6 +752,7 @@ TEST(ProblemBuilder, RealOfficeMapEndToEnd) {
   for (std::size_t i = 1; i < p.numNodes(); ++i) {
     EXPECT_GE(p.travel(0, i) * o.speed, std::hypot(p.poseOf(i).x - c.start.x, p.poseOf(i).y - c.start.y));
     for (std::size_t j = 1; j < p.numNodes(); ++j)
-      EXPECT_GE(p.travel(i, j) * o.speed, std::hypot(p.poseOf(i).x - p.poseOf(j).x, p.poseOf(i).y - p.poseOf(j).y)) << i << " -> " << j;
+      EXPECT_GE(p.travel(i, j) * o.speed, std::hypot(p.poseOf(i).x - p.poseOf(j).x, p.poseOf(i).y - p.poseOf(j).y))
+          << i << " -> " << j;
   }
 }

@@ -21,7 +21,8 @@ struct Office {
     grid = readMapServerYaml(std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml");
     options = readBuildOptions(std::string(OSP_CONFIG_DIR) + "/planner.yaml");
     candidates = readCandidatesFile(std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml");
-    world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, options.obstacle_height, options.octomap_resolution));
+    world = std::make_shared<OctomapWorld>(
+        OctomapWorld::fromGrid(grid, options.obstacle_height, options.octomap_resolution));
   }
 };
 
@@ -46,7 +47,8 @@ TEST(MotionModel, TurnThenDriveTimesAndBadSpeeds) {
 TEST(TeamBuild, ATeamOfOneIsTheOneRobotBuildWithAndWithoutHome) {
   const Office f;
   const ProblemBuilder builder(f.grid, f.world, f.options);
-  for (const std::optional<Point2> home : {std::optional<Point2>{}, std::optional<Point2>{Point2{f.candidates.start.x + 0.3, f.candidates.start.y}}}) {
+  for (const std::optional<Point2> home :
+       {std::optional<Point2>{}, std::optional<Point2>{Point2{f.candidates.start.x + 0.3, f.candidates.start.y}}}) {
     ProblemBuildReport one_report, team_report;
     const SearchProblem one = builder.build(f.candidates.start, f.candidates.candidates, home, one_report);
     RobotSpec r = robotAt("r0", f.candidates.start, f.options);
@@ -91,17 +93,28 @@ TEST(TeamBuild, BadRobotsAreNamed) {
   RobotSpec a = robotAt("a", f.candidates.start, f.options), b = a;
   b.id = "b";
   b.start = {1e6, 0, 0};
-  EXPECT_TRUE(test::throwsInputError([&] { builder.buildTeam({a, b}, f.candidates.candidates, {}, report); },
-                                     {"robots[1].start", "outside the map"}));
+  EXPECT_TRUE(test::throwsInputError(
+      [&] {
+        builder.buildTeam({a, b}, f.candidates.candidates, {}, report);
+      },
+      {"robots[1].start", "outside the map"}));
   b.start = f.candidates.start;
   b.speed = -1;
-  EXPECT_TRUE(test::throwsInputError([&] { builder.buildTeam({a, b}, f.candidates.candidates, {}, report); }, {"robots[1].speed"}));
+  EXPECT_TRUE(test::throwsInputError(
+      [&] {
+        builder.buildTeam({a, b}, f.candidates.candidates, {}, report);
+      },
+      {"robots[1].speed"}));
   b.speed = 1;
   b.motion_profile = "wide";
   const auto wide = std::make_shared<TurnThenDriveModel>(1.0, 1.0, 1.5);
-  EXPECT_TRUE(test::throwsInputError([&] { builder.buildTeam({a, b}, f.candidates.candidates, {{"wide", wide}}, report); },
-                                     {"robots[1]: footprint radius", "robot_radius"}));
-  EXPECT_TRUE(test::throwsInputError([&] { builder.buildTeam({}, f.candidates.candidates, {}, report); }, {"robots: at least one"}));
+  EXPECT_TRUE(test::throwsInputError(
+      [&] {
+        builder.buildTeam({a, b}, f.candidates.candidates, {{"wide", wide}}, report);
+      },
+      {"robots[1]: footprint radius", "robot_radius"}));
+  EXPECT_TRUE(test::throwsInputError([&] { builder.buildTeam({}, f.candidates.candidates, {}, report); },
+                                     {"robots: at least one"}));
 }
 
 }  // namespace

@@ -57,7 +57,8 @@ TEST(ColourHistogram, SurvivesScaleRotationAndBrightness) {
     cv::resize(img, scaled, cv::Size(), s, s, cv::INTER_AREA);
     const auto f = det.detect(scaled);
     ASSERT_FALSE(f.empty()) << "scale " << s;
-    const cv::Rect truth(cvRound(kCupBox.x * s), cvRound(kCupBox.y * s), cvRound(kCupBox.width * s), cvRound(kCupBox.height * s));
+    const cv::Rect truth(cvRound(kCupBox.x * s), cvRound(kCupBox.y * s), cvRound(kCupBox.width * s),
+                         cvRound(kCupBox.height * s));
     EXPECT_GE(iou(f[0].bbox, truth), 0.5) << "scale " << s << " " << f[0].bbox;
   }
   cv::Mat rot;
@@ -101,7 +102,7 @@ TEST(ColourHistogram, PointFromDepthAndSizePrior) {
   cv::Mat depth_m;
   depth.convertTo(depth_m, CV_32F, 1e-3);
   ASSERT_EQ(det.detect(frame, &depth_m, &K).size(), 1u);  // 32FC1 metres works too
-  cv::Mat far(240, 320, CV_16UC1, cv::Scalar(8000));       // 1.6 m wide at 8 m: impossible
+  cv::Mat far(240, 320, CV_16UC1, cv::Scalar(8000));      // 1.6 m wide at 8 m: impossible
   EXPECT_TRUE(det.detect(frame, &far, &K).empty());
 }
 
@@ -151,7 +152,9 @@ TEST(ColourHistogram, ModelParametersOutOfRangeAreInputErrorsNamingTheField) {
     EXPECT_NE(err.find(f + ": "), std::string::npos) << line << ": " << err;
     EXPECT_NE(err.find(field + ": "), std::string::npos) << line << ": " << err;
   }
-  EXPECT_EQ(inputErrorMessage([&] { readColourModels(modelFile("histogram: {hue_bins: 180, saturation_bins: 256}"), "/"); }), "");
+  EXPECT_EQ(
+      inputErrorMessage([&] { readColourModels(modelFile("histogram: {hue_bins: 180, saturation_bins: 256}"), "/"); }),
+      "");
   EXPECT_EQ(inputErrorMessage([&] { readColourModels(dir, "/"); }), dir + ": is a directory");
 
   // Models built in code are checked by the detector itself (the detect CLI's --model path).
@@ -188,7 +191,8 @@ TEST(SiftIdentifier, FindsTheBoxInClutterAndRejectsOtherScenes) {
   EXPECT_FALSE(id.identify(noise).identified);
   EXPECT_FALSE(id.identify(cv::Mat()).identified);
   EXPECT_THROW(SiftIdentifier(std::vector<cv::Mat>{cv::Mat()}), InputError);
-  EXPECT_THROW(SiftIdentifier(std::vector<cv::Mat>{cv::Mat(50, 50, CV_8UC1, cv::Scalar(0))}), InputError);  // no features
+  EXPECT_THROW(SiftIdentifier(std::vector<cv::Mat>{cv::Mat(50, 50, CV_8UC1, cv::Scalar(0))}),
+               InputError);  // no features
 }
 
 #include "object_search_planner/perception/candidate_fusion.h"

@@ -63,7 +63,7 @@ TEST(Policy, RefusesEveryBrokenRuleNamingTheBranch) {
   EXPECT_NE(over.error.find("over the budget"), std::string::npos) << over.error;
   EXPECT_FALSE(evaluatePolicy(p, good, 1e6, 1).valid);  // a second look at a
 
-  Policy again = good;  // after finding a, look at it again
+  Policy again = good;                                      // after finding a, look at it again
   again.nodes[1] = {0, 1, again.nodes[2].arrival, -1, -1};  // a[1] right after a[0], as node 2
   const PolicyEvaluation twice = evaluatePolicy(p, again, 1e6);
   EXPECT_FALSE(twice.valid);

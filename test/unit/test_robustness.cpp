@@ -64,9 +64,11 @@ TEST(RunIsolated, AnExceptionBecomesAMessage) {
 }
 
 TEST(RunIsolated, AHangIsKilledAtTheTimeout) {
-  const IsolatedRun r = runIsolated([]() -> std::string {
-    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
-  }, 0.2);
+  const IsolatedRun r = runIsolated(
+      []() -> std::string {
+        for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+      },
+      0.2);
   EXPECT_EQ(r.outcome, IsolatedRun::Outcome::TimedOut);
 }
 
@@ -76,9 +78,11 @@ TEST(RunIsolated, CancelKillsTheChild) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     cancel = true;
   });
-  const IsolatedRun r = runIsolated([]() -> std::string {
-    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
-  }, 600.0, &cancel);
+  const IsolatedRun r = runIsolated(
+      []() -> std::string {
+        for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+      },
+      600.0, &cancel);
   t.join();
   EXPECT_EQ(r.outcome, IsolatedRun::Outcome::Cancelled);
 }
@@ -165,8 +169,8 @@ TEST(SolverRegistry, EveryNameMakesThatSolver) {
 
 // A problem the node dumped on scenario.launch: compact-milp's ninth CBC round (16 subtour rows
 // added, the warm start as MIP start) failed CbcModel::reducedCostFix()'s assertion in 4 of 5
-// runs (the answer was then the warm start, the search over; CBC's own clock makes it vary). Now that round runs again without the
-// start and the search goes on: ten rounds (a work limit, not the clock), no fault in the answer.
+// runs (the answer was then the warm start, the search over; CBC's own clock makes it vary). Now that round runs again
+// without the start and the search goes on: ten rounds (a work limit, not the clock), no fault in the answer.
 TEST(CbcAbortFixture, CompactMilpRunsPastTheRoundThatAborted) {
   const SearchProblem p = readProblemFile(std::string(OSP_TEST_DATA_DIR) + "/office_compact_milp_abort.yaml");
   SolveOptions o;

@@ -56,7 +56,8 @@ TEST(CompactMilpProperty, EqualsTheDp) {
       const SolveResult dp = solveWith("dp", p, b);
       const SolveResult m = solveWith("compact-milp", p, b);
       ASSERT_EQ(m.status, SolveStatus::Optimal) << "trial " << trial << " " << m.message;
-      EXPECT_TRUE(near(m.reward, dp.reward)) << "trial " << trial << " budget " << b << ": " << m.reward << " vs " << dp.reward;
+      EXPECT_TRUE(near(m.reward, dp.reward))
+          << "trial " << trial << " budget " << b << ": " << m.reward << " vs " << dp.reward;
       EXPECT_TRUE(near(m.mission_time, dp.mission_time))
           << "trial " << trial << " budget " << b << ": " << m.mission_time << " vs " << dp.mission_time;
       ASSERT_TRUE(m.bound.has_value());
@@ -155,11 +156,12 @@ TEST(HeuristicProperty, NeverOverTheBudgetAfterRemovalsOnNonMetricTimes) {
       for (double budget : {3.0, 6.0, 12.0, 25.0}) {
         SolveOptions o;
         o.budget = budget;
-        o.time_limit_s = 60;          // a guard: stagnation (an iteration count) ends each solve
+        o.time_limit_s = 60;  // a guard: stagnation (an iteration count) ends each solve
         o.stop_on_stagnation = true;
         o.seed = seed;
         SolveResult r;
-        ASSERT_NO_THROW(r = makeSolver("heuristic")->solve(p, o)) << "seed " << seed << " trial " << trial << " budget " << budget;
+        ASSERT_NO_THROW(r = makeSolver("heuristic")->solve(p, o))
+            << "seed " << seed << " trial " << trial << " budget " << budget;
         EXPECT_TRUE(fitsBudget(r.mission_time, budget));
         ++runs;
       }
@@ -376,7 +378,7 @@ TEST(SubtourSeparation, CutIsViolatedAndValid) {
   y[1] = y[2] = 1.0;
   arc(0, 1, 1), arc(1, 2, 1), arc(2, 0, 1);  // a real tour through 1, 2
   y[3] = y[4] = 0.5;
-  arc(3, 4, 0.5), arc(4, 3, 0.5);            // a fractional subtour
+  arc(3, 4, 0.5), arc(4, 3, 0.5);  // a fractional subtour
   const std::vector<SubtourCut> cuts = separateSubtourCuts(n, y, x);
   ASSERT_FALSE(cuts.empty());
   for (const SubtourCut& c : cuts) {
@@ -437,8 +439,11 @@ TEST(TimeLimits, EachSolverStopsWithAValidUnprovenPlan) {
   // 150 x 6: beyond dp and compact-milp (auto: heuristic and LP bound); 50 x 12: dp accepts it and
   // runs out of time (auto: dp after the heuristic); 100 x 14 (1401 nodes, 2M arcs): compact-milp's
   // model build alone outlasts 0.2 s, so it returns its warm start.
-  const Case cases[] = {{"heuristic", 150, 6, 1.0}, {"auto", 150, 6, 1.0}, {"auto", 50, 12, 1.0},
-                        {"dp", 50, 12, 1.0},         {"compact-milp", 100, 14, 0.2}};
+  const Case cases[] = {{"heuristic", 150, 6, 1.0},
+                        {"auto", 150, 6, 1.0},
+                        {"auto", 50, 12, 1.0},
+                        {"dp", 50, 12, 1.0},
+                        {"compact-milp", 100, 14, 0.2}};
   for (const Case& c : cases) {
     const SearchProblem p = gridMission(c.objects, c.viewpoints, 5012);
     const double b = gridMissionBudget(p);
@@ -449,7 +454,8 @@ TEST(TimeLimits, EachSolverStopsWithAValidUnprovenPlan) {
     EXPECT_TRUE(evaluatePlan(p, r.plan).valid) << what;
     EXPECT_TRUE(fitsBudget(r.mission_time, b)) << what;
     EXPECT_GT(r.plan.steps.size(), 0u) << what;
-    if (c.solver == "compact-milp") RecordProperty("compact_milp_cbc_rounds", static_cast<int>(r.stats.at("cbc_rounds")));
+    if (c.solver == "compact-milp")
+      RecordProperty("compact_milp_cbc_rounds", static_cast<int>(r.stats.at("cbc_rounds")));
   }
 }
 
@@ -495,7 +501,8 @@ std::vector<int> sortedObjects(const SearchProblem& p, const std::vector<int>& n
 ::testing::AssertionResult reportsTheTruth(const SearchProblem& p, const vns::Tour& t) {
   const PlanEvaluation ev = evaluatePlan(p, planFromNodes(p, t.nodes));
   if (!ev.valid) return ::testing::AssertionFailure() << "invalid plan: " << ev.error;
-  if (!near(t.time, ev.mission_time)) return ::testing::AssertionFailure() << "time " << t.time << " vs " << ev.mission_time;
+  if (!near(t.time, ev.mission_time))
+    return ::testing::AssertionFailure() << "time " << t.time << " vs " << ev.mission_time;
   if (!near(t.reward, ev.reward)) return ::testing::AssertionFailure() << "reward " << t.reward << " vs " << ev.reward;
   return ::testing::AssertionSuccess();
 }

@@ -52,7 +52,8 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 // A camera point (optical frame: x right, y down, z forward) of a robot at pose -> map frame.
 Point3 cameraToMap(const Pose2D& r, const CameraModel& cam, const cv::Point3d& p) {
   const Point3 o = SceneRenderer::cameraPosition(r, cam);
-  return {o.x + p.z * std::cos(r.yaw) + p.x * std::sin(r.yaw), o.y + p.z * std::sin(r.yaw) - p.x * std::cos(r.yaw), o.z - p.y};
+  return {o.x + p.z * std::cos(r.yaw) + p.x * std::sin(r.yaw), o.y + p.z * std::sin(r.yaw) - p.x * std::cos(r.yaw),
+          o.z - p.y};
 }
 
 Pose2D facing(const SimObject& o, double distance, double bearing) {
@@ -98,7 +99,9 @@ TEST(SimWorld, RejectsMalformedWorldsNamingTheField) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW(readSimWorld(writeTemp("osp_bad_world.yaml", "map: " + map + "\nstart: {x: 99, y: 0}\nobjects: []\n"), kPackage), InputError);
+  EXPECT_THROW(
+      readSimWorld(writeTemp("osp_bad_world.yaml", "map: " + map + "\nstart: {x: 99, y: 0}\nobjects: []\n"), kPackage),
+      InputError);
   EXPECT_THROW(readSimWorld("/nonexistent/world.yaml", kPackage), InputError);
 }
 
@@ -122,8 +125,10 @@ TEST(SceneRenderer, DepthMatchesTheGeometry) {
   EXPECT_NEAR(back.depth.at<float>(cam.height - 1, u), 0.5 / b, 0.01);
   // The box's top edge: a pixel just above its projection misses it, one just below hits it.
   const double v_top = cam.cy() - (1.0 - 0.5) / 2.0 * cam.fy();
-  const auto hit_below = r.cast(SceneRenderer::cameraPosition(robot, cam), {1, 0, -((std::floor(v_top) + 1.5 - cam.cy()) / cam.fy())}, 10);
-  const auto hit_above = r.cast(SceneRenderer::cameraPosition(robot, cam), {1, 0, -((std::floor(v_top) - 1.5 - cam.cy()) / cam.fy())}, 10);
+  const auto hit_below =
+      r.cast(SceneRenderer::cameraPosition(robot, cam), {1, 0, -((std::floor(v_top) + 1.5 - cam.cy()) / cam.fy())}, 10);
+  const auto hit_above =
+      r.cast(SceneRenderer::cameraPosition(robot, cam), {1, 0, -((std::floor(v_top) - 1.5 - cam.cy()) / cam.fy())}, 10);
   ASSERT_TRUE(hit_below && hit_above);
   EXPECT_EQ(hit_below->object, 0);
   EXPECT_EQ(hit_above->object, -1);
@@ -228,7 +233,8 @@ TEST(SceneRenderer, PerceptionWorksOnRenderedFramesAndRejectsDecoys) {
         const Point3 eye = SceneRenderer::cameraPosition(side, cam), c = o.centre();
         const auto hit = r.cast(eye, {c.x - eye.x, c.y - eye.y, c.z - eye.z}, 1.0);
         if (!hit || hit->object < 0 || w.objects[hit->object].id != o.id) continue;  // a wall in between
-        EXPECT_TRUE((o.label == "red_cup" ? cup : box).identify(r.render(side, cam, &rng).bgr).identified) << o.id << " from " << b;
+        EXPECT_TRUE((o.label == "red_cup" ? cup : box).identify(r.render(side, cam, &rng).bgr).identified)
+            << o.id << " from " << b;
       }
   }
 }
@@ -287,7 +293,8 @@ TEST(MissionReport, ComparesPlannedAndExecutedTimes) {
   home.plan = 1, home.start = 19.5, home.replan = 0.25, home.planned_drive = 5, home.drive = 5.5;
   log.legs = {a, b, home};
   log.time_used = 0.5 + 10.5 + 0.5 + 7.25 + 0.25 + 5.5 + 0.5;  // 25.0, 0.5 s outside the legs
-  const double planned = 10 + 6 + 5, executed = 25, error = executed - planned, percent = 100 * error / planned;  // +4 s, +19.0%
+  const double planned = 10 + 6 + 5, executed = 25, error = executed - planned,
+               percent = 100 * error / planned;  // +4 s, +19.0%
 
   MissionTiming t = missionTiming(log);
   EXPECT_DOUBLE_EQ(t.planned, planned);
@@ -300,7 +307,8 @@ TEST(MissionReport, ComparesPlannedAndExecutedTimes) {
   EXPECT_DOUBLE_EQ(t.observe_executed, 2.75);
   EXPECT_DOUBLE_EQ(t.replan, 1.25);
   EXPECT_NEAR(t.other, 0.5, 1e-9);
-  EXPECT_NEAR(t.drive_executed - t.drive_planned + t.observe_executed - t.observe_planned + t.replan + t.other, t.error, 1e-9);
+  EXPECT_NEAR(t.drive_executed - t.drive_planned + t.observe_executed - t.observe_planned + t.replan + t.other, t.error,
+              1e-9);
   EXPECT_TRUE(t.within_budget);
   EXPECT_EQ(t.legs_unknown, 0);
 
@@ -321,10 +329,14 @@ TEST(MissionReport, ComparesPlannedAndExecutedTimes) {
   EXPECT_TRUE(j["timing"]["within_budget"].get<bool>());
 
   std::string text = formatMissionReport(log, nullptr);
-  EXPECT_NE(text.find("mission time   planned 21.0 s, executed 25.0 s: error +4.0 s (+19.0%); within the 60.0 s budget"),
-            std::string::npos) << text;
-  EXPECT_NE(text.find("drives +3.5 s (20.5 of 17.0), observations -1.2 s (2.8 of 4.0), replanning +1.2 s, other +0.5 s"),
-            std::string::npos) << text;
+  EXPECT_NE(
+      text.find("mission time   planned 21.0 s, executed 25.0 s: error +4.0 s (+19.0%); within the 60.0 s budget"),
+      std::string::npos)
+      << text;
+  EXPECT_NE(
+      text.find("drives +3.5 s (20.5 of 17.0), observations -1.2 s (2.8 of 4.0), replanning +1.2 s, other +0.5 s"),
+      std::string::npos)
+      << text;
   // The leg rows: planned / executed totals, error in s and %.
   EXPECT_NE(text.find("10.0  10.5         +0.5     +5.0"), std::string::npos) << text;
   EXPECT_NE(text.find("6.0   7.2         +1.2    +20.8"), std::string::npos) << text;
@@ -345,8 +357,10 @@ TEST(MissionReport, ComparesPlannedAndExecutedTimes) {
   EXPECT_FALSE(j2["timing"]["within_budget"].get<bool>());
   EXPECT_EQ(j2["timing"]["legs_unknown"], 1);
   text = formatMissionReport(log, nullptr);
-  EXPECT_NE(text.find("executed 25.0 s (19.5 s without the 1 leg(s) with no planned time): error +3.5 s (+21.9%); OVER the 20.0 s budget by 5.0 s"),
-            std::string::npos) << text;
+  EXPECT_NE(text.find("executed 25.0 s (19.5 s without the 1 leg(s) with no planned time): error +3.5 s (+21.9%); OVER "
+                      "the 20.0 s budget by 5.0 s"),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("? = no planned time"), std::string::npos) << text;
 }
 
@@ -354,7 +368,8 @@ TEST(MissionReport, ComparesPlannedAndExecutedTimes) {
 TEST(MapImage, CellsAreDrawnRowsUpWithTheThresholdOfTheMap) {
   OccupancyGrid g;
   g.width = 3, g.height = 2;
-  g.data = {-1, 0, kOccupiedValue - 1, kOccupiedValue, 100, 0};  // row 0: unknown free free; row 1: occupied occupied free
+  g.data = {-1,  0, kOccupiedValue - 1, kOccupiedValue,
+            100, 0};  // row 0: unknown free free; row 1: occupied occupied free
   cv::Mat img(4, 6, CV_8UC3, cv::Scalar(1, 2, 3));
   drawGridCells(img, g, 0, 0, 2, 1, 2.0);
   auto grey = [&](int cx, int cy) {  // every pixel of cell (cx, cy) has one colour: return it

@@ -63,7 +63,8 @@ TEST(StochasticSim, PolicyTreesMonteCarloMeanAgreesWithTheExactExpectation) {
     EXPECT_LE(mc.max_mission_time, ev.worst_mission_time + 1e-9);
     // The enumeration of outcomes replays the same policy exactly.
     const ExactOutcome en = enumerateOutcomes(p, *tree, budget, max_looks);
-    EXPECT_TRUE(test::near(en.expected_reward, ev.expected_reward)) << en.expected_reward << " vs " << ev.expected_reward;
+    EXPECT_TRUE(test::near(en.expected_reward, ev.expected_reward))
+        << en.expected_reward << " vs " << ev.expected_reward;
     EXPECT_TRUE(test::near(en.expected_mission_time, ev.expected_mission_time));
     EXPECT_TRUE(test::near(en.worst_mission_time, ev.worst_mission_time));
     EXPECT_EQ(en.over_budget_probability, 0.0);
@@ -129,7 +130,8 @@ TEST(StochasticSim, NoPolicyEverExceedsTheBudgetOnNonMetricMatrices) {
       auto policy = makeOnlinePolicy(name, p, exactOptions(budget, max_looks));
       const ExactOutcome en = enumerateOutcomes(p, *policy, budget, max_looks);
       EXPECT_EQ(en.over_budget_probability, 0.0) << name << " trial " << trial;
-      EXPECT_TRUE(fitsBudget(en.worst_mission_time, budget)) << name << " trial " << trial << ": " << en.worst_mission_time;
+      EXPECT_TRUE(fitsBudget(en.worst_mission_time, budget))
+          << name << " trial " << trial << ": " << en.worst_mission_time;
       const SimulationResult mc = runMonteCarlo(p, *policy, budget, 300, max_looks);
       EXPECT_EQ(mc.budget_violations, 0) << name << " trial " << trial;
       expectAgrees(mc, en.expected_reward, name + " trial " + std::to_string(trial));
@@ -194,7 +196,8 @@ TEST(StochasticSim, SkippingALookNeverLengthensTheRoute) {
     EXPECT_TRUE(test::near(en.expected_reward, 1.75)) << name << ": " << en.expected_reward;
     EXPECT_TRUE(fitsBudget(en.worst_mission_time, budget)) << name << ": " << en.worst_mission_time;
     // Found at a1: a2 passed without its observation second: 6 s; otherwise 7 s.
-    EXPECT_TRUE(test::near(en.expected_mission_time, 0.5 * 6.0 + 0.5 * 7.0)) << name << ": " << en.expected_mission_time;
+    EXPECT_TRUE(test::near(en.expected_mission_time, 0.5 * 6.0 + 0.5 * 7.0))
+        << name << ": " << en.expected_mission_time;
   }
 }
 
@@ -210,7 +213,8 @@ TEST(StochasticSim, WithEveryPEqualToOneEveryPolicyCollectsTheDeterministicOptim
     for (const std::string& name : kPlanningPolicies) {
       auto policy = makeOnlinePolicy(name, p, exactOptions(budget));
       const SimulationResult mc = runMonteCarlo(p, *policy, budget, 20);
-      EXPECT_TRUE(test::near(mc.mean_reward, dp.reward)) << name << " trial " << trial << ": " << mc.mean_reward << " vs " << dp.reward;
+      EXPECT_TRUE(test::near(mc.mean_reward, dp.reward))
+          << name << " trial " << trial << ": " << mc.mean_reward << " vs " << dp.reward;
       EXPECT_EQ(mc.std_error, 0.0);
       EXPECT_EQ(mc.budget_violations, 0);
     }
@@ -240,7 +244,8 @@ TEST(StochasticSim, ReplanOnADeterministicProblemEqualsSolvingOnce) {
     EXPECT_EQ(en.branches, 1u);
     EXPECT_TRUE(test::near(en.expected_reward, once.reward)) << en.expected_reward << " vs " << once.reward;
     // The optimum's rest is optimal from every state it passes (lexicographic: also its time).
-    EXPECT_TRUE(test::near(en.expected_mission_time, once.mission_time)) << en.expected_mission_time << " vs " << once.mission_time;
+    EXPECT_TRUE(test::near(en.expected_mission_time, once.mission_time))
+        << en.expected_mission_time << " vs " << once.mission_time;
   }
 }
 
@@ -255,11 +260,13 @@ TEST(StochasticSim, MultiLookClaimIsALowerBoundOfTheExactOpenLoopValueAndExactWh
     auto open_loop = makeOnlinePolicy("open-loop", p, o);
     const ExactOutcome en = enumerateOutcomes(p, *open_loop, budget);
     // The open-loop policy executes that route; its exact value is the formula's.
-    EXPECT_TRUE(test::near(en.expected_reward, plan.open_loop_value)) << en.expected_reward << " vs " << plan.open_loop_value;
+    EXPECT_TRUE(test::near(en.expected_reward, plan.open_loop_value))
+        << en.expected_reward << " vs " << plan.open_loop_value;
     EXPECT_EQ(en.over_budget_probability, 0.0);
     EXPECT_LE(plan.claimed_value, plan.open_loop_value + 1e-9);
     if (plan.claim_exact) {
-      EXPECT_TRUE(test::near(plan.claimed_value, plan.open_loop_value)) << plan.claimed_value << " vs " << plan.open_loop_value;
+      EXPECT_TRUE(test::near(plan.claimed_value, plan.open_loop_value))
+          << plan.claimed_value << " vs " << plan.open_loop_value;
       ++exact_claims;
     }
     std::vector<int> looks(p.numObjects(), 0);
@@ -285,8 +292,7 @@ TEST(StochasticSim, RemainingProblemStartsAtTheCurrentNodeWithoutWhatIsDone) {
   s.time_used = 3.0;
   const RemainingProblem r = remainingProblem(p, s, kUnlimitedLooks);
   std::size_t expected_nodes = 1;
-  for (int v = 1; v < static_cast<int>(p.numNodes()); ++v)
-    expected_nodes += !s.used[v] && !s.identified[p.objectOf(v)];
+  for (int v = 1; v < static_cast<int>(p.numNodes()); ++v) expected_nodes += !s.used[v] && !s.identified[p.objectOf(v)];
   ASSERT_EQ(r.problem.numNodes(), expected_nodes);
   for (int k = 1; k < static_cast<int>(r.problem.numNodes()); ++k) {
     const int orig = r.original_node[k];

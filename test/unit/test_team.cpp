@@ -111,7 +111,8 @@ TEST(TopFormat, MalformedFilesNameTheLineAndField) {
   EXPECT_TRUE(test::throwsInputError([] { parseTop("n 2\nm 2\ntmax 5\n0 0 0\n1 1 1\n2 2 0\n", "b.txt"); },
                                      {"b.txt:6: n: the file has more than n = 2 points"}));
   EXPECT_TRUE(test::throwsInputError([] { parseTop("n 3\nm x\n", "c.txt"); }, {"c.txt:2: m: expected a number"}));
-  EXPECT_TRUE(test::throwsInputError([] { parseTop("n 3\nm 0\ntmax 5\n", "d.txt"); }, {"d.txt:2: m: expected an integer in [1"}));
+  EXPECT_TRUE(test::throwsInputError([] { parseTop("n 3\nm 0\ntmax 5\n", "d.txt"); },
+                                     {"d.txt:2: m: expected an integer in [1"}));
   EXPECT_TRUE(test::throwsInputError([] { parseTop("n 3\nm 1\ntmax 5\n0 0 0\n1 nan 1\n2 2 0\n", "e.txt"); },
                                      {"e.txt:5: point 2.y"}));
 }
@@ -345,7 +346,8 @@ TEST(TeamSimulation, RestartedTeamStartsEachRobotWhereItIsWithItsBudgetLeft) {
     std::vector<RobotState> at(t.numRobots());
     std::vector<char> done(t.numObjects(), 0), used(t.numNodes(), 0);
     for (std::size_t k = 0; k < at.size(); ++k)
-      at[k] = {std::uniform_int_distribution<int>(0, static_cast<int>(t.numNodes()) - 1)(rng), 0.5 * static_cast<double>(k)};
+      at[k] = {std::uniform_int_distribution<int>(0, static_cast<int>(t.numNodes()) - 1)(rng),
+               0.5 * static_cast<double>(k)};
     done[0] = 1;
     used[t.numNodes() - 1] = 1;
     const RestartedTeam r = restartedTeam(t, at, done, used);
@@ -361,7 +363,8 @@ TEST(TeamSimulation, RestartedTeamStartsEachRobotWhereItIsWithItsBudgetLeft) {
         for (std::size_t b = 0; b < r.node_of.size(); ++b) {
           const int from = a == 0 ? at[k].node : r.node_of[a];
           if (a == 0 && b == 0) continue;
-          EXPECT_DOUBLE_EQ(r.problem.travel(rk, static_cast<int>(a), static_cast<int>(b)), t.travel(rk, from, r.node_of[b]));
+          EXPECT_DOUBLE_EQ(r.problem.travel(rk, static_cast<int>(a), static_cast<int>(b)),
+                           t.travel(rk, from, r.node_of[b]));
         }
     }
   }
@@ -398,7 +401,8 @@ TEST(TeamSimulation, OpenLoopMeanIsThePlansExpectedRewardAndNoRobotOverruns) {
 }
 
 TEST(TeamSolvers, OnePlanForOneRobotOnlySolversAreRefusedNamingTheTeamSolvers) {
-  EXPECT_TRUE(test::throwsInputError([] { makeTeamSolver("dp"); }, {"solver: 'dp' plans for one robot only; for teams use "}));
+  EXPECT_TRUE(
+      test::throwsInputError([] { makeTeamSolver("dp"); }, {"solver: 'dp' plans for one robot only; for teams use "}));
 }
 
 }  // namespace

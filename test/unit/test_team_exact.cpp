@@ -185,7 +185,8 @@ TEST(TeamBranchPrice, TeamOfOneEqualsTheOneRobotDp) {
 TEST(TeamBranchPrice, ExactBudgetIsFeasible) {
   // Two objects, each exactly one robot's budget away and back: both robots use all of it.
   SearchProblem p;
-  p.objects = {SearchObject{"a", 2.0, {Viewpoint{{3, 0, 0}, 0.0, 1.0}}}, SearchObject{"b", 1.0, {Viewpoint{{0, 4, 0}, 0.0, 0.5}}}};
+  p.objects = {SearchObject{"a", 2.0, {Viewpoint{{3, 0, 0}, 0.0, 1.0}}},
+               SearchObject{"b", 1.0, {Viewpoint{{0, 4, 0}, 0.0, 0.5}}}};
   p.finalize();
   const TeamProblem t = identicalRobots(p, 2, 8.0);
   const TeamSolveResult r = solveBp(t);
@@ -210,8 +211,10 @@ TEST(TeamBranchPrice, NodeLimitStillGivesAValidBound) {
     ASSERT_TRUE(r.bound.has_value());
     EXPECT_GE(*r.bound, bf.reward - 1e-6) << "trial " << trial;
     EXPECT_LE(r.reward, bf.reward + 1e-6);
-    if (r.status == SolveStatus::Optimal) EXPECT_NEAR(r.reward, bf.reward, 1e-6);
-    else ++stopped;
+    if (r.status == SolveStatus::Optimal)
+      EXPECT_NEAR(r.reward, bf.reward, 1e-6);
+    else
+      ++stopped;
   }
   EXPECT_GT(stopped, 0) << "the limits never stopped a solve: the test tests nothing";
 }

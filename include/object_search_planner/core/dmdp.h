@@ -22,11 +22,11 @@ struct DmdpState {
 };
 
 struct DmdpAction {
-  int from = 0;        ///< source state
-  int to = 0;          ///< successor state (deterministic: p(s, a, to) = 1)
-  int viewpoint = 0;   ///< node observed, 0 for stop
-  double cost = 0.0;   ///< C(s, a): travel + observation time (s)
-  double reward = 0.0; ///< R(s, a) = r_i * p_v
+  int from = 0;         ///< source state
+  int to = 0;           ///< successor state (deterministic: p(s, a, to) = 1)
+  int viewpoint = 0;    ///< node observed, 0 for stop
+  double cost = 0.0;    ///< C(s, a): travel + observation time (s)
+  double reward = 0.0;  ///< R(s, a) = r_i * p_v
 };
 
 class Dmdp {

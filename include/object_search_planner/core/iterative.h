@@ -33,6 +33,7 @@ SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions&
 struct IterativeLimits {
   std::size_t max_milps = 0;  ///< stop after this many MILPs (0 = no limit); the result is then Feasible
 };
-SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions& options, const IterativeLimits& limits);
+SolveResult solveIterativeMilp(const SearchProblem& problem, const SolveOptions& options,
+                               const IterativeLimits& limits);
 
 }  // namespace osp

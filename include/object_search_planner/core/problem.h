@@ -48,10 +48,14 @@ class SearchProblem {
   int objectOf(int node) const { return node_object_[node]; }
   /// Index of a node within its object's viewpoint list (-1 for the start).
   int viewpointIndexOf(int node) const { return node_object_[node] < 0 ? -1 : node - first_node_[node_object_[node]]; }
-  const Viewpoint& viewpointAt(int node) const { return objects[node_object_[node]].viewpoints[viewpointIndexOf(node)]; }
+  const Viewpoint& viewpointAt(int node) const {
+    return objects[node_object_[node]].viewpoints[viewpointIndexOf(node)];
+  }
   double observeTime(int node) const { return node == 0 ? 0.0 : viewpointAt(node).observe_time; }
   /// Reward collected by observing from `node`: r_i * p_v.
-  double nodeReward(int node) const { return node == 0 ? 0.0 : objects[node_object_[node]].reward * viewpointAt(node).p_success; }
+  double nodeReward(int node) const {
+    return node == 0 ? 0.0 : objects[node_object_[node]].reward * viewpointAt(node).p_success;
+  }
   const Pose2D& poseOf(int node) const { return node == 0 ? start : viewpointAt(node).pose; }
 
   double travel(int from, int to) const { return travel_[static_cast<std::size_t>(from) * numNodes() + to]; }
@@ -100,7 +104,8 @@ PlanEvaluation evaluatePlan(const SearchProblem& problem, const Plan& plan);
 
 /// The problem without the viewpoints `drop` selects (and without objects left with none); the
 /// travel times between the remaining nodes are kept.
-SearchProblem withoutViewpoints(const SearchProblem& problem, const std::function<bool(int object, const Viewpoint&)>& drop);
+SearchProblem withoutViewpoints(const SearchProblem& problem,
+                                const std::function<bool(int object, const Viewpoint&)>& drop);
 
 /// Plan from a node sequence (start excluded).
 Plan planFromNodes(const SearchProblem& problem, const std::vector<int>& nodes);

@@ -11,9 +11,9 @@ struct RandomMissionSpec {
   int objects = 6;
   int viewpoints_per_object = 3;
   double width_m = 20.0;
-  double speed = 0.5;           ///< m/s
-  double observe_time = 2.0;    ///< s
-  bool unit_rewards = true;     ///< r = 1, p = 1 (the paper's deterministic case)
+  double speed = 0.5;         ///< m/s
+  double observe_time = 2.0;  ///< s
+  bool unit_rewards = true;   ///< r = 1, p = 1 (the paper's deterministic case)
   bool grid_like = false;
   unsigned seed = 1;
 };

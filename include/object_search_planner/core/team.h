@@ -13,12 +13,12 @@ namespace osp {
 
 struct RobotSpec {
   std::string id;
-  double budget = 0.0;          ///< mission-time budget (s), finite, >= 0
+  double budget = 0.0;  ///< mission-time budget (s), finite, >= 0
   Pose2D start;
-  std::optional<Pose2D> home;   ///< where its mission ends; the start when unset
-  double speed = 1.0;           ///< m/s, > 0 (maps and Euclidean times)
-  double angular_speed = 0.0;   ///< rad/s, >= 0 (0: turning takes no time)
-  std::string motion_profile;   ///< robots of one profile share the viewpoint-to-viewpoint times
+  std::optional<Pose2D> home;  ///< where its mission ends; the start when unset
+  double speed = 1.0;          ///< m/s, > 0 (maps and Euclidean times)
+  double angular_speed = 0.0;  ///< rad/s, >= 0 (0: turning takes no time)
+  std::string motion_profile;  ///< robots of one profile share the viewpoint-to-viewpoint times
 };
 
 /// The viewpoint-to-viewpoint travel times of one motion profile: numViewpoints()^2, row-major,
@@ -59,9 +59,13 @@ class TeamProblem {
   int node(int obj, int vp) const { return first_node_[obj] + vp; }
   int objectOf(int node) const { return node_object_[node]; }
   int viewpointIndexOf(int node) const { return node_object_[node] < 0 ? -1 : node - first_node_[node_object_[node]]; }
-  const Viewpoint& viewpointAt(int node) const { return objects[node_object_[node]].viewpoints[viewpointIndexOf(node)]; }
+  const Viewpoint& viewpointAt(int node) const {
+    return objects[node_object_[node]].viewpoints[viewpointIndexOf(node)];
+  }
   double observeTime(int node) const { return node == 0 ? 0.0 : viewpointAt(node).observe_time; }
-  double nodeReward(int node) const { return node == 0 ? 0.0 : objects[node_object_[node]].reward * viewpointAt(node).p_success; }
+  double nodeReward(int node) const {
+    return node == 0 ? 0.0 : objects[node_object_[node]].reward * viewpointAt(node).p_success;
+  }
 
   /// Robot k's travel time from node `from` to node `to` (0 = its start as origin, its home as
   /// destination).
@@ -103,10 +107,10 @@ struct TeamPlan {
 
 struct TeamPlanEvaluation {
   bool valid = true;
-  std::string error;           ///< why the plan is invalid (names the robot and step)
-  double reward = 0.0;         ///< total over robots
-  double mission_time = 0.0;   ///< sum of the robots' mission times
-  double makespan = 0.0;       ///< the latest return
+  std::string error;                   ///< why the plan is invalid (names the robot and step)
+  double reward = 0.0;                 ///< total over robots
+  double mission_time = 0.0;           ///< sum of the robots' mission times
+  double makespan = 0.0;               ///< the latest return
   std::vector<PlanEvaluation> robots;  ///< per robot, as evaluatePlan on its robotProblem
   std::vector<bool> within_budget;     ///< per robot: fitsBudget(its time, its budget)
 };

@@ -19,10 +19,10 @@ struct PlannerParams {
   std::string base_frame = "base_link";
   bool start_from_tf = true;
   std::string solver = "auto";
-  double planning_timeout = 10.0;     ///< s
-  int max_memory_mb = 1024;           ///< MiB, SolveOptions::max_memory_mb
-  double candidate_tf_timeout = 0.05; ///< s
-  std::string inject_cbc_fault;       ///< tests only
+  double planning_timeout = 10.0;      ///< s
+  int max_memory_mb = 1024;            ///< MiB, SolveOptions::max_memory_mb
+  double candidate_tf_timeout = 0.05;  ///< s
+  std::string inject_cbc_fault;        ///< tests only
   bool replan_on_result = true;
   std::string dump_dir;
   int adaptive_viewpoints_per_object = 3;  ///< adaptive solvers keep each object's best ones
@@ -51,11 +51,11 @@ using FieldRef = std::variant<bool*, int*, std::size_t*, double*, std::string*>;
 struct ParamSpec {
   const char* name;
   ParamType type;
-  const char* unit;  ///< "" = none
-  NumberRange range; ///< numbers only
+  const char* unit;   ///< "" = none
+  NumberRange range;  ///< numbers only
   const char* doc;
-  const char* field;                  ///< the PlannerParams member, e.g. "build.viewpoints.min_range"
-  FieldRef (*ref)(PlannerParams&);    ///< that member
+  const char* field;                ///< the PlannerParams member, e.g. "build.viewpoints.min_range"
+  FieldRef (*ref)(PlannerParams&);  ///< that member
   /// Strings only: throws InputError naming the parameter for a value it does not accept.
   void (*check_text)(const std::string& value) = nullptr;
   const char* valid_text = "";  ///< strings: what check_text accepts, for the README
@@ -68,7 +68,8 @@ const ParamSpec* findParam(const std::string& name);
 /// The private parameters (names under `private_ns`, e.g. "/object_search_planner") that are
 /// neither in the table nor `start`, each once and without the namespace: what the node warns
 /// about at start-up (a misspelled `_planning_timeot:=3` was ignored in silence).
-std::vector<std::string> unknownPrivateParams(const std::vector<std::string>& param_names, const std::string& private_ns);
+std::vector<std::string> unknownPrivateParams(const std::vector<std::string>& param_names,
+                                              const std::string& private_ns);
 
 /// The value the field holds now, as the table's type.
 ParamValue paramValue(const PlannerParams& params, const ParamSpec& spec);

@@ -32,7 +32,8 @@ void writeProblemYaml(const SearchProblem& problem, std::ostream& out, const std
 constexpr std::size_t kInlineMatrixMaxNodes = 200;
 enum class MatrixEncoding { Auto, Inline, Binary };
 /// Binary: writes PATH's stem + ".travel_time.bin" beside it and names it in the YAML.
-void writeProblemYamlFile(const SearchProblem& problem, const std::string& path, MatrixEncoding encoding = MatrixEncoding::Auto);
+void writeProblemYamlFile(const SearchProblem& problem, const std::string& path,
+                          MatrixEncoding encoding = MatrixEncoding::Auto);
 
 /// The side file: 8-byte magic "OSPTT01\n", uint64 node count, nodes x nodes doubles (row-major,
 /// native little-endian). Reading checks the header, the size and every value (finite, >= 0),

@@ -16,8 +16,8 @@ SearchProblem readSop(const std::string& path);
 
 /// One row of the benchmark's best_known.csv (file,best_known,bc_upper_bound,bc_time_s,proven_optimal).
 struct BestKnown {
-  double reward = 0.0;   ///< best known reward
-  bool proven = false;   ///< proven optimal by the branch-and-cut of the benchmark's authors
+  double reward = 0.0;  ///< best known reward
+  bool proven = false;  ///< proven optimal by the branch-and-cut of the benchmark's authors
 };
 /// Reads best_known.csv, keyed by file name; throws InputError ("path:line: ...") when it cannot
 /// be read or a row is malformed.

@@ -21,7 +21,7 @@ TeamProblem readTop(const std::string& path);
 struct TopBestKnown {
   std::optional<double> best;  ///< the optimum when proven
   bool proven = false;
-  double chao1996 = 0.0;       ///< the value of the heuristic of the paper that introduced the set
+  double chao1996 = 0.0;  ///< the value of the heuristic of the paper that introduced the set
 };
 std::map<std::string, TopBestKnown> parseTopBestKnownCsv(const std::string& text, const std::string& source);
 std::map<std::string, TopBestKnown> readTopBestKnownCsv(const std::string& path);

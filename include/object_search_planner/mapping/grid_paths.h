@@ -19,10 +19,10 @@
 namespace osp {
 
 struct GridPathOptions {
-  double planning_resolution = 0.0;       ///< m; 0 = automatic (see above)
+  double planning_resolution = 0.0;  ///< m; 0 = automatic (see above)
   std::size_t max_planning_cells = 150'000;
-  double snap_radius = 0.5;               ///< m: a point in a blocked planning cell snaps to the nearest free one within this
-  unsigned threads = 0;                   ///< 0 = hardware concurrency
+  double snap_radius = 0.5;  ///< m: a point in a blocked planning cell snaps to the nearest free one within this
+  unsigned threads = 0;      ///< 0 = hardware concurrency
 };
 
 /// Grid distances between planning cells measured so far on one GridPlanner, kept across calls
@@ -49,7 +49,8 @@ class CellDistanceCache {
 class GridPlanner {
  public:
   /// `traversable` is the map-resolution mask of traversableMask().
-  GridPlanner(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable, const GridPathOptions& options = {});
+  GridPlanner(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
+              const GridPathOptions& options = {});
 
   double planningResolution() const { return res_; }
   int factor() const { return factor_; }
@@ -83,7 +84,8 @@ class GridPlanner {
   std::size_t fillCache(const std::vector<int>& cells, CellDistanceCache& cache,
                         std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max(),
                         std::size_t at_least = 0) const;
-  void dijkstra(int source, const std::vector<int>& targets, std::vector<double>& dist_out, std::vector<int>* parent) const;
+  void dijkstra(int source, const std::vector<int>& targets, std::vector<double>& dist_out,
+                std::vector<int>* parent) const;
 
   OccupancyGrid coarse_;  // the planning grid (data: 0 traversable, 100 blocked)
   std::vector<std::uint8_t> free_;

@@ -47,7 +47,7 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
 /// Cells the robot's centre may occupy: free (value in [0, occupied_value)), or unknown when
 /// allow_unknown, and farther than robot_radius from every occupied cell (a distance transform).
 struct TraversabilityOptions {
-  double robot_radius = 0.2;   ///< m
+  double robot_radius = 0.2;  ///< m
   bool allow_unknown = false;
   int occupied_value = kOccupiedValue;  ///< cells >= this are obstacles
 };

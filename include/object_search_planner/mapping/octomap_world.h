@@ -18,8 +18,8 @@ class OctomapWorld {
   explicit OctomapWorld(double resolution);
   /// Every occupied grid cell (and, by default, every unknown cell bordering free space)
   /// becomes a column of occupied voxels from 0 to obstacle_height.
-  static OctomapWorld fromGrid(const OccupancyGrid& grid, double obstacle_height, double resolution, int occupied_value = kOccupiedValue,
-                               bool unknown_boundary_blocks = true);
+  static OctomapWorld fromGrid(const OccupancyGrid& grid, double obstacle_height, double resolution,
+                               int occupied_value = kOccupiedValue, bool unknown_boundary_blocks = true);
   /// Reads a binary (.bt) or full (.ot) OcTree; throws InputError naming the file.
   static OctomapWorld fromFile(const std::string& path);
 

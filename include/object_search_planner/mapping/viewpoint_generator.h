@@ -48,23 +48,23 @@ constexpr const char* kCandidateRewardRange = "[0.001, 1000]";
 inline bool validCandidateReward(double r) { return r >= kMinCandidateReward && r <= kMaxCandidateReward; }
 
 struct ViewpointParams {
-  double min_range = 0.6;          ///< m
-  double max_range = 2.0;          ///< m
-  double range_step = 0.35;        ///< m between rings
-  double angle_step_deg = 15.0;    ///< deg between poses on a ring
-  double sensor_height = 1.0;      ///< m, camera above the floor
-  double object_radius = 0.15;     ///< m, voxels this close to the candidate are the object
-  bool ignore_unknown = true;      ///< unknown voxels do not block the view
+  double min_range = 0.6;        ///< m
+  double max_range = 2.0;        ///< m
+  double range_step = 0.35;      ///< m between rings
+  double angle_step_deg = 15.0;  ///< deg between poses on a ring
+  double sensor_height = 1.0;    ///< m, camera above the floor
+  double object_radius = 0.15;   ///< m, voxels this close to the candidate are the object
+  bool ignore_unknown = true;    ///< unknown voxels do not block the view
   /// Identification probability of a view; null = RangeElevationModel from p_max,
   /// optimal_range, range_sigma and use_detection_score below.
   std::shared_ptr<const IdentificationModel> identification;
-  double optimal_range = 1.0;      ///< m, best recognition distance
-  double range_sigma = 0.6;        ///< m, fall-off of p with distance
-  double max_elevation_deg = 60.0; ///< deg
+  double optimal_range = 1.0;       ///< m, best recognition distance
+  double range_sigma = 0.6;         ///< m, fall-off of p with distance
+  double max_elevation_deg = 60.0;  ///< deg
   double p_max = 0.95;
   double min_p_success = 0.05;
   bool use_detection_score = true;
-  double observe_time = 3.0;       ///< s per observation
+  double observe_time = 3.0;  ///< s per observation
   int max_viewpoints_per_object = 6;
   /// Above this many viewpoints in one problem, objects keep their best ones in rounds (every
   /// object its best, then every object its second best, ...): the travel-time matrix grows with
@@ -80,7 +80,7 @@ struct ProblemBuildOptions {
   TraversabilityOptions traversability;
   GridPathOptions paths;
   ViewpointParams viewpoints;
-  double speed = 0.5;               ///< m/s
+  double speed = 0.5;  ///< m/s
   /// rad/s, finite > 0 (the simulator's 1.5 by default; a large value makes turns ~free). A
   /// leg from node a to node b costs  path_length / speed + turnAngle(a, b) / angular_speed:
   /// the robot turns on the spot from yaw_a to face b, drives, and turns to yaw_b (the straight
@@ -101,13 +101,13 @@ struct ProblemBuildReport {
   std::vector<std::pair<std::string, std::string>> skipped;  ///< candidate id, reason
   std::map<std::string, double> seconds;                     ///< stage timings
   std::size_t poses_sampled = 0;
-  std::size_t poses_blocked = 0;      ///< not traversable
-  std::size_t poses_unreachable = 0;  ///< not reachable from the start
-  std::size_t poses_occluded = 0;     ///< no line of sight
-  std::size_t candidates_cached = 0;  ///< candidates whose poses came from the builder's cache
-  std::size_t cells_searched = 0;     ///< planning cells this build ran a grid search from
-  std::size_t viewpoints_dropped = 0; ///< by max_viewpoints_total or the deadline
-  bool cut_by_deadline = false;       ///< candidates or viewpoints left out because time ran out
+  std::size_t poses_blocked = 0;       ///< not traversable
+  std::size_t poses_unreachable = 0;   ///< not reachable from the start
+  std::size_t poses_occluded = 0;      ///< no line of sight
+  std::size_t candidates_cached = 0;   ///< candidates whose poses came from the builder's cache
+  std::size_t cells_searched = 0;      ///< planning cells this build ran a grid search from
+  std::size_t viewpoints_dropped = 0;  ///< by max_viewpoints_total or the deadline
+  bool cut_by_deadline = false;        ///< candidates or viewpoints left out because time ran out
 };
 
 /// The model ViewpointParams selects: `identification`, or the default built from its fields.
@@ -142,7 +142,8 @@ struct GeneratedViewpoint {
 /// may run while another thread builds on the same builder.
 class ProblemBuilder {
  public:
-  ProblemBuilder(const OccupancyGrid& grid, std::shared_ptr<const OctomapWorld> world, const ProblemBuildOptions& options);
+  ProblemBuilder(const OccupancyGrid& grid, std::shared_ptr<const OctomapWorld> world,
+                 const ProblemBuildOptions& options);
   /// The same map with another OcTree (a point cloud was inserted): grid and distances shared,
   /// poses measured again.
   ProblemBuilder withWorld(std::shared_ptr<const OctomapWorld> world) const;
@@ -169,8 +170,9 @@ class ProblemBuilder {
   /// model whose footprint is larger than the map's robot_radius is refused. Errors name the
   /// robot (robots[k].start, ...).
   TeamProblem buildTeam(const std::vector<RobotSpec>& robots, const std::vector<Candidate>& candidates,
-                        const std::map<std::string, std::shared_ptr<const MotionModel>>& models, ProblemBuildReport& report,
-                        std::vector<GeneratedViewpoint>* generated = nullptr, Deadline deadline = Deadline::max()) const;
+                        const std::map<std::string, std::shared_ptr<const MotionModel>>& models,
+                        ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated = nullptr,
+                        Deadline deadline = Deadline::max()) const;
 
   const OccupancyGrid& grid() const { return shared_->grid; }
   const std::vector<std::uint8_t>& traversable() const { return shared_->traversable; }
@@ -182,7 +184,7 @@ class ProblemBuilder {
     Viewpoint viewpoint;
     double bearing = 0.0;  ///< around the candidate, for min_separation
     Point3 eye;
-    int cell = -1;         ///< planning cell, for reachability from the start
+    int cell = -1;  ///< planning cell, for reachability from the start
   };
 
  private:
@@ -211,8 +213,8 @@ class ProblemBuilder {
                         ProblemBuildReport& report, Deadline deadline) const;
   void measureViewpoints(std::vector<Point2> fixed, const std::vector<Candidate>& candidates, Kept& kept,
                          ProblemBuildReport& report, Deadline deadline) const;
-  std::vector<SearchObject> objectsOf(const std::vector<Candidate>& candidates, const Kept& kept, std::vector<Point2>& points,
-                                      std::vector<GeneratedViewpoint>& vps) const;
+  std::vector<SearchObject> objectsOf(const std::vector<Candidate>& candidates, const Kept& kept,
+                                      std::vector<Point2>& points, std::vector<GeneratedViewpoint>& vps) const;
 
   std::shared_ptr<Shared> shared_;
   std::shared_ptr<const OctomapWorld> world_;

@@ -40,7 +40,7 @@ struct PinholeIntrinsics {
 struct ColourDetection {
   std::string label;
   cv::Rect bbox;
-  double score = 0.0;        ///< mean back-projection x size fit, in [0, 1]
+  double score = 0.0;  ///< mean back-projection x size fit, in [0, 1]
   cv::Point2d centroid;
   std::optional<cv::Point3d> point;  ///< camera frame (m): median valid depth in the blob
   double area = 0.0;

@@ -10,17 +10,17 @@
 namespace osp {
 
 struct SiftParams {
-  double ratio = 0.75;            ///< Lowe's ratio test
+  double ratio = 0.75;  ///< Lowe's ratio test
   int min_inliers = 12;
   double ransac_reprojection = 5.0;  ///< px
-  double min_outline_area = 400;  ///< px^2
+  double min_outline_area = 400;     ///< px^2
 };
 
 struct Identification {
   bool identified = false;
   int inliers = 0;
-  int matches = 0;       ///< after the ratio test
-  int model = -1;        ///< index of the best model image
+  int matches = 0;                   ///< after the ratio test
+  int model = -1;                    ///< index of the best model image
   std::vector<cv::Point2f> outline;  ///< model corners projected into the scene
 };
 

@@ -30,7 +30,8 @@ class ParameterReconfigureServer {
   /// `current` with the values of `request` set (names outside the table, a wrong type, a value
   /// out of range or a cross-field rule broken: the whole request is refused, `error` says why,
   /// and `current` is returned).
-  static PlannerParams merged(const PlannerParams& current, const dynamic_reconfigure::Config& request, std::string& error);
+  static PlannerParams merged(const PlannerParams& current, const dynamic_reconfigure::Config& request,
+                              std::string& error);
 
  private:
   bool onSet(dynamic_reconfigure::Reconfigure::Request& req, dynamic_reconfigure::Reconfigure::Response& res);

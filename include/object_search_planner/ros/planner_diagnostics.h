@@ -16,11 +16,11 @@ struct PlannerHealth {
   std::string map_error;                 ///< why the last map was rejected ("" = none)
   std::size_t candidates = 0;
   std::size_t dropped_candidates = 0;
-  std::size_t calls = 0;                 ///< plan calls answered
-  std::size_t refused_calls = 0;         ///< answered success: false
-  std::size_t solver_faults = 0;         ///< a CBC/CLP child that aborted, crashed or hung
+  std::size_t calls = 0;          ///< plan calls answered
+  std::size_t refused_calls = 0;  ///< answered success: false
+  std::size_t solver_faults = 0;  ///< a CBC/CLP child that aborted, crashed or hung
   struct Solve {
-    double at_s = 0.0;                   ///< wall clock when answered
+    double at_s = 0.0;  ///< wall clock when answered
     std::string solver, status, message;
     double reward = 0.0;
     std::optional<double> bound;

@@ -60,9 +60,9 @@ class PlannerNode {
     double budget = 0.0;
     double min_reward = 0.0;
     std::string solver;
-    double timeout = 0.0;              ///< 0 = ~planning_timeout
-    std::optional<Point2> home;        ///< unset: back to the pose at the call
-    std::set<std::string> exclude;     ///< finished by the caller
+    double timeout = 0.0;           ///< 0 = ~planning_timeout
+    std::optional<Point2> home;     ///< unset: back to the pose at the call
+    std::set<std::string> exclude;  ///< finished by the caller
   };
 
   struct PlanOutcome {
@@ -81,28 +81,28 @@ class PlannerNode {
     ros::Time origin;                    ///< policy time 0 (ROS time of the answer)
     std::string solver;
     Point2 home;
-    bool advanced = false;               ///< an observation moved it since the last answer
-    int observed = -1;                   ///< the decision that observation ended
-    int next = -1;                       ///< the decision the policy takes now (-1 = home); the
-                                         ///< follower itself is read and moved only under state_mutex_
-    PolicyFollower::Decision last;       ///< what the policy does next
+    bool advanced = false;          ///< an observation moved it since the last answer
+    int observed = -1;              ///< the decision that observation ended
+    int next = -1;                  ///< the decision the policy takes now (-1 = home); the
+                                    ///< follower itself is read and moved only under state_mutex_
+    PolicyFollower::Decision last;  ///< what the policy does next
   };
 
   // Everything the callbacks share; one owner, one mutex (state_mutex_).
   struct State {
     std::shared_ptr<const World> world;
-    std::string map_error;                          ///< why the last map was rejected ("" = none)
+    std::string map_error;  ///< why the last map was rejected ("" = none)
     std::vector<Candidate> candidates;
-    std::vector<std::string> dropped_candidates;    ///< last message: ids without a transform, duplicates, bad rewards
-    std::string dropped_reason;                     ///< a summary: counts and the first few ids
-    std::set<std::string> finished_objects;         ///< IDENTIFIED or REJECTED
+    std::vector<std::string> dropped_candidates;  ///< last message: ids without a transform, duplicates, bad rewards
+    std::string dropped_reason;                   ///< a summary: counts and the first few ids
+    std::set<std::string> finished_objects;       ///< IDENTIFIED or REJECTED
     std::vector<std::pair<std::string, Pose2D>> failed_views;
-    std::vector<msgs::Viewpoint> last_plan;         ///< the plan last published on ~plan
-    ros::Time last_call;                            ///< ROS time: simulated time in simulation
+    std::vector<msgs::Viewpoint> last_plan;  ///< the plan last published on ~plan
+    ros::Time last_call;                     ///< ROS time: simulated time in simulation
     PlanRequest last_request;
     bool have_last_request = false;
     unsigned map_versions = 0;
-    unsigned resets = 0;                            ///< ~reset calls: a solve begun before one keeps none of its state
+    unsigned resets = 0;  ///< ~reset calls: a solve begun before one keeps none of its state
     std::optional<ServedPolicy> policy;
     PlannerHealth health;  ///< for /diagnostics
   };
@@ -136,8 +136,8 @@ class PlannerNode {
     std::vector<Candidate> open;  ///< neither identified, rejected nor excluded by the request
     std::vector<std::pair<std::string, Pose2D>> failed_views;
     Pose2D start;
-    std::string notes;            ///< said with every answer of this call
-    unsigned resets = 0;          ///< State::resets when taken
+    std::string notes;    ///< said with every answer of this call
+    unsigned resets = 0;  ///< State::resets when taken
   };
   struct BuiltProblem {
     SearchProblem problem;
@@ -170,10 +170,10 @@ class PlannerNode {
                                                    bool background_replan);
   Snapshot snapshotState(const PlanRequest& request);
   BuiltProblem buildProblem(const PlanRequest& request, Snapshot& snap, Clock::time_point deadline);
-  Solved solve(const PlanRequest& request, const SearchProblem& problem, const std::string& notes, Clock::time_point deadline,
-               const std::atomic<bool>* cancel);
-  void publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved, Clock::time_point t_call, double build_s,
-                      PlanOutcome& out);
+  Solved solve(const PlanRequest& request, const SearchProblem& problem, const std::string& notes,
+               Clock::time_point deadline, const std::atomic<bool>* cancel);
+  void publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved, Clock::time_point t_call,
+                      double build_s, PlanOutcome& out);
 
   /// The next plan from the served policy, when the last observation was one it foresaw and the
   /// rest of it fits the request's budget; nullopt = solve (the policy is dropped, said in the log).
@@ -188,7 +188,9 @@ class PlannerNode {
                const msgs::ViewpointPlan& plan, const Point2& home);
   void dump(const SearchProblem& problem, const SolveOptions& options, const SolveResult& result);
   void remember(const PlanRequest& request, const PlanOutcome& outcome);
-  double timeoutOf(const PlanRequest& request) const { return request.timeout > 0 ? request.timeout : params().planning_timeout; }
+  double timeoutOf(const PlanRequest& request) const {
+    return request.timeout > 0 ? request.timeout : params().planning_timeout;
+  }
   /// From a PlanSearch::Request or a PlanSearchGoal (the same fields).
   template <typename Request>
   static PlanRequest requestOf(const Request& request);
@@ -226,8 +228,8 @@ class PlannerNode {
   State state_;
   std::condition_variable policy_cv_;  // with state_mutex_: an observation advanced the policy
 
-  std::timed_mutex solve_mutex_;  // one solve at a time; waiting counts against the deadline
-  std::atomic<Clock::rep> solving_until_{0};        // deadline of the solve holding solve_mutex_
+  std::timed_mutex solve_mutex_;              // one solve at a time; waiting counts against the deadline
+  std::atomic<Clock::rep> solving_until_{0};  // deadline of the solve holding solve_mutex_
   std::atomic<bool> replan_solving_{false}, replan_cancel_{false};
   Progress progress_;
 

@@ -25,28 +25,28 @@ struct MissionLog {
     Pose2D where;
   };
   struct PlanRecord {
-    double time = 0;           ///< s after the mission clock started
-    double budget_left = 0;    ///< s
+    double time = 0;         ///< s after the mission clock started
+    double budget_left = 0;  ///< s
     int viewpoints = 0;
     int candidates_open = 0;
-    double mission_time = 0;   ///< planned, s
+    double mission_time = 0;  ///< planned, s
     double expected_reward = 0;
-    double call_seconds = 0;   ///< wall time of the plan_search call (build + solve)
+    double call_seconds = 0;  ///< wall time of the plan_search call (build + solve)
     std::string status, solver, message;
   };
   /// One leg as the executor ran it: replan, drive to the first viewpoint of the current plan,
   /// observe it; or (object_id "") the drive home. Planned times come from the plan followed,
   /// executed times are measured on the mission clock (simulated time in the demo).
   struct Leg {
-    std::string object_id;            ///< "" = the drive home
-    int plan = -1;                    ///< index into `plans` of the plan followed; -1 = none
-    double start = 0;                 ///< s after the mission clock started, when the drive began
-    double replan = 0;                ///< executed s in plan_search before the drive (planned: none)
-    double planned_drive = 0;         ///< s: the viewpoint's arrival_time; NaN = unknown (home legs only)
-    double planned_observe = 0;       ///< s: its departure_time - arrival_time (home: 0)
-    double drive = 0, observe = 0;    ///< executed s; observe = settle + identify
-    double distance = 0;              ///< m driven in this leg
-    bool reached = true;              ///< false: move_base failed, nothing observed
+    std::string object_id;          ///< "" = the drive home
+    int plan = -1;                  ///< index into `plans` of the plan followed; -1 = none
+    double start = 0;               ///< s after the mission clock started, when the drive began
+    double replan = 0;              ///< executed s in plan_search before the drive (planned: none)
+    double planned_drive = 0;       ///< s: the viewpoint's arrival_time; NaN = unknown (home legs only)
+    double planned_observe = 0;     ///< s: its departure_time - arrival_time (home: 0)
+    double drive = 0, observe = 0;  ///< executed s; observe = settle + identify
+    double distance = 0;            ///< m driven in this leg
+    bool reached = true;            ///< false: move_base failed, nothing observed
   };
 
   std::string world;
@@ -79,7 +79,7 @@ struct MissionTiming {
   double replan = 0;            ///< s, executed time in plan_search before every leg (planned: none)
   double other = 0;             ///< s, compared time outside every leg's replan/drive/observe
   double drive_planned = 0, drive_executed = 0, observe_planned = 0, observe_executed = 0;  ///< over the known legs
-  bool within_budget = true;    ///< time_used <= budget
+  bool within_budget = true;                                                                ///< time_used <= budget
 };
 MissionTiming missionTiming(const MissionLog& log);
 
@@ -97,9 +97,9 @@ SecondLooks secondLooks(const MissionLog& log);
 struct TruthRow {
   std::string object_id, label;
   bool decoy = false;
-  std::string candidate;   ///< "" = never proposed
-  double error = 0;        ///< m, candidate to true centre (horizontal)
-  std::string result;      ///< identified | rejected | failed | not visited | not proposed
+  std::string candidate;  ///< "" = never proposed
+  double error = 0;       ///< m, candidate to true centre (horizontal)
+  std::string result;     ///< identified | rejected | failed | not visited | not proposed
 };
 std::vector<TruthRow> matchTruth(const MissionLog& log, const SimWorld& world, double match_radius = 0.6);
 

@@ -40,11 +40,12 @@ struct MissionCommand {
     Finish             ///< the mission is over: write the report
   };
   Type type = Type::None;
-  std::string object_id;               ///< DriveToViewpoint, Observe
-  int plan_index = -1;                 ///< DriveToViewpoint: the plan followed; DriveHome: the plan the planned home drive comes from (-1 none)
-  double budget_left = 0;              ///< RequestPlan
-  std::vector<std::string> exclude;    ///< RequestPlan: objects finished (sorted)
-  std::string reason;                  ///< DriveHome, Finish: "plan empty" | "budget spent" | the caller's no-plan reason
+  std::string object_id;  ///< DriveToViewpoint, Observe
+  int plan_index =
+      -1;  ///< DriveToViewpoint: the plan followed; DriveHome: the plan the planned home drive comes from (-1 none)
+  double budget_left = 0;            ///< RequestPlan
+  std::vector<std::string> exclude;  ///< RequestPlan: objects finished (sorted)
+  std::string reason;                ///< DriveHome, Finish: "plan empty" | "budget spent" | the caller's no-plan reason
   std::optional<double> planned_home_drive;  ///< DriveHome: s, when the plan says
 };
 

@@ -35,8 +35,8 @@ struct RgbdFrame {
 };
 
 struct RayHit {
-  double t = 0.0;           ///< along the (unnormalised) ray
-  int object = -1;          ///< index into SimWorld::objects, -1 = walls, floor or ceiling
+  double t = 0.0;   ///< along the (unnormalised) ray
+  int object = -1;  ///< index into SimWorld::objects, -1 = walls, floor or ceiling
   cv::Vec3b colour;
 };
 

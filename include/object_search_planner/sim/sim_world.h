@@ -16,24 +16,24 @@ namespace osp {
 struct SimObject {
   enum class Shape { Box, Cylinder };
   std::string id;
-  std::string label;     ///< the object model it looks like (config/objects/<label>.yaml)
-  bool decoy = false;    ///< same colour as `label`, not its texture: must be rejected
+  std::string label;   ///< the object model it looks like (config/objects/<label>.yaml)
+  bool decoy = false;  ///< same colour as `label`, not its texture: must be rejected
   Shape shape = Shape::Box;
-  Point3 position;       ///< centre of the base (m, map frame): the object stands on z
-  double yaw = 0.0;      ///< rad
-  Point3 size{0.3, 0.3, 0.3};  ///< box: x, y, z extents; cylinder: diameter = x, height = z
+  Point3 position;                  ///< centre of the base (m, map frame): the object stands on z
+  double yaw = 0.0;                 ///< rad
+  Point3 size{0.3, 0.3, 0.3};       ///< box: x, y, z extents; cylinder: diameter = x, height = z
   cv::Vec3b colour{128, 128, 128};  ///< BGR, used where there is no texture (and on top faces)
-  cv::Mat texture;       ///< BGR: each vertical face of a box; a cylinder shows it from every side
+  cv::Mat texture;                  ///< BGR: each vertical face of a box; a cylinder shows it from every side
 
   Point3 centre() const { return {position.x, position.y, position.z + size.z / 2}; }
 };
 
 struct SimWorld {
   std::string name;
-  std::string map_yaml;   ///< resolved path
+  std::string map_yaml;  ///< resolved path
   OccupancyGrid grid;
   Pose2D start;
-  double wall_height = 2.0;   ///< m; also the ceiling
+  double wall_height = 2.0;  ///< m; also the ceiling
   std::vector<SimObject> objects;
 
   const SimObject* find(const std::string& id) const;

@@ -43,12 +43,15 @@ double knapsackRewardBound(const SearchProblem& p, double budget) {
     if (value > 0 && weight < inf) items.push_back({value, std::max(weight, 0.0)});
   }
   double room = budget + toleranceFor(budget) - (min_in[0] + min_out[0]) / 2;
-  std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.value * b.weight > b.value * a.weight; });
+  std::sort(items.begin(), items.end(),
+            [](const Item& a, const Item& b) { return a.value * b.weight > b.value * a.weight; });
   double bound = 0;
   for (const Item& it : items) {
     if (room <= 0) break;
-    if (it.weight <= room) bound += it.value, room -= it.weight;
-    else bound += it.value * room / it.weight, room = 0;
+    if (it.weight <= room)
+      bound += it.value, room -= it.weight;
+    else
+      bound += it.value * room / it.weight, room = 0;
   }
   return bound;
 }
@@ -75,7 +78,8 @@ ObjectGraph objectGraph(const SearchProblem& p) {
   g.observe[0] = 0.0;
   for (int u = 0; u < static_cast<int>(p.numNodes()); ++u) {
     const int gu = group(u);
-    if (u > 0) g.observe[gu] = std::min(g.observe[gu], p.observeTime(u)), g.reward[gu] = std::max(g.reward[gu], p.nodeReward(u));
+    if (u > 0)
+      g.observe[gu] = std::min(g.observe[gu], p.observeTime(u)), g.reward[gu] = std::max(g.reward[gu], p.nodeReward(u));
     for (int v = 0; v < static_cast<int>(p.numNodes()); ++v) {
       const int gv = group(v);
       if (gu != gv) g.cost[gu * n + gv] = std::min(g.cost[gu * n + gv], p.travel(u, v));
@@ -109,7 +113,9 @@ struct LpColumns {
   std::vector<int> y_col, arc_col;  // -1: no column
   std::vector<double> obj, time;    // per column: objective (-reward) and time
   int cols = 0;
-  bool none() const { return std::all_of(y_col.begin(), y_col.end(), [](int c) { return c < 0; }); }
+  bool none() const {
+    return std::all_of(y_col.begin(), y_col.end(), [](int c) { return c < 0; });
+  }
 };
 
 LpColumns reachableColumns(const ObjectGraph& g, double room) {
@@ -198,7 +204,10 @@ bool cutLoop(std::size_t n, const std::vector<int>& y_col, const std::vector<int
     if (left <= 0) break;
     lp.getModelPtr()->setMaximumSeconds(left);
     lp.getModelPtr()->setMaximumWallSeconds(left);  // the first counts CPU time: a loaded machine overshoots it
-    if (have) lp.resolve(); else lp.initialSolve();
+    if (have)
+      lp.resolve();
+    else
+      lp.initialSolve();
     if (!lp.isProvenOptimal()) break;  // time out or numerical trouble: keep the last proven value
     const double value = -lp.getObjValue();
     // Each round only adds valid cuts, so the newest value is the tightest proven bound.
@@ -218,7 +227,6 @@ bool cutLoop(std::size_t n, const std::vector<int>& y_col, const std::vector<int
   return have;
 }
 
-
 // The object-level model of objectRewardBound: lpRewardBound's columns (y per object, x per
 // object pair) and, with viewpoint choice, z per viewpoint and the arc ends: out(u, H) is the
 // tour leaving viewpoint u for object H, in(G, v) the tour entering viewpoint v from object G.
@@ -233,7 +241,7 @@ struct ObjectModel {
   // For the MIP start: z per node, out / in per (node, group).
   std::vector<int> z_col;
   std::vector<std::vector<std::pair<int, int>>> out_cols, in_cols;  // per node: (group, column)
-  std::unordered_map<std::size_t, int> pair_col;                     // exact arcs: u * nodes + v
+  std::unordered_map<std::size_t, int> pair_col;                    // exact arcs: u * nodes + v
   int addCol(double objective, bool is_integer) {
     obj.push_back(objective);
     integer.push_back(is_integer);
@@ -264,7 +272,8 @@ ObjectModel buildObjectModel(const SearchProblem& p, const ObjectGraph& g, const
   for (std::size_t G = 1; G < n; ++G) {
     if (c.y_col[G] < 0) continue;
     m.y_col[G] = m.addCol(split(G) ? 0.0 : -g.reward[G], true);
-    if (!split(G) && g.observe[G] > 0) time_out.push_back({m.y_col[G], g.observe[G]}), time_in.push_back({m.y_col[G], g.observe[G]});
+    if (!split(G) && g.observe[G] > 0)
+      time_out.push_back({m.y_col[G], g.observe[G]}), time_in.push_back({m.y_col[G], g.observe[G]});
   }
   for (std::size_t a = 0; a < n * n; ++a)
     if (c.arc_col[a] >= 0) m.arc_col[a] = m.addCol(0.0, true);
@@ -306,7 +315,8 @@ ObjectModel buildObjectModel(const SearchProblem& p, const ObjectGraph& g, const
     for (int u : members[G]) {
       m.z_col[u] = m.addCol(-p.nodeReward(u), true);
       choice.push_back({m.z_col[u], 1.0});
-      if (p.observeTime(u) > 0) time_out.push_back({m.z_col[u], p.observeTime(u)}), time_in.push_back({m.z_col[u], p.observeTime(u)});
+      if (p.observeTime(u) > 0)
+        time_out.push_back({m.z_col[u], p.observeTime(u)}), time_in.push_back({m.z_col[u], p.observeTime(u)});
     }
     m.addRow(choice, 0, 0);
   }
@@ -440,7 +450,8 @@ std::vector<double> startPoint(const SearchProblem& p, const ObjectModel& m, con
       const auto it = m.pair_col.find(static_cast<std::size_t>(here) * p.numNodes() + next);
       if (it == m.pair_col.end()) return {};
       set(it->second);
-    } else if (m.z_col[here] >= 0 && !setEnd(m.out_cols[here], H)) return {};
+    } else if (m.z_col[here] >= 0 && !setEnd(m.out_cols[here], H))
+      return {};
     if (m.pair_col.empty() && m.z_col[next] >= 0 && !setEnd(m.in_cols[next], G)) return {};
     if (next > 0) {
       if (!set(m.y_col[H])) return {};

@@ -39,7 +39,8 @@ CbcOutcome solveInProcess(const OsiClpSolverInterface& base, const CbcSettings& 
   switch (s.fault) {
     case CbcSettings::Fault::Abort: std::abort();
     case CbcSettings::Fault::Segfault: std::raise(SIGSEGV); break;
-    case CbcSettings::Fault::Hang: for (;;) pause();
+    case CbcSettings::Fault::Hang:
+      for (;;) pause();
     case CbcSettings::Fault::None: break;
   }
 
@@ -48,12 +49,12 @@ CbcOutcome solveInProcess(const OsiClpSolverInterface& base, const CbcSettings& 
   solver.getModelPtr()->messageHandler()->setLogLevel(s.verbose ? 1 : 0);
   CbcModel model(solver);
   model.messageHandler()->setLogLevel(s.verbose ? 1 : 0);
-  for (const auto& g : s.cut_generators)
-    model.addCutGenerator(g.generator, 1, g.name.c_str(), true, g.at_solution);
+  for (const auto& g : s.cut_generators) model.addCutGenerator(g.generator, 1, g.name.c_str(), true, g.at_solution);
   if (!s.start.empty()) {
     std::vector<std::pair<std::string, double>> start;
     start.reserve(s.start.size());
-    for (std::size_t i = 0; i < s.start.size(); ++i) start.emplace_back(solver.getColName(static_cast<int>(i)), s.start[i]);
+    for (std::size_t i = 0; i < s.start.size(); ++i)
+      start.emplace_back(solver.getColName(static_cast<int>(i)), s.start[i]);
     model.setMIPStart(start);
   }
   // The CbcSolverUsefulData variant keeps the driver's state per call instead of in statics
@@ -61,8 +62,17 @@ CbcOutcome solveInProcess(const OsiClpSolverInterface& base, const CbcSettings& 
   CbcSolverUsefulData data;
   CbcMain0(model, data);
   const std::string secs = std::to_string(std::max(0.01, s.time_limit_s));
-  std::vector<std::string> args = {"object_search_planner", "-log", s.verbose ? "1" : "0", "-timeMode", "elapsed",
-                                   "-seconds", secs, "-ratioGap", "0", "-allowableGap", "1e-9"};
+  std::vector<std::string> args = {"object_search_planner",
+                                   "-log",
+                                   s.verbose ? "1" : "0",
+                                   "-timeMode",
+                                   "elapsed",
+                                   "-seconds",
+                                   secs,
+                                   "-ratioGap",
+                                   "0",
+                                   "-allowableGap",
+                                   "1e-9"};
   if (!s.preprocess) args.insert(args.end(), {"-preprocess", "off"});
   // CLP's presolve inside CbcMain1 crashed (SIGSEGV in libClp) on a MILP.7 instance (7 objects x
   // 6 viewpoints, seed 7062, R_min 5) and leaks; without it that solve takes 1.6 s and others are
@@ -72,7 +82,8 @@ CbcOutcome solveInProcess(const OsiClpSolverInterface& base, const CbcSettings& 
   args.insert(args.end(), {"-solve", "-quit"});
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
-  CbcMain1(static_cast<int>(argv.size()), argv.data(), model, [](CbcModel*, int) { return 0; }, data);
+  CbcMain1(
+      static_cast<int>(argv.size()), argv.data(), model, [](CbcModel*, int) { return 0; }, data);
 
   CbcOutcome out;
   out.nodes = model.getNodeCount();
@@ -135,10 +146,9 @@ CbcOutcome solveWithCbc(const OsiClpSolverInterface& base, const CbcSettings& s)
     }
   } else {
     out.crashed = run.outcome != IsolatedRun::Outcome::Cancelled && run.outcome != IsolatedRun::Outcome::TimedOut;
-    out.failure = run.outcome == IsolatedRun::Outcome::Cancelled ? "CBC was cancelled"
-                  : run.outcome == IsolatedRun::Outcome::TimedOut
-                      ? "CBC did not stop at its time limit and was killed"
-                      : "CBC failed (" + run.error + ")";
+    out.failure = run.outcome == IsolatedRun::Outcome::Cancelled  ? "CBC was cancelled"
+                  : run.outcome == IsolatedRun::Outcome::TimedOut ? "CBC did not stop at its time limit and was killed"
+                                                                  : "CBC failed (" + run.error + ")";
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -83,7 +83,8 @@ std::vector<SubtourCut> separateSubtourCuts(std::size_t n, const std::vector<dou
       const int u = stack.back();
       stack.pop_back();
       for (std::size_t w = 0; w < n; ++w)
-        if (comp[w] < 0 && (x[u * n + w] > tol || x[w * n + u] > tol)) comp[w] = ncomp, stack.push_back(static_cast<int>(w));
+        if (comp[w] < 0 && (x[u * n + w] > tol || x[w * n + u] > tol))
+          comp[w] = ncomp, stack.push_back(static_cast<int>(w));
     }
     ++ncomp;
   }
@@ -126,7 +127,8 @@ std::vector<SubtourCut> separateSubtourCuts(std::size_t n, const std::vector<dou
   return cuts;
 }
 
-OsiRowCut subtourRow(std::size_t n, const std::vector<int>& y_col, const std::vector<int>& arc_col, const SubtourCut& cut) {
+OsiRowCut subtourRow(std::size_t n, const std::vector<int>& y_col, const std::vector<int>& arc_col,
+                     const SubtourCut& cut) {
   std::vector<char> in_s(n, 0);
   for (int v : cut.set) in_s[v] = 1;
   std::vector<int> idx;
@@ -161,8 +163,8 @@ namespace {
 // Column layout of the compact model.
 struct Layout {
   std::size_t n = 0;
-  std::vector<int> y_col;            // per node (-1 for the start)
-  std::vector<int> arc_col;          // dense n x n, -1 when the arc is not modelled
+  std::vector<int> y_col;                 // per node (-1 for the start)
+  std::vector<int> arc_col;               // dense n x n, -1 when the arc is not modelled
   std::vector<std::pair<int, int>> arcs;  // per arc column index - first_arc
   int first_arc = 0;
   int cols = 0;
@@ -316,8 +318,8 @@ struct Objective {
   bool min_reward_mode = false;
   double granularity = 0.0;
   double weight = 0.0;
-  bool weighted_ok = false;   // one weighted objective; otherwise the reward alone, then a second solve
-  std::vector<double> coef;   // per column
+  bool weighted_ok = false;  // one weighted objective; otherwise the reward alone, then a second solve
+  std::vector<double> coef;  // per column
 };
 
 Objective makeObjective(const SearchProblem& p, const SolveOptions& o, const Layout& L) {
@@ -412,8 +414,8 @@ struct CutLoop {
 // the start (2 runs, 30 rounds) it never did. (The start only in the first round avoided it too, but made root-only
 // rounds, -maxNodes 0, find subtour after subtour: 11-14 rounds where one or two did.) The start
 // stays the answer's floor (solve()).
-CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStart& start,
-                          OsiClpSolverInterface& model, const std::function<double()>& remaining, int max_rounds) {
+CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStart& start, OsiClpSolverInterface& model,
+                          const std::function<double()>& remaining, int max_rounds) {
   SubtourCutGenerator gsec(L);
   CutLoop loop;
   bool use_start = start.ok;
@@ -471,7 +473,8 @@ void resultWithoutCbcSolution(const CutLoop& loop, const WarmStart& start, bool 
     tour = start.nodes;
     res.status = SolveStatus::Feasible;
     res.message = loop.rounds == 0
-                      ? "compact-milp: time limit reached while building the model; the plan is the warm start, not proven optimal"
+                      ? "compact-milp: time limit reached while building the model; the plan is the warm start, not "
+                        "proven optimal"
                       : "compact-milp: time limit reached before CBC improved the warm start; not proven optimal";
   } else if (start.ok) {
     tour = start.nodes;
@@ -479,8 +482,9 @@ void resultWithoutCbcSolution(const CutLoop& loop, const WarmStart& start, bool 
     res.message = "compact-milp: time limit reached; not proven fastest";
   } else {
     res.status = SolveStatus::Infeasible;
-    res.message = out.status == CbcOutcome::Status::Infeasible ? "no plan reaches min_reward within the budget"
-                                                               : "compact-milp: time limit reached before any plan was found";
+    res.message = out.status == CbcOutcome::Status::Infeasible
+                      ? "no plan reaches min_reward within the budget"
+                      : "compact-milp: time limit reached before any plan was found";
   }
 }
 
@@ -503,7 +507,9 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   validateOptions(o);
   const auto t0 = Clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s));
-  const std::function<double()> remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  const std::function<double()> remaining = [&] {
+    return std::chrono::duration<double>(deadline - Clock::now()).count();
+  };
   if (p.numNodes() > 1500)
     throw ProblemTooLarge("compact-milp: " + std::to_string(p.numNodes() - 1) +
                           " viewpoints need too many arc variables; use the heuristic");
@@ -559,16 +565,19 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
     }
     // Later rounds run without the MIP start, so an unproven CBC plan may be worse than it.
     if (res.status == SolveStatus::Feasible && start.ok &&
-        (min_reward_mode ? tourTime(p, start.nodes) < tourTime(p, tour)
-                         : lexBetter(tourReward(p, start.nodes), tourTime(p, start.nodes), tourReward(p, tour), tourTime(p, tour))))
+        (min_reward_mode
+             ? tourTime(p, start.nodes) < tourTime(p, tour)
+             : lexBetter(tourReward(p, start.nodes), tourTime(p, start.nodes), tourReward(p, tour), tourTime(p, tour))))
       tour = start.nodes;
     if (res.status == SolveStatus::Feasible)
       res.message = "compact-milp: time limit reached; the plan is the best found, not proven optimal";
   }
   res.plan = planFromNodes(p, tour);
   if (!min_reward_mode && have) {
-    if (res.status == SolveStatus::Optimal) res.bound = tourReward(p, tour);
-    else if (const std::optional<double> b = rewardBoundFromCbc(p, o, obj, out, tour)) res.bound = b;
+    if (res.status == SolveStatus::Optimal)
+      res.bound = tourReward(p, tour);
+    else if (const std::optional<double> b = rewardBoundFromCbc(p, o, obj, out, tour))
+      res.bound = b;
   }
   res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   finishResult(p, o, res);

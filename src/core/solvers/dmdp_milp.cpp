@@ -17,7 +17,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
 DmdpMilp::DmdpMilp(const SearchProblem& problem, std::size_t max_states)
-    : problem_(problem), dmdp_(problem, max_states ? max_states : kDefaultDmdpMaxStates),
+    : problem_(problem),
+      dmdp_(problem, max_states ? max_states : kDefaultDmdpMaxStates),
       model_(std::make_unique<OsiClpSolverInterface>()) {
   const auto& actions = dmdp_.actions();
   const int flow_rows = dmdp_.finalState();  // every state but the final one; states are 0..final-1
@@ -33,8 +34,8 @@ DmdpMilp::DmdpMilp(const SearchProblem& problem, std::size_t max_states)
   std::vector<double> col_lb(actions.size(), 0.0), col_ub(actions.size(), 1.0), obj(actions.size());
   for (std::size_t a = 0; a < actions.size(); ++a) {
     const DmdpAction& act = actions[a];
-    index.push_back(act.from), value.push_back(1.0);                                        // leaves s
-    if (act.to != dmdp_.finalState()) index.push_back(act.to), value.push_back(-1.0);        // enters s'
+    index.push_back(act.from), value.push_back(1.0);                                   // leaves s
+    if (act.to != dmdp_.finalState()) index.push_back(act.to), value.push_back(-1.0);  // enters s'
     index.push_back(reward_row_), value.push_back(act.reward);
     index.push_back(budget_row_), value.push_back(act.cost);
     starts.push_back(static_cast<CoinBigIndex>(index.size()));
@@ -60,7 +61,9 @@ DmdpMilp::~DmdpMilp() = default;
 
 void DmdpMilp::setMinReward(double r) { model_->setRowLower(reward_row_, r > 0 ? r - toleranceFor(r) : 0.0); }
 
-void DmdpMilp::setBudgetRow(std::optional<double> b) { model_->setRowUpper(budget_row_, b ? *b + toleranceFor(*b) : kInf); }
+void DmdpMilp::setBudgetRow(std::optional<double> b) {
+  model_->setRowUpper(budget_row_, b ? *b + toleranceFor(*b) : kInf);
+}
 
 void DmdpMilp::setObjectiveWeights(double time_weight, double reward_weight) {
   const auto& actions = dmdp_.actions();
@@ -84,7 +87,8 @@ std::vector<int> DmdpMilp::pathOf(const std::vector<double>& x) const {
         throw SolverError("MILP.7 solution violates Theorem 1: fractional occupation measure");
       }
     }
-    if (chosen < 0) throw SolverError("MILP.7 solution violates Theorem 1: the path from s0 stops before the final state");
+    if (chosen < 0)
+      throw SolverError("MILP.7 solution violates Theorem 1: the path from s0 stops before the final state");
     ++on_path;
     if (actions[chosen].viewpoint != 0) nodes.push_back(actions[chosen].viewpoint);
     s = actions[chosen].to;
@@ -151,7 +155,8 @@ DmdpMilp::Relaxation DmdpMilp::solveRelaxation() const {
   const auto& actions = dmdp_.actions();
   for (int s = 0; s < dmdp_.finalState(); ++s) {
     int positive = 0;
-    for (int a = states[s].first_action; a < states[s].first_action + states[s].num_actions; ++a) positive += r.x[a] > 1e-7;
+    for (int a = states[s].first_action; a < states[s].first_action + states[s].num_actions; ++a)
+      positive += r.x[a] > 1e-7;
     r.fractional_states += positive > 1;
   }
   // Eq. 3: pi(s, a) = x_{s,a} / sum_a x_{s,a}; follow the most probable action.

@@ -20,7 +20,8 @@ std::vector<double> shortestPathClosure(const SearchProblem& p) {
   std::vector<double> d(n * n);
   for (std::size_t u = 0; u < n; ++u)
     for (std::size_t w = 0; w < n; ++w)
-      d[u * n + w] = u == w ? 0.0 : p.travel(static_cast<int>(u), static_cast<int>(w)) + p.observeTime(static_cast<int>(w));
+      d[u * n + w] =
+          u == w ? 0.0 : p.travel(static_cast<int>(u), static_cast<int>(w)) + p.observeTime(static_cast<int>(w));
   for (std::size_t k = 0; k < n; ++k)
     for (std::size_t u = 0; u < n; ++u) {
       const double uk = d[u * n + k];
@@ -46,8 +47,8 @@ constexpr double kTableOperationsPerLabel = 1000.0;
 constexpr double kFallbackShare = 0.1;
 
 struct DpLimits {
-  Clock::time_point deadline;      // of the label search
-  std::size_t storage_bytes = 0;   // labels + state table, as allocated, within max_memory_mb
+  Clock::time_point deadline;     // of the label search
+  std::size_t storage_bytes = 0;  // labels + state table, as allocated, within max_memory_mb
   std::size_t walk_bound_entries = 0;
   std::optional<std::size_t> walk_bound_after_labels;  // DpSettings
 };
@@ -180,7 +181,7 @@ std::vector<double> column0(const std::vector<double>& d, std::size_t n) {
 class TimeIndexedBound {
  public:
   static constexpr std::size_t kMaxSteps = 20000;
-  static constexpr std::size_t kMaxEntries = 4000000;      // n x steps
+  static constexpr std::size_t kMaxEntries = 4000000;  // n x steps
   static constexpr std::size_t kBytesPerEntry = 20;
   static constexpr double kMaxOperations = 6e8;  // n x n x steps: about a second
 
@@ -318,10 +319,11 @@ class LabelSetting {
     // The walk bound pays once the labels cost about as much as its table (~1000 table
     // operations a label); a small problem finishes first and never builds it.
     const std::size_t steps = TimeIndexedBound::maxSteps(n_, limits_.walk_bound_entries);
-    walk_bound_after_ = limits_.walk_bound_after_labels
-                            ? *limits_.walk_bound_after_labels
-                            : std::max<std::size_t>(kWalkBoundMinLabels,
-                                                    static_cast<std::size_t>(double(n_) * n_ * steps / kTableOperationsPerLabel));
+    walk_bound_after_ =
+        limits_.walk_bound_after_labels
+            ? *limits_.walk_bound_after_labels
+            : std::max<std::size_t>(kWalkBoundMinLabels,
+                                    static_cast<std::size_t>(double(n_) * n_ * steps / kTableOperationsPerLabel));
     // Cheapest arc into each node from any node of another object (or the start).
     std::vector<double> in(n_, std::numeric_limits<double>::infinity());
     for (std::size_t w = 0; w < n_; ++w)
@@ -339,9 +341,8 @@ class LabelSetting {
       if (!p.objects[j].viewpoints.empty()) objects_by_ratio_.push_back(static_cast<int>(j));
     }
     // Best value per unit of time first; weightless objects lead.
-    std::stable_sort(objects_by_ratio_.begin(), objects_by_ratio_.end(), [&](int a, int b) {
-      return value[a] * object_weight_[b] > value[b] * object_weight_[a];
-    });
+    std::stable_sort(objects_by_ratio_.begin(), objects_by_ratio_.end(),
+                     [&](int a, int b) { return value[a] * object_weight_[b] > value[b] * object_weight_[a]; });
   }
 
   SolveResult run() {
@@ -360,8 +361,9 @@ class LabelSetting {
     if (o_.initial_plan) {
       const PlanEvaluation ev = evaluatePlan(p_, *o_.initial_plan);
       const bool fits = ev.valid && fitsBudget(ev.mission_time, o_.budget);
-      if (fits && (min_reward_mode ? rewardReaches(ev.reward, o_.min_reward) && (!have_best_ || ev.mission_time < best_time_)
-                                   : lexBetter(ev.reward, ev.mission_time, best_reward_, best_time_))) {
+      if (fits &&
+          (min_reward_mode ? rewardReaches(ev.reward, o_.min_reward) && (!have_best_ || ev.mission_time < best_time_)
+                           : lexBetter(ev.reward, ev.mission_time, best_reward_, best_time_))) {
         setBest(ev.reward, ev.mission_time, kNone);
         initial_is_best_ = true;
       }
@@ -403,8 +405,9 @@ class LabelSetting {
       res.status = SolveStatus::Infeasible;
     }
     if (stopped) {
-      res.message = memory_full_ ? "dp: memory limit reached (max_memory_mb = " + std::to_string(o_.max_memory_mb) + ", " +
-                                       std::to_string(labels_.size()) + " labels); the plan is the best found, not proven optimal"
+      res.message = memory_full_ ? "dp: memory limit reached (max_memory_mb = " + std::to_string(o_.max_memory_mb) +
+                                       ", " + std::to_string(labels_.size()) +
+                                       " labels); the plan is the best found, not proven optimal"
                                  : "dp: time limit reached; the plan is the best found, not proven optimal";
       res.bound = p_.maxReward();
     } else if (res.status == SolveStatus::Optimal) {
@@ -482,7 +485,8 @@ class LabelSetting {
       const std::uint64_t mask = L.mask | (std::uint64_t{1} << j);
       for (std::size_t v = 0; v < obj.viewpoints.size(); ++v) {
         const std::uint32_t w = static_cast<std::uint32_t>(p_.node(static_cast<int>(j), static_cast<int>(v)));
-        const double t = L.time + p_.travel(static_cast<int>(L.node), static_cast<int>(w)) + obj.viewpoints[v].observe_time;
+        const double t =
+            L.time + p_.travel(static_cast<int>(L.node), static_cast<int>(w)) + obj.viewpoints[v].observe_time;
         if (!fitsBudget(t + h_[w], o_.budget)) continue;
         const double r = L.reward + obj.reward * obj.viewpoints[v].p_success;
         const std::uint32_t id = insert(mask, w, t, r, li);
@@ -490,8 +494,8 @@ class LabelSetting {
         const double total = t + p_.travel(static_cast<int>(w), 0);
         if (!fitsBudget(total, o_.budget)) continue;
         if (min_reward_mode) {
-          if (rewardReaches(r, o_.min_reward) &&
-              (!have_best_ || total < best_time_ - toleranceFor(best_time_))) setBest(r, total, id);
+          if (rewardReaches(r, o_.min_reward) && (!have_best_ || total < best_time_ - toleranceFor(best_time_)))
+            setBest(r, total, id);
         } else if (!have_best_ || lexBetter(r, total, best_reward_, best_time_)) {
           setBest(r, total, id);
         }
@@ -551,7 +555,8 @@ class LabelSetting {
     walk_bound_tried_ = true;
     const double share = kWalkBoundShare * o_.time_limit_s;
     const Clock::time_point until =
-        std::min(limits_.deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(share)));
+        std::min(limits_.deadline,
+                 Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(share)));
     walk_bound_ = TimeIndexedBound(p_, o_.budget, until, limits_.walk_bound_entries);
   }
 
@@ -582,7 +587,9 @@ DpMemorySplit dpMemorySplit(std::size_t max_memory_mb) {
   return m;
 }
 
-std::vector<double> returnTimeLowerBounds(const SearchProblem& p) { return column0(shortestPathClosure(p), p.numNodes()); }
+std::vector<double> returnTimeLowerBounds(const SearchProblem& p) {
+  return column0(shortestPathClosure(p), p.numNodes());
+}
 
 SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& options) {
   validateOptions(options);

@@ -15,7 +15,7 @@
 namespace osp {
 
 std::vector<int> bestViewpointsForOrder(const SearchProblem& p, const std::vector<int>& order,
-                                       const std::vector<double>& min_reward) {
+                                        const std::vector<double>& min_reward) {
   if (order.empty()) return {};
   if (!min_reward.empty() && min_reward.size() != order.size())
     throw std::invalid_argument("bestViewpointsForOrder: one min_reward per object in the order");
@@ -142,7 +142,8 @@ class Vns {
  private:
   void report(const Tour& best) const {
     if (!o_.on_progress) return;
-    o_.on_progress({"heuristic", std::chrono::duration<double>(Clock::now() - started_).count(), best.reward, std::nullopt});
+    o_.on_progress(
+        {"heuristic", std::chrono::duration<double>(Clock::now() - started_).count(), best.reward, std::nullopt});
   }
 
   Tour make(std::vector<int> nodes) const { return vns::makeTour(p_, std::move(nodes)); }
@@ -197,7 +198,6 @@ class Vns {
 
 }  // namespace
 
-
 SolveResult HeuristicSolver::solve(const SearchProblem& problem, const SolveOptions& options) {
   validateOptions(options);
   const auto t0 = Clock::now();
@@ -214,7 +214,8 @@ SolveResult HeuristicSolver::solve(const SearchProblem& problem, const SolveOpti
                     fitsBudget(tourTime(problem, nodes), options.budget);
     res.status = ok ? SolveStatus::Feasible : SolveStatus::Infeasible;
     if (ok) res.plan = planFromNodes(problem, nodes);
-    res.message = ok ? "heuristic: not proven fastest" : "heuristic: found no plan reaching min_reward within the budget";
+    res.message =
+        ok ? "heuristic: not proven fastest" : "heuristic: found no plan reaching min_reward within the budget";
   } else {
     std::size_t iterations = 0;
     const Tour best = Vns(problem, options).run(iterations);

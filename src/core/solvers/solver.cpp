@@ -103,7 +103,9 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
   const IsolatedRun run = runIsolated(
       [&] {
         const auto t0 = std::chrono::steady_clock::now();
-        auto left = [&] { return seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+        auto left = [&] {
+          return seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        };
         ByteWriter w;
         // 0.1 s of the grace for the answer's way back (the LP stops between rounds).
         std::optional<LpBound> b = lpRewardBound(p, o.budget, std::max(0.05, seconds - 0.1));
@@ -194,7 +196,8 @@ class AutoSolver : public Solver {
       try {
         SolveResult r = DpSolver().solve(p, po);
         if (r.status != SolveStatus::Feasible) {
-          r.auto_choice = "dp (" + std::to_string(static_cast<long long>(r.stats["labels"])) + " labels: proven before any heuristic)";
+          r.auto_choice = "dp (" + std::to_string(static_cast<long long>(r.stats["labels"])) +
+                          " labels: proven before any heuristic)";
           r.solve_time_s = elapsed();
           return r;
         }
@@ -207,7 +210,8 @@ class AutoSolver : public Solver {
     ho.stop_on_stagnation = true;
     stage("heuristic", 0.0);
     SolveResult h = HeuristicSolver().solve(p, ho);
-    std::string why = "heuristic incumbent " + std::to_string(h.reward) + " in " + std::to_string(h.solve_time_s) + " s";
+    std::string why =
+        "heuristic incumbent " + std::to_string(h.reward) + " in " + std::to_string(h.solve_time_s) + " s";
     SolveOptions eo = o;
     if (h.status != SolveStatus::Infeasible) eo.initial_plan = h.plan;
     auto finish = [&](SolveResult r, const std::string& choice) {
@@ -290,10 +294,12 @@ const SolverEntry kSolvers[] = {
     {"compact-milp", "exact arc MILP with lazy subtour cuts (CBC)", make<CompactMilpSolver>},
     {"heuristic", "anytime variable neighbourhood search", make<HeuristicSolver>},
     {"dmdp-milp", "the paper's Alg. 1: iterated MILP.7 over the DMDP (CBC)", make<DmdpMilpSolver>},
-    {"dmdp-lp", "diagnostic: the LP relaxation of MILP.7; its plan follows the most probable actions", make<DmdpLpSolver>},
+    {"dmdp-lp", "diagnostic: the LP relaxation of MILP.7; its plan follows the most probable actions",
+     make<DmdpLpSolver>},
     {"adaptive", "stochastic identification: the exact optimal policy that may look again (DP over the history)",
      make<AdaptiveSolver>},
-    {"adaptive-milp", "stochastic identification: the paper's CMDP over the history MDP as a MILP (CBC), small instances",
+    {"adaptive-milp",
+     "stochastic identification: the paper's CMDP over the history MDP as a MILP (CBC), small instances",
      make<AdaptiveMilpSolver>},
 };
 
@@ -322,10 +328,12 @@ std::unique_ptr<Solver> makeSolver(const std::string& name) {
 void validateOptions(const SolveOptions& o) {
   if (!std::isfinite(o.budget) || o.budget < 0) throw InputError("budget: must be a finite number >= 0");
   if (!std::isfinite(o.min_reward) || o.min_reward < 0) throw InputError("min_reward: must be a finite number >= 0");
-  if (!std::isfinite(o.time_limit_s) || !(o.time_limit_s > 0)) throw InputError("time_limit: must be a finite number > 0");
+  if (!std::isfinite(o.time_limit_s) || !(o.time_limit_s > 0))
+    throw InputError("time_limit: must be a finite number > 0");
   if (o.max_memory_mb < 1 || o.max_memory_mb > (std::size_t{1} << 30))
     throw InputError("max_memory_mb: must be between 1 and 2^30 MiB");
-  if (o.time_limit_s > kMaxTimeLimitS) throw InputError("time_limit: must be at most 1e6 s (got " + std::to_string(o.time_limit_s) + ")");
+  if (o.time_limit_s > kMaxTimeLimitS)
+    throw InputError("time_limit: must be at most 1e6 s (got " + std::to_string(o.time_limit_s) + ")");
   cbcFault(o);  // throws for an unknown fault name
 }
 
@@ -335,8 +343,7 @@ void finishResult(const SearchProblem& p, const SolveOptions& o, SolveResult& r)
   r.reward = ev.reward;
   r.mission_time = ev.mission_time;
   if (r.status == SolveStatus::Infeasible) return;
-  if (!fitsBudget(ev.mission_time, o.budget))
-    throw SolverError(r.solver + " returned a plan over the budget");
+  if (!fitsBudget(ev.mission_time, o.budget)) throw SolverError(r.solver + " returned a plan over the budget");
   if (o.min_reward > 0 && !rewardReaches(ev.reward, o.min_reward))
     throw SolverError(r.solver + " returned a plan below min_reward");
   // Every solver reports at least the knapsack bound (a heuristic would otherwise report none);

@@ -21,7 +21,8 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
   if (problem.numRobots() == 1) {
     SolveOptions one = options.base;
     one.budget = problem.robots[0].budget;
-    if (options.initial_team_plan && options.initial_team_plan->tours.size() == 1) one.initial_plan = options.initial_team_plan->tours[0];
+    if (options.initial_team_plan && options.initial_team_plan->tours.size() == 1)
+      one.initial_plan = options.initial_team_plan->tours[0];
     TeamSolveResult r = teamResultOfOne(makeSolver("auto")->solve(problem.robotProblem(0), one));
     finishTeamResult(problem, options, r);
     return r;
@@ -30,16 +31,20 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const std::vector<std::string> names = teamSolverNames();
   // branch-price maximises the reward: the least-time query (min_reward) is the heuristic's alone.
-  const bool exact = options.base.min_reward <= 0 && std::find(names.begin(), names.end(), kExactTeamSolver) != names.end();
+  const bool exact =
+      options.base.min_reward <= 0 && std::find(names.begin(), names.end(), kExactTeamSolver) != names.end();
   TeamSolveOptions h = options;
   if (exact) {
     h.base.time_limit_s = options.base.time_limit_s * kHeuristicShare;
     h.base.stop_on_stagnation = true;
   }
   TeamSolveResult best = makeTeamSolver("heuristic")->solve(problem, h);
-  best.auto_choice = "heuristic (" + std::to_string(problem.numRobots()) + " robots, " + std::to_string(problem.numObjects()) +
-                     " objects" +
-                     (exact ? "" : options.base.min_reward > 0 ? "; a min_reward query" : "; no exact team solver registered") + ")";
+  best.auto_choice = "heuristic (" + std::to_string(problem.numRobots()) + " robots, " +
+                     std::to_string(problem.numObjects()) + " objects" +
+                     (exact                         ? ""
+                      : options.base.min_reward > 0 ? "; a min_reward query"
+                                                    : "; no exact team solver registered") +
+                     ")";
   const double left = options.base.time_limit_s - elapsed();
   if (exact && left > 0 && !cancelled(options.base)) {
     TeamSolveOptions e = options;

@@ -45,10 +45,10 @@ struct RobotClass {
   std::vector<int> robots;
   int rep = 0;
   double budget = 0.0;
-  bool metric = false;              // dropping a viewpoint from a tour never makes it longer
-  std::vector<double> home_lb;      // per node: lower bound on the time from it to home
-  std::vector<double> start_lb;     // per node: lower bound on the arrival time from the start
-  std::vector<double> entry_cost;   // per node: cheapest arc into it plus its observation
+  bool metric = false;             // dropping a viewpoint from a tour never makes it longer
+  std::vector<double> home_lb;     // per node: lower bound on the time from it to home
+  std::vector<double> start_lb;    // per node: lower bound on the arrival time from the start
+  std::vector<double> entry_cost;  // per node: cheapest arc into it plus its observation
 };
 
 bool sameTimes(const TeamProblem& p, int a, int b) {
@@ -135,7 +135,7 @@ struct PricingResult {
   double upper = kInf;                  // an upper bound on every tour's reduced profit
   bool complete = false;                // the search ran to the end (upper is then exact up to eps)
   std::size_t labels = 0;
-  std::vector<int> repeated;            // exact pass: objects a better non-elementary tour repeats
+  std::vector<int> repeated;  // exact pass: objects a better non-elementary tour repeats
 };
 
 // The label-setting search of one class with the duals as prizes. The heuristic pass keeps
@@ -172,7 +172,8 @@ class Pricer {
         const double dy = y == o ? -1.0 : near[static_cast<std::size_t>(o) * no + y];
         return dx != dy ? dx < dy : x < y;
       });
-      for (int j = 0; j <= keep; ++j) ng_[static_cast<std::size_t>(o) * words_ + order[j] / 64] |= std::uint64_t{1} << (order[j] % 64);
+      for (int j = 0; j <= keep; ++j)
+        ng_[static_cast<std::size_t>(o) * words_ + order[j] / 64] |= std::uint64_t{1} << (order[j] % 64);
     }
   }
   static constexpr int kNgSize = 10;
@@ -275,7 +276,8 @@ class Pricer {
       while (!open.empty()) {
         const int li = open.top().second;
         open.pop();
-        if (!labels_[li].dead) res.upper = std::max(res.upper, labels_[li].profit + completion(li, B - labels_[li].time) - mu);
+        if (!labels_[li].dead)
+          res.upper = std::max(res.upper, labels_[li].profit + completion(li, B - labels_[li].time) - mu);
       }
     }
     std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -293,7 +295,8 @@ class Pricer {
       if (dup != objs.end()) {  // a relaxed tour: its repeated objects become critical
         if (f == 0) best_elementary = false;
         for (std::size_t a = 1; a < objs.size(); ++a)
-          if (objs[a] == objs[a - 1] && (res.repeated.empty() || res.repeated.back() != objs[a])) res.repeated.push_back(objs[a]);
+          if (objs[a] == objs[a - 1] && (res.repeated.empty() || res.repeated.back() != objs[a]))
+            res.repeated.push_back(objs[a]);
         continue;
       }
       if (seen.insert(objs).second) res.tours.push_back(std::move(nodes));
@@ -365,8 +368,8 @@ class Pricer {
       if (!is_dominated && E.time <= t + 1e-12 && E.profit >= profit - 1e-12 && (!cap_steps_ || E.steps <= steps) &&
           (heuristic || subsetOfNew(e))) {
         is_dominated = true;
-      } else if (!is_dominated && t <= E.time + 1e-12 && profit >= E.profit - 1e-12 && (!cap_steps_ || steps <= E.steps) &&
-                 (heuristic || newSubsetOf(e))) {
+      } else if (!is_dominated && t <= E.time + 1e-12 && profit >= E.profit - 1e-12 &&
+                 (!cap_steps_ || steps <= E.steps) && (heuristic || newSubsetOf(e))) {
         labels_[e].dead = true;
         continue;
       }
@@ -378,7 +381,9 @@ class Pricer {
 
   // Fractional knapsack over the objects the label has not visited: no tour from it collects
   // more prize within `room` seconds (each visit costs at least its cheapest entry).
-  double completion(int li, double room) const { return completion(&bits_[static_cast<std::size_t>(li) * words_], room); }
+  double completion(int li, double room) const {
+    return completion(&bits_[static_cast<std::size_t>(li) * words_], room);
+  }
   double completion(const std::uint64_t* memory, double room) const {
     double gain = 0.0;
     for (const Item& it : items_) {
@@ -442,8 +447,10 @@ class BranchPrice {
       : p_(p), o_(o), limits_(limits), n_(static_cast<int>(p.numObjects())) {
     // The search stops at 85% of the limit: the rest is for CBC over every column generated.
     const auto start = Clock::now();
-    final_end_ = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.base.time_limit_s));
-    deadline_.end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(0.85 * o.base.time_limit_s));
+    final_end_ =
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.base.time_limit_s));
+    deadline_.end =
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(0.85 * o.base.time_limit_s));
     deadline_.cancel = o.base.cancel;
     std::vector<char> assigned(p.numRobots(), 0);
     for (std::size_t a = 0; a < p.numRobots(); ++a) {
@@ -487,7 +494,8 @@ class BranchPrice {
     std::string why;
     while (!open.empty()) {
       // Best bound first.
-      auto it = std::max_element(open.begin(), open.end(), [](const BbNode& a, const BbNode& b) { return a.bound < b.bound; });
+      auto it = std::max_element(open.begin(), open.end(),
+                                 [](const BbNode& a, const BbNode& b) { return a.bound < b.bound; });
       BbNode node = *it;
       open.erase(it);
       if (prunable(node.bound)) continue;
@@ -557,10 +565,9 @@ class BranchPrice {
     const bool proven = reported <= incumbent_value_ + toleranceFor(incumbent_value_);
     res.status = proven ? SolveStatus::Optimal : SolveStatus::Feasible;
     res.bound = proven ? incumbent_value_ : reported;
-    if (!proven)
-      res.message = "branch-price: stopped by " + why +
-                    "; bound " + std::to_string(reported);
-    if (!seed_failure_.empty()) res.message += (res.message.empty() ? "" : "; ") + std::string("seed heuristic: ") + seed_failure_;
+    if (!proven) res.message = "branch-price: stopped by " + why + "; bound " + std::to_string(reported);
+    if (!seed_failure_.empty())
+      res.message += (res.message.empty() ? "" : "; ") + std::string("seed heuristic: ") + seed_failure_;
     res.plan = incumbentPlan();
     res.stats["nodes"] = static_cast<double>(nodes_);
     res.stats["columns"] = static_cast<double>(columns_.size());
@@ -665,12 +672,15 @@ class BranchPrice {
       const TeamPlanEvaluation ev = evaluateTeamPlan(p_, *o_.initial_team_plan);
       bool fits = ev.valid;
       for (std::size_t k = 0; fits && k < ev.within_budget.size(); ++k) fits = ev.within_budget[k];
-      if (!fits) throw InputError("initial_team_plan: " + (ev.valid ? std::string("a tour exceeds its robot's budget") : ev.error));
+      if (!fits)
+        throw InputError("initial_team_plan: " +
+                         (ev.valid ? std::string("a tour exceeds its robot's budget") : ev.error));
       std::vector<int> cols;
       double v = 0.0;
       for (std::size_t k = 0; k < p_.numRobots(); ++k) {
         std::vector<int> nodes;
-        for (const PlanStep& st : o_.initial_team_plan->tours[k].steps) nodes.push_back(p_.node(st.object, st.viewpoint));
+        for (const PlanStep& st : o_.initial_team_plan->tours[k].steps)
+          nodes.push_back(p_.node(st.object, st.viewpoint));
         const int col = addColumn(class_of_[k], nodes);
         cols.push_back(col);
         v += columns_[col].reward;
@@ -737,9 +747,7 @@ class BranchPrice {
           r.row_lo[f.object] = 1.0;
           r.object_fixed[f.object] = 1;
           break;
-        case Fix::Kind::ArcOut:
-          arcOut(f.cls, f.u, f.v);
-          break;
+        case Fix::Kind::ArcOut: arcOut(f.cls, f.u, f.v); break;
         case Fix::Kind::ArcIn:
           for (int end : {f.u, f.v}) {
             if (end == 0) continue;
@@ -817,7 +825,10 @@ class BranchPrice {
         out.why = cancelledOrTime();
         break;
       }
-      if (first) lp_.dual(); else lp_.primal();
+      if (first)
+        lp_.dual();
+      else
+        lp_.primal();
       first = false;
       ++lp_solves_;
       if (!lp_.isProvenOptimal()) {  // the penalty columns keep it feasible: numerical trouble
@@ -844,7 +855,8 @@ class BranchPrice {
         }
       if (added > 0) continue;
       for (std::size_t c = 0; c < classes_.size(); ++c) {
-        const PricingResult pr = pricers_[c].price(pi, mu[c], rules.node_out[c], rules.arc_out[c], true, 20000, 30, deadline_);
+        const PricingResult pr =
+            pricers_[c].price(pi, mu[c], rules.node_out[c], rules.arc_out[c], true, 20000, 30, deadline_);
         labels_ += pr.labels;
         for (const auto& t : pr.tours) {
           addColumn(static_cast<int>(c), t);
@@ -859,8 +871,8 @@ class BranchPrice {
       for (std::size_t c = 0; c < classes_.size(); ++c) {
         double upper = kInf;
         for (;;) {  // decremental state-space relaxation
-          const PricingResult pr =
-              pricers_[c].price(pi, mu[c], rules.node_out[c], rules.arc_out[c], false, limits_.max_labels_per_pricing, 30, deadline_);
+          const PricingResult pr = pricers_[c].price(pi, mu[c], rules.node_out[c], rules.arc_out[c], false,
+                                                     limits_.max_labels_per_pricing, 30, deadline_);
           ++exact_pricings_;
           labels_ += pr.labels;
           upper = std::min(upper, pr.upper);
@@ -910,14 +922,16 @@ class BranchPrice {
 
   // Local search on reduced profit from every tour of class c the LP uses (and from the empty
   // tour): drop viewpoints of negative prize, insert / swap in the best prize per added second.
-  std::vector<std::vector<int>> greedyTours(int c, const std::vector<double>& pi, double mu, const NodeRules& rules) const {
+  std::vector<std::vector<int>> greedyTours(int c, const std::vector<double>& pi, double mu,
+                                            const NodeRules& rules) const {
     const RobotClass& cls = classes_[c];
     const int k = cls.rep, nn = static_cast<int>(p_.numNodes());
     std::vector<double> prize(nn, 0.0);
     std::vector<int> candidates;
     for (int v = 1; v < nn; ++v) {
       prize[v] = p_.nodeReward(v) - pi[p_.objectOf(v)];
-      if (!rules.node_out[c][v] && prize[v] > 1e-9 && cls.start_lb[v] + p_.observeTime(v) + cls.home_lb[v] <= cls.budget)
+      if (!rules.node_out[c][v] && prize[v] > 1e-9 &&
+          cls.start_lb[v] + p_.observeTime(v) + cls.home_lb[v] <= cls.budget)
         candidates.push_back(v);
     }
     std::vector<std::vector<int>> starts = {{}};
@@ -928,7 +942,8 @@ class BranchPrice {
     std::set<std::vector<int>> seen;
     std::vector<char> in_tour(n_, 0);
     for (std::vector<int> tour : starts) {
-      tour.erase(std::remove_if(tour.begin(), tour.end(), [&](int v) { return rules.node_out[c][v] != 0; }), tour.end());
+      tour.erase(std::remove_if(tour.begin(), tour.end(), [&](int v) { return rules.node_out[c][v] != 0; }),
+                 tour.end());
       double time = tourTime(k, tour);
       if (!fitsBudget(time, cls.budget)) continue;
       for (int step = 0; step < 4 * nn; ++step) {
@@ -973,8 +988,9 @@ class BranchPrice {
               const double gain = prize[w] - prize[tour[pos]];
               if (gain <= best_gain) continue;
               const int a = pos == 0 ? 0 : tour[pos - 1], b = pos + 1 == tour.size() ? 0 : tour[pos + 1];
-              const double delta = p_.travel(k, a, w) + p_.observeTime(w) + p_.travel(k, w, b) -
-                                   (p_.travel(k, a, tour[pos]) + p_.observeTime(tour[pos]) + p_.travel(k, tour[pos], b));
+              const double delta =
+                  p_.travel(k, a, w) + p_.observeTime(w) + p_.travel(k, w, b) -
+                  (p_.travel(k, a, tour[pos]) + p_.observeTime(tour[pos]) + p_.travel(k, tour[pos], b));
               if (!fitsBudget(time + delta, cls.budget)) continue;
               best_gain = gain;
               bw = w;

@@ -177,11 +177,14 @@ class TeamSearch {
   }
   void report(const TeamTours& best) const {
     if (!o_.base.on_progress) return;
-    o_.base.on_progress({"heuristic", std::chrono::duration<double>(Clock::now() - started_).count(), best.reward, std::nullopt});
+    o_.base.on_progress(
+        {"heuristic", std::chrono::duration<double>(Clock::now() - started_).count(), best.reward, std::nullopt});
   }
 
   // Robot k's time of the node sequence a (0 = its start) -> w -> b (0 = its home).
-  double leg(std::size_t k, int a, int w, int b) const { return view(k).travel(a, w) + view(k).observeTime(w) + view(k).travel(w, b); }
+  double leg(std::size_t k, int a, int w, int b) const {
+    return view(k).travel(a, w) + view(k).observeTime(w) + view(k).travel(w, b);
+  }
   static int at(const std::vector<int>& nodes, std::ptrdiff_t i) {
     return i < 0 || i >= static_cast<std::ptrdiff_t>(nodes.size()) ? 0 : nodes[i];
   }
@@ -204,7 +207,8 @@ class TeamSearch {
   };
   // The best viewpoint and slot of object `obj` in robot k's tour within `slack` seconds: the
   // most reward, then the least added time.
-  Insertion bestInsertion(std::size_t k, const std::vector<int>& nodes, int obj, double slack, double floor = -1.0) const {
+  Insertion bestInsertion(std::size_t k, const std::vector<int>& nodes, int obj, double slack,
+                          double floor = -1.0) const {
     Insertion best;
     const int first = p_.node(obj, 0), count = static_cast<int>(p_.objects[obj].viewpoints.size());
     for (int w = first; w < first + count; ++w) {
@@ -278,7 +282,8 @@ class TeamSearch {
           if (owner[u] >= 0) continue;
           const Insertion c = bestInsertion(k, rest, static_cast<int>(u), budget_[k] - t_rest);
           if (c.node < 0 || !(c.reward > rx + toleranceFor(rx))) continue;
-          if (best_obj < 0 || lexBetter(c.reward, c.added, best.reward, best.added)) best = c, best_obj = static_cast<int>(u);
+          if (best_obj < 0 || lexBetter(c.reward, c.added, best.reward, best.added))
+            best = c, best_obj = static_cast<int>(u);
         }
         if (best_obj < 0) continue;
         rest.insert(rest.begin() + static_cast<std::ptrdiff_t>(best.pos), best.node);
@@ -307,9 +312,11 @@ class TeamSearch {
         double best_time = time;
         for (int w = first; w < first + static_cast<int>(p_.objects[obj].viewpoints.size()); ++w) {
           const double t = time - leg(k, a, nodes[i], b) + leg(k, a, w, b);
-          if (fitsBudget(t, budget_[k]) && lexBetter(p_.nodeReward(w), t, p_.nodeReward(best), best_time)) best = w, best_time = t;
+          if (fitsBudget(t, budget_[k]) && lexBetter(p_.nodeReward(w), t, p_.nodeReward(best), best_time))
+            best = w, best_time = t;
         }
-        if (best != nodes[i] && p_.nodeReward(best) > p_.nodeReward(nodes[i])) nodes[i] = best, time = best_time, changed = true;
+        if (best != nodes[i] && p_.nodeReward(best) > p_.nodeReward(nodes[i]))
+          nodes[i] = best, time = best_time, changed = true;
       }
       if (!changed) continue;
       s.tours[k] = vns::makeTour(view(k), std::move(nodes));
@@ -328,31 +335,37 @@ class TeamSearch {
       for (std::size_t i = 0; i < s.tours[a].nodes.size(); ++i) {
         for (std::size_t len = 1; len <= kMaxRun && i + len <= s.tours[a].nodes.size(); ++len) {
           const std::vector<int>& an = s.tours[a].nodes;
-          std::vector<int> run(an.begin() + static_cast<std::ptrdiff_t>(i), an.begin() + static_cast<std::ptrdiff_t>(i + len));
+          std::vector<int> run(an.begin() + static_cast<std::ptrdiff_t>(i),
+                               an.begin() + static_cast<std::ptrdiff_t>(i + len));
           std::vector<int> rest = an;
-          rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i), rest.begin() + static_cast<std::ptrdiff_t>(i + len));
+          rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i),
+                     rest.begin() + static_cast<std::ptrdiff_t>(i + len));
           const double ta = tourTimeOf(a, rest);
           bool moved = false;
           for (std::size_t b = 0; b < m && !moved; ++b) {
             if (b == a) continue;
             const std::vector<int>& bn = s.tours[b].nodes;
             double inner = 0.0;
-            for (std::size_t q = 0; q < len; ++q) inner += view(b).observeTime(run[q]) + (q + 1 < len ? view(b).travel(run[q], run[q + 1]) : 0.0);
+            for (std::size_t q = 0; q < len; ++q)
+              inner += view(b).observeTime(run[q]) + (q + 1 < len ? view(b).travel(run[q], run[q + 1]) : 0.0);
             double best_added = kInf;
             std::size_t best_pos = 0;
             for (std::size_t pos = 0; pos <= bn.size(); ++pos) {
               const int x = at(bn, static_cast<std::ptrdiff_t>(pos) - 1), y = at(bn, static_cast<std::ptrdiff_t>(pos));
-              const double d = view(b).travel(x, run.front()) + inner + view(b).travel(run.back(), y) - (bn.empty() ? 0.0 : view(b).travel(x, y));
+              const double d = view(b).travel(x, run.front()) + inner + view(b).travel(run.back(), y) -
+                               (bn.empty() ? 0.0 : view(b).travel(x, y));
               if (d < best_added) best_added = d, best_pos = pos;
             }
             double gain = 0.0;  // a single object may take another viewpoint in b's tour
             if (len == 1) {
-              const Insertion c = bestInsertion(b, bn, p_.objectOf(run[0]), budget_[b] - s.tours[b].time, p_.nodeReward(run[0]));
+              const Insertion c =
+                  bestInsertion(b, bn, p_.objectOf(run[0]), budget_[b] - s.tours[b].time, p_.nodeReward(run[0]));
               if (c.node < 0) continue;
               gain = c.reward - p_.nodeReward(run[0]), run[0] = c.node, best_added = c.added, best_pos = c.pos;
             }
             const double tb = s.tours[b].time + best_added;
-            if (!fitsBudget(tb, budget_[b]) || !lexBetter(s.reward + gain, s.time - s.tours[a].time - s.tours[b].time + ta + tb, s.reward, s.time))
+            if (!fitsBudget(tb, budget_[b]) ||
+                !lexBetter(s.reward + gain, s.time - s.tours[a].time - s.tours[b].time + ta + tb, s.reward, s.time))
               continue;
             std::vector<int> nb = bn;
             nb.insert(nb.begin() + static_cast<std::ptrdiff_t>(best_pos), run.begin(), run.end());
@@ -467,14 +480,16 @@ class TeamSearch {
   std::vector<double> prefix(std::size_t k, const std::vector<int>& nodes) const {
     std::vector<double> pre(nodes.size() + 1, 0.0);
     for (std::size_t i = 0; i < nodes.size(); ++i)
-      pre[i + 1] = pre[i] + view(k).travel(at(nodes, static_cast<std::ptrdiff_t>(i) - 1), nodes[i]) + view(k).observeTime(nodes[i]);
+      pre[i + 1] = pre[i] + view(k).travel(at(nodes, static_cast<std::ptrdiff_t>(i) - 1), nodes[i]) +
+                   view(k).observeTime(nodes[i]);
     return pre;
   }
   // suf[j]: robot k's time from the arrival at nodes[j] to its home.
   std::vector<double> suffix(std::size_t k, const std::vector<int>& nodes) const {
     std::vector<double> suf(nodes.size() + 1, 0.0);
     for (std::size_t j = nodes.size(); j-- > 0;)
-      suf[j] = suf[j + 1] + view(k).observeTime(nodes[j]) + view(k).travel(nodes[j], at(nodes, static_cast<std::ptrdiff_t>(j) + 1));
+      suf[j] = suf[j + 1] + view(k).observeTime(nodes[j]) +
+               view(k).travel(nodes[j], at(nodes, static_cast<std::ptrdiff_t>(j) + 1));
     return suf;
   }
   // Robot k's time of head[0..i) + tail[j..].
@@ -501,7 +516,8 @@ class TeamSearch {
     for (std::size_t i = 0; i < p.numObjects(); ++i) {
       if (owner[i] >= 0 && owner[i] != static_cast<int>(k)) continue;
       r.problem.objects.push_back(p.objects[i]);
-      for (std::size_t v = 0; v < p.objects[i].viewpoints.size(); ++v) r.to_full.push_back(p.node(static_cast<int>(i), static_cast<int>(v)));
+      for (std::size_t v = 0; v < p.objects[i].viewpoints.size(); ++v)
+        r.to_full.push_back(p.node(static_cast<int>(i), static_cast<int>(v)));
     }
     const std::size_t n = r.to_full.size();
     std::vector<double>& m = r.problem.travelMatrix();
@@ -600,7 +616,8 @@ class TeamSearch {
       if (nodes.empty()) return;
       len = std::min<int>(len, static_cast<int>(nodes.size()));
       const std::size_t start = std::uniform_int_distribution<std::size_t>(0, nodes.size() - len)(rng_);
-      nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(start), nodes.begin() + static_cast<std::ptrdiff_t>(start + len));
+      nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(start),
+                  nodes.begin() + static_cast<std::ptrdiff_t>(start + len));
     };
     if (kind == 0) {
       removeRun(robot(rng_), k);
@@ -608,7 +625,8 @@ class TeamSearch {
       for (int q = 0; q < k; ++q) {
         std::vector<int>& nodes = s.tours[robot(rng_)].nodes;
         if (!nodes.empty())
-          nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(std::uniform_int_distribution<std::size_t>(0, nodes.size() - 1)(rng_)));
+          nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(
+                                          std::uniform_int_distribution<std::size_t>(0, nodes.size() - 1)(rng_)));
       }
     } else {
       const int each = std::max(1, k / static_cast<int>(s.tours.size()));
@@ -631,7 +649,8 @@ class TeamSearch {
   std::vector<int> view_of_;
   std::vector<double> budget_;
   std::vector<std::vector<int>> last_state_ = std::vector<std::vector<int>>(p_.numRobots());
-  std::vector<std::vector<int>> shortened_ = std::vector<std::vector<int>>(p_.numRobots());  // last tour shorten() returned, per robot
+  std::vector<std::vector<int>> shortened_ =
+      std::vector<std::vector<int>>(p_.numRobots());  // last tour shorten() returned, per robot
 };
 
 }  // namespace
@@ -641,7 +660,8 @@ TeamSolveResult TeamHeuristicSolver::solve(const TeamProblem& problem, const Tea
   if (problem.numRobots() == 1) {
     SolveOptions one = options.base;
     one.budget = problem.robots[0].budget;
-    if (options.initial_team_plan && options.initial_team_plan->tours.size() == 1) one.initial_plan = options.initial_team_plan->tours[0];
+    if (options.initial_team_plan && options.initial_team_plan->tours.size() == 1)
+      one.initial_plan = options.initial_team_plan->tours[0];
     TeamSolveResult r = teamResultOfOne(HeuristicSolver().solve(problem.robotProblem(0), one));
     finishTeamResult(problem, options, r);
     return r;
@@ -667,8 +687,9 @@ TeamSolveResult TeamHeuristicSolver::solve(const TeamProblem& problem, const Tea
     }
   } else {
     const double all = problem.maxReward();
-    res.message = best.reward >= all - toleranceFor(all) ? "heuristic: every object collected; the mission times are not proven minimal"
-                                                        : "heuristic: not proven optimal";
+    res.message = best.reward >= all - toleranceFor(all)
+                      ? "heuristic: every object collected; the mission times are not proven minimal"
+                      : "heuristic: not proven optimal";
   }
   res.plan = search.plan(best);
   res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -25,7 +25,9 @@ const std::vector<TeamSolverEntry>& teamSolverTable() {
        [] { return std::make_unique<TeamAutoSolver>(); }},
       {"heuristic", "tours built and improved together: insertion, relocation, exchange, 2-opt*, per-tour VNS moves",
        [] { return std::make_unique<TeamHeuristicSolver>(); }},
-      {"branch-price", "exact: branch-and-price over single-robot tours (CLP master, ESPPRC pricing, CBC restricted master); bound at any time",
+      {"branch-price",
+       "exact: branch-and-price over single-robot tours (CLP master, ESPPRC pricing, CBC restricted master); bound at "
+       "any time",
        [] { return std::make_unique<TeamBranchPriceSolver>(); }},
   };
   return table;
@@ -68,7 +70,8 @@ void finishTeamResult(const TeamProblem& p, const TeamSolveOptions& o, TeamSolve
   }
   if (r.status == SolveStatus::Infeasible) return;
   for (std::size_t k = 0; k < ev.within_budget.size(); ++k)
-    if (!ev.within_budget[k]) throw SolverError(r.solver + " returned a plan over robot '" + p.robots[k].id + "''s budget");
+    if (!ev.within_budget[k])
+      throw SolverError(r.solver + " returned a plan over robot '" + p.robots[k].id + "''s budget");
   if (o.base.min_reward > 0 && !rewardReaches(ev.reward, o.base.min_reward))
     throw SolverError(r.solver + " returned a team plan below min_reward");
   if (r.bound && r.bound < r.reward) r.bound = r.reward;  // a bound below a plan is rounding

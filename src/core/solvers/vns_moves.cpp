@@ -42,7 +42,9 @@ Tour makeTour(const SearchProblem& p, std::vector<int> nodes) {
 bool better(const Tour& a, const Tour& b) { return lexBetter(a.reward, a.time, b.reward, b.time); }
 
 Deadline::Deadline(const SolveOptions& o)
-    : o_(o), deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
+    : o_(o),
+      deadline_(Clock::now() +
+                std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
 
 bool Deadline::timeUp() {
   if (expired_ || (++calls_ & 15) != 0) return expired_;
@@ -61,7 +63,8 @@ TourIndex::TourIndex(const SearchProblem& sub, const TourIndex& full, const std:
   full_ = &full;
   node_to_full_ = node_to_full;
   local_object_.assign(full.p_.numObjects(), -1);
-  for (std::size_t w = 1; w < n; ++w) local_object_[full.p_.objectOf(node_to_full[w])] = p_.objectOf(static_cast<int>(w));
+  for (std::size_t w = 1; w < n; ++w)
+    local_object_[full.p_.objectOf(node_to_full[w])] = p_.objectOf(static_cast<int>(w));
   nearest_objects_.resize(n);
 }
 
@@ -132,11 +135,14 @@ bool twoOpt(TourIndex& ix, Tour& t, Deadline& deadline) {
   for (std::ptrdiff_t at = -1; at < n - 1 && !deadline.timeUp(); ++at) {
     std::ptrdiff_t near[kMoveNeighbours];
     std::size_t count = 0;
-    ix.forNearPositions(nodeAt(t, at), kMoveNeighbours, [&](std::size_t q) { near[count++] = static_cast<std::ptrdiff_t>(q); });
+    ix.forNearPositions(nodeAt(t, at), kMoveNeighbours,
+                        [&](std::size_t q) { near[count++] = static_cast<std::ptrdiff_t>(q); });
     for (std::size_t c = 0; c < count; ++c) {
       const std::ptrdiff_t q = near[c];  // makes nodes[at] and nodes[q] adjacent
-      if (q > at + 1) tryReverse(at + 1, q);
-      else if (q + 1 < at) tryReverse(q + 1, at);
+      if (q > at + 1)
+        tryReverse(at + 1, q);
+      else if (q + 1 < at)
+        tryReverse(q + 1, at);
     }
   }
   return any;
@@ -162,8 +168,7 @@ bool orOpt(TourIndex& ix, Tour& t, Deadline& deadline) {
       auto consider = [&](std::size_t q) {
         if (q >= i && q <= end) return;
         const int u = q == 0 ? 0 : t.nodes[q - 1], v = q == k ? 0 : t.nodes[q];
-        const double delta =
-            (to_first ? to_first[u] : p.travel(u, first)) + from_last[v] - ix.edgeTime(q) - removed;
+        const double delta = (to_first ? to_first[u] : p.travel(u, first)) + from_last[v] - ix.edgeTime(q) - removed;
         if (delta < best_delta) best_delta = delta, best_q = q;
       };
       if (k <= kFullScanTour) {
@@ -176,7 +181,9 @@ bool orOpt(TourIndex& ix, Tour& t, Deadline& deadline) {
       if (best_delta < -1e-9) {
         std::vector<int> nodes;
         nodes.reserve(k);
-        auto copy = [&](std::size_t from, std::size_t to) { nodes.insert(nodes.end(), t.nodes.begin() + from, t.nodes.begin() + to); };
+        auto copy = [&](std::size_t from, std::size_t to) {
+          nodes.insert(nodes.end(), t.nodes.begin() + from, t.nodes.begin() + to);
+        };
         if (best_q < i) {
           copy(0, best_q), copy(i, end), copy(best_q, i), copy(end, k);
         } else {
@@ -356,17 +363,21 @@ bool ObjectMoves::swapIn(Tour& t) {
     for (std::size_t i = s.pos == 0 ? 0 : s.pos - 1; i <= s.pos && i < k; ++i) {
       const int a = i == 0 ? 0 : t.nodes[i - 1], b = i + 1 == k ? 0 : t.nodes[i + 1];
       offer(t.reward - reward[i] + rw,
-            t.time - saving[i] + p_.travel(a, w) + ix_.observeTime(w) + p_.travel(w, b) - (k == 1 ? 0.0 : p_.travel(a, b)), i, w, i);
+            t.time - saving[i] + p_.travel(a, w) + ix_.observeTime(w) + p_.travel(w, b) -
+                (k == 1 ? 0.0 : p_.travel(a, b)),
+            i, w, i);
     }
     // Elsewhere: the removals that keep the budget are a prefix of by_saving.
     const double need = t.time + s.added - budget_ - toleranceFor(budget_);
     const std::size_t fit = static_cast<std::size_t>(
-        std::upper_bound(saving_sorted.begin(), saving_sorted.end(), need, std::greater<double>()) - saving_sorted.begin());
+        std::upper_bound(saving_sorted.begin(), saving_sorted.end(), need, std::greater<double>()) -
+        saving_sorted.begin());
     if (fit == 0) continue;
     for (int i : least[fit - 1]) {
       if (i < 0) break;
       if (static_cast<std::size_t>(i) == s.pos || static_cast<std::size_t>(i) + 1 == s.pos) continue;
-      offer(t.reward - reward[i] + rw, t.time - saving[i] + s.added, i, w, s.pos > static_cast<std::size_t>(i) ? s.pos - 1 : s.pos);
+      offer(t.reward - reward[i] + rw, t.time - saving[i] + s.added, i, w,
+            s.pos > static_cast<std::size_t>(i) ? s.pos - 1 : s.pos);
       break;
     }
   }

@@ -95,8 +95,12 @@ struct Aborted {
 class AdaptiveDp {
  public:
   AdaptiveDp(const SearchProblem& p, const SolveOptions& o, std::size_t max_pieces, Clock::time_point t0)
-      : p_(p), o_(o), n_(static_cast<int>(p.numNodes())), max_pieces_(max_pieces),
-        deadline_(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(o.time_limit_s, 1e9)))) {
+      : p_(p),
+        o_(o),
+        n_(static_cast<int>(p.numNodes())),
+        max_pieces_(max_pieces),
+        deadline_(t0 + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(std::min(o.time_limit_s, 1e9)))) {
     const std::vector<double> sp = shortestPathClosure(p);
     const std::vector<double> back = returnTimeLowerBounds(p);
     cost_.assign(static_cast<std::size_t>(n_) * n_, 0.0);
@@ -127,7 +131,8 @@ class AdaptiveDp {
     const Value v = compute(used, pos, rem);
     if (pieces_.size() >= max_pieces_)
       throw ProblemTooLarge("adaptive: the state space exceeds max_states = " + std::to_string(max_pieces_) +
-                            " value pieces (" + std::to_string(table_.size()) + " states); raise --max-states or lower the budget");
+                            " value pieces (" + std::to_string(table_.size()) +
+                            " states); raise --max-states or lower the budget");
     pieces_.push_back({v.lo, v.hi, v.reward, v.time, table_.find(key), v.action});
     table_.setHead(key, static_cast<std::uint32_t>(pieces_.size() - 1));
     return v;
@@ -156,10 +161,10 @@ class AdaptiveDp {
   struct Option {
     int w;
     double c, need, bound;
-    double bound_any;        // the bound with unlimited time: below the best, never a rival
+    double bound_any;          // the bound with unlimited time: below the best, never a rival
     double bound_next = kInf;  // remaining time at which `bound` next grows
-    bool evaluated = false;  // children solved (else pruned by its bound, or no way home)
-    Value value;             // when evaluated: its value, feasibility and interval
+    bool evaluated = false;    // children solved (else pruned by its bound, or no way home)
+    Value value;               // when evaluated: its value, feasibility and interval
   };
 
   // Upper bound on option w's expected reward with `left` time after observing there: every
@@ -178,8 +183,10 @@ class AdaptiveDp {
     auto flush = [&] {
       if (object < 0) return;
       const double term = p_.objects[object].reward * (1.0 - miss[object]);
-      if (object == own) b.own_fail = term;
-      else b.others += term;
+      if (object == own)
+        b.own_fail = term;
+      else
+        b.others += term;
     };
     if (n_excluded) *n_excluded = 0;
     // Unused viewpoints in node order, which groups them by object.
@@ -374,7 +381,8 @@ class AdaptiveDp {
 // time left and time used (e.g. found vs out of looks) is shared.
 class PolicyBuilder {
  public:
-  PolicyBuilder(const SearchProblem& p, AdaptiveDp& dp, std::size_t max_nodes) : p_(p), dp_(dp), max_nodes_(max_nodes) {}
+  PolicyBuilder(const SearchProblem& p, AdaptiveDp& dp, std::size_t max_nodes)
+      : p_(p), dp_(dp), max_nodes_(max_nodes) {}
 
   int build(std::uint64_t used, int pos, double rem, double t) {
     const Value v = dp_.value(used, pos, rem);
@@ -422,7 +430,8 @@ class PolicyBuilder {
 
 SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptions& options) {
   validateOptions(options);
-  if (options.max_looks < 1) throw InputError("max_looks: must be >= 1 (got " + std::to_string(options.max_looks) + ")");
+  if (options.max_looks < 1)
+    throw InputError("max_looks: must be >= 1 (got " + std::to_string(options.max_looks) + ")");
   if (options.min_reward > 0)
     throw InputError("min_reward: the adaptive solver maximises the expected reward; it has no min-reward query");
   if (options.expected_time_constraint)
@@ -433,8 +442,9 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   // Piece indices are 32-bit.
-  const std::size_t max_pieces = std::min<std::size_t>(options.max_states ? options.max_states : kDefaultAdaptiveMaxStates,
-                                                       std::numeric_limits<std::uint32_t>::max() - 1);
+  const std::size_t max_pieces =
+      std::min<std::size_t>(options.max_states ? options.max_states : kDefaultAdaptiveMaxStates,
+                            std::numeric_limits<std::uint32_t>::max() - 1);
 
   SolveResult r;
   r.solver = name();
@@ -458,8 +468,9 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
     const SolveResult h = HeuristicSolver().solve(problem, ho);
     r.policy = std::make_shared<const Policy>(policyFromPlan(problem, h.plan));
     r.status = SolveStatus::Feasible;
-    r.message = "adaptive: " + a.why + " after " + std::to_string(dp.states()) +
-                " states; returned the heuristic's one-look plan as a policy (every outcome follows it), not proven optimal";
+    r.message =
+        "adaptive: " + a.why + " after " + std::to_string(dp.states()) +
+        " states; returned the heuristic's one-look plan as a policy (every outcome follows it), not proven optimal";
   }
 
   const PolicyEvaluation ev = evaluatePolicy(problem, *r.policy, options.budget, options.max_looks);

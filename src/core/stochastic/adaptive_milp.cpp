@@ -37,7 +37,7 @@ struct MdpState {
   double time = 0.0;  // departure time from `position` (0 at the start)
   int first_action = 0;
   int num_actions = 0;
-  int fallback = -1;  // action index taken where the MILP decides nothing (unreached states)
+  int fallback = -1;      // action index taken where the MILP decides nothing (unreached states)
   double max_mass = 0.0;  // the most probability any policy can put on this state (X_max)
 };
 
@@ -53,8 +53,15 @@ class HistoryMdp {
  public:
   HistoryMdp(const SearchProblem& p, const SolveOptions& o, bool every_branch, std::size_t max_states,
              std::function<bool()> stop)
-      : p_(p), budget_(o.budget), max_looks_(o.max_looks), every_branch_(every_branch), max_states_(max_states),
-        stop_(std::move(stop)), identified_(p.numObjects(), 0), used_(p.numNodes(), 0), looks_(p.numObjects(), 0) {
+      : p_(p),
+        budget_(o.budget),
+        max_looks_(o.max_looks),
+        every_branch_(every_branch),
+        max_states_(max_states),
+        stop_(std::move(stop)),
+        identified_(p.numObjects(), 0),
+        used_(p.numNodes(), 0),
+        looks_(p.numObjects(), 0) {
     // Shortest travel home from every node (Floyd-Warshall; the matrix may be non-metric).
     const int n = static_cast<int>(p.numNodes());
     std::vector<double> d = p.travelMatrix();
@@ -213,7 +220,8 @@ class OccupationMilp {
       const MdpAction& act = actions[lp_actions_[c]];
       index.push_back(row_of_state_[state_of_action[c]]), value.push_back(1.0);
       if (act.on_success >= 0) index.push_back(row_of_state_[act.on_success]), value.push_back(-act.p);
-      if (act.on_failure >= 0 && act.p < 1.0) index.push_back(row_of_state_[act.on_failure]), value.push_back(-(1.0 - act.p));
+      if (act.on_failure >= 0 && act.p < 1.0)
+        index.push_back(row_of_state_[act.on_failure]), value.push_back(-(1.0 - act.p));
       if (d_col_[c] >= 0) index.push_back(link0 + d_col_[c] - n_actions), value.push_back(1.0);
       // No explicit zeros in the matrix (CBC's cut generators may take them for entries).
       if (act.reward != 0.0) index.push_back(reward_row_), value.push_back(act.reward);
@@ -260,10 +268,12 @@ class OccupationMilp {
 
   /// Objective: minimise -expected reward (maximise it) or the expected mission time.
   void maximiseReward() {
-    for (int c = 0; c < static_cast<int>(lp_actions_.size()); ++c) model_.setObjCoeff(c, -mdp_.actions()[lp_actions_[c]].reward);
+    for (int c = 0; c < static_cast<int>(lp_actions_.size()); ++c)
+      model_.setObjCoeff(c, -mdp_.actions()[lp_actions_[c]].reward);
   }
   void minimiseTime() {
-    for (int c = 0; c < static_cast<int>(lp_actions_.size()); ++c) model_.setObjCoeff(c, mdp_.actions()[lp_actions_[c]].cost);
+    for (int c = 0; c < static_cast<int>(lp_actions_.size()); ++c)
+      model_.setObjCoeff(c, mdp_.actions()[lp_actions_[c]].cost);
   }
   void setMinReward(double r) { model_.setRowLower(reward_row_, r > 0 ? r - toleranceFor(r) : 0.0); }
 
@@ -280,7 +290,8 @@ class OccupationMilp {
   /// CBC stops itself at `share` of the time limit: its feasibility pump ran seconds past CBC's
   /// own limit on the expected-time MILP, and the child, killed at the limit, lost its incumbent.
   CbcOutcome solve(CbcSettings settings, double share = 0.75) const {
-    settings.extra_args.insert(settings.extra_args.begin(), {"-seconds", std::to_string(std::max(0.01, share * settings.time_limit_s))});
+    settings.extra_args.insert(settings.extra_args.begin(),
+                               {"-seconds", std::to_string(std::max(0.01, share * settings.time_limit_s))});
     return solveWithCbc(model_, settings);
   }
 
@@ -307,7 +318,10 @@ class OccupationMilp {
     int lo = 0, hi = static_cast<int>(states.size()) - 1;
     while (lo < hi) {
       const int mid = (lo + hi + 1) / 2;
-      if (states[mid].first_action <= action) lo = mid; else hi = mid - 1;
+      if (states[mid].first_action <= action)
+        lo = mid;
+      else
+        hi = mid - 1;
     }
     return lo;
   }
@@ -331,7 +345,8 @@ Policy policyOf(const SearchProblem& p, const HistoryMdp& mdp, const std::vector
     const MdpAction& a = mdp.actions()[chosen[s]];
     if (a.node == 0) return node_of_state[s] = -1;
     const int index = static_cast<int>(pol.nodes.size());
-    pol.nodes.push_back({p.objectOf(a.node), p.viewpointIndexOf(a.node), st.time + p.travel(st.position, a.node), -1, -1});
+    pol.nodes.push_back(
+        {p.objectOf(a.node), p.viewpointIndexOf(a.node), st.time + p.travel(st.position, a.node), -1, -1});
     const int succ = build(a.on_success);
     const int fail = build(a.on_failure);
     pol.nodes[index].on_success = succ;
@@ -371,8 +386,8 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const bool expected_mode = o.expected_time_constraint;
-  const std::string mode = expected_mode ? "expected mission time <= budget (branches may overrun)"
-                                         : "every branch home within the budget";
+  const std::string mode =
+      expected_mode ? "expected mission time <= budget (branches may overrun)" : "every branch home within the budget";
   SolveResult res;
   res.solver = name();
   res.strategy = expected_mode ? "expected-time" : "every-branch";
@@ -380,9 +395,10 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     const PolicyEvaluation ev = evaluatePolicy(problem, policy, expected_mode ? kInf : o.budget, o.max_looks);
     if (!ev.valid) throw SolverError("adaptive-milp produced an invalid policy: " + ev.error);
     if (expected_mode && !fitsBudget(ev.expected_mission_time, o.budget + 1e-6 * (1.0 + o.budget)))
-      throw SolverError("adaptive-milp: the policy's expected mission time " + std::to_string(ev.expected_mission_time) +
-                        " s is over the budget");
-    if (o.min_reward > 0 && status != SolveStatus::Infeasible && !rewardReaches(ev.expected_reward, o.min_reward - 1e-6 * (1.0 + o.min_reward)))
+      throw SolverError("adaptive-milp: the policy's expected mission time " +
+                        std::to_string(ev.expected_mission_time) + " s is over the budget");
+    if (o.min_reward > 0 && status != SolveStatus::Infeasible &&
+        !rewardReaches(ev.expected_reward, o.min_reward - 1e-6 * (1.0 + o.min_reward)))
       throw SolverError("adaptive-milp: the policy's expected reward is below min_reward");
     res.status = status;
     res.policy = std::make_shared<const Policy>(policy);
@@ -418,8 +434,9 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     ho.cancel = nullptr;
     ho.expected_time_constraint = false;
     const SolveResult h = HeuristicSolver().solve(problem, ho);
-    return finish(policyFromPlan(problem, h.plan), SolveStatus::Feasible,
-                  why + "; returned the heuristic's one-look plan as a policy (every outcome follows it), not proven optimal");
+    return finish(
+        policyFromPlan(problem, h.plan), SolveStatus::Feasible,
+        why + "; returned the heuristic's one-look plan as a policy (every outcome follows it), not proven optimal");
   };
 
   const std::size_t max_states = o.max_states ? o.max_states : kDefaultDmdpMaxStates;
@@ -428,7 +445,8 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   try {
     mdp = std::make_unique<HistoryMdp>(problem, o, !expected_mode, max_states, out_of_time);
   } catch (const Stopped&) {
-    return fallback(std::string(cancelled(o) ? "cancelled" : "the time limit stopped") + " the enumeration of the history states");
+    return fallback(std::string(cancelled(o) ? "cancelled" : "the time limit stopped") +
+                    " the enumeration of the history states");
   } catch (const ProblemTooLarge& e) {
     // The same answer as a shorter limit that stopped the enumeration: more time never gives less.
     return fallback(e.what());
@@ -475,8 +493,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     milp.maximiseReward();
     settings.start = milp.stayHome();  // stay home: always valid in every-branch mode, cost 0 in expected mode
   }
-  if (remaining() <= 0 || cancelled(o))
-    return fallback("no time left for the MILP after the enumeration");
+  if (remaining() <= 0 || cancelled(o)) return fallback("no time left for the MILP after the enumeration");
   settings.time_limit_s = remaining();
   const CbcOutcome first = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] = first.nodes;
@@ -486,15 +503,16 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     if (!min_reward_mode) throw SolverError("adaptive-milp: the MILP is infeasible although staying home is a policy");
     return finish(stay_home, SolveStatus::Infeasible, "no policy reaches min_reward " + std::to_string(o.min_reward));
   }
-  if (first.status == CbcOutcome::Status::NoSolution)
-    return fallback(stopReason(first) + " before a solution");
+  if (first.status == CbcOutcome::Status::NoSolution) return fallback(stopReason(first) + " before a solution");
   const Policy first_policy = policyFrom(first.x);
   if (first.status == CbcOutcome::Status::Feasible) {
     if (!min_reward_mode) res.stats["expected_reward_bound"] = -first.best_bound;
     return finish(first_policy, SolveStatus::Feasible,
-                  stopReason(first) + "; the best policy found, not proven optimal (bound " + std::to_string(-first.best_bound) + ")");
+                  stopReason(first) + "; the best policy found, not proven optimal (bound " +
+                      std::to_string(-first.best_bound) + ")");
   }
-  if (min_reward_mode) return finish(first_policy, SolveStatus::Optimal, "the fastest policy reaching min_reward in expectation");
+  if (min_reward_mode)
+    return finish(first_policy, SolveStatus::Optimal, "the fastest policy reaching min_reward in expectation");
 
   // Stage 2: the reward held at its optimum, the expected mission time minimised.
   const double best_reward = -first.objective;
@@ -503,7 +521,8 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   milp.minimiseTime();
   settings.start = first.x;
   if (remaining() <= 0 || cancelled(o))
-    return finish(first_policy, SolveStatus::Feasible, "the best expected reward; no time left to minimise the expected time");
+    return finish(first_policy, SolveStatus::Feasible,
+                  "the best expected reward; no time left to minimise the expected time");
   settings.time_limit_s = remaining();
   const CbcOutcome second = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] += second.nodes;
@@ -515,18 +534,20 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     const Policy second_policy = policyFrom(second.x);
     const PolicyEvaluation a = evaluatePolicy(problem, first_policy, kInf, o.max_looks);
     const PolicyEvaluation b = evaluatePolicy(problem, second_policy, kInf, o.max_looks);
-    const bool keep_first = lexBetter(a.expected_reward, a.expected_mission_time, b.expected_reward, b.expected_mission_time);
+    const bool keep_first =
+        lexBetter(a.expected_reward, a.expected_mission_time, b.expected_reward, b.expected_mission_time);
     return finish(keep_first ? first_policy : second_policy, SolveStatus::Optimal,
                   "optimal (the best expected reward, then the least expected time)");
   }
   if (second.status == CbcOutcome::Status::Feasible)
     return finish(policyFrom(second.x), SolveStatus::Feasible,
                   "the best expected reward; " + stopReason(second) + " while minimising the expected time");
-  return finish(first_policy, SolveStatus::Feasible,
-                "the best expected reward; " + (second.status == CbcOutcome::Status::Infeasible
-                                                    ? std::string("the time-minimising MILP failed numerically")
-                                                    : stopReason(second)) +
-                    ", its expected time not minimised");
+  return finish(
+      first_policy, SolveStatus::Feasible,
+      "the best expected reward; " +
+          (second.status == CbcOutcome::Status::Infeasible ? std::string("the time-minimising MILP failed numerically")
+                                                           : stopReason(second)) +
+          ", its expected time not minimised");
 }
 
 }  // namespace osp

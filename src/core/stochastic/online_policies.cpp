@@ -101,7 +101,8 @@ MultiLookProblem multiLookProblem(const SearchProblem& p, const MissionState& s,
     std::size_t k = 0;
     if (i < fixed.size())
       for (int node : fixed[i]) {
-        if (k >= left || s.used[node] || taken[node] || p.objectOf(node) != static_cast<int>(i) || !(missed > 0.0)) continue;
+        if (k >= left || s.used[node] || taken[node] || p.objectOf(node) != static_cast<int>(i) || !(missed > 0.0))
+          continue;
         taken[node] = 1;
         SearchObject look;
         look.id = p.objects[i].id + "#" + std::to_string(++k);
@@ -150,7 +151,8 @@ struct PlannedRoute {
 
 // The plan of `problem` (a remaining or multi-look problem) visiting the original nodes `route`
 // in order, skipping those it does not have; nullopt unless it is within `budget`.
-std::optional<Plan> planOfRoute(const RemainingProblem& r, const std::vector<int>& route, double budget, std::size_t nodes) {
+std::optional<Plan> planOfRoute(const RemainingProblem& r, const std::vector<int>& route, double budget,
+                                std::size_t nodes) {
   std::vector<int> local(nodes, -1);
   for (std::size_t k = 1; k < r.original_node.size(); ++k) local[r.original_node[k]] = static_cast<int>(k);
   std::vector<int> picked;
@@ -202,7 +204,8 @@ bool lookable(const SearchProblem& p, int max_looks, const MissionState& s, int 
 // observe its next look at an object still unidentified, or, when looks are skipped, take the
 // shortest way to that look (or home) through the skipped viewpoints in the planned order, each
 // optional: never longer than the route as planned, so a route that fits keeps fitting.
-Move followRoute(const SearchProblem& p, int max_looks, const std::vector<int>& route, std::size_t& next, const MissionState& s) {
+Move followRoute(const SearchProblem& p, int max_looks, const std::vector<int>& route, std::size_t& next,
+                 const MissionState& s) {
   std::size_t j = next;
   while (j < route.size() && !lookable(p, max_looks, s, route[j])) ++j;
   if (j == next && j < route.size()) {
@@ -211,7 +214,8 @@ Move followRoute(const SearchProblem& p, int max_looks, const std::vector<int>& 
   }
   const int target = j < route.size() ? route[j] : 0;
   std::vector<int> chain{s.here};
-  chain.insert(chain.end(), route.begin() + static_cast<std::ptrdiff_t>(next), route.begin() + static_cast<std::ptrdiff_t>(j));
+  chain.insert(chain.end(), route.begin() + static_cast<std::ptrdiff_t>(next),
+               route.begin() + static_cast<std::ptrdiff_t>(j));
   chain.push_back(target);
   const std::size_t m = chain.size();
   std::vector<double> to_target(m, std::numeric_limits<double>::infinity());
@@ -340,7 +344,8 @@ class RolloutPolicy : public OnlinePolicy {
     have_choice_ = false;
   }
   Move next(const MissionState& s) override {
-    const bool at_start = s.time_used == 0.0 && s.here == 0 && std::none_of(s.used.begin(), s.used.end(), [](char u) { return u; });
+    const bool at_start =
+        s.time_used == 0.0 && s.here == 0 && std::none_of(s.used.begin(), s.used.end(), [](char u) { return u; });
     if (at_start) {  // every mission starts here: its plan and first choice are made once
       if (!root_) {
         root_route_ = planMultiLook(p_, s, o_).route;
@@ -477,7 +482,8 @@ std::unique_ptr<OnlinePolicy> makeOnlinePolicy(const std::string& name, const Se
                                                const OnlinePolicyOptions& o, const Policy* tree) {
   if (!std::isfinite(o.budget) || o.budget < 0) throw InputError("budget: must be a finite number >= 0");
   if (o.max_looks < 1) throw InputError("max_looks: must be >= 1");
-  if (!std::isfinite(o.time_limit_s) || !(o.time_limit_s > 0)) throw InputError("time_limit: must be a finite number > 0");
+  if (!std::isfinite(o.time_limit_s) || !(o.time_limit_s > 0))
+    throw InputError("time_limit: must be a finite number > 0");
   if (name == "adaptive") {
     if (!tree) throw InputError("policy: adaptive needs a policy tree");
     return std::make_unique<TreePolicy>(problem, *tree);

@@ -25,8 +25,13 @@ std::size_t saturatingAdd(std::size_t a, std::size_t b) {
 class PolicyChecker {
  public:
   PolicyChecker(const SearchProblem& p, const Policy& pol, double budget, int max_looks)
-      : p_(p), pol_(pol), budget_(budget), max_looks_(max_looks),
-        identified_(p.numObjects(), 0), used_(p.numNodes(), 0), looks_(p.numObjects(), 0) {}
+      : p_(p),
+        pol_(pol),
+        budget_(budget),
+        max_looks_(max_looks),
+        identified_(p.numObjects(), 0),
+        used_(p.numNodes(), 0),
+        looks_(p.numObjects(), 0) {}
 
   bool failed() const { return !error_.empty(); }
   const std::string& error() const { return error_; }
@@ -40,7 +45,8 @@ class PolicyChecker {
       home.worst = home.time;
       home.branches = 1;
       if (!fitsBudget(home.time, budget_))
-        fail(branch + ": back home at " + std::to_string(home.time) + " s, over the budget " + std::to_string(budget_) + " s");
+        fail(branch + ": back home at " + std::to_string(home.time) + " s, over the budget " + std::to_string(budget_) +
+             " s");
       return home;
     }
     if (index >= static_cast<int>(pol_.nodes.size())) {
@@ -57,7 +63,8 @@ class PolicyChecker {
     const std::string where = branch + " -> " + p_.objects[n.object].id + "[" + std::to_string(n.viewpoint) + "]";
     const double expected_arrival = departure + p_.travel(here, node);
     if (std::abs(expected_arrival - n.arrival) > toleranceFor(expected_arrival) * 1e3) {
-      fail(where + ": arrival " + std::to_string(n.arrival) + " s, the travel times give " + std::to_string(expected_arrival) + " s");
+      fail(where + ": arrival " + std::to_string(n.arrival) + " s, the travel times give " +
+           std::to_string(expected_arrival) + " s");
       return home;
     }
     if (identified_[n.object]) {
@@ -188,7 +195,8 @@ Policy subPolicy(const Policy& policy, int node) {
 
 Plan allSuccessBranch(const Policy& policy) {
   Plan plan;
-  for (int i = policy.root; i >= 0 && i < static_cast<int>(policy.nodes.size()) && plan.steps.size() <= policy.nodes.size();
+  for (int i = policy.root;
+       i >= 0 && i < static_cast<int>(policy.nodes.size()) && plan.steps.size() <= policy.nodes.size();
        i = policy.nodes[i].on_success)
     plan.steps.push_back({policy.nodes[i].object, policy.nodes[i].viewpoint});
   return plan;

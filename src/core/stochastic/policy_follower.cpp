@@ -6,8 +6,12 @@
 
 namespace osp {
 
-PolicyFollower::PolicyFollower(std::shared_ptr<const SearchProblem> problem, std::shared_ptr<const Policy> policy, double budget)
-    : problem_(std::move(problem)), policy_(std::move(policy)), budget_(budget), current_(policy_ ? policy_->root : -1) {
+PolicyFollower::PolicyFollower(std::shared_ptr<const SearchProblem> problem, std::shared_ptr<const Policy> policy,
+                               double budget)
+    : problem_(std::move(problem)),
+      policy_(std::move(policy)),
+      budget_(budget),
+      current_(policy_ ? policy_->root : -1) {
   if (!problem_ || !policy_) throw InputError("policy: missing problem or policy");
 }
 
@@ -32,7 +36,8 @@ PolicyFollower::Decision PolicyFollower::observe(const std::string& object_id, b
   const double planned_departure = n.arrival + problem_->observeTime(v);
   const double late = elapsed_s - planned_departure;
   // The rest of the policy was timed from the planned departure; lateness shifts all of it.
-  const double planned_return = next < 0 ? planned_departure + problem_->travel(v, 0) : latestReturnBelow(*problem_, *policy_, next);
+  const double planned_return =
+      next < 0 ? planned_departure + problem_->travel(v, 0) : latestReturnBelow(*problem_, *policy_, next);
   if (late > 0 && !fitsBudget(planned_return + late, budget_)) {
     std::ostringstream why;
     why << "running " << late << " s late: the rest of the policy could end at " << planned_return + late

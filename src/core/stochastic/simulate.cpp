@@ -23,18 +23,22 @@ struct MissionRecord {
 };
 
 // Throws SolverError for a move the model forbids.
-void checkMove(const SearchProblem& p, const OnlinePolicy& policy, const MissionState& s, const Move& m, int max_looks) {
+void checkMove(const SearchProblem& p, const OnlinePolicy& policy, const MissionState& s, const Move& m,
+               int max_looks) {
   if (m.node <= 0 || m.node >= static_cast<int>(p.numNodes()))
     throw SolverError(policy.name() + ": move to node " + std::to_string(m.node) + ", not a viewpoint");
   if (!m.observe) return;
   const int o = p.objectOf(m.node);
-  if (s.used[m.node]) throw SolverError(policy.name() + ": viewpoint node " + std::to_string(m.node) + " observed twice");
-  if (s.identified[o]) throw SolverError(policy.name() + ": object " + p.objects[o].id + " observed after it was identified");
+  if (s.used[m.node])
+    throw SolverError(policy.name() + ": viewpoint node " + std::to_string(m.node) + " observed twice");
+  if (s.identified[o])
+    throw SolverError(policy.name() + ": object " + p.objects[o].id + " observed after it was identified");
   if (s.looks[o] >= max_looks) throw SolverError(policy.name() + ": more than max_looks looks at " + p.objects[o].id);
 }
 
 // One mission; `found(node)` draws the look's result.
-MissionRecord runMission(const SearchProblem& p, OnlinePolicy& policy, int max_looks, const std::function<bool(int)>& found) {
+MissionRecord runMission(const SearchProblem& p, OnlinePolicy& policy, int max_looks,
+                         const std::function<bool(int)>& found) {
   using Clock = std::chrono::steady_clock;
   MissionRecord rec;
   MissionState s = MissionState::start(p);
@@ -122,7 +126,7 @@ ExactOutcome enumerateOutcomes(const SearchProblem& p, OnlinePolicy& policy, dou
   // Depth first: at every look the policy and the state are copied for the found branch, the
   // missed branch goes on with the originals; each decision of the tree is made once.
   std::function<void(OnlinePolicy&, MissionState&, double, double)> expand = [&](OnlinePolicy& pol, MissionState& s,
-                                                                               double probability, double reward) {
+                                                                                 double probability, double reward) {
     const std::size_t max_moves = 2 * p.numNodes() + 2;
     for (std::size_t moves = 0;; ++moves) {
       if (moves > max_moves) throw SolverError(pol.name() + ": more moves than viewpoints (a loop)");

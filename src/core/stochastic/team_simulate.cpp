@@ -10,8 +10,8 @@
 
 namespace osp {
 
-RestartedTeam restartedTeam(const TeamProblem& p, const std::vector<RobotState>& robots, const std::vector<char>& done_object,
-                            const std::vector<char>& used_node) {
+RestartedTeam restartedTeam(const TeamProblem& p, const std::vector<RobotState>& robots,
+                            const std::vector<char>& done_object, const std::vector<char>& used_node) {
   RestartedTeam r;
   TeamProblem& t = r.problem;
   t.name = p.name;
@@ -33,7 +33,8 @@ RestartedTeam restartedTeam(const TeamProblem& p, const std::vector<RobotState>&
     TravelProfile q{prof.name, std::vector<double>(nv * nv)};
     for (std::size_t a = 0; a < nv; ++a)
       for (std::size_t b = 0; b < nv; ++b)
-        q.between[a * nv + b] = prof.between[static_cast<std::size_t>(r.node_of[a + 1] - 1) * p.numViewpoints() + (r.node_of[b + 1] - 1)];
+        q.between[a * nv + b] =
+            prof.between[static_cast<std::size_t>(r.node_of[a + 1] - 1) * p.numViewpoints() + (r.node_of[b + 1] - 1)];
     t.profiles.push_back(std::move(q));
   }
   for (std::size_t k = 0; k < p.numRobots(); ++k) {
@@ -92,7 +93,8 @@ TeamSimulationResult simulateTeam(const TeamProblem& p, const TeamSimulationOpti
       for (std::size_t j = 0; j < m; ++j) {
         if (robots[j].queue.empty()) continue;
         const int w = robots[j].queue.front();
-        const double t = robots[j].state.clock + p.travel(static_cast<int>(j), robots[j].state.node, w) + p.observeTime(w);
+        const double t =
+            robots[j].state.clock + p.travel(static_cast<int>(j), robots[j].state.node, w) + p.observeTime(w);
         if (t < finish) finish = t, k = j;
       }
       if (k == m) break;
@@ -144,7 +146,8 @@ TeamSimulationResult simulateTeam(const TeamProblem& p, const TeamSimulationOpti
         const int head = busy[j] ? q.queue.front() : -1;
         q.queue.clear();
         if (head >= 0) q.queue.push_back(head);
-        for (const PlanStep& s : again.plan.tours[j].steps) q.queue.push_back(rt.node_of[rt.problem.node(s.object, s.viewpoint)]);
+        for (const PlanStep& s : again.plan.tours[j].steps)
+          q.queue.push_back(rt.node_of[rt.problem.node(s.object, s.viewpoint)]);
         if (!q.left && !busy[j] && !q.queue.empty()) q.state.clock = finish;  // it leaves now
       }
     }
@@ -162,7 +165,9 @@ TeamSimulationResult simulateTeam(const TeamProblem& p, const TeamSimulationOpti
     res.mean_makespan += makespan;
     res.max_makespan = std::max(res.max_makespan, makespan);
     res.mean_looks += looks;
-    res.identified_fraction += p.numObjects() ? std::count(identified.begin(), identified.end(), 1) / static_cast<double>(p.numObjects()) : 0.0;
+    res.identified_fraction +=
+        p.numObjects() ? std::count(identified.begin(), identified.end(), 1) / static_cast<double>(p.numObjects())
+                       : 0.0;
     sum += reward;
     sum_sq += reward * reward;
   }

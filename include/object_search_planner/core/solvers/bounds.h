@@ -29,10 +29,10 @@ struct LpBound {
   int cuts = 0;            ///< GSECs added
   bool converged = false;  ///< no violated GSEC left
   // objectRewardBound only:
-  double lp_value = 0.0;        ///< the relaxation's value after the cut loop (value <= lp_value)
-  bool branched = false;        ///< CBC's branch-and-cut ran and its bound is in value
-  bool proven = false;          ///< the object-level model was solved to optimality
-  int nodes = 0;                ///< branch-and-cut nodes
+  double lp_value = 0.0;  ///< the relaxation's value after the cut loop (value <= lp_value)
+  bool branched = false;  ///< CBC's branch-and-cut ran and its bound is in value
+  bool proven = false;    ///< the object-level model was solved to optimality
+  int nodes = 0;          ///< branch-and-cut nodes
 };
 std::optional<LpBound> lpRewardBound(const SearchProblem& problem, double budget, double time_limit_s);
 

@@ -25,8 +25,8 @@ struct CbcSettings {
   bool verbose = false;
   std::vector<double> start;  ///< full column vector of a feasible solution (MIP start), or empty
   std::vector<CbcCutGeneratorSpec> cut_generators;
-  bool preprocess = true;     ///< CBC preprocessing; off when lazy cuts complete the model
-  std::vector<std::string> extra_args;  ///< more CbcMain1 arguments (before -solve)
+  bool preprocess = true;                     ///< CBC preprocessing; off when lazy cuts complete the model
+  std::vector<std::string> extra_args;        ///< more CbcMain1 arguments (before -solve)
   const std::atomic<bool>* cancel = nullptr;  ///< set: the child is killed, NoSolution
   /// The child's memory beyond the caller's (SolveOptions::max_memory_mb; past it CBC fails and
   /// the solver answers with the best plan it knows).
@@ -44,7 +44,7 @@ struct CbcOutcome {
   double best_bound = 0.0;  ///< proven lower bound on the (minimised) objective
   int nodes = 0;
   double seconds = 0.0;
-  std::string failure;  ///< non-empty when CBC's child crashed, hung or was cancelled
+  std::string failure;   ///< non-empty when CBC's child crashed, hung or was cancelled
   bool crashed = false;  ///< the child died of a signal or an exit (an assert), not a limit or a cancel
 };
 

@@ -25,7 +25,7 @@ class DmdpMilp {
   ~DmdpMilp();
 
   const Dmdp& dmdp() const { return dmdp_; }
-  void setMinReward(double min_reward);          ///< Eq. 4 right-hand side (0 disables)
+  void setMinReward(double min_reward);  ///< Eq. 4 right-hand side (0 disables)
   void setBudgetRow(std::optional<double> budget);
   /// Objective sum (time_weight * C - reward_weight * R) x: (1, 0) is MILP.7's; (1, M) the
   /// weighted lexicographic form of the 'direct' strategy; (0, 1) maximises reward alone.
@@ -33,11 +33,11 @@ class DmdpMilp {
 
   struct Solution {
     CbcOutcome::Status status = CbcOutcome::Status::NoSolution;
-    Plan plan;                 ///< valid when status is Optimal or Feasible
+    Plan plan;  ///< valid when status is Optimal or Feasible
     double objective = 0.0;
     double best_bound = 0.0;
     double seconds = 0.0;
-    std::string failure;       ///< CBC's child crashed, hung or was cancelled (status NoSolution)
+    std::string failure;  ///< CBC's child crashed, hung or was cancelled (status NoSolution)
   };
   /// Solves MILP.7 with CBC; the plan is the unique path of Theorem 1 (SolverError if not).
   Solution solve(double time_limit_s, const std::vector<int>* start_nodes, bool verbose) const;
@@ -52,8 +52,8 @@ class DmdpMilp {
   struct Relaxation {
     bool feasible = false;
     double objective = 0.0;
-    std::vector<double> x;     ///< occupation measures
-    int fractional_states = 0; ///< states whose policy (Eq. 3) mixes actions
+    std::vector<double> x;               ///< occupation measures
+    int fractional_states = 0;           ///< states whose policy (Eq. 3) mixes actions
     std::vector<int> argmax_path_nodes;  ///< following the most probable action from s0
   };
   /// LP.2 + Eq. 4 (+ budget row) with CLP.

@@ -20,9 +20,9 @@ std::string toString(SolveStatus status);
 
 /// What a solve has so far, for feedback (action, log) during long solves.
 struct SolveProgress {
-  std::string solver;      ///< the stage running: heuristic, dp, compact-milp, lp-bound, ...
-  double elapsed_s = 0.0;  ///< since the solve started
-  double reward = 0.0;     ///< the best plan's reward so far (0 before any plan)
+  std::string solver;           ///< the stage running: heuristic, dp, compact-milp, lp-bound, ...
+  double elapsed_s = 0.0;       ///< since the solve started
+  double reward = 0.0;          ///< the best plan's reward so far (0 before any plan)
   std::optional<double> bound;  ///< proven upper bound on the reward, when known
 };
 
@@ -30,11 +30,11 @@ struct SolveProgress {
 constexpr std::size_t kDefaultMaxMemoryMb = 1024;
 
 struct SolveOptions {
-  double budget = 0.0;            ///< mission-time budget B (s), >= 0
-  double min_reward = 0.0;        ///< > 0: fastest plan with reward >= min_reward (the CMDP query)
-  double time_limit_s = 60.0;     ///< wall-clock limit for the whole solve
-  unsigned seed = 1;              ///< for randomised solvers
-  std::string strategy;           ///< Alg. 1 strategy for the iterative MILP ("" = solver default)
+  double budget = 0.0;         ///< mission-time budget B (s), >= 0
+  double min_reward = 0.0;     ///< > 0: fastest plan with reward >= min_reward (the CMDP query)
+  double time_limit_s = 60.0;  ///< wall-clock limit for the whole solve
+  unsigned seed = 1;           ///< for randomised solvers
+  std::string strategy;        ///< Alg. 1 strategy for the iterative MILP ("" = solver default)
   /// Size cap, above which solvers throw ProblemTooLarge: DP labels, DMDP states (0 = defaults).
   std::size_t max_states = 0;
   /// Memory limit in MiB (>= 1) for what the solver stores: the DP's labels and walk-bound table
@@ -84,8 +84,8 @@ struct SolveResult {
   std::string strategy;
   double solve_time_s = 0.0;
   std::vector<IterationRecord> iterations;
-  std::string message;                ///< e.g. why the result is not proven optimal
-  std::string auto_choice;            ///< set by the auto solver: what it chose and why
+  std::string message;                  ///< e.g. why the result is not proven optimal
+  std::string auto_choice;              ///< set by the auto solver: what it chose and why
   std::map<std::string, double> stats;  ///< solver-specific counters (labels, nodes, cuts, ...)
   /// Adaptive solvers: the whole policy; `plan` is then its all-success branch.
   std::shared_ptr<const Policy> policy;
@@ -94,7 +94,7 @@ struct SolveResult {
 // SolveOptions::max_memory_mb: kDefaultMaxMemoryMb (above) is what a robot can afford beside
 // its navigation stack (the node's default); the CLIs default to kDefaultCliMaxMemoryMb.
 constexpr std::size_t kDefaultCliMaxMemoryMb = 2048;
-constexpr std::size_t kDefaultDmdpMaxStates = 200'000;      // MILP.7 columns grow ~ states x viewpoints
+constexpr std::size_t kDefaultDmdpMaxStates = 200'000;  // MILP.7 columns grow ~ states x viewpoints
 
 class Solver {
  public:

@@ -17,9 +17,9 @@ namespace osp {
 
 /// Counts that stop the solve (besides time_limit_s and cancel), for tests and experiments.
 struct BranchPriceLimits {
-  std::size_t max_nodes = 1'000'000;           ///< branch-and-bound nodes
+  std::size_t max_nodes = 1'000'000;               ///< branch-and-bound nodes
   std::size_t max_labels_per_pricing = 2'000'000;  ///< exact pricing labels, per call
-  std::size_t max_objects = 256;               ///< larger teams: ProblemTooLarge
+  std::size_t max_objects = 256;                   ///< larger teams: ProblemTooLarge
 };
 
 class TeamBranchPriceSolver : public TeamSolver {

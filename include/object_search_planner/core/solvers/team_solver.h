@@ -17,11 +17,11 @@ struct TeamSolveResult {
   SolveStatus status = SolveStatus::Infeasible;
   TeamPlan plan;
   double reward = 0.0;
-  double mission_time = 0.0;  ///< sum over robots
-  double makespan = 0.0;      ///< latest return
+  double mission_time = 0.0;               ///< sum over robots
+  double makespan = 0.0;                   ///< latest return
   std::vector<double> robot_reward;        ///< per robot
   std::vector<double> robot_mission_time;  ///< per robot
-  std::optional<double> bound;  ///< proven upper bound on the total reward, when known
+  std::optional<double> bound;             ///< proven upper bound on the total reward, when known
   std::string solver;
   double solve_time_s = 0.0;
   std::string message;      ///< e.g. why the result is not proven optimal

@@ -5,10 +5,10 @@
 // never worse): each stored piece is the exact optimum on an interval [lo, hi) of remaining time:
 // lo is where the chosen option's value starts (values only grow with time, so no rival gains
 // below it), hi the first point above where the chosen option changes or a rival could win (its
-// own value changes and its upper bound reaches the best). Options whose upper bound (sum of r_i (1 - prod (1 - p_v)) over the unused
-// viewpoints still reachable and back home, per shortest paths) cannot reach the best value are
-// pruned without being expanded. Exact for any real-valued times (no grid): the intervals'
-// ends are sums of the problem's times, so integer times give integer ends and few pieces.
+// own value changes and its upper bound reaches the best). Options whose upper bound (sum of r_i (1 - prod (1 - p_v))
+// over the unused viewpoints still reachable and back home, per shortest paths) cannot reach the best value are pruned
+// without being expanded. Exact for any real-valued times (no grid): the intervals' ends are sums of the problem's
+// times, so integer times give integer ends and few pieces.
 #pragma once
 
 #include <cstddef>

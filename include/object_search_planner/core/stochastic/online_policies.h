@@ -34,8 +34,8 @@ namespace osp {
 
 /// What has happened so far on one mission.
 struct MissionState {
-  int here = 0;                 ///< current node (0 = start/home)
-  double time_used = 0.0;       ///< s since the mission start
+  int here = 0;                  ///< current node (0 = start/home)
+  double time_used = 0.0;        ///< s since the mission start
   std::vector<char> identified;  ///< per object
   std::vector<char> used;        ///< per node: observed already (a failed look uses it up)
   std::vector<int> looks;        ///< per object: observations made
@@ -66,8 +66,8 @@ class OnlinePolicy {
 struct OnlinePolicyOptions {
   double budget = 0.0;
   int max_looks = kUnlimitedLooks;
-  std::string solver = "auto";  ///< makeSolver name for the planning policies
-  double time_limit_s = 1.0;    ///< per (re)plan
+  std::string solver = "auto";                      ///< makeSolver name for the planning policies
+  double time_limit_s = 1.0;                        ///< per (re)plan
   std::size_t max_memory_mb = kDefaultMaxMemoryMb;  ///< per (re)plan (SolveOptions::max_memory_mb)
   unsigned seed = 1;
   /// The heuristic stops when it stops improving (a decision within a fraction of the limit).

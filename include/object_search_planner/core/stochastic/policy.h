@@ -40,7 +40,7 @@ struct Policy {
 /// Exact expectations of a policy (linear in the number of DAG nodes).
 struct PolicyEvaluation {
   bool valid = true;
-  std::string error;                   ///< why the policy is invalid (first problem found)
+  std::string error;  ///< why the policy is invalid (first problem found)
   double expected_reward = 0.0;
   double expected_mission_time = 0.0;  ///< over all outcome branches
   double worst_mission_time = 0.0;     ///< the longest branch, back home

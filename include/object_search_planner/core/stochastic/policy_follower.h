@@ -18,9 +18,9 @@ class PolicyFollower {
   PolicyFollower(std::shared_ptr<const SearchProblem> problem, std::shared_ptr<const Policy> policy, double budget);
 
   struct Decision {
-    bool followed = false;  ///< false: the policy cannot answer; re-solve
-    std::string reason;     ///< why not (or what was followed), for the log and the answer
-    Plan remaining;         ///< followed: the next decisions on the all-success branch (empty = go home)
+    bool followed = false;        ///< false: the policy cannot answer; re-solve
+    std::string reason;           ///< why not (or what was followed), for the log and the answer
+    Plan remaining;               ///< followed: the next decisions on the all-success branch (empty = go home)
     double planned_return = 0.0;  ///< followed: the latest return home of the rest of the policy (s)
     double planned_now = 0.0;     ///< followed: the policy's time of this decision (the planned departure)
   };

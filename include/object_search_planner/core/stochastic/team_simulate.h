@@ -27,8 +27,8 @@ struct RestartedTeam {
   TeamProblem problem;
   std::vector<int> node_of;
 };
-RestartedTeam restartedTeam(const TeamProblem& problem, const std::vector<RobotState>& robots, const std::vector<char>& done_object,
-                            const std::vector<char>& used_node);
+RestartedTeam restartedTeam(const TeamProblem& problem, const std::vector<RobotState>& robots,
+                            const std::vector<char>& done_object, const std::vector<char>& used_node);
 
 struct TeamSimulationOptions {
   bool replan = true;  ///< false: open loop

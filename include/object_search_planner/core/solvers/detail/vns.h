@@ -107,7 +107,7 @@ class TourIndex {
  private:
   const SearchProblem& p_;
   const bool symmetric_;
-  std::vector<double> obs_, reward_;     // observation time and reward per node
+  std::vector<double> obs_, reward_;  // observation time and reward per node
   // Node w's objects, nearest first, sorted on first use: the O(n^2 log n) set-up of every row
   // took seconds at 5000 objects before the search (and its deadline) began.
   const int* nearestObjects(int w) const;
@@ -115,9 +115,9 @@ class TourIndex {
   // A restricted index filters the full index's rows (its own rows are built from them on use).
   const TourIndex* full_ = nullptr;
   std::vector<int> node_to_full_, local_object_;  // sub node -> full node; full object -> sub object or -1
-  std::vector<int> position_of_object_;  // in the tour last indexed, -1 if not in it
+  std::vector<int> position_of_object_;           // in the tour last indexed, -1 if not in it
   std::vector<int> indexed_objects_;
-  std::vector<double> edge_time_;        // travel time into each position of that tour
+  std::vector<double> edge_time_;  // travel time into each position of that tour
 };
 
 // ---- route moves: the same objects, a faster tour
@@ -143,7 +143,11 @@ void fitBudget(const SearchProblem& problem, double budget, Tour& t, std::vector
 class ObjectMoves {
  public:
   ObjectMoves(TourIndex& index, double budget, Deadline& deadline, std::mt19937& rng)
-      : ix_(index), p_(index.problem()), budget_(budget), deadline_(deadline), rng_(rng),
+      : ix_(index),
+        p_(index.problem()),
+        budget_(budget),
+        deadline_(deadline),
+        rng_(rng),
         slot_of_node_(index.problem().numNodes()) {}
 
   /// Cheapest insertions of unvisited objects while the budget allows, best reward per added
@@ -172,7 +176,7 @@ class ObjectMoves {
   const double budget_;
   Deadline& deadline_;
   std::mt19937& rng_;
-  std::vector<int> slots_tour_;      // the tour insertAll left slot_of_node_ for
+  std::vector<int> slots_tour_;  // the tour insertAll left slot_of_node_ for
   std::vector<Slot> slot_of_node_;
 };
 
