@@ -8,16 +8,30 @@
 
 namespace osp {
 
-void SearchProblem::finalize(double speed_for_euclidean) {
-  node_object_.assign(1, -1);
-  first_node_.clear();
+void indexNodes(const std::vector<SearchObject>& objects, std::vector<int>& node_object, std::vector<int>& first_node) {
+  node_object.assign(1, -1);
+  first_node.clear();
   for (std::size_t i = 0; i < objects.size(); ++i) {
-    first_node_.push_back(static_cast<int>(node_object_.size()));
-    node_object_.insert(node_object_.end(), objects[i].viewpoints.size(), static_cast<int>(i));
+    first_node.push_back(static_cast<int>(node_object.size()));
+    node_object.insert(node_object.end(), objects[i].viewpoints.size(), static_cast<int>(i));
   }
-  if (node_object_.size() > kMaxProblemNodes)
-    throw InputError("objects: " + std::to_string(node_object_.size() - 1) + " viewpoints exceed the limit of " +
+  if (node_object.size() > kMaxProblemNodes)
+    throw InputError("objects: " + std::to_string(node_object.size() - 1) + " viewpoints exceed the limit of " +
                      std::to_string(kMaxProblemNodes - 1));
+}
+
+double maxRewardOf(const std::vector<SearchObject>& objects) {
+  double total = 0.0;
+  for (const auto& o : objects) {
+    double best_p = 0.0;
+    for (const auto& v : o.viewpoints) best_p = std::max(best_p, v.p_success);
+    total += o.reward * best_p;
+  }
+  return total;
+}
+
+void SearchProblem::finalize(double speed_for_euclidean) {
+  indexNodes(objects, node_object_, first_node_);
   if (travel_.empty()) {
     if (!(speed_for_euclidean > 0.0) || !std::isfinite(speed_for_euclidean))
       throw InputError("speed: must be a finite number > 0 when travel_time is absent");
@@ -40,15 +54,7 @@ bool SearchProblem::isSymmetric() const {
   return true;
 }
 
-double SearchProblem::maxReward() const {
-  double total = 0.0;
-  for (const auto& o : objects) {
-    double best_p = 0.0;
-    for (const auto& v : o.viewpoints) best_p = std::max(best_p, v.p_success);
-    total += o.reward * best_p;
-  }
-  return total;
-}
+double SearchProblem::maxReward() const { return maxRewardOf(objects); }
 
 namespace {
 void requireFinite(double v, const std::string& field) {

@@ -17,15 +17,7 @@ const Pose2D& homeOf(const RobotSpec& r) { return r.home ? *r.home : r.start; }
 }  // namespace
 
 void TeamProblem::finalize() {
-  node_object_.assign(1, -1);
-  first_node_.clear();
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    first_node_.push_back(static_cast<int>(node_object_.size()));
-    node_object_.insert(node_object_.end(), objects[i].viewpoints.size(), static_cast<int>(i));
-  }
-  if (node_object_.size() > kMaxProblemNodes)
-    throw InputError("objects: " + std::to_string(node_object_.size() - 1) + " viewpoints exceed the limit of " +
-                     std::to_string(kMaxProblemNodes - 1));
+  indexNodes(objects, node_object_, first_node_);
   if (!profiles.empty()) return;
   // Euclidean times: one profile per motion_profile name, at that profile's first robot's speed.
   const std::size_t nv = numViewpoints();
@@ -75,15 +67,7 @@ SearchProblem TeamProblem::robotProblem(int robot) const {
   return p;
 }
 
-double TeamProblem::maxReward() const {
-  double total = 0.0;
-  for (const auto& o : objects) {
-    double best_p = 0.0;
-    for (const auto& v : o.viewpoints) best_p = std::max(best_p, v.p_success);
-    total += o.reward * best_p;
-  }
-  return total;
-}
+double TeamProblem::maxReward() const { return maxRewardOf(objects); }
 
 TeamProblem teamOfOne(const SearchProblem& problem, double budget, const std::string& id) {
   TeamProblem t;

@@ -26,6 +26,13 @@ struct SearchObject {
   std::vector<Viewpoint> viewpoints;
 };
 
+/// The node numbering of every problem: node 0 is the start, the viewpoints follow object by
+/// object in file order (node -> object, -1 for the start; object -> its first node). Throws
+/// InputError above kMaxProblemNodes.
+void indexNodes(const std::vector<SearchObject>& objects, std::vector<int>& node_object, std::vector<int>& first_node);
+/// Sum over objects of r_i times its best p_v: no plan, of one robot or a team, collects more.
+double maxRewardOf(const std::vector<SearchObject>& objects);
+
 /// Node 0 is the start; viewpoints follow object by object in file order.
 class SearchProblem {
  public:
