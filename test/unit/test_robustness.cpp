@@ -35,7 +35,16 @@ TEST(RunIsolated, LargePayloadsArriveWhole) {
 // issue 26: a CBC child grew to 10 GB in the node whose max_memory_mb was 1024. The child's
 // allocations past the limit fail (here: a work that touches 256 MiB under a 64 MiB limit), the
 // caller hears why, and the same work without a limit succeeds.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define OSP_TEST_UNDER_ASAN 1
+#endif
+#endif
 TEST(Isolation, TheChildsMemoryLimitHolds) {
+#if defined(__SANITIZE_ADDRESS__) || defined(OSP_TEST_UNDER_ASAN)
+  // AddressSanitizer's shadow memory counts as terabytes of data: RLIMIT_DATA cannot bound it.
+  GTEST_SKIP() << "not under AddressSanitizer";
+#endif
   auto work = [] {
     std::vector<char> big(std::size_t{256} << 20, 1);
     return std::string(1, big[12345]);

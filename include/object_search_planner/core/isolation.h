@@ -26,7 +26,8 @@ struct IsolatedRun {
 /// caller's code: it ends with _exit. `cancel` (optional) is polled every 10 ms; set, the child
 /// is killed and the outcome is Cancelled. With `memory_limit_mb` > 0 the child may allocate at
 /// most that much more than the caller had (RLIMIT_DATA: heap and private mappings); past it
-/// the work fails (Threw, "out of memory: ...", or Crashed). The child dies with the thread
+/// the work fails (Threw, "out of memory: ...", or Crashed; not under AddressSanitizer, whose
+/// shadow memory already counts as terabytes of data). The child dies with the thread
 /// that started it (PR_SET_PDEATHSIG), so a killed node leaves no solver running. Never throws
 /// for a fault of the child.
 IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout_s,
