@@ -24,12 +24,14 @@ int main(int argc, char** argv) {
   std::string set = "top", pattern = ".", csv_path, shared = OSP_SHARED_DIR, solver = "branch-price";
   double time_limit = 60;
   int max_nodes = 100;
+  int min_nodes = 0;
   std::vector<int> robots = {2, 3};
   app.add_option("--set", set, "top | stop");
   app.add_option("--solver", solver);
   app.add_option("--pattern", pattern, "regex on the file name");
   app.add_option("--time-limit", time_limit);
   app.add_option("--max-nodes", max_nodes, "stop: SOP files with at most this many nodes");
+  app.add_option("--min-nodes", min_nodes, "stop: SOP files with at least this many nodes");
   app.add_option("--robots", robots, "stop: team sizes M");
   app.add_option("--csv", csv_path);
   app.add_option("--shared", shared);
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
         jobs.push_back({name, 0, 0});
       } else {
         const std::size_t nodes = osp::readSop(e.path().string()).numViewpoints() + 1;
-        if (static_cast<int>(nodes) > max_nodes) continue;
+        if (static_cast<int>(nodes) > max_nodes || static_cast<int>(nodes) < min_nodes) continue;
         for (int m : robots) jobs.push_back({name, m, nodes});
       }
     }
