@@ -202,6 +202,24 @@ TEST(TeamHeuristic, NeverAboveTheBruteForceAndAtItOnTinyTeams) {
   EXPECT_GE(at_optimum, trials * 95 / 100) << at_optimum << " of " << trials;
 }
 
+// With non-metric times a tour that gives a run of objects to another robot may take longer
+// than before: relocate once returned such a plan over its robot's budget (1 of these 800; the
+// 3-robot, 1000-viewpoint grid mission of bench_team scale after 1000 iterations).
+TEST(TeamHeuristic, NeverOverABudgetOnNonMetricTimes) {
+  int runs = 0;
+  for (unsigned seed = 1; seed <= 16; ++seed) {
+    std::mt19937 rng(seed);
+    for (int trial = 0; trial < 50; ++trial, ++runs) {
+      const TeamProblem t = test::randomTeam(rng, 12, 3);
+      TeamSolveResult r;
+      ASSERT_NO_THROW(r = makeTeamSolver("heuristic")->solve(t, capped(200, seed)))
+          << "seed " << seed << " trial " << trial;
+      expectConsistent(t, r);
+    }
+  }
+  EXPECT_EQ(runs, 16 * 50);
+}
+
 // The team heuristic's restricted index filters the full problem's neighbour lists instead of
 // sorting anew: the same lists.
 TEST(TeamHeuristic, RestrictedTourIndexEqualsAFreshOne) {

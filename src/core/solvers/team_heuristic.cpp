@@ -341,6 +341,8 @@ class TeamSearch {
           rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i),
                      rest.begin() + static_cast<std::ptrdiff_t>(i + len));
           const double ta = tourTimeOf(a, rest);
+          // With non-metric times (turns, grid paths) the tour left behind may take longer.
+          if (!fitsBudget(ta, budget_[a])) continue;
           bool moved = false;
           for (std::size_t b = 0; b < m && !moved; ++b) {
             if (b == a) continue;
