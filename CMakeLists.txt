@@ -181,6 +181,7 @@ endfunction()
 
 if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_problem test/unit/test_problem.cpp)
+  osp_unit_test(test_deadline test/unit/test_deadline.cpp)
   osp_unit_test(test_team test/unit/test_team.cpp)
   osp_unit_test(test_motion test/unit/test_motion.cpp)
   osp_unit_test(test_team_exact test/unit/test_team_exact.cpp)
