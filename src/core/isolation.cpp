@@ -8,11 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <new>
+
+#include "object_search_planner/core/deadline.h"
 
 namespace osp {
 
@@ -104,9 +105,7 @@ IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout
     childMain(fds[1], work, parent, memory_limit_mb);
   }
   ::close(fds[1]);
-  using Clock = std::chrono::steady_clock;
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  const Deadline deadline(timeout_s);  // the cancel flag is read below, for its own outcome
   std::string bytes;
   bool eof = false, killed = false;
   char buf[1 << 16];
@@ -117,7 +116,7 @@ IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout
       killed = true;
       break;
     }
-    const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    const double left = deadline.secondsLeft();
     if (left <= 0) {
       run.outcome = IsolatedRun::Outcome::TimedOut;
       run.error = "did not finish within " + std::to_string(timeout_s) + " s and was killed";

@@ -7,6 +7,7 @@
 #include <limits>
 #include <set>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"
@@ -48,12 +49,7 @@ namespace {
 class IterativeMilp {
  public:
   IterativeMilp(const SearchProblem& p, const SolveOptions& o, const IterativeLimits& limits)
-      : p_(p),
-        o_(o),
-        limits_(limits),
-        milp_(p, o.max_states),
-        deadline_(Clock::now() +
-                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
+      : p_(p), o_(o), limits_(limits), milp_(p, o.max_states), deadline_(Deadline::of(o)) {
     milp_.setRunControls(o.cancel, cbcFault(o), o.cbc_extra_args);
   }
 
@@ -99,19 +95,18 @@ class IterativeMilp {
 
  private:
   std::string failure_;  // set when a CBC child crashed, hung or was cancelled
-  double remaining() const { return std::chrono::duration<double>(deadline_ - Clock::now()).count(); }
   bool outOfWork() const {
-    return remaining() <= 0 || !failure_.empty() || cancelled(o_) ||
+    return deadline_.expired() || !failure_.empty() ||
            (limits_.max_milps > 0 && res_.iterations.size() >= limits_.max_milps);
   }
 
   // One MILP.7 solve at R_min = level, recorded as an Alg. 1 iteration.
   DmdpMilp::Solution solveAt(double level, const std::vector<int>* start) {
     milp_.setMinReward(level);
-    DmdpMilp::Solution sol = milp_.solve(std::max(0.05, remaining()), start, o_.verbose);
+    DmdpMilp::Solution sol = milp_.solve(std::max(0.05, deadline_.secondsLeft()), start, o_.verbose);
     if (!sol.failure.empty()) failure_ = sol.failure;  // CBC's child crashed: no more MILPs
     if (o_.on_progress && hasPlan(sol))
-      o_.on_progress({"dmdp-milp", o_.time_limit_s - remaining(), evaluatePlan(p_, sol.plan).reward, std::nullopt});
+      o_.on_progress({"dmdp-milp", deadline_.elapsed(), evaluatePlan(p_, sol.plan).reward, std::nullopt});
     IterationRecord it;
     it.min_reward = level;
     it.solved = sol.status != CbcOutcome::Status::NoSolution;  // a limit, cancel or fault stopped it
@@ -340,7 +335,7 @@ class IterativeMilp {
   const SolveOptions& o_;
   const IterativeLimits limits_;
   DmdpMilp milp_;
-  const Clock::time_point deadline_;
+  const Deadline deadline_;
   SolveResult res_;
   std::vector<double> levels_;
   std::vector<int> best_;   // incumbent within the budget (starts as the empty plan)

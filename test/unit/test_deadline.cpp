@@ -1,6 +1,6 @@
-// The core's Deadline (core/deadline.h). No test waits on the clock: a deadline that is up is
-// one of zero seconds or one whose start lies in the past, and one that is not up has a limit
-// that no test run reaches.
+// The core's Deadline (core/deadline.h) and the heuristic's throttled view of it (vns.h). No test
+// waits on the clock: a deadline that is up is one of zero seconds or one whose start lies in
+// the past, and one that is not up has a limit that no test run reaches.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "object_search_planner/core/deadline.h"
+#include "object_search_planner/core/solvers/detail/vns.h"
 #include "object_search_planner/core/solvers/solver.h"
 
 using namespace osp;
@@ -144,4 +145,19 @@ TEST(Deadline, CapNeverGivesMoreThanIsLeft) {
   EXPECT_LE(d.cap(2 * kDay), kDay);
   EXPECT_GT(d.cap(2 * kDay), kDay - 60.0);
   EXPECT_EQ(Deadline(0.0).cap(5.0), 0.0);
+}
+
+// The heuristic's view reads the deadline on every 16th call only, and once up stays up.
+TEST(ThrottledDeadline, ReadsEverySixteenthCallAndStaysUp) {
+  std::atomic<bool> cancel{false};
+  SolveOptions o;
+  o.time_limit_s = kDay;
+  o.cancel = &cancel;
+  vns::ThrottledDeadline t(o);
+  for (int i = 0; i < 32; ++i) EXPECT_FALSE(t.timeUp()) << i;
+  cancel = true;
+  for (int i = 1; i < 16; ++i) EXPECT_FALSE(t.timeUp()) << i;  // calls 33..47: not read
+  EXPECT_TRUE(t.timeUp());                                     // call 48 reads it
+  cancel = false;
+  for (int i = 0; i < 40; ++i) EXPECT_TRUE(t.timeUp()) << i;
 }

@@ -517,7 +517,7 @@ TEST(VnsRouteMoves, NeverLengthenTheTourAndReportItsTrueTime) {
     const SearchProblem p = moveTestProblem(trial, rng);
     SolveOptions o;
     o.budget = 1e12;
-    vns::Deadline deadline(o);
+    vns::ThrottledDeadline deadline(o);
     vns::TourIndex index(p);
     for (int move = 0; move < 3; ++move) {
       vns::Tour t = vns::makeTour(p, randomTour(p, rng));
@@ -560,7 +560,7 @@ TEST(VnsRouteMoves, ShortenEndsInALocalOptimumOfEachMove) {
     const SearchProblem p = moveTestProblem(trial, rng);
     SolveOptions o;
     o.budget = 1e12;
-    vns::Deadline deadline(o);
+    vns::ThrottledDeadline deadline(o);
     vns::TourIndex index(p);
     vns::Tour t = vns::makeTour(p, randomTour(p, rng));
     const double start = t.time;
@@ -611,7 +611,7 @@ TEST(VnsObjectMoves, KeepTheBudgetReportTheTruthAndOnlyImprove) {
                                          : gridMissionBudget(p);
     SolveOptions o;
     o.budget = budget;
-    vns::Deadline deadline(o);
+    vns::ThrottledDeadline deadline(o);
     vns::TourIndex index(p);
     std::mt19937 move_rng(trial);
     vns::ObjectMoves moves(index, budget, deadline, move_rng);

@@ -6,12 +6,12 @@
 #include <coin/OsiClpSolverInterface.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
 #include <vector>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
 
@@ -194,13 +194,12 @@ int addSubtourRows(std::size_t n, const std::vector<int>& y_col, const std::vect
 // Solves, adds the violated subtour cuts, solves again, until none is violated or the time is
 // up; `result` holds the last proven value. Returns false when no LP was proven optimal.
 // y_col per node (-1: none), arc_col dense n x n (-1: no arc).
-template <class SecondsLeft>
 bool cutLoop(std::size_t n, const std::vector<int>& y_col, const std::vector<int>& arc_col, OsiClpSolverInterface& lp,
-             SecondsLeft secondsLeft, LpBound& result) {
+             const Deadline& deadline, LpBound& result) {
   bool have = false;
   std::vector<double> y(n, 0.0), x(n * n, 0.0);
   for (;;) {
-    const double left = secondsLeft();
+    const double left = deadline.secondsLeft();
     if (left <= 0) break;
     lp.getModelPtr()->setMaximumSeconds(left);
     lp.getModelPtr()->setMaximumWallSeconds(left);  // the first counts CPU time: a loaded machine overshoots it
@@ -466,9 +465,7 @@ std::vector<double> startPoint(const SearchProblem& p, const ObjectModel& m, con
 }  // namespace
 
 std::optional<LpBound> lpRewardBound(const SearchProblem& p, double budget, double time_limit_s) {
-  using Clock = std::chrono::steady_clock;
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_limit_s));
+  const Deadline deadline(time_limit_s);
   const ObjectGraph g = objectGraph(p);
   const double room = budget + toleranceFor(budget);
   const LpColumns columns = reachableColumns(g, room);
@@ -479,8 +476,7 @@ std::optional<LpBound> lpRewardBound(const SearchProblem& p, double budget, doub
   }
   OsiClpSolverInterface lp;
   loadLp(g.n, columns, room, lp);
-  auto secondsLeft = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
-  if (!cutLoop(g.n, columns.y_col, columns.arc_col, lp, secondsLeft, result)) return std::nullopt;
+  if (!cutLoop(g.n, columns.y_col, columns.arc_col, lp, deadline, result)) return std::nullopt;
   // LP optimality tolerances: never report below a value a plan could reach.
   result.value = std::max(0.0, result.value) * (1 + 1e-9) + 1e-7;
   return result;
@@ -488,10 +484,7 @@ std::optional<LpBound> lpRewardBound(const SearchProblem& p, double budget, doub
 
 std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, double time_limit_s,
                                          const ObjectBoundSettings& settings) {
-  using Clock = std::chrono::steady_clock;
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(time_limit_s));
-  auto secondsLeft = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  const Deadline deadline(time_limit_s);
   const ObjectGraph g = objectGraph(p);
   const double room = budget + toleranceFor(budget);
   const LpColumns columns = reachableColumns(g, room);
@@ -504,7 +497,7 @@ std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, 
   OsiClpSolverInterface lp;
   loadObjectModel(m, lp);
   // The LP cut loop (as lpRewardBound's, over this model's columns).
-  if (!cutLoop(m.n, m.y_col, m.arc_col, lp, secondsLeft, result)) return std::nullopt;
+  if (!cutLoop(m.n, m.y_col, m.arc_col, lp, deadline, result)) return std::nullopt;
   result.lp_value = result.value = std::max(0.0, result.value);
   // CBC's child is killed 0.5 s after its own limit (cbc_milp.cpp): it must end before ours.
   constexpr double kCbcMargin = 0.7;
@@ -517,9 +510,9 @@ std::optional<LpBound> objectRewardBound(const SearchProblem& p, double budget, 
     const std::vector<double> start = settings.start ? startPoint(p, m, *settings.start) : std::vector<double>{};
     // CBC's solution may hold a subtour that slipped past the lazy generator (its heuristics):
     // those cuts become rows and CBC runs again, as compact-milp does.
-    while (secondsLeft() > kCbcMargin + 0.2) {
+    while (deadline.secondsLeft() > kCbcMargin + 0.2) {
       CbcSettings s;
-      s.time_limit_s = secondsLeft() - kCbcMargin;
+      s.time_limit_s = deadline.secondsLeft() - kCbcMargin;
       s.preprocess = false;  // the cut generator works on the original columns
       s.cut_generators.push_back({&gsec, "GSEC", true});
       s.start = start;

@@ -7,14 +7,13 @@
 #include <coin/OsiRowCut.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <numeric>
 #include <optional>
 #include <queue>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
@@ -24,7 +23,6 @@ namespace osp {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-using Clock = std::chrono::steady_clock;
 
 // Max-flow (Edmonds-Karp on the support graph) from s to t; returns the flow and the nodes on
 // t's side of a minimum cut (those that cannot be reached from s in the residual graph).
@@ -415,13 +413,13 @@ struct CutLoop {
 // rounds, -maxNodes 0, find subtour after subtour: 11-14 rounds where one or two did.) The start
 // stays the answer's floor (solve()).
 CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStart& start, OsiClpSolverInterface& model,
-                          const std::function<double()>& remaining, int max_rounds) {
+                          const Deadline& deadline, int max_rounds) {
   SubtourCutGenerator gsec(L);
   CutLoop loop;
   bool use_start = start.ok;
   for (;;) {
     CbcSettings s;
-    s.time_limit_s = std::max(0.05, remaining());
+    s.time_limit_s = std::max(0.05, deadline.secondsLeft());
     s.verbose = o.verbose;
     s.preprocess = false;  // the cut generator works on the original columns
     s.cut_generators.push_back({&gsec, "GSEC", true});
@@ -431,11 +429,11 @@ CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStar
     s.extra_args = o.cbc_extra_args;
     if (use_start) s.start = startVector(L, start.nodes);
     loop.out = solveWithCbc(model, s);
-    if (loop.out.crashed && use_start && remaining() > 0 && !cancelled(o)) {
+    if (loop.out.crashed && use_start && !deadline.timeUp() && !cancelled(o)) {
       use_start = false;
       ++loop.retried_without_start;
       s.start.clear();
-      s.time_limit_s = std::max(0.05, remaining());
+      s.time_limit_s = std::max(0.05, deadline.secondsLeft());
       loop.out = solveWithCbc(model, s);
     }
     ++loop.rounds;
@@ -450,7 +448,7 @@ CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStar
       ++loop.added_rows;
     }
     loop.tour.clear();
-    if (remaining() <= 0 || (max_rounds > 0 && loop.rounds >= max_rounds)) {
+    if (deadline.timeUp() || (max_rounds > 0 && loop.rounds >= max_rounds)) {
       loop.out.status = CbcOutcome::Status::NoSolution;
       break;
     }
@@ -505,11 +503,7 @@ std::optional<double> rewardBoundFromCbc(const SearchProblem& p, const SolveOpti
 
 SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions& o) {
   validateOptions(o);
-  const auto t0 = Clock::now();
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s));
-  const std::function<double()> remaining = [&] {
-    return std::chrono::duration<double>(deadline - Clock::now()).count();
-  };
+  const Deadline deadline(o.time_limit_s);
   if (p.numNodes() > 1500)
     throw ProblemTooLarge("compact-milp: " + std::to_string(p.numNodes() - 1) +
                           " viewpoints need too many arc variables; use the heuristic");
@@ -521,15 +515,15 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   Objective obj;
   OsiClpSolverInterface model;
   bool built = false;
-  if (remaining() > 0) {
+  if (!deadline.timeUp()) {
     RowSet rows;
     addFlowRows(L, rows);
-    if (remaining() > 0) {
+    if (!deadline.timeUp()) {
       addResourceRows(p, o, L, rows);
       obj = makeObjective(p, o, L);
-      if (remaining() > 0) {
+      if (!deadline.timeUp()) {
         loadModel(L, rows, obj, model);
-        built = remaining() > 0;
+        built = !deadline.timeUp();
       }
     }
   }
@@ -537,10 +531,10 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   SolveResult res;
   res.solver = name();
   if (o.on_progress)
-    o.on_progress({"compact-milp (CBC)", std::chrono::duration<double>(Clock::now() - t0).count(),
-                   start.ok ? tourReward(p, start.nodes) : 0.0, std::nullopt});
+    o.on_progress(
+        {"compact-milp (CBC)", deadline.elapsed(), start.ok ? tourReward(p, start.nodes) : 0.0, std::nullopt});
   CutLoop loop;
-  if (built) loop = solveWithLazyCuts(L, o, start, model, remaining, settings_.max_cbc_rounds);
+  if (built) loop = solveWithLazyCuts(L, o, start, model, deadline, settings_.max_cbc_rounds);
   const CbcOutcome& out = loop.out;
   res.stats["cbc_rounds"] = loop.rounds;
   if (loop.retried_without_start) res.stats["cbc_retried_without_start"] = loop.retried_without_start;
@@ -557,7 +551,7 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
       // Two solves: the reward is optimal; now the fastest tour collecting it.
       SolveOptions second = o;
       second.min_reward = tourReward(p, tour);
-      second.time_limit_s = std::max(0.05, remaining());
+      second.time_limit_s = std::max(0.05, deadline.secondsLeft());
       second.initial_plan = planFromNodes(p, tour);
       const SolveResult fast = CompactMilpSolver().solve(p, second);
       if (fast.status != SolveStatus::Infeasible) tour = nodesOfPlan(p, fast.plan);
@@ -579,7 +573,7 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
     else if (const std::optional<double> b = rewardBoundFromCbc(p, o, obj, out, tour))
       res.bound = b;
   }
-  res.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  res.solve_time_s = deadline.elapsed();
   finishResult(p, o, res);
   return res;
 }

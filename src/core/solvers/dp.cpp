@@ -1,6 +1,5 @@
 #include "object_search_planner/core/solvers/dp.h"
 
-#include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,6 +7,7 @@
 #include <limits>
 #include <memory>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 
@@ -34,7 +34,6 @@ std::vector<double> shortestPathClosure(const SearchProblem& p) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 // Share of the time limit the walk-bound table may take; past it the DP runs without the table
 // (a 1 s call on 600 nodes would otherwise spend all of it there and return no plan).
@@ -47,7 +46,7 @@ constexpr double kTableOperationsPerLabel = 1000.0;
 constexpr double kFallbackShare = 0.1;
 
 struct DpLimits {
-  Clock::time_point deadline;     // of the label search
+  Deadline deadline;              // of the label search (and the cancel flag)
   std::size_t storage_bytes = 0;  // labels + state table, as allocated, within max_memory_mb
   std::size_t walk_bound_entries = 0;
   std::optional<std::size_t> walk_bound_after_labels;  // DpSettings
@@ -193,7 +192,7 @@ class TimeIndexedBound {
   }
 
   TimeIndexedBound() : n_(0) {}
-  TimeIndexedBound(const SearchProblem& p, double budget, Clock::time_point deadline, std::size_t max_entries)
+  TimeIndexedBound(const SearchProblem& p, double budget, const Deadline& deadline, std::size_t max_entries)
       : n_(p.numNodes()) {
     if (n_ < 2) return;
     std::vector<double> cost(n_ * n_, 0.0);
@@ -249,7 +248,7 @@ class TimeIndexedBound {
     second_.assign(n_ * steps_, kNeg);
     first_object_.assign(n_ * steps_, kNoObject);
     for (std::size_t t = 0; t < steps_; ++t) {
-      if ((t & 63) == 0 && Clock::now() > deadline) {
+      if ((t & 63) == 0 && deadline.timeUp()) {
         steps_ = 0;  // not built in time: no bound (the knapsack bound still prunes)
         return;
       }
@@ -375,7 +374,7 @@ class LabelSetting {
       states_.nextLayer();
       for (std::size_t li = layer_begin; li < layer_end && !memory_full_; ++li) {
         if ((li & 255) == 0) {
-          if (Clock::now() > limits_.deadline || cancelled(o_)) {
+          if (limits_.deadline.expired()) {
             timed_out = true;
             break;
           }
@@ -553,11 +552,8 @@ class LabelSetting {
   std::vector<int> objects_by_ratio_;
   void buildWalkBound() {
     walk_bound_tried_ = true;
-    const double share = kWalkBoundShare * o_.time_limit_s;
-    const Clock::time_point until =
-        std::min(limits_.deadline,
-                 Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(share)));
-    walk_bound_ = TimeIndexedBound(p_, o_.budget, until, limits_.walk_bound_entries);
+    walk_bound_ = TimeIndexedBound(p_, o_.budget, limits_.deadline.within(kWalkBoundShare * o_.time_limit_s),
+                                   limits_.walk_bound_entries);
   }
 
   const DpLimits limits_;
@@ -595,8 +591,7 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
   validateOptions(options);
   if (problem.numObjects() > 64)
     throw ProblemTooLarge("dp: at most 64 objects (the problem has " + std::to_string(problem.numObjects()) + ")");
-  const auto t0 = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const Deadline whole(options.time_limit_s);
   SolveOptions o = options;
   if (o.max_states == 0) o.max_states = std::numeric_limits<std::uint32_t>::max() - 1;
   o.max_states = std::min<std::size_t>(o.max_states, std::numeric_limits<std::uint32_t>::max() - 1);
@@ -605,8 +600,7 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
   // the time for it (and for freeing the labels).
   const bool fallback = !o.initial_plan && o.min_reward <= 0;
   DpLimits limits;
-  limits.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                             std::chrono::duration<double>(o.time_limit_s * (fallback ? 1.0 - kFallbackShare : 1.0)));
+  limits.deadline = Deadline(whole.start(), o.time_limit_s * (fallback ? 1.0 - kFallbackShare : 1.0), o.cancel);
   limits.storage_bytes = memory.storage_bytes;
   limits.walk_bound_entries = memory.walk_bound_entries;
   limits.walk_bound_after_labels = settings_.walk_bound_after_labels;
@@ -618,7 +612,7 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
   res.stats["memory_limit_mb"] = static_cast<double>(o.max_memory_mb);
   if (res.status == SolveStatus::Feasible && fallback && !cancelled(o)) {
     SolveOptions ho = o;
-    ho.time_limit_s = std::max(0.01, o.time_limit_s - elapsed());
+    ho.time_limit_s = std::max(0.01, whole.secondsLeft());
     ho.stop_on_stagnation = true;
     ho.initial_plan = res.plan;
     const SolveResult h = HeuristicSolver().solve(problem, ho);
@@ -629,7 +623,7 @@ SolveResult DpSolver::solve(const SearchProblem& problem, const SolveOptions& op
     }
     res.stats["fallback_heuristic"] = 1.0;
   }
-  res.solve_time_s = elapsed();
+  res.solve_time_s = whole.elapsed();
   finishResult(problem, options, res);
   return res;
 }

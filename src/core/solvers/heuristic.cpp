@@ -190,7 +190,7 @@ class Vns {
   const SolveOptions& o_;
   std::mt19937 rng_;
   const Clock::time_point started_ = Clock::now();
-  vns::Deadline deadline_;
+  vns::ThrottledDeadline deadline_;
   vns::TourIndex index_;
   vns::ObjectMoves moves_;
   const double max_reward_ = p_.maxReward();

@@ -3,10 +3,10 @@
 
 #include <sys/prctl.h>
 
-#include <chrono>
 #include <cmath>
 #include <csignal>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/isolation.h"
 #include "object_search_planner/core/solvers/cbc_milp.h"
@@ -102,22 +102,19 @@ std::optional<AutoBound> lpBoundFor(const SearchProblem& p, const SolveOptions& 
   constexpr double kGrace = 0.2;
   const IsolatedRun run = runIsolated(
       [&] {
-        const auto t0 = std::chrono::steady_clock::now();
-        auto left = [&] {
-          return seconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        };
+        const Deadline deadline(seconds);
         ByteWriter w;
         // 0.1 s of the grace for the answer's way back (the LP stops between rounds).
         std::optional<LpBound> b = lpRewardBound(p, o.budget, std::max(0.05, seconds - 0.1));
         char which = static_cast<char>(ObjectBoundModel::Objects);
         const std::optional<ObjectBoundModel> model = strong_models ? strongBoundModel(p) : std::nullopt;
-        if (model && left() > 0.3) {
+        if (model && deadline.secondsLeft() > 0.3) {
           ObjectBoundSettings s;
           s.model = *model;
           s.branch_and_cut = false;
           // Its own child, killed before ours: its model's build does not look at the clock, and
           // the object LP's value must come back whatever happens to it.
-          const double strong_s = left() - 0.1;
+          const double strong_s = deadline.secondsLeft() - 0.1;
           const IsolatedRun strong = runIsolated(
               [&] {
                 // Dies with the bound stage's child (killed at its deadline or on cancel).
@@ -166,10 +163,9 @@ class AutoSolver : public Solver {
   std::string name() const override { return "auto"; }
   SolveResult solve(const SearchProblem& p, const SolveOptions& o) override {
     validateOptions(o);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    const Deadline deadline(o.time_limit_s);
     auto stage = [&](const std::string& name, double reward, std::optional<double> bound = std::nullopt) {
-      if (o.on_progress) o.on_progress({name, elapsed(), reward, bound});
+      if (o.on_progress) o.on_progress({name, deadline.elapsed(), reward, bound});
     };
     const bool exact_possible = p.numObjects() <= 64 || p.numNodes() <= kAutoMaxMilpNodes;
     const double bound_time = kAutoBoundShare * o.time_limit_s;
@@ -179,12 +175,12 @@ class AutoSolver : public Solver {
       const std::optional<AutoBound> lp = lpBoundFor(p, o, kAutoLargeBoundShare * o.time_limit_s, false);
       stage("heuristic", 0.0, lp ? std::optional<double>(lp->value) : std::nullopt);
       SolveOptions ho = o;
-      ho.time_limit_s = std::max(0.05, o.time_limit_s - elapsed());
+      ho.time_limit_s = std::max(0.05, deadline.secondsLeft());
       SolveResult h = HeuristicSolver().solve(p, ho);
       tightenWithLpBound(lp, h);
       h.auto_choice = "heuristic (" + std::to_string(p.numObjects()) + " objects, " +
                       std::to_string(p.numViewpoints()) + " viewpoints: beyond dp and compact-milp) and the LP bound";
-      h.solve_time_s = elapsed();
+      h.solve_time_s = deadline.elapsed();
       return h;
     }
     if (p.numObjects() <= 64) {
@@ -198,7 +194,7 @@ class AutoSolver : public Solver {
         if (r.status != SolveStatus::Feasible) {
           r.auto_choice = "dp (" + std::to_string(static_cast<long long>(r.stats["labels"])) +
                           " labels: proven before any heuristic)";
-          r.solve_time_s = elapsed();
+          r.solve_time_s = deadline.elapsed();
           return r;
         }
       } catch (const ProblemTooLarge&) {
@@ -216,7 +212,7 @@ class AutoSolver : public Solver {
     if (h.status != SolveStatus::Infeasible) eo.initial_plan = h.plan;
     auto finish = [&](SolveResult r, const std::string& choice) {
       r.auto_choice = choice + " (" + why + ")";
-      r.solve_time_s = elapsed();
+      r.solve_time_s = deadline.elapsed();
       return r;
     };
     if (cancelled(o)) {
@@ -228,7 +224,7 @@ class AutoSolver : public Solver {
       stage("dp", h.reward, h.bound);
       // The LP bound's share stays in reserve: a DP that runs out the clock (50 x 12 missions,
       // once the incumbent is good enough to keep it under its label cap) left none for it.
-      eo.time_limit_s = std::max(0.05, o.time_limit_s - elapsed() - bound_time);
+      eo.time_limit_s = std::max(0.05, deadline.secondsLeft() - bound_time);
       try {
         SolveResult r = DpSolver().solve(p, eo);
         if (r.status != SolveStatus::Feasible) return finish(r, "dp");
@@ -248,24 +244,24 @@ class AutoSolver : public Solver {
     // Nothing proven yet: the LP bound next (0.01-0.3 s up to 50 objects), within its share and
     // half of what is left (all of it after a DP that used its time); compact-milp or the
     // heuristic get the rest.
-    const double left = o.time_limit_s - elapsed();
+    const double left = deadline.secondsLeft();
     stage("lp-bound", h.reward, h.bound);
     const double lp_seconds = dp_ran_out ? left : std::min(bound_time, 0.5 * left);
     const std::optional<AutoBound> lp = lpBoundFor(p, o, lp_seconds, true);
     if (lp) stage("lp-bound", h.reward, std::max(lp->value, h.reward));
-    if (p.numNodes() <= kAutoMaxMilpNodes && o.time_limit_s - elapsed() > 0.5 && !cancelled(o)) {
+    if (p.numNodes() <= kAutoMaxMilpNodes && deadline.secondsLeft() > 0.5 && !cancelled(o)) {
       stage("compact-milp", h.reward, lp ? std::optional<double>(std::max(lp->value, h.reward)) : h.bound);
-      eo.time_limit_s = o.time_limit_s - elapsed();
+      eo.time_limit_s = deadline.secondsLeft();
       SolveResult r = CompactMilpSolver().solve(p, eo);
       tightenWithLpBound(lp, r);
       r.stats["lp_bound_seconds"] = lp_seconds;
       return finish(r, "compact-milp");
     }
     // No exact method fits: the rest of the time goes to the heuristic, from its incumbent.
-    if (o.time_limit_s - elapsed() > 0.2 && !cancelled(o)) {
+    if (deadline.secondsLeft() > 0.2 && !cancelled(o)) {
       stage("heuristic", h.reward, lp ? std::optional<double>(std::max(lp->value, h.reward)) : h.bound);
       SolveOptions rest = eo;
-      rest.time_limit_s = o.time_limit_s - elapsed();
+      rest.time_limit_s = deadline.secondsLeft();
       rest.stop_on_stagnation = false;
       SolveResult r = HeuristicSolver().solve(p, rest);
       if (!lexBetter(h.reward, h.mission_time, r.reward, r.mission_time)) h = r;

@@ -1,8 +1,8 @@
 #include "object_search_planner/core/solvers/team_auto.h"
 
 #include <algorithm>
-#include <chrono>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 
 namespace osp {
@@ -27,8 +27,7 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
     finishTeamResult(problem, options, r);
     return r;
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const Deadline deadline(options.base.time_limit_s);
   const std::vector<std::string> names = teamSolverNames();
   // branch-price maximises the reward: the least-time query (min_reward) is the heuristic's alone.
   const bool exact =
@@ -45,7 +44,7 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
                       : options.base.min_reward > 0 ? "; a min_reward query"
                                                     : "; no exact team solver registered") +
                      ")";
-  const double left = options.base.time_limit_s - elapsed();
+  const double left = deadline.secondsLeft();  // read once: the exact solve needs a limit > 0
   if (exact && left > 0 && !cancelled(options.base)) {
     TeamSolveOptions e = options;
     e.base.time_limit_s = left;
@@ -68,7 +67,7 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
     }
   }
   best.solver = name();
-  best.solve_time_s = elapsed();
+  best.solve_time_s = deadline.elapsed();
   finishTeamResult(problem, options, best);
   return best;
 }

@@ -15,6 +15,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
@@ -32,13 +33,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPriceEps = 1e-7;  // a column enters when its reduced profit exceeds this
-
-struct Deadline {
-  Clock::time_point end;
-  const std::atomic<bool>* cancel = nullptr;
-  bool up() const { return (cancel && cancel->load()) || Clock::now() >= end; }
-  double left() const { return std::max(0.0, std::chrono::duration<double>(end - Clock::now()).count()); }
-};
 
 // Robots with the same times (profile, start and home legs) and budget: one pricing problem.
 struct RobotClass {
@@ -233,7 +227,7 @@ class Pricer {
     std::size_t popped = 0;
     bool stopped = false;
     while (!open.empty()) {
-      if (labels_.size() >= max_labels || ((++popped & 31) == 0 && deadline.up())) {
+      if (labels_.size() >= max_labels || ((++popped & 31) == 0 && deadline.expired())) {
         stopped = true;
         break;
       }
@@ -446,12 +440,8 @@ class BranchPrice {
   BranchPrice(const TeamProblem& p, const TeamSolveOptions& o, const BranchPriceLimits& limits)
       : p_(p), o_(o), limits_(limits), n_(static_cast<int>(p.numObjects())) {
     // The search stops at 85% of the limit: the rest is for CBC over every column generated.
-    const auto start = Clock::now();
-    final_end_ =
-        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.base.time_limit_s));
-    deadline_.end =
-        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(0.85 * o.base.time_limit_s));
-    deadline_.cancel = o.base.cancel;
+    final_ = Deadline::of(o.base);
+    deadline_ = final_.fromStart(0.85 * o.base.time_limit_s);
     std::vector<char> assigned(p.numRobots(), 0);
     for (std::size_t a = 0; a < p.numRobots(); ++a) {
       if (assigned[a]) continue;
@@ -499,7 +489,7 @@ class BranchPrice {
       BbNode node = *it;
       open.erase(it);
       if (prunable(node.bound)) continue;
-      if (nodes_ >= limits_.max_nodes || deadline_.up()) {
+      if (nodes_ >= limits_.max_nodes || deadline_.expired()) {
         open.push_back(node);
         why = nodes_ >= limits_.max_nodes ? "the node limit" : (cancelledOrTime());
         break;
@@ -636,14 +626,14 @@ class BranchPrice {
     const double share = std::min(2.0, 0.05 * o_.base.time_limit_s) / std::max<std::size_t>(1, p_.numRobots());
     for (std::size_t c = 0; c < classes_.size(); ++c)
       for (std::size_t r = 0; r < classes_[c].robots.size(); ++r) {
-        if (deadline_.up()) break;
+        if (deadline_.expired()) break;
         const SearchProblem one = p_.robotProblem(classes_[c].robots[r]);
         SearchProblem rest = withoutViewpoints(one, [&](int obj, const Viewpoint&) { return used[obj] != 0; });
         if (rest.numObjects() == 0) continue;
         SolveOptions ho = o_.base;
         ho.budget = classes_[c].budget;
         ho.min_reward = 0.0;
-        ho.time_limit_s = std::max(0.01, std::min(share, deadline_.left()));
+        ho.time_limit_s = std::max(0.01, std::min(share, deadline_.secondsLeft()));
         ho.stop_on_stagnation = true;
         ho.initial_plan.reset();
         ho.on_progress = nullptr;
@@ -820,7 +810,7 @@ class BranchPrice {
     applyRules(rules);
     bool first = true;
     for (;;) {
-      if (deadline_.up()) {
+      if (deadline_.expired()) {
         out.stopped = true;
         out.why = cancelledOrTime();
         break;
@@ -891,7 +881,7 @@ class BranchPrice {
       if (added == 0) {
         if (capped) {
           out.stopped = true;
-          out.why = deadline_.up() ? cancelledOrTime() : "the pricing label limit";
+          out.why = deadline_.expired() ? cancelledOrTime() : "the pricing label limit";
         }
         break;
       }
@@ -1047,8 +1037,8 @@ class BranchPrice {
   void restrictedMasterIp(const BbNode* node = nullptr, bool final_run = false) {
     // CBC's child is killed kCbcGrace after its own limit: keep that inside the call's limit.
     constexpr double kCbcGrace = 1.0;
-    const double final_left = std::chrono::duration<double>(final_end_ - Clock::now()).count() - kCbcGrace;
-    const double left = final_run ? final_left : std::min(final_left, 0.25 * deadline_.left());
+    const double final_left = final_.secondsLeft() - kCbcGrace;
+    const double left = final_run ? final_left : std::min(final_left, 0.25 * deadline_.secondsLeft());
     if (left < 0.05 || columns_.empty() || cancelled(o_.base)) return;
     ++cbc_runs_;
     OsiClpSolverInterface m;
@@ -1128,8 +1118,8 @@ class BranchPrice {
   const TeamSolveOptions& o_;
   const BranchPriceLimits limits_;
   const int n_;
-  Deadline deadline_;  // of the search
-  Clock::time_point final_end_;
+  Deadline final_;     // of the solve
+  Deadline deadline_;  // of the search (85% of the limit, from the same start)
   std::vector<RobotClass> classes_;
   std::vector<int> class_of_;  // per robot
   std::vector<Pricer> pricers_;

@@ -641,7 +641,7 @@ class TeamSearch {
 
   const TeamProblem& p_;
   const TeamSolveOptions& o_;
-  vns::Deadline deadline_;
+  vns::ThrottledDeadline deadline_;
   std::mt19937 rng_;
   const Clock::time_point started_ = Clock::now();
   std::vector<std::unique_ptr<SearchProblem>> views_;

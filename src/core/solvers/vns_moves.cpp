@@ -41,16 +41,6 @@ Tour makeTour(const SearchProblem& p, std::vector<int> nodes) {
 
 bool better(const Tour& a, const Tour& b) { return lexBetter(a.reward, a.time, b.reward, b.time); }
 
-Deadline::Deadline(const SolveOptions& o)
-    : o_(o),
-      deadline_(Clock::now() +
-                std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {}
-
-bool Deadline::timeUp() {
-  if (expired_ || (++calls_ & 15) != 0) return expired_;
-  return expired_ = Clock::now() > deadline_ || cancelled(o_);
-}
-
 TourIndex::TourIndex(const SearchProblem& sub, const TourIndex& full, const std::vector<int>& node_to_full)
     : p_(sub), symmetric_(sub.isSymmetric()) {
   const std::size_t n = p_.numNodes(), m = p_.numObjects();
@@ -103,7 +93,7 @@ const int* TourIndex::nearestObjects(int w) const {
   return row.data();
 }
 
-bool twoOpt(TourIndex& ix, Tour& t, Deadline& deadline) {
+bool twoOpt(TourIndex& ix, Tour& t, ThrottledDeadline& deadline) {
   const SearchProblem& p = ix.problem();
   bool any = false;
   std::vector<double> back;  // back[q]: the reversal's extra cost of edges 0..q-1 (asymmetric)
@@ -150,7 +140,7 @@ bool twoOpt(TourIndex& ix, Tour& t, Deadline& deadline) {
 
 // Same direction; long tours: next to the kMoveNeighbours tour objects nearest to the segment's
 // ends. No copies until a move is taken.
-bool orOpt(TourIndex& ix, Tour& t, Deadline& deadline) {
+bool orOpt(TourIndex& ix, Tour& t, ThrottledDeadline& deadline) {
   const SearchProblem& p = ix.problem();
   bool any = false;
   ix.index(t.nodes);
@@ -525,7 +515,7 @@ bool reselectViewpoints(const SearchProblem& p, Tour& t) {
   return false;
 }
 
-void shorten(TourIndex& ix, Tour& t, Deadline& deadline) {
+void shorten(TourIndex& ix, Tour& t, ThrottledDeadline& deadline) {
   for (bool gain = true; gain && !deadline.timeUp();) {
     const bool reversed = twoOpt(ix, t, deadline), moved = orOpt(ix, t, deadline);  // both, in this order
     gain = reversed || moved;

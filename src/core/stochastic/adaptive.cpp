@@ -1,12 +1,12 @@
 #include "object_search_planner/core/stochastic/adaptive.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <unordered_map>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/dp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
@@ -15,7 +15,6 @@ namespace osp {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kHome = -1;
 constexpr int kInfeasible = -2;
@@ -94,13 +93,8 @@ struct Aborted {
 
 class AdaptiveDp {
  public:
-  AdaptiveDp(const SearchProblem& p, const SolveOptions& o, std::size_t max_pieces, Clock::time_point t0)
-      : p_(p),
-        o_(o),
-        n_(static_cast<int>(p.numNodes())),
-        max_pieces_(max_pieces),
-        deadline_(t0 + std::chrono::duration_cast<Clock::duration>(
-                           std::chrono::duration<double>(std::min(o.time_limit_s, 1e9)))) {
+  AdaptiveDp(const SearchProblem& p, const SolveOptions& o, std::size_t max_pieces, const Deadline& deadline)
+      : p_(p), o_(o), n_(static_cast<int>(p.numNodes())), max_pieces_(max_pieces), deadline_(deadline) {
     const std::vector<double> sp = shortestPathClosure(p);
     const std::vector<double> back = returnTimeLowerBounds(p);
     cost_.assign(static_cast<std::size_t>(n_) * n_, 0.0);
@@ -236,7 +230,7 @@ class AdaptiveDp {
   Value compute(std::uint64_t used, int pos, double rem) {
     if ((++computed_ & 1023) == 0) {
       if (cancelled(o_)) throw Aborted{"cancelled"};
-      if (Clock::now() > deadline_) throw Aborted{"time limit reached"};
+      if (deadline_.timeUp()) throw Aborted{"time limit reached"};
     }
     const double home = pos == 0 ? 0.0 : p_.travel(pos, 0);
     Value best;
@@ -366,7 +360,7 @@ class AdaptiveDp {
   const SolveOptions& o_;
   int n_;
   std::size_t max_pieces_;
-  Clock::time_point deadline_;
+  const Deadline deadline_;
   std::vector<double> cost_;     // t(u, w) + o_w
   std::vector<double> through_;  // lower bound: leave u, observe w, get home
   std::vector<double> back_;     // lower bound: leave w, get home
@@ -439,8 +433,7 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
   if (problem.numViewpoints() > static_cast<std::size_t>(kMaxViewpoints))
     throw ProblemTooLarge("adaptive: at most " + std::to_string(kMaxViewpoints) + " viewpoints (the problem has " +
                           std::to_string(problem.numViewpoints()) + ")");
-  const auto t0 = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const Deadline deadline(options.time_limit_s);  // the clock only: the cancel flag is read first, for its own message
   // Piece indices are 32-bit.
   const std::size_t max_pieces =
       std::min<std::size_t>(options.max_states ? options.max_states : kDefaultAdaptiveMaxStates,
@@ -450,7 +443,7 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
   r.solver = name();
   // The tolerance of fitsBudget, once, so that comparisons inside are exact.
   const double budget = options.budget + toleranceFor(options.budget);
-  AdaptiveDp dp(problem, options, max_pieces, t0);
+  AdaptiveDp dp(problem, options, max_pieces, deadline);
   double dp_reward = 0.0;
   try {
     if (cancelled(options)) throw Aborted{"cancelled"};
@@ -492,7 +485,7 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
   r.stats["pruned_options"] = static_cast<double>(dp.pruned());
   r.stats["memory_mb"] = static_cast<double>(dp.bytes()) / (1024.0 * 1024.0);
   finishResult(problem, options, r);
-  r.solve_time_s = elapsed();
+  r.solve_time_s = deadline.elapsed();
   return r;
 }
 

@@ -4,7 +4,6 @@
 #include <coin/OsiClpSolverInterface.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +12,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
@@ -383,8 +383,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   validateOptions(o);
   if (o.max_looks < 1) throw InputError("max_looks: must be >= 1");
   validateProblem(problem);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const Deadline deadline = Deadline::of(o);
   const bool expected_mode = o.expected_time_constraint;
   const std::string mode =
       expected_mode ? "expected mission time <= budget (branches may overrun)" : "every branch home within the budget";
@@ -419,7 +418,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
                  (fitsBudget(ev.worst_mission_time, o.budget) ? " (within the budget)" : " (over the budget)");
     res.message = "adaptive-milp (" + mode + "): " + message;
     if (status == SolveStatus::Optimal && o.min_reward <= 0) res.stats["expected_reward_bound"] = ev.expected_reward;
-    res.solve_time_s = elapsed();
+    res.solve_time_s = deadline.elapsed();
     if (o.on_progress) o.on_progress({name(), res.solve_time_s, ev.expected_reward, std::nullopt});
     return res;
   };
@@ -440,7 +439,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   };
 
   const std::size_t max_states = o.max_states ? o.max_states : kDefaultDmdpMaxStates;
-  auto out_of_time = [&] { return cancelled(o) || elapsed() >= o.time_limit_s; };
+  auto out_of_time = [&] { return deadline.expired(); };
   std::unique_ptr<HistoryMdp> mdp;
   try {
     mdp = std::make_unique<HistoryMdp>(problem, o, !expected_mode, max_states, out_of_time);
@@ -455,7 +454,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   res.stats["mdp_states"] = static_cast<double>(mdp->states().size());
   res.stats["merged_histories"] = static_cast<double>(mdp->merged());
   res.stats["mdp_actions"] = static_cast<double>(mdp->actions().size());
-  if (o.on_progress) o.on_progress({name(), elapsed(), 0.0, std::nullopt});
+  if (o.on_progress) o.on_progress({name(), deadline.elapsed(), 0.0, std::nullopt});
 
   OccupationMilp milp(*mdp, expected_mode, o.budget);
   res.stats["states"] = milp.numStates();
@@ -467,7 +466,6 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   settings.fault = cbcFault(o);
   settings.memory_limit_mb = o.max_memory_mb;
   settings.preprocess = false;  // as for MILP.7: the probing of many flow binaries costs more than it saves
-  auto remaining = [&] { return o.time_limit_s - elapsed(); };
   // The expected-time MILP branches, and CBC's heuristics overran its limit by half of it there.
   const double cbc_share = expected_mode ? 0.5 : 0.75;
   auto stopReason = [&](const CbcOutcome& out) {
@@ -493,8 +491,8 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     milp.maximiseReward();
     settings.start = milp.stayHome();  // stay home: always valid in every-branch mode, cost 0 in expected mode
   }
-  if (remaining() <= 0 || cancelled(o)) return fallback("no time left for the MILP after the enumeration");
-  settings.time_limit_s = remaining();
+  if (deadline.expired()) return fallback("no time left for the MILP after the enumeration");
+  settings.time_limit_s = deadline.secondsLeft();
   const CbcOutcome first = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] = first.nodes;
   res.stats["cbc_seconds"] = first.seconds;
@@ -520,10 +518,10 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   milp.setMinReward(best_reward);
   milp.minimiseTime();
   settings.start = first.x;
-  if (remaining() <= 0 || cancelled(o))
+  if (deadline.expired())
     return finish(first_policy, SolveStatus::Feasible,
                   "the best expected reward; no time left to minimise the expected time");
-  settings.time_limit_s = remaining();
+  settings.time_limit_s = deadline.secondsLeft();
   const CbcOutcome second = milp.solve(settings, cbc_share);
   res.stats["cbc_nodes"] += second.nodes;
   res.stats["cbc_seconds"] += second.seconds;

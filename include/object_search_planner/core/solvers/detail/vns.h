@@ -5,12 +5,12 @@
 // nodes. Not a stable interface: for heuristic.cpp and its tests.
 #pragma once
 
-#include <chrono>
 #include <cstddef>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/solvers/solver.h"
 
 namespace osp::vns {
@@ -34,17 +34,18 @@ Tour makeTour(const SearchProblem& problem, std::vector<int> nodes);
 /// More reward, or the same reward faster (lexBetter).
 bool better(const Tour& a, const Tour& b);
 
-/// The solve's deadline and cancel flag; reads the clock on every 16th call only (the calls sit
-/// in inner loops of microseconds). Once up, stays up.
-class Deadline {
+/// The solve's Deadline (core/deadline.h: its time limit and cancel flag), read on every 16th
+/// call only (the calls sit in inner loops of microseconds). Once up, stays up.
+class ThrottledDeadline {
  public:
-  using Clock = std::chrono::steady_clock;
-  explicit Deadline(const SolveOptions& options);
-  bool timeUp();
+  explicit ThrottledDeadline(const SolveOptions& options) : deadline_(Deadline::of(options)) {}
+  bool timeUp() {
+    if (expired_ || (++calls_ & 15) != 0) return expired_;
+    return expired_ = deadline_.expired();
+  }
 
  private:
-  const SolveOptions& o_;
-  const Clock::time_point deadline_;
+  const Deadline deadline_;
   bool expired_ = false;
   unsigned calls_ = 0;
 };
@@ -124,14 +125,14 @@ class TourIndex {
 
 /// Reverses segments while that shortens the tour (long tours: only the reversals that make a
 /// node adjacent to one of its kMoveNeighbours nearest tour objects). True when it changed t.
-bool twoOpt(TourIndex& index, Tour& t, Deadline& deadline);
+bool twoOpt(TourIndex& index, Tour& t, ThrottledDeadline& deadline);
 /// Moves segments of 1-3 nodes to their best other place while that shortens the tour.
-bool orOpt(TourIndex& index, Tour& t, Deadline& deadline);
+bool orOpt(TourIndex& index, Tour& t, ThrottledDeadline& deadline);
 /// Exact viewpoint re-selection for t's object order (fasterViewpoints): taken when strictly
 /// faster and never lower in reward. True when it changed t.
 bool reselectViewpoints(const SearchProblem& problem, Tour& t);
 /// 2-opt, or-opt, viewpoint re-selection until none gains.
-void shorten(TourIndex& index, Tour& t, Deadline& deadline);
+void shorten(TourIndex& index, Tour& t, ThrottledDeadline& deadline);
 
 // ---- object moves: other objects, within the budget
 
@@ -142,7 +143,7 @@ void fitBudget(const SearchProblem& problem, double budget, Tour& t, std::vector
 
 class ObjectMoves {
  public:
-  ObjectMoves(TourIndex& index, double budget, Deadline& deadline, std::mt19937& rng)
+  ObjectMoves(TourIndex& index, double budget, ThrottledDeadline& deadline, std::mt19937& rng)
       : ix_(index),
         p_(index.problem()),
         budget_(budget),
@@ -174,7 +175,7 @@ class ObjectMoves {
   TourIndex& ix_;
   const SearchProblem& p_;
   const double budget_;
-  Deadline& deadline_;
+  ThrottledDeadline& deadline_;
   std::mt19937& rng_;
   std::vector<int> slots_tour_;  // the tour insertAll left slot_of_node_ for
   std::vector<Slot> slot_of_node_;
