@@ -77,6 +77,7 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/heuristic.cpp
   src/core/solvers/vns_moves.cpp
   src/core/solvers/compact_milp.cpp
+  src/core/solvers/arc_model.cpp
   src/core/solvers/bounds.cpp
   src/core/random_problem.cpp
   src/core/stochastic/policy.cpp

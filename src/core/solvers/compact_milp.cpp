@@ -1,148 +1,21 @@
 #include "object_search_planner/core/solvers/compact_milp.h"
 
-#include <coin/CglCutGenerator.hpp>
-#include <coin/CoinPackedMatrix.hpp>
 #include <coin/OsiClpSolverInterface.hpp>
-#include <coin/OsiCuts.hpp>
-#include <coin/OsiRowCut.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
-#include <queue>
 
 #include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/cbc_milp.h"
+#include "object_search_planner/core/solvers/detail/arc_model.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/insertion.h"
 
 namespace osp {
-
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Max-flow (Edmonds-Karp on the support graph) from s to t; returns the flow and the nodes on
-// t's side of a minimum cut (those that cannot be reached from s in the residual graph).
-double maxFlowMinCut(std::size_t n, const std::vector<double>& cap_in, int s, int t, std::vector<char>& sink_side) {
-  std::vector<double> cap = cap_in;
-  double flow = 0.0;
-  std::vector<int> parent(n);
-  for (;;) {
-    std::fill(parent.begin(), parent.end(), -1);
-    parent[s] = s;
-    std::queue<int> q;
-    q.push(s);
-    while (!q.empty() && parent[t] < 0) {
-      const int u = q.front();
-      q.pop();
-      for (std::size_t v = 0; v < n; ++v)
-        if (parent[v] < 0 && cap[u * n + v] > 1e-9) parent[v] = u, q.push(static_cast<int>(v));
-    }
-    if (parent[t] < 0) break;
-    double push = kInf;
-    for (int v = t; v != s; v = parent[v]) push = std::min(push, cap[parent[v] * n + v]);
-    for (int v = t; v != s; v = parent[v]) {
-      cap[parent[v] * n + v] -= push;
-      cap[v * n + parent[v]] += push;
-    }
-    flow += push;
-    if (flow > 1.0 + 1e-6) break;  // y_k <= 1: more flow cannot violate anything
-  }
-  sink_side.assign(n, 1);
-  for (std::size_t v = 0; v < n; ++v)
-    if (parent[v] >= 0) sink_side[v] = 0;
-  return flow;
-}
-
-}  // namespace
-
-std::vector<SubtourCut> separateSubtourCuts(std::size_t n, const std::vector<double>& y, const std::vector<double>& x,
-                                            double tol, std::size_t max_cuts) {
-  std::vector<SubtourCut> cuts;
-  auto inflow = [&](const std::vector<char>& in_s) {
-    double f = 0.0;
-    for (std::size_t u = 0; u < n; ++u)
-      if (!in_s[u])
-        for (std::size_t w = 0; w < n; ++w)
-          if (in_s[w]) f += x[u * n + w];
-    return f;
-  };
-  // 1. Connected components of the support graph that do not hold the start.
-  std::vector<int> comp(n, -1);
-  int ncomp = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    if (comp[r] >= 0) continue;
-    std::vector<int> stack{static_cast<int>(r)};
-    comp[r] = ncomp;
-    while (!stack.empty()) {
-      const int u = stack.back();
-      stack.pop_back();
-      for (std::size_t w = 0; w < n; ++w)
-        if (comp[w] < 0 && (x[u * n + w] > tol || x[w * n + u] > tol))
-          comp[w] = ncomp, stack.push_back(static_cast<int>(w));
-    }
-    ++ncomp;
-  }
-  for (int c = 0; c < ncomp && cuts.size() < max_cuts; ++c) {
-    if (c == comp[0]) continue;
-    std::vector<char> in_s(n, 0);
-    int k = -1;
-    for (std::size_t v = 1; v < n; ++v)
-      if (comp[v] == c) {
-        in_s[v] = 1;
-        if (k < 0 || y[v] > y[k]) k = static_cast<int>(v);
-      }
-    if (k < 0 || y[k] <= tol) continue;
-    const double viol = y[k] - inflow(in_s);
-    if (viol > tol) {
-      SubtourCut cut{{}, k, viol};
-      for (std::size_t v = 1; v < n; ++v)
-        if (in_s[v]) cut.set.push_back(static_cast<int>(v));
-      cuts.push_back(std::move(cut));
-    }
-  }
-  if (!cuts.empty()) return cuts;
-  // 2. Max-flow from the start to each visited node, most visited first.
-  std::vector<int> order;
-  for (std::size_t v = 1; v < n; ++v)
-    if (y[v] > tol) order.push_back(static_cast<int>(v));
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return y[a] > y[b]; });
-  std::vector<char> covered(n, 0);
-  for (int k : order) {
-    if (cuts.size() >= max_cuts) break;
-    if (covered[k]) continue;
-    std::vector<char> sink_side;
-    const double f = maxFlowMinCut(n, x, 0, k, sink_side);
-    if (f >= y[k] - tol) continue;
-    SubtourCut cut{{}, k, y[k] - f};
-    for (std::size_t v = 1; v < n; ++v)
-      if (sink_side[v]) cut.set.push_back(static_cast<int>(v)), covered[v] = 1;
-    cuts.push_back(std::move(cut));
-  }
-  return cuts;
-}
-
-OsiRowCut subtourRow(std::size_t n, const std::vector<int>& y_col, const std::vector<int>& arc_col,
-                     const SubtourCut& cut) {
-  std::vector<char> in_s(n, 0);
-  for (int v : cut.set) in_s[v] = 1;
-  std::vector<int> idx;
-  std::vector<double> val;
-  for (std::size_t u = 0; u < n; ++u)
-    if (!in_s[u])
-      for (int w : cut.set)
-        if (arc_col[u * n + w] >= 0) idx.push_back(arc_col[u * n + w]), val.push_back(1.0);
-  idx.push_back(y_col[cut.k]);
-  val.push_back(-1.0);
-  OsiRowCut rc;
-  rc.setRow(static_cast<int>(idx.size()), idx.data(), val.data());
-  rc.setLb(0.0);
-  rc.setUb(kInf);
-  return rc;
-}
 
 double rewardGranularity(const SearchProblem& p) {
   // Rewards as integers in units of 1e-6; their gcd is the granularity, when they are exact.
@@ -158,66 +31,19 @@ double rewardGranularity(const SearchProblem& p) {
 
 namespace {
 
-// Column layout of the compact model.
-struct Layout {
-  std::size_t n = 0;
-  std::vector<int> y_col;                 // per node (-1 for the start)
-  std::vector<int> arc_col;               // dense n x n, -1 when the arc is not modelled
-  std::vector<std::pair<int, int>> arcs;  // per arc column index - first_arc
-  int first_arc = 0;
-  int cols = 0;
-};
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The compact model's columns: y per viewpoint, x per arc between viewpoints of different
+// objects and between the start and every viewpoint (arc_model.h).
+using Layout = arc::Columns;
 
 Layout makeLayout(const SearchProblem& p) {
-  Layout L;
-  L.n = p.numNodes();
-  L.y_col.assign(L.n, -1);
-  int c = 0;
-  for (std::size_t v = 1; v < L.n; ++v) L.y_col[v] = c++;
-  L.first_arc = c;
-  L.arc_col.assign(L.n * L.n, -1);
-  for (std::size_t u = 0; u < L.n; ++u)
-    for (std::size_t w = 0; w < L.n; ++w) {
-      if (u == w) continue;
-      if (u != 0 && w != 0 && p.objectOf(static_cast<int>(u)) == p.objectOf(static_cast<int>(w))) continue;
-      L.arc_col[u * L.n + w] = c++;
-      L.arcs.emplace_back(static_cast<int>(u), static_cast<int>(w));
-    }
-  L.cols = c;
-  return L;
+  return arc::makeColumns(
+      p.numNodes(), [](std::size_t) { return true; },
+      [&](std::size_t u, std::size_t w) {
+        return u == 0 || w == 0 || p.objectOf(static_cast<int>(u)) != p.objectOf(static_cast<int>(w));
+      });
 }
-
-OsiRowCut toRowCut(const Layout& L, const SubtourCut& cut) { return subtourRow(L.n, L.y_col, L.arc_col, cut); }
-
-void pointOf(const Layout& L, const double* sol, std::vector<double>& y, std::vector<double>& x) {
-  y.assign(L.n, 0.0);
-  x.assign(L.n * L.n, 0.0);
-  for (std::size_t v = 1; v < L.n; ++v) y[v] = sol[L.y_col[v]];
-  for (std::size_t a = 0; a < L.arcs.size(); ++a)
-    x[L.arcs[a].first * L.n + L.arcs[a].second] = std::max(0.0, sol[L.first_arc + static_cast<int>(a)]);
-}
-
-class SubtourCutGenerator : public CglCutGenerator {
- public:
-  explicit SubtourCutGenerator(const Layout& layout) : L_(layout) {}
-  CglCutGenerator* clone() const override { return new SubtourCutGenerator(*this); }
-  bool needsOptimalBasis() const override { return false; }
-  void generateCuts(const OsiSolverInterface& si, OsiCuts& cs, const CglTreeInfo /*info*/ = CglTreeInfo()) override {
-    // CBC's sub-MIP heuristics call clones on reduced models whose columns differ: skip those
-    // (their solutions are checked against the full model, and tourOf re-checks at the end).
-    if (si.getNumCols() != L_.cols) return;
-    std::vector<double> y, x;
-    pointOf(L_, si.getColSolution(), y, x);
-    for (const SubtourCut& c : separateSubtourCuts(L_.n, y, x)) {
-      OsiRowCut rc = toRowCut(L_, c);
-      rc.setGloballyValid(true);
-      cs.insert(rc);
-    }
-  }
-
- private:
-  Layout L_;
-};
 
 std::vector<double> startVector(const Layout& L, const std::vector<int>& nodes) {
   std::vector<double> s(L.cols, 0.0);
@@ -235,10 +61,7 @@ std::vector<double> startVector(const Layout& L, const std::vector<int>& nodes) 
 // subtour, the cuts that remove it.
 std::vector<int> tourOf(const Layout& L, const std::vector<double>& sol, std::vector<SubtourCut>& cuts) {
   std::vector<double> y, x;
-  pointOf(L, sol.data(), y, x);
-  for (double& v : x) v = v > 0.5 ? 1.0 : 0.0;
-  for (double& v : y) v = v > 0.5 ? 1.0 : 0.0;
-  cuts = separateSubtourCuts(L.n, y, x, 0.5);
+  cuts = arc::integerSubtourCuts(L, sol.data(), y, x);
   std::vector<int> nodes;
   if (!cuts.empty()) return nodes;
   int here = 0;
@@ -253,46 +76,8 @@ std::vector<int> tourOf(const Layout& L, const std::vector<double>& sol, std::ve
   return nodes;
 }
 
-// Rows of the model before it is loaded into CLP.
-struct RowSet {
-  std::vector<std::vector<std::pair<int, double>>> rows;
-  std::vector<double> lb, ub;
-  void add(std::vector<std::pair<int, double>> r, double l, double u) {
-    rows.push_back(std::move(r));
-    lb.push_back(l);
-    ub.push_back(u);
-  }
-};
-
-// out(v) - y_v = 0, in(v) - y_v = 0 (v >= 1); out(0) - in(0) = 0; out(0) <= 1; y_v - out(0) <= 0.
-void addFlowRows(const Layout& L, RowSet& rows) {
-  const std::size_t n = L.n;
-  for (std::size_t v = 1; v < n; ++v) {
-    std::vector<std::pair<int, double>> out{{L.y_col[v], -1.0}}, in{{L.y_col[v], -1.0}};
-    for (std::size_t w = 0; w < n; ++w) {
-      if (L.arc_col[v * n + w] >= 0) out.push_back({L.arc_col[v * n + w], 1.0});
-      if (L.arc_col[w * n + v] >= 0) in.push_back({L.arc_col[w * n + v], 1.0});
-    }
-    rows.add(out, 0, 0);
-    rows.add(in, 0, 0);
-  }
-  std::vector<std::pair<int, double>> balance, out0;
-  for (std::size_t w = 1; w < n; ++w) {
-    balance.push_back({L.arc_col[w], 1.0});
-    balance.push_back({L.arc_col[w * n], -1.0});
-    out0.push_back({L.arc_col[w], 1.0});
-  }
-  rows.add(balance, 0, 0);
-  rows.add(out0, 0, 1);
-  for (std::size_t v = 1; v < n; ++v) {
-    std::vector<std::pair<int, double>> r{{L.y_col[v], 1.0}};
-    for (std::size_t w = 1; w < n; ++w) r.push_back({L.arc_col[w], -1.0});
-    rows.add(r, -kInf, 0);
-  }
-}
-
 // One viewpoint per object; the budget; the reward (min_reward mode).
-void addResourceRows(const SearchProblem& p, const SolveOptions& o, const Layout& L, RowSet& rows) {
+void addResourceRows(const SearchProblem& p, const SolveOptions& o, const Layout& L, arc::Rows& rows) {
   const std::size_t n = L.n;
   for (std::size_t i = 0; i < p.numObjects(); ++i) {
     std::vector<std::pair<int, double>> r;
@@ -300,14 +85,12 @@ void addResourceRows(const SearchProblem& p, const SolveOptions& o, const Layout
       r.push_back({L.y_col[p.node(static_cast<int>(i), static_cast<int>(v))], 1.0});
     if (r.size() > 1) rows.add(r, -kInf, 1);
   }
-  std::vector<std::pair<int, double>> budget, reward;
-  for (std::size_t v = 1; v < n; ++v) {
-    if (p.observeTime(static_cast<int>(v)) > 0) budget.push_back({L.y_col[v], p.observeTime(static_cast<int>(v))});
-    reward.push_back({L.y_col[v], p.nodeReward(static_cast<int>(v))});
-  }
-  for (std::size_t a = 0; a < L.arcs.size(); ++a)
-    budget.push_back({L.first_arc + static_cast<int>(a), p.travel(L.arcs[a].first, L.arcs[a].second)});
-  rows.add(budget, -kInf, o.budget + toleranceFor(o.budget));
+  arc::Row reward;
+  for (std::size_t v = 1; v < n; ++v) reward.push_back({L.y_col[v], p.nodeReward(static_cast<int>(v))});
+  rows.add(arc::timeRow(
+               L, [&](std::size_t v) { return p.observeTime(static_cast<int>(v)); },
+               [&](int u, int w) { return p.travel(u, w); }),
+           -kInf, o.budget + toleranceFor(o.budget));
   if (o.min_reward > 0) rows.add(reward, o.min_reward - toleranceFor(o.min_reward), kInf);
 }
 
@@ -355,18 +138,8 @@ Objective makeObjective(const SearchProblem& p, const SolveOptions& o, const Lay
   return obj;
 }
 
-void loadModel(const Layout& L, const RowSet& rows, const Objective& obj, OsiClpSolverInterface& model) {
-  std::vector<CoinBigIndex> starts{0};
-  std::vector<int> idx;
-  std::vector<double> val;
-  for (const auto& r : rows.rows) {
-    for (const auto& [c, v] : r) idx.push_back(c), val.push_back(v);
-    starts.push_back(static_cast<CoinBigIndex>(idx.size()));
-  }
-  CoinPackedMatrix matrix(false, L.cols, static_cast<int>(rows.rows.size()), static_cast<CoinBigIndex>(idx.size()),
-                          val.data(), idx.data(), starts.data(), nullptr);
-  std::vector<double> clb(L.cols, 0.0), cub(L.cols, 1.0);
-  model.loadProblem(matrix, clb.data(), cub.data(), obj.coef.data(), rows.lb.data(), rows.ub.data());
+void loadModel(const Layout& L, const arc::Rows& rows, const Objective& obj, OsiClpSolverInterface& model) {
+  arc::load(rows, L.cols, obj.coef, model);
   for (int c = 0; c < L.cols; ++c) model.setInteger(c);
   nameColumns(model);
 }
@@ -414,7 +187,7 @@ struct CutLoop {
 // stays the answer's floor (solve()).
 CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStart& start, OsiClpSolverInterface& model,
                           const Deadline& deadline, int max_rounds) {
-  SubtourCutGenerator gsec(L);
+  arc::SubtourCutGenerator gsec(L, L.cols);
   CutLoop loop;
   bool use_start = start.ok;
   for (;;) {
@@ -442,11 +215,7 @@ CutLoop solveWithLazyCuts(const Layout& L, const SolveOptions& o, const WarmStar
     std::vector<SubtourCut> cuts;
     loop.tour = tourOf(L, loop.out.x, cuts);
     if (cuts.empty()) break;
-    for (const SubtourCut& c : cuts) {
-      const OsiRowCut rc = toRowCut(L, c);
-      model.addRow(rc.row(), rc.lb(), rc.ub());
-      ++loop.added_rows;
-    }
+    loop.added_rows += arc::addSubtourRows(L, cuts, model);
     loop.tour.clear();
     if (deadline.timeUp() || (max_rounds > 0 && loop.rounds >= max_rounds)) {
       loop.out.status = CbcOutcome::Status::NoSolution;
@@ -516,8 +285,8 @@ SolveResult CompactMilpSolver::solve(const SearchProblem& p, const SolveOptions&
   OsiClpSolverInterface model;
   bool built = false;
   if (!deadline.timeUp()) {
-    RowSet rows;
-    addFlowRows(L, rows);
+    arc::Rows rows;
+    arc::addDegreeRows(L, rows);
     if (!deadline.timeUp()) {
       addResourceRows(p, o, L, rows);
       obj = makeObjective(p, o, L);
