@@ -77,6 +77,7 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/heuristic.cpp
   src/core/solvers/vns_moves.cpp
   src/core/solvers/compact_milp.cpp
+  src/core/solvers/arc_model.cpp
   src/core/solvers/bounds.cpp
   src/core/random_problem.cpp
   src/core/stochastic/policy.cpp
@@ -181,6 +182,7 @@ endfunction()
 
 if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_problem test/unit/test_problem.cpp)
+  osp_unit_test(test_deadline test/unit/test_deadline.cpp)
   osp_unit_test(test_team test/unit/test_team.cpp)
   osp_unit_test(test_motion test/unit/test_motion.cpp)
   osp_unit_test(test_team_exact test/unit/test_team_exact.cpp)
@@ -190,6 +192,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_dmdp_milp test/unit/test_dmdp_milp.cpp)
   osp_unit_test(test_scalable test/unit/test_scalable.cpp)
   osp_unit_test(test_object_bound test/unit/test_object_bound.cpp)
+  osp_unit_test(test_arc_model test/unit/test_arc_model.cpp)
   osp_unit_test(test_mapping test/unit/test_mapping.cpp)
   osp_unit_test(test_perception test/unit/test_perception.cpp)
   osp_unit_test(test_sim test/unit/test_sim.cpp)
