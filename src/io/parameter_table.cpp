@@ -32,7 +32,7 @@ void checkCbcFault(const std::string& fault) {
 
 #define OSP_FIELD(path) #path, [](PlannerParams & p) -> FieldRef { return &p.path; }
 
-std::vector<ParamSpec> makeTable() {
+std::vector<ParamSpec> makePlannerTable() {
   using T = ParamType;
   return {
       {"map_frame", T::String, "", kAny, "frame of the map; candidates are transformed into it", OSP_FIELD(map_frame)},
@@ -139,7 +139,99 @@ std::vector<ParamSpec> makeTable() {
 
 #undef OSP_FIELD
 
-std::string fail(const ParamSpec& s, const std::string& why) { return std::string(s.name) + ": " + why; }
+#define OSP_FIELD(path) #path, [](ExecutorParams & p) -> FieldRef { return &p.path; }
+
+const NumberRange kTimeLimit{0, kMaxTimeLimitS, false, false};
+
+std::vector<ParamSpecOf<ExecutorParams>> makeExecutorTable() {
+  using T = ParamType;
+  return {
+      {"budget", T::Double, "s", kNonNegative, "mission time budget, from the end of the look-around",
+       OSP_FIELD(budget)},
+      {"look_around", T::Bool, "", kAny, "turn on the spot first, so that the detector sees the room",
+       OSP_FIELD(look_around)},
+      {"look_around_steps", T::Int, "", kNonNegative, "move_base goals of the look-around (one turn)",
+       OSP_FIELD(look_around_steps)},
+      {"plan", T::Bool, "", kAny, "false: look around and stop (for recording bags)", OSP_FIELD(plan)},
+      {"settle_time", T::Double, "s", kNonNegative, "wait after the look-around, before the first plan",
+       OSP_FIELD(settle_time)},
+      {"observe_settle_time", T::Double, "s", kNonNegative,
+       "wait at a viewpoint before `~identify` (a frame from the final pose)", OSP_FIELD(observe_settle_time)},
+      {"planning_timeout", T::Double, "s", kTimeLimit,
+       "the `planning_timeout` of every `plan_search` call (0: the planner's own)", OSP_FIELD(planning_timeout)},
+      {"planner_wait", T::Double, "s", kNonNegative,
+       "how long a planner that does not answer (restarting) is waited for before going home", OSP_FIELD(planner_wait)},
+      {"budget_margin",
+       T::Double,
+       "",
+       {0, 1, false, true},
+       "each plan may use the budget left less this fraction of it (the drives' error against the plan)",
+       OSP_FIELD(budget_margin)},
+      {"budget_reserve", T::Double, "s", kNonNegative,
+       "and less this (drive and observation latency of the next leg) and the longest plan call so far",
+       OSP_FIELD(budget_reserve)},
+      {"max_failures_per_object", T::Int, "", kAtLeastOne, "failed observations before an object is left out",
+       OSP_FIELD(max_failures_per_object)},
+      {"look_around_timeout", T::Double, "s", kPositive, "move_base limit of one look-around turn",
+       OSP_FIELD(look_around_timeout)},
+      {"drive_timeout_factor", T::Double, "", kAtLeastOne,
+       "move_base limit of a drive to a viewpoint: this x its planned arrival time + `drive_timeout`",
+       OSP_FIELD(drive_timeout_factor)},
+      {"drive_timeout", T::Double, "s", kPositive, "see `drive_timeout_factor`", OSP_FIELD(drive_timeout)},
+      {"home_timeout", T::Double, "s", kPositive, "move_base limit of the drive home", OSP_FIELD(home_timeout)},
+      {"identify_wait", T::Double, "s", kNonNegative,
+       "how long `identify_service` is waited for; then the observation is FAILED", OSP_FIELD(identify_wait)},
+      {"tf_timeout", T::Double, "s", kNonNegative, "how long one lookup of the robot's pose waits",
+       OSP_FIELD(tf_timeout)},
+      {"plan_service", T::String, "", kAny, "the planner's PlanSearch service", OSP_FIELD(plan_service)},
+      {"identify_service", T::String, "", kAny, "the identifier's Identify service", OSP_FIELD(identify_service)},
+      {"map_frame", T::String, "", kAny, "frame of the plan and of move_base goals", OSP_FIELD(map_frame)},
+      {"base_frame", T::String, "", kAny, "robot frame; `map_frame -> base_frame` from tf2 is its pose",
+       OSP_FIELD(base_frame)},
+      {"world_file", T::String, "", kAny, "a simulator world: the report compares with its truth (\"\" = none)",
+       OSP_FIELD(world_file)},
+      {"output_dir", T::String, "", kAny, "write mission.json, mission.png, mission_report.txt here (\"\" = off)",
+       OSP_FIELD(output_dir)},
+      {"shutdown_when_done", T::Bool, "", kAny, "end the process after the mission", OSP_FIELD(shutdown_when_done)},
+  };
+}
+
+#undef OSP_FIELD
+
+#define OSP_FIELD(path) #path, [](IdentifierParams & p) -> FieldRef { return &p.path; }
+
+std::vector<ParamSpecOf<IdentifierParams>> makeIdentifierTable() {
+  using T = ParamType;
+  return {
+      {"map_frame", T::String, "", kAny, "frame of the plan and of candidates without a frame", OSP_FIELD(map_frame)},
+      {"base_frame", T::String, "", kAny, "robot frame, for the arrival at a planned viewpoint", OSP_FIELD(base_frame)},
+      {"identify_on_arrival", T::Bool, "", kAny,
+       "identify when the robot reaches a viewpoint of `plan` (false when an executor calls `~identify`)",
+       OSP_FIELD(identify_on_arrival)},
+      {"arrival_tolerance", T::Double, "m", kNonNegative, "this close to a planned viewpoint is there",
+       OSP_FIELD(arrival_tolerance)},
+      {"arrival_check_period", T::Double, "s", kPositive, "how often the arrival is checked (tf)",
+       OSP_FIELD(arrival_check_period)},
+      {"image_timeout", T::Double, "s", kPositive, "an older image is no recent image: FAILED",
+       OSP_FIELD(image_timeout)},
+      {"tf_timeout", T::Double, "s", kNonNegative,
+       "how long the transform projecting a candidate into the image is waited for", OSP_FIELD(tf_timeout)},
+      {"min_inliers", T::Int, "", kAtLeastOne, "RANSAC inliers of an identification", OSP_FIELD(min_inliers)},
+      {"inconclusive_inliers", T::Int, "", kNonNegative,
+       "0 = off; N > 0: N to `min_inliers` - 1 inliers is FAILED, not REJECTED (look again from elsewhere)",
+       OSP_FIELD(inconclusive_inliers)},
+      {"location_margin", T::Double, "", kNonNegative,
+       "a match farther than this x image width from where the candidate projects is REJECTED",
+       OSP_FIELD(location_margin)},
+  };
+}
+
+#undef OSP_FIELD
+
+template <typename P>
+std::string fail(const ParamSpecOf<P>& s, const std::string& why) {
+  return std::string(s.name) + ": " + why;
+}
 
 const char* typeName(ParamType t) {
   switch (t) {
@@ -151,7 +243,8 @@ const char* typeName(ParamType t) {
   return "";
 }
 
-void checkNumber(const ParamSpec& s, double v) {
+template <typename P>
+void checkNumber(const ParamSpecOf<P>& s, double v) {
   if (!s.range.contains(v)) {
     const bool interval = s.range.lo > -kInf && s.range.hi < kInf;
     throw InputError(fail(s, "must be " +
@@ -179,32 +272,75 @@ std::string NumberRange::text() const {
   return "finite";
 }
 
-const std::vector<ParamSpec>& plannerParamTable() {
-  static const std::vector<ParamSpec> table = makeTable();
+template <>
+const std::vector<ParamSpec>& paramTable<PlannerParams>() {
+  static const std::vector<ParamSpec> table = makePlannerTable();
   return table;
 }
 
-std::vector<std::string> unknownPrivateParams(const std::vector<std::string>& names, const std::string& ns) {
+template <>
+const std::vector<ParamSpecOf<ExecutorParams>>& paramTable<ExecutorParams>() {
+  static const std::vector<ParamSpecOf<ExecutorParams>> table = makeExecutorTable();
+  return table;
+}
+
+template <>
+const std::vector<ParamSpecOf<IdentifierParams>>& paramTable<IdentifierParams>() {
+  static const std::vector<ParamSpecOf<IdentifierParams>> table = makeIdentifierTable();
+  return table;
+}
+
+const std::vector<ParamSpec>& plannerParamTable() { return paramTable<PlannerParams>(); }
+
+template <>
+const std::vector<std::string>& listParamNames<PlannerParams>() {
+  static const std::vector<std::string> names = {"start"};
+  return names;
+}
+
+template <>
+const std::vector<std::string>& listParamNames<ExecutorParams>() {
+  static const std::vector<std::string> names;
+  return names;
+}
+
+template <>
+const std::vector<std::string>& listParamNames<IdentifierParams>() {
+  static const std::vector<std::string> names = {"object_files"};
+  return names;
+}
+
+template <typename P>
+std::vector<std::string> unknownPrivateParamsOf(const std::vector<std::string>& names, const std::string& ns) {
   const std::string prefix = ns + (ns.empty() || ns.back() != '/' ? "/" : "");
+  const std::vector<std::string>& lists = listParamNames<P>();
   std::vector<std::string> unknown;
   for (const std::string& full : names) {
     if (full.rfind(prefix, 0) != 0) continue;
     const std::string key = full.substr(prefix.size(), full.find('/', prefix.size()) - prefix.size());
-    if (key.empty() || key == "start" || findParam(key)) continue;
+    if (key.empty() || findParamOf<P>(key) || std::find(lists.begin(), lists.end(), key) != lists.end()) continue;
     if (std::find(unknown.begin(), unknown.end(), key) == unknown.end()) unknown.push_back(key);
   }
   return unknown;
 }
 
-const ParamSpec* findParam(const std::string& name) {
-  for (const ParamSpec& s : plannerParamTable())
+std::vector<std::string> unknownPrivateParams(const std::vector<std::string>& names, const std::string& ns) {
+  return unknownPrivateParamsOf<PlannerParams>(names, ns);
+}
+
+template <typename P>
+const ParamSpecOf<P>* findParamOf(const std::string& name) {
+  for (const ParamSpecOf<P>& s : paramTable<P>())
     if (name == s.name) return &s;
   return nullptr;
 }
 
-ParamValue paramValue(const PlannerParams& params, const ParamSpec& spec) {
+const ParamSpec* findParam(const std::string& name) { return findParamOf<PlannerParams>(name); }
+
+template <typename P>
+ParamValue paramValue(const P& params, const ParamSpecOf<P>& spec) {
   // ref only names the field; reading through it does not modify params.
-  const FieldRef f = spec.ref(const_cast<PlannerParams&>(params));
+  const FieldRef f = spec.ref(const_cast<P&>(params));
   if (auto b = std::get_if<bool*>(&f)) return **b;
   if (auto i = std::get_if<int*>(&f)) return static_cast<long long>(**i);
   if (auto z = std::get_if<std::size_t*>(&f)) return static_cast<long long>(**z);
@@ -212,7 +348,8 @@ ParamValue paramValue(const PlannerParams& params, const ParamSpec& spec) {
   return *std::get<std::string*>(f);
 }
 
-void setParam(PlannerParams& params, const ParamSpec& spec, const ParamValue& value) {
+template <typename P>
+void setParam(P& params, const ParamSpecOf<P>& spec, const ParamValue& value) {
   const FieldRef f = spec.ref(params);
   const auto wrong = [&] {
     return InputError(fail(spec, std::string("wrong type (expected ") + typeName(spec.type) + ")"));
@@ -274,17 +411,42 @@ std::string formatParamValue(const ParamValue& value) {
   return s.empty() ? "\"\"" : s;
 }
 
+template <typename P>
+void validateParams(const P& params) {
+  P copy = params;
+  for (const ParamSpecOf<P>& s : paramTable<P>()) setParam(copy, s, paramValue(params, s));  // type, range, check
+}
+
 void validatePlannerParams(const PlannerParams& params) {
-  PlannerParams copy = params;
-  for (const ParamSpec& s : plannerParamTable()) setParam(copy, s, paramValue(params, s));  // type, range, check
+  validateParams(params);
   validateBuildOptions(params.build);  // and the rules across fields (min_range <= max_range)
 }
 
-std::string parameterTableMarkdown() {
-  const PlannerParams defaults;
-  std::string md =
-      "| parameter | default | unit | valid | meaning | field (`PlannerParams`) |\n|---|---|---|---|---|---|\n";
-  for (const ParamSpec& s : plannerParamTable()) {
+namespace {
+
+template <typename P>
+const char* structName();
+template <>
+const char* structName<PlannerParams>() {
+  return "PlannerParams";
+}
+template <>
+const char* structName<ExecutorParams>() {
+  return "ExecutorParams";
+}
+template <>
+const char* structName<IdentifierParams>() {
+  return "IdentifierParams";
+}
+
+}  // namespace
+
+template <typename P>
+std::string paramTableMarkdown() {
+  const P defaults;
+  std::string md = "| parameter | default | unit | valid | meaning | field (`" + std::string(structName<P>()) +
+                   "`) |\n|---|---|---|---|---|---|\n";
+  for (const ParamSpecOf<P>& s : paramTable<P>()) {
     std::string valid;
     if (s.type == ParamType::Bool)
       valid = "true, false";
@@ -297,5 +459,19 @@ std::string parameterTableMarkdown() {
   }
   return md;
 }
+
+std::string parameterTableMarkdown() { return paramTableMarkdown<PlannerParams>(); }
+
+#define OSP_INSTANTIATE(P)                                                                                          \
+  template const ParamSpecOf<P>* findParamOf<P>(const std::string&);                                                \
+  template std::vector<std::string> unknownPrivateParamsOf<P>(const std::vector<std::string>&, const std::string&); \
+  template ParamValue paramValue<P>(const P&, const ParamSpecOf<P>&);                                               \
+  template void setParam<P>(P&, const ParamSpecOf<P>&, const ParamValue&);                                          \
+  template void validateParams<P>(const P&);                                                                        \
+  template std::string paramTableMarkdown<P>();
+OSP_INSTANTIATE(PlannerParams)
+OSP_INSTANTIATE(ExecutorParams)
+OSP_INSTANTIATE(IdentifierParams)
+#undef OSP_INSTANTIATE
 
 }  // namespace osp

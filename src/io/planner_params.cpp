@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -35,7 +36,8 @@ void get(const YAML::Node& root, const char* key, T& value, const std::string& p
 }
 
 /// One table entry's YAML value as the table's type (YAML scalars carry no type of their own).
-ParamValue yamlValue(const YAML::Node& n, const ParamSpec& spec) {
+template <typename P>
+ParamValue yamlValue(const YAML::Node& n, const ParamSpecOf<P>& spec) {
   switch (spec.type) {
     case ParamType::Bool: return n.as<bool>();
     case ParamType::Int: try { return n.as<long long>();
@@ -63,15 +65,12 @@ void checkStart(const YAML::Node& n, const std::string& path) {
   }
 }
 
-}  // namespace
-
-PlannerParams readPlannerParams(const std::string& path, std::vector<std::string>* unknown_keys) {
-  YAML::Node r = load(path);
-  if (!r.IsMap()) throw InputError(path + ": expected a mapping of parameters");
-  // A file of several nodes' parameters (config/demo.yaml): the planner's own section.
-  if (r["object_search_planner"] && r["object_search_planner"].IsMap()) r = r["object_search_planner"];
-  PlannerParams params;
-  for (const ParamSpec& spec : plannerParamTable()) {
+// The table's keys of `r` (a mapping) into P; keys of neither the table nor P's lists are listed
+// in unknown_keys when given.
+template <typename P>
+P readTableKeys(const YAML::Node& r, const std::string& path, std::vector<std::string>* unknown_keys) {
+  P params;
+  for (const ParamSpecOf<P>& spec : paramTable<P>()) {
     const YAML::Node n = r[spec.name];
     if (!n) continue;
     const std::string where = path + ":" + std::to_string(n.Mark().line + 1) + ": ";
@@ -87,11 +86,42 @@ PlannerParams readPlannerParams(const std::string& path, std::vector<std::string
       throw InputError(where + e.what());
     }
   }
-  if (unknown_keys)
+  if (unknown_keys) {
+    const std::vector<std::string>& lists = listParamNames<P>();
     for (const auto& kv : r) {
       const std::string key = kv.first.as<std::string>();
-      if (!findParam(key) && key != "start") unknown_keys->push_back(key);
+      if (!findParamOf<P>(key) && std::find(lists.begin(), lists.end(), key) == lists.end())
+        unknown_keys->push_back(key);
     }
+  }
+  return params;
+}
+
+// The file's mapping, or its `section` when it has one (a file of several nodes' parameters).
+YAML::Node nodeSection(const std::string& path, const char* section) {
+  YAML::Node r = load(path);
+  if (!r.IsMap()) throw InputError(path + ": expected a mapping of parameters");
+  if (r[section] && r[section].IsMap()) r = r[section];
+  return r;
+}
+
+template <typename P>
+P readNodeParams(const std::string& path, const char* section, std::vector<std::string>* unknown_keys) {
+  const P params = readTableKeys<P>(nodeSection(path, section), path, unknown_keys);
+  try {
+    validateParams(params);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  return params;
+}
+
+}  // namespace
+
+PlannerParams readPlannerParams(const std::string& path, std::vector<std::string>* unknown_keys) {
+  // A file of several nodes' parameters (config/demo.yaml): the planner's own section.
+  const YAML::Node r = nodeSection(path, "object_search_planner");
+  PlannerParams params = readTableKeys<PlannerParams>(r, path, unknown_keys);
   if (const YAML::Node start = r["start"]) checkStart(start, path);
   try {
     validatePlannerParams(params);
@@ -99,6 +129,14 @@ PlannerParams readPlannerParams(const std::string& path, std::vector<std::string
     throw InputError(path + ": " + e.what());
   }
   return params;
+}
+
+ExecutorParams readExecutorParams(const std::string& path, std::vector<std::string>* unknown_keys) {
+  return readNodeParams<ExecutorParams>(path, "object_search_executor", unknown_keys);
+}
+
+IdentifierParams readIdentifierParams(const std::string& path, std::vector<std::string>* unknown_keys) {
+  return readNodeParams<IdentifierParams>(path, "object_search_identifier", unknown_keys);
 }
 
 ProblemBuildOptions readBuildOptions(const std::string& path) { return readPlannerParams(path).build; }

@@ -33,6 +33,7 @@
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/problem.h"
 #include "object_search_planner/ros/conversions.h"
+#include "object_search_planner/ros/node_params.h"
 #include "object_search_planner/sim/mission_report.h"
 #include "object_search_planner/sim/mission_state_machine.h"
 
@@ -54,57 +55,40 @@ MissionPlan toMissionPlan(const msgs::ViewpointPlan& plan) {
 
 class ExecutorNode::Impl {
  public:
-  Impl(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), tf_listener_(tf_), move_base_("move_base", true) {
-    pnh.param("budget", budget_, 300.0);
-    pnh.param("look_around", look_around_, true);
-    pnh.param("plan", plan_, true);  // false: look around and stop (for recording bags)
-    pnh.param("look_around_steps", look_around_steps_, 4);
-    pnh.param("settle_time", settle_time_, 1.0);
-    pnh.param("observe_settle_time", observe_settle_, 0.8);
-    pnh.param("planning_timeout", planning_timeout_, 5.0);
-    pnh.param("planner_wait", planner_wait_, 120.0);
-    pnh.param("budget_margin", budget_margin_, 0.03);
-    pnh.param("budget_reserve", budget_reserve_, 0.5);
-    if (!(budget_margin_ >= 0 && budget_margin_ < 1) || !(budget_reserve_ >= 0) || !std::isfinite(budget_reserve_))
-      throw InputError("~budget_margin must be in [0, 1) and ~budget_reserve a finite number >= 0 (s)");
-    int max_failures = 2;
-    pnh.param("max_failures_per_object", max_failures, 2);
-    mission_ = MissionStateMachine(max_failures);
-    pnh.param<std::string>("plan_service", plan_service_, "/object_search_planner/plan_search");
-    pnh.param<std::string>("identify_service", identify_service_, "/object_search_identifier/identify");
-    pnh.param<std::string>("map_frame", map_frame_, "map");
-    pnh.param<std::string>("base_frame", base_frame_, "base_link");
-    pnh.param<std::string>("world_file", world_file_, "");
-    pnh.param<std::string>("output_dir", output_dir_, "");
-    pnh.param("shutdown_when_done", shutdown_when_done_, true);
-    if (!std::isfinite(budget_) || budget_ < 0) throw InputError("~budget must be a finite number >= 0 (s)");
-    if (!world_file_.empty()) world_ = readSimWorld(world_file_, ros::package::getPath("object_search_planner"));
+  Impl(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : nh_(nh),
+        p_(readPrivateParams<ExecutorParams>(pnh, "object_search_executor")),
+        tf_listener_(tf_),
+        move_base_("move_base", true) {
+    warnUnknownPrivateParams<ExecutorParams>(pnh, "object_search_executor");
+    mission_ = MissionStateMachine(p_.max_failures_per_object);
+    if (!p_.world_file.empty()) world_ = readSimWorld(p_.world_file, ros::package::getPath("object_search_planner"));
     report_pub_ = pnh.advertise<std_msgs::String>("report", 1, true);
     cand_sub_ = nh_.subscribe("candidates", 1, &Impl::onCandidates, this);
     map_sub_ = nh_.subscribe("map", 1, &Impl::onMap, this);
     traj_timer_ = nh_.createTimer(ros::Duration(0.5), &Impl::onTrajectoryTimer, this);
   }
 
-  bool shutdownWhenDone() const { return shutdown_when_done_; }
+  bool shutdownWhenDone() const { return p_.shutdown_when_done; }
 
   void run() {
     log_.world = world_ ? world_->name : "robot";
-    log_.budget = budget_;
-    ROS_INFO("executor: waiting for move_base and %s", plan_service_.c_str());
+    log_.budget = p_.budget;
+    ROS_INFO("executor: waiting for move_base and %s", p_.plan_service.c_str());
     while (ros::ok() && !move_base_.waitForServer(ros::Duration(1.0))) {}
     if (!waitForPose(log_.start)) return;
     home_ = log_.start;
     recordPose(log_.start);
     const ros::Time look_start = ros::Time::now();
-    if (look_around_ && budget_ > 0) {
-      ROS_INFO("executor: looking around (%d turns)", look_around_steps_);
-      for (int k = 1; k <= look_around_steps_ && ros::ok(); ++k)
-        drive({home_.x, home_.y, home_.yaw + 2 * M_PI * k / look_around_steps_}, 60.0);
+    if (p_.look_around && p_.budget > 0) {
+      ROS_INFO("executor: looking around (%d turns)", p_.look_around_steps);
+      for (int k = 1; k <= p_.look_around_steps && ros::ok(); ++k)
+        drive({home_.x, home_.y, home_.yaw + 2 * M_PI * k / p_.look_around_steps}, p_.look_around_timeout);
     }
-    ros::Duration(settle_time_).sleep();
+    ros::Duration(p_.settle_time).sleep();
     log_.look_around_time = (ros::Time::now() - look_start).toSec();
     mission_start_ = ros::Time::now();
-    if (!plan_) {
+    if (!p_.plan) {
       log_.end_reason = "look-around only (~plan false)";
       finish();
       return;
@@ -141,7 +125,7 @@ class ExecutorNode::Impl {
     const double d0 = distanceDriven();
     MissionLog::Leg leg = startLeg(v.object_id, v.arrival_time, v.departure_time - v.arrival_time);
     leg.plan = drive_cmd.plan_index;
-    const bool arrived = drive(fromPoseMsg(v.pose), 5 * v.arrival_time + 60.0);
+    const bool arrived = drive(fromPoseMsg(v.pose), p_.drive_timeout_factor * v.arrival_time + p_.drive_timeout);
     const ros::Time arrived_at = ros::Time::now();
     leg.drive = (arrived_at - leg_start_).toSec();
     leg.reached = arrived;
@@ -151,7 +135,7 @@ class ExecutorNode::Impl {
       return withMission([&](MissionStateMachine& m) { return m.onDriveFailed(budgetLeft()); });
     }
     const MissionCommand observe_cmd = withMission([](MissionStateMachine& m) { return m.onArrived(); });
-    ros::Duration(observe_settle_).sleep();  // a frame from the final pose
+    ros::Duration(p_.observe_settle_time).sleep();  // a frame from the final pose
     const ObservationOutcome outcome = observe(observe_cmd.object_id);
     leg.observe = (ros::Time::now() - arrived_at).toSec();
     endLeg(leg, d0);
@@ -169,7 +153,7 @@ class ExecutorNode::Impl {
     // candidates (the office's hall tin) are often first seen, for another round. The planner does
     // not plan that turn (PlanSearch's home has no yaw), so it stops where the budget ends: the
     // budget is hard (it ran 0.5-1.4 s over in tight demos).
-    log_.returned_home = drive(home_, 300.0, /*stop_turning_at_budget=*/true);
+    log_.returned_home = drive(home_, p_.home_timeout, /*stop_turning_at_budget=*/true);
     home.drive = (ros::Time::now() - leg_start_).toSec();
     home.reached = log_.returned_home;
     endLeg(home, d0);
@@ -210,7 +194,7 @@ class ExecutorNode::Impl {
     return log_.distance;
   }
 
-  double budgetLeft() const { return budget_ - (ros::Time::now() - mission_start_).toSec(); }
+  double budgetLeft() const { return p_.budget - (ros::Time::now() - mission_start_).toSec(); }
 
   void onCandidates(const msgs::CandidateObjectArray::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
@@ -236,7 +220,7 @@ class ExecutorNode::Impl {
 
   bool currentPose(Pose2D& p) {
     try {
-      const auto t = tf_.lookupTransform(map_frame_, base_frame_, ros::Time(0), ros::Duration(0.5));
+      const auto t = tf_.lookupTransform(p_.map_frame, p_.base_frame, ros::Time(0), ros::Duration(p_.tf_timeout));
       p = {t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
       return true;
     } catch (const tf2::TransformException&) {
@@ -247,7 +231,7 @@ class ExecutorNode::Impl {
   bool waitForPose(Pose2D& p) {
     while (ros::ok()) {
       if (currentPose(p)) return true;
-      ROS_WARN_THROTTLE(5, "executor: waiting for tf %s -> %s", map_frame_.c_str(), base_frame_.c_str());
+      ROS_WARN_THROTTLE(5, "executor: waiting for tf %s -> %s", p_.map_frame.c_str(), p_.base_frame.c_str());
       ros::WallDuration(0.1).sleep();
     }
     return false;
@@ -275,7 +259,7 @@ class ExecutorNode::Impl {
     constexpr double kPositionTolerance = 0.05, kReserveForStop = 0.2;  // m; s of ROS time for the cancel
     started_ = true;
     move_base_msgs::MoveBaseGoal goal;
-    goal.target_pose.header.frame_id = map_frame_;
+    goal.target_pose.header.frame_id = p_.map_frame;
     goal.target_pose.header.stamp = ros::Time::now();
     goal.target_pose.pose = toPoseMsg(target);
     move_base_.sendGoal(goal);
@@ -308,12 +292,12 @@ class ExecutorNode::Impl {
     msgs::Identify srv;
     srv.request.object_id = object_id;
     ObservationOutcome outcome = ObservationOutcome::Failed;
-    if (ros::service::waitForService(identify_service_, ros::Duration(10.0)) &&
-        ros::service::call(identify_service_, srv)) {
+    if (ros::service::waitForService(p_.identify_service, ros::Duration(p_.identify_wait)) &&
+        ros::service::call(p_.identify_service, srv)) {
       outcome = fromObservationResult(srv.response.result);
       ROS_INFO("executor: %s %s (%s)", object_id.c_str(), toString(outcome), srv.response.message.c_str());
     } else {
-      ROS_WARN("executor: %s: identifier %s unavailable", object_id.c_str(), identify_service_.c_str());
+      ROS_WARN("executor: %s: identifier %s unavailable", object_id.c_str(), p_.identify_service.c_str());
     }
     Pose2D where;
     currentPose(where);
@@ -329,7 +313,7 @@ class ExecutorNode::Impl {
   // budget_margin of it (the drives' error against the plan: -8% to +7% measured in the demo).
   double plannableBudget() const {
     const double left = budgetLeft();
-    return left - longest_call_ - budget_reserve_ - budget_margin_ * left;
+    return left - longest_call_ - p_.budget_reserve - p_.budget_margin * left;
   }
 
   MissionCommand requestPlan(const MissionCommand& first) {
@@ -340,7 +324,7 @@ class ExecutorNode::Impl {
     for (int attempt = 1;; ++attempt) {
       const MissionCommand next = requestPlanOnce(cmd);
       if (next.type != Command::DriveToViewpoint ||
-          fitsBudget(current_plan_.mission_time, budgetLeft() - budget_reserve_))
+          fitsBudget(current_plan_.mission_time, budgetLeft() - p_.budget_reserve))
         return next;
       ROS_WARN("executor: a plan of %.1f s arrived with %.1f s left%s", current_plan_.mission_time, budgetLeft(),
                attempt < kAttempts ? ": asking again" : ": going home");
@@ -355,7 +339,7 @@ class ExecutorNode::Impl {
     msgs::PlanSearch srv;
     // The planner refuses a budget <= 0: a tiny one gives the empty plan (home from here).
     srv.request.time_budget = std::max(1e-3, std::min(cmd.budget_left, plannableBudget()));
-    srv.request.planning_timeout = planning_timeout_;
+    srv.request.planning_timeout = p_.planning_timeout;
     srv.request.return_home = true;
     srv.request.home.x = home_.x;
     srv.request.home.y = home_.y;
@@ -364,10 +348,10 @@ class ExecutorNode::Impl {
     bool waited = false;
     for (;;) {
       if (!ros::ok()) return withMission([](MissionStateMachine& m) { return m.onNoPlan("no plan"); });
-      if (ros::service::exists(plan_service_, false)) {
+      if (ros::service::exists(p_.plan_service, false)) {
         const ros::WallTime t0 = ros::WallTime::now();
         const ros::Time t0_ros = ros::Time::now();
-        if (ros::service::call(plan_service_, srv)) {
+        if (ros::service::call(p_.plan_service, srv)) {
           longest_call_ = std::max(longest_call_, (ros::Time::now() - t0_ros).toSec());
           record(srv, (ros::WallTime::now() - t0).toSec(), cmd.budget_left);
           if (!srv.response.success) {
@@ -383,9 +367,9 @@ class ExecutorNode::Impl {
       if (!waited) {
         waited = true;
         ++log_.planner_restarts_waited;
-        ROS_WARN("executor: %s is not answering; waiting up to %.0f s", plan_service_.c_str(), planner_wait_);
+        ROS_WARN("executor: %s is not answering; waiting up to %.0f s", p_.plan_service.c_str(), p_.planner_wait);
       }
-      if ((ros::WallTime::now() - wait_start).toSec() > planner_wait_)
+      if ((ros::WallTime::now() - wait_start).toSec() > p_.planner_wait)
         return withMission([](MissionStateMachine& m) { return m.onNoPlan("planner unavailable"); });
       ros::WallDuration(0.5).sleep();
     }
@@ -417,18 +401,19 @@ class ExecutorNode::Impl {
     const std::string text = formatMissionReport(log_, w);
     std::cout << "\n" << text << std::flush;
     const nlohmann::json j = missionToJson(log_, w);
-    if (!output_dir_.empty()) {
+    const std::string& dir = p_.output_dir;
+    if (!dir.empty()) {
       try {
-        std::filesystem::create_directories(output_dir_);
-        std::ofstream(output_dir_ + "/mission.json") << j.dump(2) << "\n";
-        std::ofstream(output_dir_ + "/mission_report.txt") << text;
+        std::filesystem::create_directories(dir);
+        std::ofstream(dir + "/mission.json") << j.dump(2) << "\n";
+        std::ofstream(dir + "/mission_report.txt") << text;
         if (grid_.width > 0)
-          cv::imwrite(output_dir_ + "/mission.png", drawMission(grid_, log_, w));
+          cv::imwrite(dir + "/mission.png", drawMission(grid_, log_, w));
         else
           ROS_WARN("executor: no map received; mission.png not written");
-        ROS_INFO("executor: wrote %s/mission.json, mission.png, mission_report.txt", output_dir_.c_str());
+        ROS_INFO("executor: wrote %s/mission.json, mission.png, mission_report.txt", dir.c_str());
       } catch (const std::exception& e) {
-        ROS_ERROR("executor: output_dir %s: %s", output_dir_.c_str(), e.what());
+        ROS_ERROR("executor: output_dir %s: %s", dir.c_str(), e.what());
       }
     }
     std_msgs::String s;
@@ -437,18 +422,14 @@ class ExecutorNode::Impl {
   }
 
   ros::NodeHandle nh_;
+  const ExecutorParams p_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   MoveBaseClient move_base_;
   ros::Publisher report_pub_;
   ros::Subscriber cand_sub_, map_sub_;
   ros::Timer traj_timer_;
-  double budget_ = 300, settle_time_ = 1, observe_settle_ = 0.8, planning_timeout_ = 5, planner_wait_ = 120;
-  double budget_margin_ = 0.03, budget_reserve_ = 0.5;
   double longest_call_ = 0;  // ROS seconds of the longest plan_search call so far
-  bool look_around_ = true, shutdown_when_done_ = true, plan_ = true;
-  int look_around_steps_ = 4;
-  std::string plan_service_, identify_service_, map_frame_, base_frame_, world_file_, output_dir_;
   std::optional<SimWorld> world_;
 
   std::mutex mutex_;  // log_, grid_, mission_

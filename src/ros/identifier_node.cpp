@@ -30,6 +30,7 @@
 #include "object_search_planner/perception/colour_histogram.h"
 #include "object_search_planner/perception/sift_identifier.h"
 #include "object_search_planner/ros/conversions.h"
+#include "object_search_planner/ros/node_params.h"
 
 namespace osp {
 namespace {
@@ -40,20 +41,15 @@ using object_search_planner::ObservationResult;
 
 class IdentifierNode::Impl {
  public:
-  Impl(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), tf_listener_(tf_) {
+  Impl(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : nh_(nh), p_(readPrivateParams<IdentifierParams>(pnh, "object_search_identifier")), tf_listener_(tf_) {
+    warnUnknownPrivateParams<IdentifierParams>(pnh, "object_search_identifier");
     const std::string base = ros::package::getPath("object_search_planner");
-    std::vector<std::string> files;
+    std::vector<std::string> files;  // a list: not in the parameter table
     if (!pnh.getParam("object_files", files))
       files = {base + "/config/objects/red_cup.yaml", base + "/config/objects/box.yaml"};
-    pnh.param<std::string>("map_frame", map_frame_, "map");
-    pnh.param<std::string>("base_frame", base_frame_, "base_link");
-    pnh.param("arrival_tolerance", arrival_tolerance_, 0.3);
-    pnh.param("image_timeout", image_timeout_, 2.0);
-    pnh.param("identify_on_arrival", identify_on_arrival_, true);
-    int min_inliers = 12;
-    pnh.param("min_inliers", min_inliers, 12);
     osp::SiftParams sp;
-    sp.min_inliers = min_inliers;
+    sp.min_inliers = p_.min_inliers;
     for (const auto& f : files)
       for (const auto& m : osp::readColourModels(f, base)) {
         std::vector<cv::Mat> imgs;
@@ -64,12 +60,10 @@ class IdentifierNode::Impl {
     result_pub_ = nh_.advertise<ObservationResult>("observation_results", 10);
     image_sub_ = nh_.subscribe("image", 1, &Impl::onImage, this);
     plan_sub_ = nh_.subscribe("plan", 1, &Impl::onPlan, this);
-    pnh.param("location_margin", location_margin_, 0.1);
-    pnh.param("inconclusive_inliers", inconclusive_inliers_, 0);
     cand_sub_ = nh_.subscribe("candidates", 1, &Impl::onCandidates, this);
     info_sub_ = nh_.subscribe("camera_info", 1, &Impl::onInfo, this);
     srv_ = pnh.advertiseService("identify", &Impl::onIdentify, this);
-    if (identify_on_arrival_) timer_ = nh_.createTimer(ros::Duration(0.2), &Impl::onTimer, this);
+    if (p_.identify_on_arrival) timer_ = nh_.createTimer(ros::Duration(p_.arrival_check_period), &Impl::onTimer, this);
     ROS_INFO("object_search_identifier: %zu object models", identifiers_.size());
   }
 
@@ -104,10 +98,10 @@ class IdentifierNode::Impl {
       if (c.id != object_id) continue;
       try {
         geometry_msgs::PointStamped in, out;
-        in.header.frame_id = cands->header.frame_id.empty() ? map_frame_ : cands->header.frame_id;
+        in.header.frame_id = cands->header.frame_id.empty() ? p_.map_frame : cands->header.frame_id;
         in.point = c.position;
-        const auto tf =
-            tf_.lookupTransform(img.header.frame_id, in.header.frame_id, img.header.stamp, ros::Duration(0.2));
+        const auto tf = tf_.lookupTransform(img.header.frame_id, in.header.frame_id, img.header.stamp,
+                                            ros::Duration(p_.tf_timeout));
         tf2::doTransform(in, out, tf);
         if (out.point.z <= 0.05) return cv::Point2f(-1e6f, -1e6f);  // behind the camera
         return cv::Point2f(static_cast<float>(info->K[0] * out.point.x / out.point.z + info->K[2]),
@@ -146,7 +140,7 @@ class IdentifierNode::Impl {
     if (it == identifiers_.end()) {
       r.result = ObservationResult::FAILED;
       message = "no identifier model for label '" + label + "'";
-    } else if (!img || (ros::Time::now() - img->header.stamp).toSec() > image_timeout_ || img->width == 0) {
+    } else if (!img || (ros::Time::now() - img->header.stamp).toSec() > p_.image_timeout || img->width == 0) {
       r.result = ObservationResult::FAILED;
       message = "no recent image";
     } else {
@@ -157,7 +151,7 @@ class IdentifierNode::Impl {
         r.result = id.identified ? ObservationResult::IDENTIFIED : ObservationResult::REJECTED;
         message = std::to_string(id.inliers) + " inliers of " + std::to_string(id.matches) + " matches";
         // Some evidence but not enough: FAILED, so that the planner tries another viewpoint.
-        if (!id.identified && inconclusive_inliers_ > 0 && id.inliers >= inconclusive_inliers_) {
+        if (!id.identified && p_.inconclusive_inliers > 0 && id.inliers >= p_.inconclusive_inliers) {
           r.result = ObservationResult::FAILED;
           message = "inconclusive: " + message;
         }
@@ -165,7 +159,7 @@ class IdentifierNode::Impl {
         if (id.identified && id.outline.size() >= 3) {
           if (const auto p = project(object_id, *img)) {
             const double d = cv::pointPolygonTest(id.outline, *p, true);
-            if (d < -location_margin_ * img->width) {
+            if (d < -p_.location_margin * img->width) {
               r.result = ObservationResult::REJECTED;
               message +=
                   ", but the match is not at the candidate (" + std::to_string(static_cast<int>(-d)) + " px away)";
@@ -201,7 +195,7 @@ class IdentifierNode::Impl {
     if (!plan || plan->viewpoints.empty()) return;
     geometry_msgs::TransformStamped tf;
     try {
-      tf = tf_.lookupTransform(map_frame_, base_frame_, ros::Time(0));
+      tf = tf_.lookupTransform(p_.map_frame, p_.base_frame, ros::Time(0));
     } catch (const tf2::TransformException&) {
       return;
     }
@@ -209,7 +203,7 @@ class IdentifierNode::Impl {
       if (done_.count(v.object_id)) continue;
       const double d =
           std::hypot(v.pose.position.x - tf.transform.translation.x, v.pose.position.y - tf.transform.translation.y);
-      if (d > arrival_tolerance_) continue;
+      if (d > p_.arrival_tolerance) continue;
       done_.insert(v.object_id);
       int inliers = 0;
       std::string message;
@@ -219,14 +213,13 @@ class IdentifierNode::Impl {
   }
 
   ros::NodeHandle nh_;
+  const IdentifierParams p_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher result_pub_;
   ros::Subscriber image_sub_, plan_sub_, cand_sub_, info_sub_;
   object_search_planner::CandidateObjectArray::ConstPtr candidates_;
   sensor_msgs::CameraInfo::ConstPtr info_;
-  double location_margin_ = 0.1;
-  int inconclusive_inliers_ = 0;
   ros::ServiceServer srv_;
   ros::Timer timer_;
   std::map<std::string, std::unique_ptr<osp::SiftIdentifier>> identifiers_;
@@ -234,9 +227,6 @@ class IdentifierNode::Impl {
   sensor_msgs::Image::ConstPtr last_image_;
   object_search_planner::ViewpointPlan::ConstPtr plan_;
   std::set<std::string> done_;
-  std::string map_frame_, base_frame_;
-  double arrival_tolerance_ = 0.3, image_timeout_ = 2.0;
-  bool identify_on_arrival_ = true;
 };
 
 IdentifierNode::IdentifierNode(ros::NodeHandle nh, ros::NodeHandle pnh) : impl_(std::make_unique<Impl>(nh, pnh)) {}

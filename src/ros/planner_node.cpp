@@ -18,6 +18,7 @@
 #include "object_search_planner/io/plan_json.h"
 #include "object_search_planner/io/problem_yaml.h"
 #include "object_search_planner/ros/conversions.h"
+#include "object_search_planner/ros/node_params.h"
 #include "object_search_planner/ros/planner_diagnostics.h"
 #include "object_search_planner/sim/map_image.h"
 
@@ -38,27 +39,6 @@ std_msgs::ColorRGBA colour(int i, float alpha = 1.0f) {
   return c;
 }
 
-// The table's parameters (parameter_table.h) from the private namespace: a value of the wrong
-// type or out of range names the parameter and stops the node.
-PlannerParams readParams(const ros::NodeHandle& pnh) {
-  PlannerParams params;
-  for (const ParamSpec& spec : plannerParamTable()) {
-    XmlRpc::XmlRpcValue v;
-    if (!pnh.getParam(spec.name, v)) continue;
-    ParamValue value;
-    switch (v.getType()) {
-      case XmlRpc::XmlRpcValue::TypeBoolean: value = static_cast<bool>(v); break;
-      case XmlRpc::XmlRpcValue::TypeInt: value = static_cast<long long>(static_cast<int>(v)); break;
-      case XmlRpc::XmlRpcValue::TypeDouble: value = static_cast<double>(v); break;
-      case XmlRpc::XmlRpcValue::TypeString: value = static_cast<std::string>(v); break;
-      default: throw InputError(std::string(spec.name) + ": wrong type");
-    }
-    setParam(params, spec, value);
-  }
-  validatePlannerParams(params);
-  return params;
-}
-
 // "3 x: a, b, c" with the first few ids only: a message of 100,000 candidates made 5 MB answers.
 constexpr std::size_t kIdsShown = 5;
 std::string countWithFirstIds(const std::vector<std::string>& ids) {
@@ -70,16 +50,8 @@ std::string countWithFirstIds(const std::vector<std::string>& ids) {
 }  // namespace
 
 PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
-  try {
-    params_ = readParams(pnh_);
-  } catch (const InputError& e) {
-    ROS_FATAL("object_search_planner: bad parameter: %s", e.what());
-    throw;
-  }
-  std::vector<std::string> names;
-  if (pnh_.getParamNames(names))
-    for (const std::string& key : unknownPrivateParams(names, pnh_.getNamespace()))
-      ROS_WARN("object_search_planner: ~%s is not a planner parameter (misspelled?): ignored", key.c_str());
+  params_ = readPrivateParams<PlannerParams>(pnh_, "object_search_planner", &validatePlannerParams);
+  warnUnknownPrivateParams<PlannerParams>(pnh_, "object_search_planner");
   std::vector<double> start;  // a list: not in the parameter table
   if (pnh_.getParam("start", start)) {
     if (start.size() < 2)

@@ -1,8 +1,11 @@
-// The planner's parameters, once: name, type, unit, valid range, one-line doc and the field each
-// fills. Everything else is driven by this table: the node's reading of the ROS parameter server
-// (src/ros), the YAML reading of the CLIs (planner_params.h), validation, and the README's
-// parameter table (object_search_params --markdown; test_params compares the two).
-// Adding a parameter = a field in PlannerParams (or ProblemBuildOptions) + one row in the table.
+// The nodes' parameters, once: name, type, unit, valid range, one-line doc and the field each
+// fills, one table per node (the planner's, the executor's, the identifier's). Everything else is
+// driven by these tables: the nodes' reading of the ROS parameter server (src/ros), the YAML
+// reading of the CLIs (planner_params.h), validation, the warning about unknown private
+// parameters, and doc/ros.md's parameter tables (object_search_params --markdown [NODE];
+// test_params compares them).
+// Adding a parameter = a field in the node's struct (PlannerParams, ProblemBuildOptions,
+// ExecutorParams, IdentifierParams) + one row in its table.
 #pragma once
 
 #include <string>
@@ -30,6 +33,50 @@ struct PlannerParams {
   ProblemBuildOptions build;
 };
 
+/// Every private parameter of object_search_executor_node that is one value (defaults: the
+/// members' initialisers).
+struct ExecutorParams {
+  double budget = 300.0;  ///< s
+  bool look_around = true;
+  int look_around_steps = 4;
+  bool plan = true;
+  double settle_time = 1.0;          ///< s
+  double observe_settle_time = 0.8;  ///< s
+  double planning_timeout = 5.0;     ///< s, PlanSearch's planning_timeout
+  double planner_wait = 120.0;       ///< s
+  double budget_margin = 0.03;
+  double budget_reserve = 0.5;  ///< s
+  int max_failures_per_object = 2;
+  double look_around_timeout = 60.0;  ///< s per look-around turn
+  double drive_timeout_factor = 5.0;  ///< a drive may take this x its planned time ...
+  double drive_timeout = 60.0;        ///< s ... plus this
+  double home_timeout = 300.0;        ///< s
+  double identify_wait = 10.0;        ///< s
+  double tf_timeout = 0.5;            ///< s
+  std::string plan_service = "/object_search_planner/plan_search";
+  std::string identify_service = "/object_search_identifier/identify";
+  std::string map_frame = "map";
+  std::string base_frame = "base_link";
+  std::string world_file;
+  std::string output_dir;
+  bool shutdown_when_done = true;
+};
+
+/// Every private parameter of object_search_identifier_node that is one value (`object_files`,
+/// a list, is outside the table).
+struct IdentifierParams {
+  std::string map_frame = "map";
+  std::string base_frame = "base_link";
+  bool identify_on_arrival = true;
+  double arrival_tolerance = 0.3;     ///< m
+  double arrival_check_period = 0.2;  ///< s
+  double image_timeout = 2.0;         ///< s
+  double tf_timeout = 0.2;            ///< s
+  int min_inliers = 12;
+  int inconclusive_inliers = 0;
+  double location_margin = 0.1;  ///< of the image width
+};
+
 enum class ParamType { Bool, Int, Double, String };
 
 /// A value as a source gives it (ROS parameter server, YAML): converted to the field's type by
@@ -48,42 +95,81 @@ struct NumberRange {
 /// Pointer to the field one parameter fills.
 using FieldRef = std::variant<bool*, int*, std::size_t*, double*, std::string*>;
 
-struct ParamSpec {
+/// One row of the table of the parameters struct P (PlannerParams, ExecutorParams, IdentifierParams).
+template <typename P>
+struct ParamSpecOf {
   const char* name;
   ParamType type;
   const char* unit;   ///< "" = none
   NumberRange range;  ///< numbers only
   const char* doc;
-  const char* field;                ///< the PlannerParams member, e.g. "build.viewpoints.min_range"
-  FieldRef (*ref)(PlannerParams&);  ///< that member
+  const char* field;    ///< the member of P, e.g. "build.viewpoints.min_range"
+  FieldRef (*ref)(P&);  ///< that member
   /// Strings only: throws InputError naming the parameter for a value it does not accept.
   void (*check_text)(const std::string& value) = nullptr;
   const char* valid_text = "";  ///< strings: what check_text accepts, for the README
 };
 
-/// The table, in README order.
+using ParamSpec = ParamSpecOf<PlannerParams>;
+
+/// The table of P, in doc/ros.md order: paramTable<PlannerParams>() (= plannerParamTable()),
+/// paramTable<ExecutorParams>(), paramTable<IdentifierParams>().
+template <typename P>
+const std::vector<ParamSpecOf<P>>& paramTable();
+template <>
+const std::vector<ParamSpecOf<PlannerParams>>& paramTable<PlannerParams>();
+template <>
+const std::vector<ParamSpecOf<ExecutorParams>>& paramTable<ExecutorParams>();
+template <>
+const std::vector<ParamSpecOf<IdentifierParams>>& paramTable<IdentifierParams>();
 const std::vector<ParamSpec>& plannerParamTable();
-/// nullptr for a name not in the table.
+/// nullptr for a name not in P's table.
+template <typename P>
+const ParamSpecOf<P>* findParamOf(const std::string& name);
+/// findParamOf<PlannerParams>.
 const ParamSpec* findParam(const std::string& name);
+/// The names P's node reads besides its table (lists): `start` for the planner, `object_files`
+/// for the identifier, none for the executor.
+template <typename P>
+const std::vector<std::string>& listParamNames();
+template <>
+const std::vector<std::string>& listParamNames<PlannerParams>();
+template <>
+const std::vector<std::string>& listParamNames<ExecutorParams>();
+template <>
+const std::vector<std::string>& listParamNames<IdentifierParams>();
+
 /// The private parameters (names under `private_ns`, e.g. "/object_search_planner") that are
-/// neither in the table nor `start`, each once and without the namespace: what the node warns
-/// about at start-up (a misspelled `_planning_timeot:=3` was ignored in silence).
+/// neither in P's table nor in listParamNames<P>(), each once and without the namespace: what
+/// the node warns about at start-up (a misspelled `_planning_timeot:=3` was ignored in silence).
+template <typename P>
+std::vector<std::string> unknownPrivateParamsOf(const std::vector<std::string>& param_names,
+                                                const std::string& private_ns);
+/// unknownPrivateParamsOf<PlannerParams>.
 std::vector<std::string> unknownPrivateParams(const std::vector<std::string>& param_names,
                                               const std::string& private_ns);
 
 /// The value the field holds now, as the table's type.
-ParamValue paramValue(const PlannerParams& params, const ParamSpec& spec);
+template <typename P>
+ParamValue paramValue(const P& params, const ParamSpecOf<P>& spec);
 /// Stores `value` in spec's field: an integer for a Double, an integral number for an Int;
 /// anything else, or a non-finite number, throws InputError("<name>: ...").
-void setParam(PlannerParams& params, const ParamSpec& spec, const ParamValue& value);
+template <typename P>
+void setParam(P& params, const ParamSpecOf<P>& spec, const ParamValue& value);
 /// "true", "0.05", "150000", "auto", "\"\"" for an empty string.
 std::string formatParamValue(const ParamValue& value);
 
-/// Every parameter in its range, strings accepted by their check, and the cross-field rules of
-/// validateBuildOptions; throws InputError("<name>: ...") for the first that is not.
+/// Every parameter of P's table in its range and strings accepted by their check; throws
+/// InputError("<name>: ...") for the first that is not. validatePlannerParams adds the
+/// cross-field rules of validateBuildOptions.
+template <typename P>
+void validateParams(const P& params);
 void validatePlannerParams(const PlannerParams& params);
 
-/// The README's parameter table (markdown, one row per parameter, defaults from PlannerParams{}).
+/// doc/ros.md's parameter table of P (markdown, one row per parameter, defaults from P{}).
+template <typename P>
+std::string paramTableMarkdown();
+/// paramTableMarkdown<PlannerParams>().
 std::string parameterTableMarkdown();
 
 }  // namespace osp

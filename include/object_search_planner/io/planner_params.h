@@ -1,4 +1,5 @@
-// config/planner.yaml (flat keys, the node's private parameters) and candidates files.
+// config/planner.yaml (flat keys, the node's private parameters), the nodes' sections of
+// config/demo.yaml, and candidates files.
 #pragma once
 
 #include <string>
@@ -15,6 +16,12 @@ namespace osp {
 /// ([x, y] or [x, y, yaw], outside the table) is checked. Keys not in the table are allowed
 /// (other nodes' parameters) and listed in `unknown_keys` when given.
 PlannerParams readPlannerParams(const std::string& path, std::vector<std::string>* unknown_keys = nullptr);
+
+/// The same for the executor's and the identifier's parameters (their sections
+/// `object_search_executor`, `object_search_identifier` of a file of several nodes, or a flat
+/// file); `object_files`, the identifier's list, is allowed and not checked.
+ExecutorParams readExecutorParams(const std::string& path, std::vector<std::string>* unknown_keys = nullptr);
+IdentifierParams readIdentifierParams(const std::string& path, std::vector<std::string>* unknown_keys = nullptr);
 
 /// readPlannerParams(path).build: the problem-building parameters.
 ProblemBuildOptions readBuildOptions(const std::string& path);
