@@ -44,6 +44,14 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   cat bench/results/node_latency.md
   echo
+  cat bench/README.nodemem.md
+  echo
+  cat bench/results/node_memory.md
+  echo
+  echo "### The 60-candidate DP case (budget 150 s, timeouts 10 and 30 s)"
+  echo
+  cat bench/results/node_memory_dp60.md
+  echo
   echo "## Map to problem (bench_mapping)"
   echo
   cat bench/results/mapping.md

@@ -1,13 +1,21 @@
 #!/usr/bin/env python3
 """Call latency and peak memory of the planner node against the number of candidates.
 
-For each count N: a synthetic 60 x 60 m office map (rooms, doors, 0.05 m cells) and N candidates
-in free space are published by object_search_scenario_publisher; a fresh object_search_planner_node
-(config/planner.yaml) gets one plan_search call with the given planning_timeout; the wall time of
-the call, its answer and the node's peak resident memory (VmHWM) are recorded.
+For each count N (and each solver, each timeout): a synthetic 60 x 60 m office map (rooms, doors,
+0.05 m cells) and N candidates in free space are published by object_search_scenario_publisher; a
+fresh object_search_planner_node (config/planner.yaml: max_memory_mb 1024) gets one plan_search
+call with the given planning_timeout, then two replans (unless --no-replans); the wall time of
+the call, its answer, the node's peak resident memory (VmHWM of /proc/<pid>/status) and the peak
+of its largest solver child (CBC/CLP; /diagnostics, "peak memory of a solver child") are recorded.
 
-  bench/node_latency.py [--counts 10,100,500,1000,2000] [--timeout 10] [--budget 600] [--seed 1]
-                        [--solver auto] [--out bench/results/node_latency.csv]
+  bench/node_latency.py [--counts 10,100,500,1000,2000] [--timeout 10 | --timeouts 10,30]
+                        [--budget 600] [--seed 1] [--solver auto | --solvers auto,heuristic,dp]
+                        [--no-replans] [--table latency|memory] [--map MAP.yaml --start X,Y]
+                        [--out bench/results/node_latency.csv]
+
+--table memory writes the peak-memory table (one row per count, solver and timeout) instead of
+the latency one. --map plans on a real map (e.g. data/maps/turtlebot3_office_real/map_office_raw.yaml)
+with candidates drawn in its free space, at least 0.3 m from anything not free.
 
 Needs a built workspace (scripts/build); runs its own roscore on a free port.
 """
@@ -76,25 +84,69 @@ def write_map(dirname, n, cells):
     return yml
 
 
-def free_far_from_walls(n, cells, x, y, clearance):
-    r = int(clearance / RES)
-    cx, cy = int(x / RES), int(y / RES)
+class Grid:
+    """Cells row by row from the bottom (y up): 0 free, 1 not free (wall or unknown)."""
+
+    def __init__(self, w, h, res, ox, oy, cells):
+        self.w, self.h, self.res, self.ox, self.oy, self.cells = w, h, res, ox, oy, cells
+
+
+def read_map(yaml_path):
+    """A map_server YAML + PGM (P5) as a Grid: free where the occupancy is below free_thresh."""
+    keys = {}
+    with open(yaml_path) as f:
+        for line in f:
+            if ":" in line:
+                k, v = line.split(":", 1)
+                keys[k.strip()] = v.strip()
+    origin = [float(v) for v in keys["origin"].strip("[]").split(",")]
+    res, negate, free_thresh = float(keys["resolution"]), int(keys.get("negate", "0")), float(keys["free_thresh"])
+    with open(os.path.join(os.path.dirname(yaml_path), keys["image"]), "rb") as f:
+        data = f.read()
+    fields, pos = [], 0
+    while len(fields) < 4:  # magic, width, height, maxval; comments skipped
+        while data[pos:pos + 1].isspace():
+            pos += 1
+        if data[pos:pos + 1] == b"#":
+            pos = data.index(b"\n", pos)
+            continue
+        end = pos
+        while not data[end:end + 1].isspace():
+            end += 1
+        fields.append(data[pos:end])
+        pos = end
+    if fields[0] != b"P5":
+        sys.exit("node_latency: %s: only binary PGM (P5) maps" % keys["image"])
+    w, h, maxval = int(fields[1]), int(fields[2]), int(fields[3])
+    pixels = data[pos + 1:pos + 1 + w * h]
+    cells = bytearray(w * h)
+    for y in range(h):  # image row 0 is the top (largest y)
+        row = pixels[(h - 1 - y) * w:(h - y) * w]
+        for x, p in enumerate(row):
+            occ = p / maxval if negate else (maxval - p) / maxval
+            cells[y * w + x] = 0 if occ < free_thresh else 1
+    return Grid(w, h, res, origin[0], origin[1], cells)
+
+
+def free_far_from_walls(g, x, y, clearance):
+    r = int(clearance / g.res)
+    cx, cy = int((x - g.ox) / g.res), int((y - g.oy) / g.res)
     for yy in range(cy - r, cy + r + 1):
         for xx in range(cx - r, cx + r + 1):
-            if not (0 <= xx < n and 0 <= yy < n) or cells[yy * n + xx]:
+            if not (0 <= xx < g.w and 0 <= yy < g.h) or g.cells[yy * g.w + xx]:
                 return False
     return True
 
 
-def write_candidates(dirname, n, cells, count, rng):
+def write_candidates(dirname, g, count, rng, start):
     path = os.path.join(dirname, "cands_%d.yaml" % count)
-    start = (5.0, 5.0)
     with open(path, "w") as f:
         f.write("frame_id: map\nstart: {x: %.2f, y: %.2f, yaw: 0.0}\ncandidates:\n" % start)
         k = 0
         while k < count:
-            x, y = rng.uniform(0.5, SIZE_M - 0.5), rng.uniform(0.5, SIZE_M - 0.5)
-            if not free_far_from_walls(n, cells, x, y, 0.3):
+            x = rng.uniform(g.ox + 0.5, g.ox + g.w * g.res - 0.5)
+            y = rng.uniform(g.oy + 0.5, g.oy + g.h * g.res - 0.5)
+            if not free_far_from_walls(g, x, y, 0.3):
                 continue
             f.write("  - {id: c%d, label: cup, x: %.3f, y: %.3f, z: 0.75, score: %.2f}\n"
                     % (k, x, y, rng.uniform(0.5, 1.0)))
@@ -121,6 +173,21 @@ def peak_rss_mb(pid):
     return float("nan")
 
 
+def write_memory_markdown(rows, path):
+    with open(path, "w") as f:
+        f.write("| candidates | solver | timeout s | call s | status | objects planned | node peak RSS MB (VmHWM) "
+                "| RSS before the call MB | solver child peak MB | memory limit hit | note |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            msg = r["message"]
+            note = "" if r["status"] == "optimal" else msg[:110].replace("|", "/")
+            f.write("| %s | %s | %g | %.2f | %s | %s | %.0f | %.0f | %s | %s | %s |\n" % (
+                r["candidates"], r["solver"], r["timeout_s"], r["latency_s"], r["status"], r["planned_objects"],
+                r["peak_rss_mb"], r["rss_before_call_mb"],
+                "%.0f" % r["child_peak_rss_mb"] if r["child_peak_rss_mb"] == r["child_peak_rss_mb"] else "?",
+                "yes" if r["memory_limit_hit"] else "no", note))
+
+
 def write_markdown(rows, path):
     with open(path, "w") as f:
         f.write("| candidates | first call s | within timeout + 1 s | build s | solve s | status | objects planned "
@@ -138,18 +205,35 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--counts", default="10,100,500,1000,2000")
     ap.add_argument("--timeout", type=float, default=10.0)
+    ap.add_argument("--timeouts", default="", help="several timeouts, e.g. 10,30 (overrides --timeout)")
     ap.add_argument("--budget", type=float, default=600.0)
     ap.add_argument("--solver", default="auto")
+    ap.add_argument("--solvers", default="", help="several solvers, e.g. auto,heuristic,dp (overrides --solver)")
+    ap.add_argument("--no-replans", action="store_true", help="only the first call per node")
+    ap.add_argument("--table", choices=["latency", "memory"], default="latency")
+    ap.add_argument("--map", default="", help="a map_server YAML instead of the synthetic 60 x 60 m office")
+    ap.add_argument("--start", default="-0.38,0.98", help="with --map: the robot's start x,y (default: the "
+                    "office map's, config/candidates/office.yaml)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "node_latency.csv"))
     a = ap.parse_args()
     counts = [int(c) for c in a.counts.split(",")]
+    solvers = a.solvers.split(",") if a.solvers else [a.solver]
+    timeouts = [float(t) for t in a.timeouts.split(",")] if a.timeouts else [a.timeout]
     if not os.path.exists(os.path.join(BIN, "object_search_planner_node")):
         sys.exit("node_latency: build first (scripts/build)")
     rng = random.Random(a.seed)
     tmp = tempfile.mkdtemp(prefix="osp_latency_")
-    n, cells = office_map(rng)
-    map_yaml = write_map(tmp, n, cells)
+    if a.map:
+        map_yaml = os.path.abspath(a.map)
+        grid = read_map(map_yaml)
+        start = tuple(float(v) for v in a.start.split(","))
+        if not free_far_from_walls(grid, start[0], start[1], 0.0):
+            sys.exit("node_latency: --start %s is not in free space of %s" % (a.start, a.map))
+    else:
+        n, cells = office_map(rng)
+        map_yaml = write_map(tmp, n, cells)
+        grid, start = Grid(n, n, RES, 0.0, 0.0, cells), (5.0, 5.0)
 
     port = free_port()
     env = dict(os.environ)
@@ -172,21 +256,35 @@ def main():
         import rospy  # noqa: E402
         from object_search_planner.srv import PlanSearch, PlanSearchRequest  # noqa: E402
         rospy.init_node("node_latency_bench", anonymous=True, disable_signals=True)
+        from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+        diagnostics = {}  # status name -> (receipt time, {key: value})
+
+        def on_diagnostics(m):
+            for st in m.status:
+                diagnostics[st.name] = (time.monotonic(), {kv.key: kv.value for kv in st.values})
+
+        rospy.Subscriber("/diagnostics", DiagnosticArray, on_diagnostics)
+        # One candidate set per count (drawn in the order of --counts, as before --solvers), shared by its runs.
+        cand_files = {}
         for count in counts:
-            cands = write_candidates(tmp, n, cells, count, rng)
-            ns = "/bench_%d" % count
-            pub = subprocess.Popen([os.path.join(BIN, "object_search_scenario_publisher"), "__name:=scenario_%d" % count,
+            cand_files[count] = write_candidates(tmp, grid, count, rng, start)
+        runs = [(c, s, t) for c in counts for s in solvers for t in timeouts]
+        for run, (count, solver, timeout) in enumerate(runs):
+            cands = cand_files[count]
+            ns = "/bench_%d" % run
+            name = "planner_%d" % run
+            pub = subprocess.Popen([os.path.join(BIN, "object_search_scenario_publisher"), "__name:=scenario_%d" % run,
                                     "_map_yaml:=" + map_yaml, "_candidates_file:=" + cands, "_rate:=0.2",
                                     "map:=%s/map" % ns, "candidates:=%s/candidates" % ns],
                                    env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "planner.yaml"), "/planner_%d" % count],
+            subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "planner.yaml"), "/" + name],
                            env=env, check=True)
-            log_path = os.path.join(tmp, "planner_%d.log" % count)
+            log_path = os.path.join(tmp, name + ".log")
             log = open(log_path, "w")
-            planner = subprocess.Popen([os.path.join(BIN, "object_search_planner_node"), "__name:=planner_%d" % count,
+            planner = subprocess.Popen([os.path.join(BIN, "object_search_planner_node"), "__name:=" + name,
                                         "map:=%s/map" % ns, "candidates:=%s/candidates" % ns],
                                        env=env, stdout=log, stderr=subprocess.STDOUT)
-            srv = "/planner_%d/plan_search" % count
+            srv = "/%s/plan_search" % name
             rospy.wait_for_service(srv, timeout=60)
             call = rospy.ServiceProxy(srv, PlanSearch)
             # Ready: map and candidates arrived. Every candidate excluded, so nothing is built
@@ -199,31 +297,49 @@ def main():
                 time.sleep(0.5)
             base_rss = peak_rss_mb(planner.pid)
             t0 = time.monotonic()
-            r = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver))
+            r = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=timeout, solver=solver))
             latency = time.monotonic() - t0
             rss = peak_rss_mb(planner.pid)
-            # A replan after one observation: the first planned object excluded, the rest cached.
-            first = [r.plan.viewpoints[0].object_id] if r.plan.viewpoints else []
-            t1 = time.monotonic()
-            r2 = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver,
-                                        exclude_objects=first))
-            replan_latency = time.monotonic() - t1
-            # A second replan (two objects done): the steady state once the caches hold everything
-            # the first calls measured.
-            second = first + ([r2.plan.viewpoints[0].object_id] if r2.plan.viewpoints else [])
-            t2 = time.monotonic()
-            call(PlanSearchRequest(time_budget=a.budget, planning_timeout=a.timeout, solver=a.solver, exclude_objects=second))
-            replan2_latency = time.monotonic() - t2
-            rss = max(rss, peak_rss_mb(planner.pid))
-            rows.append({"candidates": count, "timeout_s": a.timeout, "latency_s": round(latency, 3),
-                         "within_timeout_plus_1s": latency <= a.timeout + 1.0, "success": r.success,
+            called = time.monotonic()
+            replan_latency = replan2_latency = float("nan")
+            r2_success = False
+            if not a.no_replans:
+                # A replan after one observation: the first planned object excluded, the rest cached.
+                first = [r.plan.viewpoints[0].object_id] if r.plan.viewpoints else []
+                t1 = time.monotonic()
+                r2 = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=timeout, solver=solver,
+                                            exclude_objects=first))
+                replan_latency = time.monotonic() - t1
+                r2_success = r2.success
+                # A second replan (two objects done): the steady state once the caches hold everything
+                # the first calls measured.
+                second = first + ([r2.plan.viewpoints[0].object_id] if r2.plan.viewpoints else [])
+                t2 = time.monotonic()
+                call(PlanSearchRequest(time_budget=a.budget, planning_timeout=timeout, solver=solver,
+                                       exclude_objects=second))
+                replan2_latency = time.monotonic() - t2
+                rss = max(rss, peak_rss_mb(planner.pid))
+            # The node's /diagnostics (once a second) after the calls: its largest solver child.
+            child = float("nan")
+            deadline = time.monotonic() + 10
+            while time.monotonic() < deadline:
+                got = [v for k, v in diagnostics.items() if k.startswith(name + ":")]
+                if got and got[0][0] > called + 0.1:
+                    child = float(got[0][1].get("peak memory of a solver child [MB]", "nan"))
+                    break
+                time.sleep(0.2)
+            rows.append({"candidates": count, "solver": solver, "timeout_s": timeout, "budget_s": a.budget,
+                         "latency_s": round(latency, 3),
+                         "within_timeout_plus_1s": latency <= timeout + 1.0, "success": r.success,
                          "status": r.plan.status, "planned_objects": r.plan.objects,
                          "expected_reward": round(r.plan.expected_reward, 3),
                          "mission_time_s": round(r.plan.mission_time, 1), "peak_rss_mb": round(rss, 1),
-                         "rss_before_call_mb": round(base_rss, 1),
+                         "rss_before_call_mb": round(base_rss, 1), "child_peak_rss_mb": child,
+                         "memory_limit_hit": "memory limit" in r.message,
                          "build_s": float("nan"), "solve_s": float("nan"), "replan_build_s": float("nan"),
-                         "replan_latency_s": round(replan_latency, 3), "replan_success": r2.success,
-                         "replan2_build_s": float("nan"), "replan2_latency_s": round(replan2_latency, 3), "message": r.message[:160]})
+                         "replan_latency_s": round(replan_latency, 3), "replan_success": r2_success,
+                         "replan2_build_s": float("nan"), "replan2_latency_s": round(replan2_latency, 3),
+                         "message": r.message[:160]})
             for p in (planner, pub):
                 p.terminate()
                 p.wait()
@@ -235,6 +351,8 @@ def main():
                 rows[-1]["build_s"], rows[-1]["solve_s"] = float(built[-3][0]), float(built[-3][1])
                 rows[-1]["replan_build_s"] = float(built[-2][0])
                 rows[-1]["replan2_build_s"] = float(built[-1][0])
+            elif built:
+                rows[-1]["build_s"], rows[-1]["solve_s"] = float(built[-1][0]), float(built[-1][1])
             print(rows[-1], flush=True)
     finally:
         core.terminate()
@@ -245,7 +363,7 @@ def main():
         w.writeheader()
         w.writerows(rows)
     md = os.path.splitext(a.out)[0] + ".md"
-    write_markdown(rows, md)
+    (write_memory_markdown if a.table == "memory" else write_markdown)(rows, md)
     print("wrote", a.out, "and", md)
 
 
