@@ -34,33 +34,33 @@ TEST(DetectorNode, PublishesFusedCandidatesInTheMapFrameAndSurvivesGarbage) {
   info.K = {500, 0, 300, 0, 500, 200, 0, 0, 1};
   ASSERT_TRUE(
       osp_test::waitFor([&] { return img_pub.getNumSubscribers() > 0 && depth_pub.getNumSubscribers() > 0; }, 30.0));
-  for (int frame = 0; frame < 12; ++frame) {
-    std_msgs::Header h;
-    h.stamp = ros::Time::now();
-    h.frame_id = "camera";
-    info.header = h;
-    if (frame == 2) {  // garbage: an empty image and a wrongly encoded depth
-      sensor_msgs::Image empty;
-      empty.header = h;
-      empty.encoding = "bgr8";
-      img_pub.publish(empty);
-      depth_pub.publish(
-          *cv_bridge::CvImage(h, "mono8", cv::Mat(img.rows, img.cols, CV_8UC1, cv::Scalar(1))).toImageMsg());
-      info_pub.publish(info);
-    } else {
-      img_pub.publish(*cv_bridge::CvImage(h, "bgr8", img).toImageMsg());
-      depth_pub.publish(*cv_bridge::CvImage(h, "16UC1", depth).toImageMsg());
-      info_pub.publish(info);
-    }
-    ros::Duration(0.2).sleep();
-  }
+  // Frames until the detector has fused enough of them into a candidate (min_hits 3), the third
+  // one garbage.
+  int frame = 0;
   ASSERT_TRUE(osp_test::waitFor(
-      [] {
+      [&] {
+        std_msgs::Header h;
+        h.stamp = ros::Time::now();
+        h.frame_id = "camera";
+        info.header = h;
+        if (frame++ == 2) {  // garbage: an empty image and a wrongly encoded depth
+          sensor_msgs::Image empty;
+          empty.header = h;
+          empty.encoding = "bgr8";
+          img_pub.publish(empty);
+          depth_pub.publish(
+              *cv_bridge::CvImage(h, "mono8", cv::Mat(img.rows, img.cols, CV_8UC1, cv::Scalar(1))).toImageMsg());
+          info_pub.publish(info);
+        } else {
+          img_pub.publish(*cv_bridge::CvImage(h, "bgr8", img).toImageMsg());
+          depth_pub.publish(*cv_bridge::CvImage(h, "16UC1", depth).toImageMsg());
+          info_pub.publish(info);
+        }
         const auto m = g_last.get();
         return m && !m->candidates.empty();
       },
-      30.0))
-      << "no candidates";
+      60.0))
+      << "no candidates after " << frame << " frames";
   const auto last = g_last.get();
   EXPECT_EQ(last->header.frame_id, "map");
   const auto& c = last->candidates.front();

@@ -567,7 +567,14 @@ TEST(PlannerNode, AnAdaptivePolicyAnswersForeseenOutcomesWithoutASolve) {
   // Only planner_adaptive listens here, so one subscriber means it is connected; the result is
   // sent once (a repeated "missed" would be a second look).
   ASSERT_TRUE(waitFor([&] { return results.getNumSubscribers() > 0 && sub.getNumPublishers() > 0; }, 30.0));
-  ros::Duration(0.5).sleep();  // the latched first plan arrives before the result is sent
+  // The latched first plan arrives before the result is sent (else it could pass for the policy's next plan).
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const auto m = next.get();
+        return m && m->header.stamp == first.plan.header.stamp;
+      },
+      30.0))
+      << "the latched first plan never arrived";
   next.set(nullptr);
   object_search_planner::ObservationResult missed;
   missed.object_id = first.plan.viewpoints.front().object_id;
