@@ -8,10 +8,12 @@
 #include <actionlib/client/simple_action_client.h>
 #include <object_search_planner/PlanSearch.h>
 #include <object_search_planner/PlanSearchAction.h>
+#include <rosgraph_msgs/Log.h>
 #include <std_srvs/Trigger.h>
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -720,6 +722,101 @@ TEST(PlannerNode, CancelReturnsTheBestPlanSoFar) {
   // issue 25: it said "time limit reached".
   EXPECT_EQ(result->message.rfind("cancelled", 0), 0u) << result->message;
   EXPECT_EQ(result->message.find("time limit"), std::string::npos) << result->message;
+}
+
+// issue 25 section 5: a ~reset during a solve was undone when that solve returned (it remembered
+// its request), and after a reset an observation neither replanned nor said why. The solve's
+// caller still gets its plan (published on ~plan), but the node stays reset: an observation
+// after it does not replan, and the log says why.
+TEST(PlannerNode, AResetDuringASolveStaysReset) {
+  ros::NodeHandle nh;
+  // The planner's log lines, from /rosout (every node publishes there; rostest runs no rosout
+  // aggregator).
+  osp_test::Shared<std::vector<std::string>> logs;
+  ros::Subscriber rosout =
+      nh.subscribe<rosgraph_msgs::Log>("/rosout", 1000, [&](const rosgraph_msgs::Log::ConstPtr& m) {
+        if (m->name == g_planner) logs.update([&](std::vector<std::string>& l) { l.push_back(m->msg); });
+      });
+  osp_test::Shared<std::vector<ros::Time>> plans;  // stamps of the plans on ~plan
+  ros::Subscriber plan_sub = nh.subscribe<object_search_planner::ViewpointPlan>(
+      g_planner + "/plan", 10, [&](const object_search_planner::ViewpointPlan::ConstPtr& m) {
+        plans.update([&](std::vector<ros::Time>& p) { p.push_back(m->header.stamp); });
+      });
+  ASSERT_TRUE(waitFor([&] { return plan_sub.getNumPublishers() > 0; }, 30.0));
+  // Connected to the planner's log: a refused request logs a warning; asked until one arrives.
+  ros::WallTime next_bad;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        if (ros::WallTime::now() >= next_bad)
+          call(g_planner, 0.0), next_bad = ros::WallTime::now() + ros::WallDuration(0.5);
+        return !logs.get().empty();
+      },
+      30.0))
+      << "no log line of " << g_planner << " on /rosout";
+  // A call the node remembers: observations after it replan (AnIdentifiedObjectLeaves...).
+  const PlanSearch::Response before = call(g_planner, 150.0);
+  ASSERT_TRUE(before.success) << before.message;
+
+  // A solve that runs for seconds: not every object fits 40 s, so the heuristic searches to its limit.
+  SearchClient client(g_planner + "/search", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(30.0)));
+  object_search_planner::PlanSearchGoal goal;
+  goal.time_budget = 40.0;
+  goal.solver = "heuristic";
+  goal.planning_timeout = 6.0;
+  std::atomic<bool> solving{false};
+  client.sendGoal(goal, SearchClient::SimpleDoneCallback(), SearchClient::SimpleActiveCallback(),
+                  [&](const object_search_planner::PlanSearchFeedbackConstPtr& fb) {
+                    if (fb->incumbent_reward > 0) solving = true;  // past the snapshot: the solver runs
+                  });
+  ASSERT_TRUE(waitFor([&] { return solving.load(); }, 30.0)) << "no feedback with an incumbent";
+  ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>(g_planner + "/reset");
+  ASSERT_TRUE(reset.waitForExistence(ros::Duration(10.0)));
+  std_srvs::Trigger t;
+  ASSERT_TRUE(reset.call(t));
+  EXPECT_TRUE(t.response.success);
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::ACTIVE) << "the solve ended before the reset";
+  ASSERT_TRUE(client.waitForResult(ros::Duration(30.0)));
+  const auto result = client.getResult();
+  ASSERT_TRUE(result);
+  ASSERT_TRUE(result->success) << result->message;
+  ASSERT_FALSE(result->plan.viewpoints.empty());
+  // The solve's own plan reaches ~plan; only what comes after it counts below.
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const auto p = plans.get();
+        return std::find(p.begin(), p.end(), result->plan.header.stamp) != p.end();
+      },
+      30.0))
+      << "the solve's plan never reached ~plan";
+  plans.set({});
+  logs.set({});
+
+  // An observation now: no replan (the solve before the reset is forgotten), and the log says why.
+  ros::Publisher pub = nh.advertise<object_search_planner::ObservationResult>("/observation_results", 1);
+  ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; }, 30.0));
+  object_search_planner::ObservationResult res;
+  res.object_id = result->plan.viewpoints.front().object_id;
+  res.result = object_search_planner::ObservationResult::IDENTIFIED;
+  const std::string why = "no replan, no plan_search call since the start or the last ~reset";
+  // Two planners listen on /observation_results: sent again until this one has it (IDENTIFIED
+  // twice is the same as once).
+  ros::WallTime next_send;
+  const bool said = waitFor(
+      [&] {
+        if (ros::WallTime::now() >= next_send)
+          pub.publish(res), next_send = ros::WallTime::now() + ros::WallDuration(0.5);
+        const auto l = logs.get();
+        return std::any_of(l.begin(), l.end(), [&](const std::string& m) { return m.find(why) != std::string::npos; });
+      },
+      30.0);
+  EXPECT_TRUE(said) << "no log line saying why the observation did not replan";
+  osp_test::expectNothingFor(1.0);  // a replan would publish a plan
+  EXPECT_TRUE(plans.get().empty()) << "an observation after the reset replanned";
+  // The next call is a new mission: it plans, and observations replan again after it.
+  const PlanSearch::Response after = call(g_planner, 150.0);
+  EXPECT_TRUE(after.success) << after.message;
+  ASSERT_TRUE(reset.call(t));  // leave the node as the tests after this one expect
 }
 
 // Several threads for a while: maps (good and broken), candidates (map frame and unknown frames),
