@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <future>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -448,6 +449,26 @@ TEST(PlannerNode, MatchesTheOfflinePipeline) {
 
 using SearchClient = actionlib::SimpleActionClient<object_search_planner::PlanSearchAction>;
 
+namespace {
+
+// Sends g_planner a goal that solves for seconds (budget 40 s: not every object fits, so the
+// heuristic searches to its limit) and waits until its feedback has an incumbent: the solver runs.
+bool startLongHeuristicGoal(SearchClient& client, double planning_timeout) {
+  if (!client.waitForServer(ros::Duration(30.0))) return false;
+  object_search_planner::PlanSearchGoal goal;
+  goal.time_budget = 40.0;
+  goal.solver = "heuristic";
+  goal.planning_timeout = planning_timeout;
+  auto progress = std::make_shared<std::atomic<bool>>(false);
+  client.sendGoal(goal, SearchClient::SimpleDoneCallback(), SearchClient::SimpleActiveCallback(),
+                  [progress](const object_search_planner::PlanSearchFeedbackConstPtr& fb) {
+                    if (fb->incumbent_reward > 0) *progress = true;
+                  });
+  return waitFor([&] { return progress->load(); }, 30.0);
+}
+
+}  // namespace
+
 // A fault inside CBC (this planner's children abort, ~inject_cbc_fault) never takes the node
 // down: compact-milp answers with the heuristic's plan and says what failed; the node goes on.
 TEST(PlannerNode, ACrashingSolverLeavesTheNodeAlive) {
@@ -699,18 +720,7 @@ TEST(PlannerNode, ActionFeedbackAndValidationDuringASolve) {
 // Cancel returns the best plan found so far, long before the planning timeout.
 TEST(PlannerNode, CancelReturnsTheBestPlanSoFar) {
   SearchClient client(g_planner + "/search", true);
-  ASSERT_TRUE(client.waitForServer(ros::Duration(30.0)));
-  object_search_planner::PlanSearchGoal goal;
-  goal.time_budget = 40.0;
-  goal.solver = "heuristic";
-  goal.planning_timeout = 120.0;
-  std::atomic<bool> progress{false};
-  client.sendGoal(goal, SearchClient::SimpleDoneCallback(), SearchClient::SimpleActiveCallback(),
-                  [&](const object_search_planner::PlanSearchFeedbackConstPtr& fb) {
-                    if (fb->incumbent_reward > 0) progress = true;
-                  });
-  waitFor([&] { return progress.load(); }, 30.0);
-  ASSERT_TRUE(progress) << "no feedback with an incumbent";
+  ASSERT_TRUE(startLongHeuristicGoal(client, 120.0)) << "no feedback with an incumbent";
   client.cancelGoal();
   // 120 s of planning_timeout against a generous 20 s: the answer came from the cancel.
   ASSERT_TRUE(client.waitForResult(ros::Duration(20.0)));
@@ -757,19 +767,9 @@ TEST(PlannerNode, AResetDuringASolveStaysReset) {
   const PlanSearch::Response before = call(g_planner, 150.0);
   ASSERT_TRUE(before.success) << before.message;
 
-  // A solve that runs for seconds: not every object fits 40 s, so the heuristic searches to its limit.
+  // A solve that runs for seconds, past its snapshot of the state.
   SearchClient client(g_planner + "/search", true);
-  ASSERT_TRUE(client.waitForServer(ros::Duration(30.0)));
-  object_search_planner::PlanSearchGoal goal;
-  goal.time_budget = 40.0;
-  goal.solver = "heuristic";
-  goal.planning_timeout = 6.0;
-  std::atomic<bool> solving{false};
-  client.sendGoal(goal, SearchClient::SimpleDoneCallback(), SearchClient::SimpleActiveCallback(),
-                  [&](const object_search_planner::PlanSearchFeedbackConstPtr& fb) {
-                    if (fb->incumbent_reward > 0) solving = true;  // past the snapshot: the solver runs
-                  });
-  ASSERT_TRUE(waitFor([&] { return solving.load(); }, 30.0)) << "no feedback with an incumbent";
+  ASSERT_TRUE(startLongHeuristicGoal(client, 6.0)) << "no feedback with an incumbent";
   ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>(g_planner + "/reset");
   ASSERT_TRUE(reset.waitForExistence(ros::Duration(10.0)));
   std_srvs::Trigger t;
