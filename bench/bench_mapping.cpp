@@ -1,6 +1,7 @@
 // Stage timings from a real SLAM map to a problem (grid load, inflation, OcTree build, viewpoint
 // sampling + ray casting, travel-time matrix) for 10, 50 and 200 candidates, and the travel-time
-// target: 300 viewpoints on a 2000 x 2000 grid.
+// target: 300 viewpoints on a 2000 x 2000 grid. `bench_mapping ROOT OUT deadline` runs only the
+// deadline case: 5000 candidates, max_viewpoints_total 6000, the build share (2.5 s) of a 5 s call.
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +15,60 @@ using namespace osp;
 using Clock = std::chrono::steady_clock;
 static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// The node's case of issue 25: 5000 candidates, max_viewpoints_total 6000, a 5 s call whose build
+// may use half (2.5 s). Cold (a new builder: sampling and grid searches stop at the deadline) and
+// warm (a replan on the kept builder, the robot elsewhere: poses and grid distances cached, so
+// the travel-time matrix of 6000 viewpoints is what is left); each with and without the deadline.
+static void deadlineCase(const std::string& map, ProblemBuildOptions opts, std::ofstream& csv) {
+  opts.viewpoints.max_viewpoints_total = 6000;
+  const OccupancyGrid g = readMapServerYaml(map);
+  auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, opts.obstacle_height, opts.octomap_resolution));
+  const Pose2D start{20.65, 22.85, 0.0};
+  std::vector<Candidate> cands;
+  {
+    const ProblemBuilder probe(g, world, opts);
+    const auto reach = probe.planner().reachableFrom({start.x, start.y});
+    std::mt19937 rng(5000);
+    std::uniform_int_distribution<int> ux(0, g.width - 1), uy(0, g.height - 1);
+    while (cands.size() < 5000) {
+      const int x = ux(rng), y = uy(rng);
+      double wx, wy;
+      g.cellCenter(x, y, wx, wy);
+      if (!probe.traversable()[static_cast<std::size_t>(y) * g.width + x] ||
+          !probe.planner().isReachable(reach, {wx, wy}))
+        continue;
+      cands.push_back({"c" + std::to_string(cands.size()), "obj", wx, wy, 0.8, 0.9, 1.0});
+    }
+  }
+  auto run = [&](const ProblemBuilder& builder, const Pose2D& robot, double limit, const char* what) {
+    ProblemBuildReport report;
+    const auto t0 = Clock::now();
+    const auto deadline = limit > 0
+                              ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit))
+                              : ProblemBuilder::Deadline::max();
+    const SearchProblem p = builder.build(robot, cands, Point2{start.x, start.y}, report, nullptr, deadline);
+    const double s = since(t0);
+    const std::string limit_text = limit > 0 ? std::to_string(limit).substr(0, 3) + " s" : "none";
+    std::printf(
+        "  %s, deadline %s: %.3f s, %zu viewpoints of %zu objects (viewpoints %.3f s, grid searches %.3f s, matrix "
+        "%.3f s)\n",
+        what, limit_text.c_str(), s, p.numViewpoints(), p.numObjects(), report.seconds["viewpoints"],
+        report.seconds["grid_searches"], report.seconds["matrix"]);
+    csv << "willow_builder_" << what << "_deadline_" << limit_text << ",5000,0,0,0," << report.seconds["viewpoints"]
+        << "," << report.seconds["travel_times"] << "," << p.numViewpoints() << "," << s << "\n";
+  };
+  std::printf("\nProblemBuilder, willow, 5000 candidates, max_viewpoints_total 6000, build deadline 2.5 s or none:\n");
+  const Pose2D robot{start.x + 1.0, start.y, 0.5};
+  {
+    const ProblemBuilder fresh(g, world, opts);
+    run(fresh, start, 2.5, "cold");
+  }
+  const ProblemBuilder builder(g, world, opts);
+  run(builder, start, 0.0, "cold");
+  run(builder, robot, 2.5, "warm");
+  run(builder, robot, 0.0, "warm");
+}
+
 int main(int argc, char** argv) {
   const std::string root = argc > 1 ? argv[1] : ".";
   const std::string out = argc > 2 ? argv[2] : root + "/bench/results/mapping.csv";
@@ -21,6 +76,10 @@ int main(int argc, char** argv) {
   csv << "map,candidates,load_s,inflation_s,octree_s,viewpoints_s,travel_times_s,viewpoints,total_s\n";
   const std::string map = root + "/test/data/maps/willow_garage/willow-2010-02-18-0.10.yaml";
   const ProblemBuildOptions opts = readBuildOptions(root + "/config/planner.yaml");
+  if (argc > 3 && std::string(argv[3]) == "deadline") {
+    deadlineCase(map, opts, csv);
+    return 0;
+  }
   std::printf(
       "| map | candidates | load s | inflation s | OcTree s | viewpoints s | travel times s | viewpoints | total s "
       "|\n|---|---|---|---|---|---|---|---|---|\n");
@@ -140,5 +199,6 @@ int main(int argc, char** argv) {
         << secs + infl << "\n";
     (void)d;
   }
+  deadlineCase(map, opts, csv);
   return 0;
 }

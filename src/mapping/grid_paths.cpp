@@ -123,49 +123,56 @@ void GridPlanner::dijkstra(int source, const std::vector<int>& targets, std::vec
   }
 }
 
-std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& points, CellDistanceCache* cache) const {
+GridPlanner::PointDistances GridPlanner::pointDistances(const std::vector<Point2>& points,
+                                                        CellDistanceCache& cache) const {
   const std::size_t n = points.size();
-  std::vector<int> cells(n);
-  for (std::size_t i = 0; i < n; ++i) cells[i] = cellOf(points[i]);
+  PointDistances d;
+  d.points_ = &points;
+  d.cache_ = &cache;
+  d.cells_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) d.cells_[i] = cellOf(points[i]);
   // The search measures planning-cell centre to centre; the robot drives from its point to the
   // centre of its (snapped) cell, along the grid path, then from the far centre to the far
   // point. That length is achievable and, by the triangle inequality, never shorter than the
   // straight line (octile >= Euclidean between centres); within one unsnapped cell the straight
   // line itself is drivable.
-  std::vector<double> offset(n, 0.0);
-  std::vector<char> snapped(n, 0);
+  d.offset_.assign(n, 0.0);
+  d.snapped_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (cells[i] < 0) continue;
+    if (d.cells_[i] < 0) continue;
     Point2 c;
-    coarse_.cellCenter(cells[i] % coarse_.width, cells[i] / coarse_.width, c.x, c.y);
-    offset[i] = distance(points[i], c);
+    coarse_.cellCenter(d.cells_[i] % coarse_.width, d.cells_[i] / coarse_.width, c.x, c.y);
+    d.offset_[i] = distance(points[i], c);
     Cell own;
-    snapped[i] = !coarse_.worldToCell(points[i].x, points[i].y, own) || own.y * coarse_.width + own.x != cells[i];
+    d.snapped_[i] = !coarse_.worldToCell(points[i].x, points[i].y, own) || own.y * coarse_.width + own.x != d.cells_[i];
   }
-  auto leg = [&](std::size_t i, std::size_t j, double grid) {
-    if (!std::isfinite(grid)) return grid;
-    const double straight = distance(points[i], points[j]);
-    if (cells[i] == cells[j] && !snapped[i] && !snapped[j]) return straight;
-    return std::max(straight, grid + offset[i] + offset[j]);
-  };
-  std::vector<double> m(n * n, kInf);
+  fillCache(d.cells_, cache);
+  d.lock_ = std::unique_lock<std::mutex>(cache.mutex_);
+  d.slot_.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i)
-    if (cells[i] >= 0) m[i * n + i] = 0.0;
+    if (d.cells_[i] >= 0) d.slot_[i] = cache.slot_.at(d.cells_[i]);
+  return d;
+}
+
+double GridPlanner::PointDistances::operator()(std::size_t i, std::size_t j) const {
+  if (slot_[i] < 0 || slot_[j] < 0) return kInf;
+  if (i == j) return 0.0;
+  const int hi = std::max(slot_[i], slot_[j]), lo = std::min(slot_[i], slot_[j]);
+  const double grid = hi == lo ? 0.0 : static_cast<double>(cache_->rows_[hi][lo]);
+  if (!std::isfinite(grid)) return grid;
+  const double straight = distance((*points_)[i], (*points_)[j]);
+  if (cells_[i] == cells_[j] && !snapped_[i] && !snapped_[j]) return straight;
+  return std::max(straight, grid + offset_[i] + offset_[j]);
+}
+
+std::vector<double> GridPlanner::distanceMatrix(const std::vector<Point2>& points, CellDistanceCache* cache) const {
+  const std::size_t n = points.size();
   CellDistanceCache local;
-  if (!cache) cache = &local;
-  fillCache(cells, *cache);
-  std::lock_guard<std::mutex> l(cache->mutex_);
-  std::vector<int> slot(n, -1);
-  for (std::size_t i = 0; i < n; ++i)
-    if (cells[i] >= 0) slot[i] = cache->slot_.at(cells[i]);
+  const PointDistances d = pointDistances(points, cache ? *cache : local);
+  std::vector<double> m(n * n, kInf);
   for (std::size_t i = 0; i < n; ++i) {
-    if (slot[i] < 0) continue;
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (slot[j] < 0) continue;
-      const int hi = std::max(slot[i], slot[j]), lo = std::min(slot[i], slot[j]);
-      const double grid = hi == lo ? 0.0 : static_cast<double>(cache->rows_[hi][lo]);
-      m[i * n + j] = m[j * n + i] = leg(i, j, grid);
-    }
+    m[i * n + i] = d(i, i);
+    for (std::size_t j = i + 1; j < n; ++j) m[i * n + j] = m[j * n + i] = d(i, j);
   }
   return m;
 }

@@ -113,7 +113,8 @@ ProblemBuilder ProblemBuilder::withWorld(std::shared_ptr<const OctomapWorld> wor
 
 // Every pose of a candidate that is free, in line of sight and likely enough, best first;
 // independent of the start (reachability is checked per build).
-std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candidate& c, bool& cached) const {
+std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candidate& c, bool& cached,
+                                                                     bool sample) const {
   char key[160];
   std::snprintf(key, sizeof key, "%a %a %a %a ", c.x, c.y, c.z, c.score);
   const std::string k = key + c.label;
@@ -123,6 +124,7 @@ std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candi
     cached = it != poses_->by_candidate.end();
     if (cached) return it->second;
   }
+  if (!sample) return nullptr;
   auto out = std::make_shared<Poses>();
   const OccupancyGrid& grid = shared_->grid;
   const ViewpointParams& P = options_.viewpoints;
@@ -211,13 +213,14 @@ ProblemBuilder::Kept ProblemBuilder::selectViewpoints(const std::vector<Candidat
   std::size_t total = 0;
   std::size_t late = 0;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (i > 0 && Clock::now() > deadline) {
+    // Past the deadline only the candidates sampled by an earlier call (their poses cost nothing).
+    bool cached = false;
+    poses[i] = posesOf(candidates[i], cached, i == 0 || Clock::now() <= deadline);
+    if (!poses[i]) {
       report.skipped.push_back({candidates[i].id, "not sampled before the planning deadline"});
       ++late;
       continue;
     }
-    bool cached = false;
-    poses[i] = posesOf(candidates[i], cached);
     report.candidates_cached += cached;
     const Poses& ps = *poses[i];
     report.poses_sampled += ps.sampled;
@@ -328,6 +331,15 @@ std::vector<SearchObject> ProblemBuilder::objectsOf(const std::vector<Candidate>
 }
 
 namespace {
+constexpr double kSearchShare = 0.8;
+
+// `share` of the time from now to `deadline` (none stays none; a past deadline stays past).
+ProblemBuilder::Deadline shareOf(ProblemBuilder::Deadline deadline, double share) {
+  const auto now = Clock::now();
+  if (deadline == ProblemBuilder::Deadline::max() || deadline <= now) return deadline;
+  return now + std::chrono::duration_cast<Clock::duration>((deadline - now) * share);
+}
+
 // Radians turned from viewpoint a to b and from b to a: one atan2 serves both directions (the
 // reverse heading is opposite). Yaws in [-pi, pi].
 void pairTurns(const Point2& a, double yaw_a, const Point2& b, double yaw_b, double& ab, double& ba) {
@@ -350,13 +362,17 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
   report.seconds["planning_grid"] = shared_->planning_grid_s;
   checkStart(start, "start");
   auto t0 = Clock::now();
+  // Sampling and grid searches get 80% of the time to the deadline, the matrix of what they
+  // measured the rest (cold on the Willow map: 394 viewpoints measured in 2.5 s, their matrix
+  // 0.02 s; warm, every distance cached, the matrix takes it all).
+  const Deadline search_deadline = shareOf(deadline, kSearchShare);
   const std::vector<std::uint8_t> reachable = planner.reachableFrom({start.x, start.y});
-  Kept kept = selectViewpoints(candidates, reachable, report, deadline);
+  Kept kept = selectViewpoints(candidates, reachable, report, search_deadline);
   report.seconds["viewpoints"] = seconds(t0);
   if (home) checkHome(*home, reachable, "home", "the start");
   std::vector<Point2> fixed{{start.x, start.y}};
   if (home) fixed.push_back(*home);
-  measureViewpoints(fixed, candidates, kept, report, deadline);
+  measureViewpoints(fixed, candidates, kept, report, search_deadline);
 
   SearchProblem p;
   p.start = start;
@@ -365,37 +381,95 @@ SearchProblem ProblemBuilder::build(const Pose2D& start, const std::vector<Candi
   p.objects = objectsOf(candidates, kept, points, vps);
   const std::size_t n = points.size();
   if (home) points.push_back(*home);
-  t0 = Clock::now();
-  std::vector<double> dist = planner.distanceMatrix(points, &shared_->distances);  // all measured above
-  report.seconds["travel_times"] = seconds(t0) + report.seconds["grid_searches"];
-  const std::size_t m = home ? n + 1 : n;  // with home: column 0 := to home, home's row dropped
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      if (!std::isfinite(dist[i * m + (home && j == 0 ? n : j)]))
-        throw SolverError("grid paths: viewpoint " + std::to_string(i) + " cannot reach " + std::to_string(j) +
-                          " although both were reachable from the start");
+  // Nodes in order of worth (every object's best viewpoint, then every object's second best, ...,
+  // as measured): the matrix is assembled one node at a time against those before it, so that
+  // at the deadline the nodes assembled so far have every leg among them.
+  std::vector<std::size_t> first(candidates.size(), 0);
+  for (std::size_t i = 0, next = 1; i < candidates.size(); ++i) first[i] = next, next += kept[i].size();
+  std::vector<std::size_t> order{0};
+  std::vector<std::size_t> candidate_at{0};  // candidate of order[q] (unused for q = 0)
+  for (std::size_t r = 0; order.size() < n; ++r)
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      if (kept[i].size() > r) order.push_back(first[i] + r), candidate_at.push_back(i);
   // Yaw of every node, in the order of `points`: the start's (the robot's), then the viewpoints'.
   std::vector<double> yaw{start.yaw};
   for (const GeneratedViewpoint& g : vps) yaw.push_back(g.viewpoint.pose.yaw);
-  p.travelMatrix().resize(n * n);
-  std::vector<double>& T = p.travelMatrix();
-  const TurnThenDriveModel motion(options_.speed, options_.angular_speed, options_.traversability.robot_radius);
   for (double& y : yaw) y = wrapAngle(y);
-  // Legs out of and into node 0 (into it: home when set, no final yaw).
-  for (std::size_t k = 0; k < n; ++k) {
-    const Point2& end = home ? points[n] : points[0];
-    if (k > 0 || home)
-      T[k * n] = motion.legTime(dist[k * m + (home ? n : 0)], turnAngle(points[k], yaw[k], end, std::nullopt));
-    if (k > 0) T[k] = motion.legTime(dist[k], turnAngle(points[0], yaw[0], points[k], yaw[k]));
-  }
-  for (std::size_t i = 1; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      double ij, ji;
-      pairTurns(points[i], yaw[i], points[j], yaw[j], ij, ji);
-      T[i * n + j] = motion.legTime(dist[i * m + j], ij);
-      T[j * n + i] = motion.legTime(dist[j * m + i], ji);
+  t0 = Clock::now();
+  std::vector<double>& T = p.travelMatrix();
+  T.assign(n * n, 0.0);
+  const TurnThenDriveModel motion(options_.speed, options_.angular_speed, options_.traversability.robot_radius);
+  std::size_t assembled = 1;  // leading nodes of `order` with every leg among them
+  {
+    const GridPlanner::PointDistances dist = planner.pointDistances(points, shared_->distances);
+    auto length = [&](std::size_t i, std::size_t j) {  // as distanceMatrix: from the lower index
+      const double d = dist(std::min(i, j), std::max(i, j));
+      if (!std::isfinite(d))
+        throw SolverError("grid paths: viewpoint " + std::to_string(i) + " cannot reach " + std::to_string(j) +
+                          " although both were reachable from the start");
+      return d;
+    };
+    const std::size_t end = home ? n : 0;  // legs into node 0 end here (home when set)
+    if (home) T[0] = motion.legTime(length(0, n), turnAngle(points[0], yaw[0], points[n], std::nullopt));
+    const auto loop_start = Clock::now();
+    for (std::size_t q = 1; q < n; ++q) {
+      // The start and one viewpoint whatever the clock says, so that a plan can be made; then
+      // until the deadline less an eighth of the time spent here, for keeping what was assembled
+      // (measured: the in-place copy of 3463 of 6000 viewpoints took 25 ms after 2.2 s here).
+      if (q > 1 && deadline != Deadline::max()) {
+        const auto now = Clock::now();
+        if (now + (now - loop_start) / 8 > deadline) break;
+      }
+      const std::size_t a = order[q];
+      T[a * n] = motion.legTime(length(a, end), turnAngle(points[a], yaw[a], points[end], std::nullopt));
+      T[a] = motion.legTime(length(0, a), turnAngle(points[0], yaw[0], points[a], yaw[a]));
+      for (std::size_t k = 1; k < q; ++k) {
+        const std::size_t b = order[k];
+        double ab, ba;  // from the lower index, as before the assembly stopped at deadlines (same bits)
+        if (a < b)
+          pairTurns(points[a], yaw[a], points[b], yaw[b], ab, ba);
+        else
+          pairTurns(points[b], yaw[b], points[a], yaw[a], ba, ab);
+        const double d = length(a, b);
+        T[a * n + b] = motion.legTime(d, ab);
+        T[b * n + a] = motion.legTime(d, ba);
+      }
+      assembled = q + 1;
     }
-  dist = {};
+  }
+  if (assembled < n) {
+    // Keep the assembled nodes: a prefix of every object's viewpoints, best first.
+    std::vector<std::size_t> keep(candidates.size(), 0);
+    for (std::size_t q = 1; q < assembled; ++q) ++keep[candidate_at[q]];
+    std::vector<std::size_t> old_node{0};  // of each kept node, in the new order
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      for (std::size_t r = 0; r < keep[i]; ++r) old_node.push_back(first[i] + r);
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (keep[i] == 0 && !kept[i].empty())
+        report.skipped.push_back({candidates[i].id, "travel times not assembled before the planning deadline"});
+      kept[i].resize(keep[i]);
+    }
+    // In place: old_node ascends, so every entry moves to an index no larger than where it was
+    // read, and never onto one still to be read.
+    const std::size_t m = old_node.size();
+    for (std::size_t a = 0; a < m; ++a) {
+      const double* from = T.data() + old_node[a] * n;
+      double* to = T.data() + a * m;
+      for (std::size_t b = 0; b < m; ++b) to[b] = from[old_node[b]];
+    }
+    T.resize(m * m);  // not shrunk: a fresh array for the copy took 0.5 s (page faults, 3463 viewpoints)
+    std::vector<Point2> kept_points{{start.x, start.y}};
+    vps.clear();
+    p.objects = objectsOf(candidates, kept, kept_points, vps);
+    report.viewpoints_dropped += n - m;
+    report.cut_by_deadline = true;
+    report.warnings.push_back("travel-time matrix assembled for " + std::to_string(m - 1) + " of " +
+                              std::to_string(n - 1) +
+                              " viewpoints before the planning deadline (every object's best first)");
+  }
+  report.seconds["matrix"] = seconds(t0);
+
+  report.seconds["travel_times"] = report.seconds["matrix"] + report.seconds["grid_searches"];
   p.finalize();
   validateProblem(p);
   if (generated) *generated = std::move(vps);

@@ -581,6 +581,57 @@ TEST(ProblemBuilder, ADeadlineStopsSamplingAndGridSearchesWithTheBestFirst) {
   EXPECT_DOUBLE_EQ(p.objects[0].viewpoints[0].p_success, q.objects[0].viewpoints[0].p_success);  // its best
 }
 
+// The travel-time matrix is assembled within the deadline too (issue 25: 6000 viewpoints took
+// seconds past it). Poses and grid distances cached by a first build, a build past its deadline
+// stops in the assembly alone: the start, home and one viewpoint, the best of the first object,
+// with the legs of the full build; a deadline never reached gives the same matrix bit for bit.
+TEST(ProblemBuilder, ADeadlineStopsTheMatrixAssemblyWithTheBestFirst) {
+  const OccupancyGrid g = emptyGrid(80, 80);
+  ProblemBuildOptions o;
+  o.traversability.robot_radius = 0.1;
+  std::vector<Candidate> cands;
+  for (int k = 0; k < 4; ++k) cands.push_back({"o" + std::to_string(k), "x", 1.5 + 1.5 * k, 4.0, 0.8, 1.0, 1.0});
+  auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution));
+  const ProblemBuilder builder(g, world, o);
+  const Pose2D start{0.5, 0.5, 0.3};
+  const Point2 home{7.0, 1.0};
+  ProblemBuildReport full_report;
+  const SearchProblem full = builder.build(start, cands, home, full_report);
+  ASSERT_EQ(full.numObjects(), 4u);
+  ASSERT_GT(full.numViewpoints(), 8u);
+  EXPECT_FALSE(full_report.cut_by_deadline);
+  EXPECT_TRUE(full_report.seconds.count("matrix"));
+
+  ProblemBuildReport far_report;
+  const SearchProblem far =
+      builder.build(start, cands, home, far_report, nullptr, std::chrono::steady_clock::now() + std::chrono::hours(1));
+  EXPECT_FALSE(far_report.cut_by_deadline);
+  ASSERT_EQ(far.numNodes(), full.numNodes());
+  EXPECT_EQ(far.travelMatrix(), full.travelMatrix());  // bit for bit
+
+  ProblemBuildReport late_report;
+  std::vector<GeneratedViewpoint> generated;
+  const SearchProblem late =
+      builder.build(start, cands, home, late_report, &generated, std::chrono::steady_clock::now());
+  EXPECT_EQ(late_report.candidates_cached, cands.size()) << "sampling did not stop: the poses were cached";
+  EXPECT_EQ(late_report.cells_searched, 0u) << "the grid searches did not stop: every cell was cached";
+  EXPECT_TRUE(late_report.cut_by_deadline);
+  ASSERT_EQ(late.numObjects(), 1u);
+  ASSERT_EQ(late.numViewpoints(), 1u);
+  ASSERT_EQ(generated.size(), 1u);
+  EXPECT_EQ(late.objects[0].id, "o0");
+  EXPECT_DOUBLE_EQ(late.objects[0].viewpoints[0].p_success, full.objects[0].viewpoints[0].p_success);
+  EXPECT_EQ(late_report.viewpoints_dropped, full.numViewpoints() - 1);
+  const std::string said = "travel-time matrix assembled for 1 of " + std::to_string(full.numViewpoints());
+  bool found = false;
+  for (const std::string& w : late_report.warnings) found = found || w.find(said) != std::string::npos;
+  EXPECT_TRUE(found) << "no warning '" << said << "'";
+  ASSERT_EQ(late_report.skipped.size(), 3u);
+  for (const auto& [id, why] : late_report.skipped) EXPECT_NE(why.find("deadline"), std::string::npos) << id << why;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) EXPECT_EQ(late.travel(a, b), full.travel(a, b)) << a << " -> " << b;
+}
+
 // Identification models: the default is the formula of viewpoint_generator.h on the view's
 // geometry; any other drops in through ViewpointParams::identification.
 namespace {

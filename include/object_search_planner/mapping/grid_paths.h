@@ -62,6 +62,27 @@ class GridPlanner {
   /// only cells it has not seen are searched (one Dijkstra each, to every cell it holds).
   std::vector<double> distanceMatrix(const std::vector<Point2>& points, CellDistanceCache* cache = nullptr) const;
 
+  /// distanceMatrix's entries one pair at a time, for assembling a matrix in any order (and
+  /// stopping early): holds `cache`'s lock while it lives.
+  class PointDistances {
+   public:
+    /// Path length between points i and j (0 for i == j in the grid), +inf when unreachable or
+    /// either is outside the grid.
+    double operator()(std::size_t i, std::size_t j) const;
+
+   private:
+    friend class GridPlanner;
+    const std::vector<Point2>* points_ = nullptr;
+    const CellDistanceCache* cache_ = nullptr;
+    std::vector<int> cells_, slot_;
+    std::vector<double> offset_;
+    std::vector<char> snapped_;
+    std::unique_lock<std::mutex> lock_;
+  };
+  /// The path lengths between `points` (kept by reference: they must outlive the result); the
+  /// cells `cache` lacks are searched first, without a deadline (measure() them before).
+  PointDistances pointDistances(const std::vector<Point2>& points, CellDistanceCache& cache) const;
+
   /// Searches from the cells of `points` in their order, into `cache`, until `deadline`; returns
   /// how many leading points have every distance among them measured (points outside the grid
   /// count as measured). The first `at_least` points are measured whatever the clock says.

@@ -154,10 +154,12 @@ class ProblemBuilder {
   /// non-finite coordinates, outside the map or (optionally) in an obstacle are reported in
   /// `report.skipped`, never silently dropped. Throws InputError when the start is outside the
   /// map, not finite or not traversable, or home is not reachable.
-  /// With a `deadline`, the grid searches stop there: the start, home and one viewpoint are
-  /// always measured, then every object's best viewpoint, then every object's second best, ...
-  /// as far as the clock allows (said in `report.warnings`); candidates not sampled by then are
-  /// skipped with that reason.
+  /// With a `deadline`, pose sampling, the grid searches and the travel-time matrix's assembly
+  /// stop there: the start, home and one viewpoint are always measured and assembled, then every
+  /// object's best viewpoint, then every object's second best, ... as far as the clock allows
+  /// (said in `report.warnings`, report.cut_by_deadline); candidates left without a viewpoint
+  /// are skipped with that reason. Without a deadline the problem is the same as with a deadline
+  /// never reached. report.seconds["matrix"]: the assembly.
   using Deadline = std::chrono::steady_clock::time_point;
   SearchProblem build(const Pose2D& start, const std::vector<Candidate>& candidates, const std::optional<Point2>& home,
                       ProblemBuildReport& report, std::vector<GeneratedViewpoint>* generated = nullptr,
@@ -204,7 +206,8 @@ class ProblemBuilder {
     std::mutex mutex;
     std::unordered_map<std::string, std::shared_ptr<const Poses>> by_candidate;
   };
-  std::shared_ptr<const Poses> posesOf(const Candidate& c, bool& cached) const;
+  /// The candidate's poses, from the cache or sampled now; null when not cached and !sample.
+  std::shared_ptr<const Poses> posesOf(const Candidate& c, bool& cached, bool sample = true) const;
   using Kept = std::vector<std::vector<const ScoredPose*>>;  ///< per candidate, best first
   void checkStart(const Pose2D& start, const std::string& field) const;
   void checkHome(const Point2& home, const std::vector<std::uint8_t>& reachable, const std::string& field,
