@@ -26,7 +26,7 @@ std::pair<double, double> Dmdp::countReachable(const SearchProblem& p) {
   return {states, pairs};
 }
 
-Dmdp::Dmdp(const SearchProblem& p, std::size_t max_states) {
+Dmdp::Dmdp(const SearchProblem& p, std::size_t max_states, std::size_t max_memory_mb) {
   if (p.numObjects() > 63) throw ProblemTooLarge("dmdp: at most 63 objects");
   const auto [n_states, n_pairs] = countReachable(p);
   if (n_states > static_cast<double>(max_states) || n_pairs > 4.0 * static_cast<double>(max_states)) {
@@ -35,6 +35,15 @@ Dmdp::Dmdp(const SearchProblem& p, std::size_t max_states) {
                   "dmdp: the reachable state graph has %.3g states and %.3g state-action pairs, above "
                   "max_states = %zu (MILP.7 grows with 2^n; use dp, compact-milp or heuristic)",
                   n_states, n_pairs, max_states);
+    throw ProblemTooLarge(buf);
+  }
+  const double mib = bytesOf(n_states, n_pairs) / (1024.0 * 1024.0);
+  if (mib > static_cast<double>(max_memory_mb)) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "dmdp: the reachable state graph has %.3g states and %.3g state-action pairs, %.0f MiB with its "
+                  "MILP, above max_memory_mb = %zu (MILP.7 grows with 2^n; use dp, compact-milp or heuristic)",
+                  n_states, n_pairs, mib, max_memory_mb);
     throw ProblemTooLarge(buf);
   }
   struct Key {

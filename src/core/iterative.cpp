@@ -51,7 +51,7 @@ class IterativeMilp {
       : p_(p),
         o_(o),
         limits_(limits),
-        milp_(p, o.max_states),
+        milp_(p, o.max_states, o.max_memory_mb),
         deadline_(Clock::now() +
                   std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.time_limit_s))) {
     milp_.setRunControls(o.cancel, cbcFault(o), o.cbc_extra_args);

@@ -261,6 +261,43 @@ TEST(Adaptive, RefusesAboveTheStateCap) {
   }
 }
 
+// max_memory_mb = 1 holds 1365 value pieces (adaptiveMemoryCap): a problem that needs more
+// answers the one-look fallback, says so naming max_memory_mb, and stays within it; with the
+// default limit the same problem is solved exactly with more pieces than that.
+TEST(Adaptive, MemoryLimitReturnsAValidOneLookPolicyAndSaysSo) {
+  EXPECT_EQ(adaptiveMemoryCap(1), ((std::size_t{1} << 20) - (std::size_t{1} << 16) * 12) / 192);
+  EXPECT_EQ(adaptiveMemoryCap(0), 0u);
+  std::mt19937 rng(19);
+  test::RandomSpec spec;
+  spec.max_objects = 6;
+  SearchProblem p;
+  SolveOptions o;
+  o.max_memory_mb = 1;
+  SolveResult r;
+  for (int tries = 0; tries < 100; ++tries) {  // the first problem that needs more than 1 MiB
+    p = test::randomProblem(rng, spec);
+    if (p.numViewpoints() < 10) continue;
+    o.budget = 0.6 * test::generousBudget(p);
+    r = AdaptiveSolver().solve(p, o);
+    if (r.stats.at("memory_limit_hit") == 1.0) break;
+  }
+  ASSERT_EQ(r.stats.at("memory_limit_hit"), 1.0);
+  EXPECT_EQ(r.status, SolveStatus::Feasible);
+  EXPECT_NE(r.message.find("max_memory_mb = 1"), std::string::npos) << r.message;
+  EXPECT_LE(r.stats.at("value_pieces"), static_cast<double>(adaptiveMemoryCap(1)));
+  EXPECT_LE(r.stats.at("memory_mb"), 1.0);
+  expectConsistent(p, r, o.budget, kUnlimitedLooks, "memory limit");
+  o.max_memory_mb = kDefaultMaxMemoryMb;
+  const SolveResult exact = AdaptiveSolver().solve(p, o);
+  EXPECT_EQ(exact.status, SolveStatus::Optimal);
+  EXPECT_EQ(exact.stats.at("memory_limit_hit"), 0.0);
+  EXPECT_GT(exact.stats.at("value_pieces"), static_cast<double>(adaptiveMemoryCap(1)));
+  EXPECT_LE(r.stats.at("expected_reward"), exact.stats.at("expected_reward") + 1e-9);
+  // max_states below the memory cap still refuses, as before.
+  o.max_states = 50;
+  EXPECT_THROW(AdaptiveSolver().solve(p, o), ProblemTooLarge);
+}
+
 TEST(Adaptive, CancelledReturnsAValidOneLookPolicy) {
   std::mt19937 rng(17);
   test::RandomSpec spec;

@@ -96,6 +96,34 @@ TEST(Dmdp, RefusesGraphsAboveTheSizeLimit) {
   EXPECT_THROW(solveWith("dmdp-milp", uniformProblem(30, 4, 2), 10.0), ProblemTooLarge);
 }
 
+// Within max_states but not within max_memory_mb: refused before anything is allocated, naming
+// max_memory_mb; the default limit builds the same graph.
+TEST(Dmdp, RefusesGraphsAboveTheMemoryLimit) {
+  const SearchProblem p = uniformProblem(8, 3, 3);
+  const auto [states, pairs] = Dmdp::countReachable(p);
+  ASSERT_LT(states, 100'000.0);
+  ASSERT_GT(Dmdp::bytesOf(states, pairs), 1024.0 * 1024.0);
+  try {
+    Dmdp d(p, 1'000'000, 1);
+    FAIL() << "expected ProblemTooLarge";
+  } catch (const ProblemTooLarge& e) {
+    EXPECT_NE(std::string(e.what()).find("max_memory_mb = 1"), std::string::npos) << e.what();
+  }
+  const Dmdp d(p, 1'000'000);
+  EXPECT_DOUBLE_EQ(static_cast<double>(d.states().size()), states);
+  SolveOptions o;
+  o.budget = 20.0;
+  o.max_memory_mb = 1;
+  for (const char* name : {"dmdp-milp", "dmdp-lp"}) {
+    try {
+      makeSolver(name)->solve(p, o);
+      ADD_FAILURE() << name << " built a graph beyond max_memory_mb";
+    } catch (const ProblemTooLarge& e) {
+      EXPECT_NE(std::string(e.what()).find("max_memory_mb = 1"), std::string::npos) << name << ": " << e.what();
+    }
+  }
+}
+
 TEST(DmdpMilp, TheoremOnePathPropertyIsChecked) {
   const SearchProblem p = uniformProblem(3, 2, 4);
   const DmdpMilp milp(p, 100'000);

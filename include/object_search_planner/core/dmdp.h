@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/solvers/solver.h"
 
 namespace osp {
 
@@ -32,8 +33,15 @@ struct DmdpAction {
 class Dmdp {
  public:
   /// Builds the reachable graph; throws ProblemTooLarge naming the sizes when the states or
-  /// state-action pairs would exceed max_states (counted before anything is allocated).
-  Dmdp(const SearchProblem& problem, std::size_t max_states);
+  /// state-action pairs would exceed max_states, or when the graph and its MILP (bytesOf) would
+  /// exceed max_memory_mb MiB, naming max_memory_mb (both counted before anything is allocated).
+  Dmdp(const SearchProblem& problem, std::size_t max_states, std::size_t max_memory_mb = kDefaultMaxMemoryMb);
+
+  /// Bytes the graph and its MILP.7 (DmdpMilp: column arrays, CLP's copies and its solve) hold
+  /// for these many states and state-action pairs. Measured: dmdp-lp's peak RSS grew 830 B a pair
+  /// from 8 to 11 objects x 3 viewpoints (35k to 541k pairs, 40 to 464 MB; states ~1/16 of pairs).
+  static constexpr double kBytesPerState = 128, kBytesPerPair = 896;
+  static double bytesOf(double states, double pairs) { return states * kBytesPerState + pairs * kBytesPerPair; }
 
   const std::vector<DmdpState>& states() const { return states_; }
   const std::vector<DmdpAction>& actions() const { return actions_; }

@@ -16,9 +16,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
-DmdpMilp::DmdpMilp(const SearchProblem& problem, std::size_t max_states)
+DmdpMilp::DmdpMilp(const SearchProblem& problem, std::size_t max_states, std::size_t max_memory_mb)
     : problem_(problem),
-      dmdp_(problem, max_states ? max_states : kDefaultDmdpMaxStates),
+      dmdp_(problem, max_states ? max_states : kDefaultDmdpMaxStates, max_memory_mb),
       model_(std::make_unique<OsiClpSolverInterface>()) {
   const auto& actions = dmdp_.actions();
   const int flow_rows = dmdp_.finalState();  // every state but the final one; states are 0..final-1
@@ -180,7 +180,7 @@ SolveResult DmdpMilpSolver::solve(const SearchProblem& problem, const SolveOptio
 SolveResult DmdpLpSolver::solve(const SearchProblem& problem, const SolveOptions& options) {
   validateOptions(options);
   const auto t0 = std::chrono::steady_clock::now();
-  DmdpMilp milp(problem, options.max_states);
+  DmdpMilp milp(problem, options.max_states, options.max_memory_mb);
   milp.setMinReward(options.min_reward);
   milp.setBudgetRow(options.budget);
   const DmdpMilp::Relaxation rel = milp.solveRelaxation();

@@ -31,6 +31,14 @@ struct Piece {
   std::int32_t action;  // viewpoint node to observe next, kHome or kInfeasible
 };
 
+// What one value piece costs as allocated, at worst: the piece three times (a vector growing
+// holds its old and its doubled array at once) and six table slots of 12 bytes (a state per
+// piece at most; the table's load is 1/4-1/2 and a rehash holds both arrays). The table's first
+// 2^16 slots come on top. max_memory_mb / this caps the pieces (adaptiveMemoryCap).
+constexpr std::size_t kSlotBytes = sizeof(std::uint64_t) + sizeof(std::uint32_t);
+constexpr std::size_t kBytesPerPiece = 3 * sizeof(Piece) + 6 * kSlotBytes;
+constexpr std::size_t kInitialSlots = std::size_t{1} << 16;
+
 struct Value {
   double lo = -kInf, hi = kInf;
   double reward = 0.0;  // expected reward from here on
@@ -42,7 +50,7 @@ struct Value {
 // Open addressing (linear probing): state key -> its first piece.
 class StateTable {
  public:
-  StateTable() { rehash(1u << 16); }
+  StateTable() { rehash(kInitialSlots); }
   std::uint32_t find(std::uint64_t key) const {
     for (std::size_t i = slotOf(key);; i = (i + 1) & mask_) {
       if (keys_[i] == key) return heads_[i];
@@ -94,11 +102,13 @@ struct Aborted {
 
 class AdaptiveDp {
  public:
-  AdaptiveDp(const SearchProblem& p, const SolveOptions& o, std::size_t max_pieces, Clock::time_point t0)
+  AdaptiveDp(const SearchProblem& p, const SolveOptions& o, std::size_t max_pieces, bool memory_binds,
+             Clock::time_point t0)
       : p_(p),
         o_(o),
         n_(static_cast<int>(p.numNodes())),
         max_pieces_(max_pieces),
+        memory_binds_(memory_binds),
         deadline_(t0 + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>(std::min(o.time_limit_s, 1e9)))) {
     const std::vector<double> sp = shortestPathClosure(p);
@@ -129,6 +139,7 @@ class AdaptiveDp {
       }
     }
     const Value v = compute(used, pos, rem);
+    if (pieces_.size() >= max_pieces_ && memory_binds_) throw Aborted{memoryLimitReason()};
     if (pieces_.size() >= max_pieces_)
       throw ProblemTooLarge("adaptive: the state space exceeds max_states = " + std::to_string(max_pieces_) +
                             " value pieces (" + std::to_string(table_.size()) +
@@ -155,6 +166,12 @@ class AdaptiveDp {
   std::size_t hits() const { return hits_; }
   std::size_t pruned() const { return pruned_; }
   std::size_t bytes() const { return table_.bytes() + pieces_.capacity() * sizeof(Piece); }
+  /// The memory cap, not max_states, limits the pieces.
+  bool memoryBinds() const { return memory_binds_; }
+  std::string memoryLimitReason() const {
+    return "memory limit reached (max_memory_mb = " + std::to_string(o_.max_memory_mb) + ", " +
+           std::to_string(max_pieces_) + " value pieces)";
+  }
 
  private:
   // One option of a state: observe w (c = travel + observation), or kHome.
@@ -366,6 +383,7 @@ class AdaptiveDp {
   const SolveOptions& o_;
   int n_;
   std::size_t max_pieces_;
+  bool memory_binds_;
   Clock::time_point deadline_;
   std::vector<double> cost_;     // t(u, w) + o_w
   std::vector<double> through_;  // lower bound: leave u, observe w, get home
@@ -390,6 +408,7 @@ class PolicyBuilder {
     if (v.action == kHome) return -1;
     const Key key{used | (static_cast<std::uint64_t>(pos) << kPositionShift), rem, t};
     if (auto it = shared_.find(key); it != shared_.end()) return it->second;
+    if (policy.nodes.size() >= max_nodes_ && dp_.memoryBinds()) throw Aborted{dp_.memoryLimitReason()};
     if (policy.nodes.size() >= max_nodes_)
       throw ProblemTooLarge("adaptive: the policy exceeds " + std::to_string(max_nodes_) + " nodes");
     const int w = v.action;
@@ -428,6 +447,12 @@ class PolicyBuilder {
 
 }  // namespace
 
+std::size_t adaptiveMemoryCap(std::size_t max_memory_mb) {
+  const std::uint64_t bytes = static_cast<std::uint64_t>(max_memory_mb) << 20;
+  const std::uint64_t fixed = kInitialSlots * kSlotBytes;
+  return bytes > fixed ? static_cast<std::size_t>((bytes - fixed) / kBytesPerPiece) : 0;
+}
+
 SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptions& options) {
   validateOptions(options);
   if (options.max_looks < 1)
@@ -441,17 +466,20 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
                           std::to_string(problem.numViewpoints()) + ")");
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  // Piece indices are 32-bit.
-  const std::size_t max_pieces =
+  // Piece indices are 32-bit; the smaller of max_states and the memory cap wins.
+  const std::size_t state_cap =
       std::min<std::size_t>(options.max_states ? options.max_states : kDefaultAdaptiveMaxStates,
                             std::numeric_limits<std::uint32_t>::max() - 1);
+  const std::size_t memory_cap = adaptiveMemoryCap(options.max_memory_mb);
+  const std::size_t max_pieces = std::min(state_cap, memory_cap);
 
   SolveResult r;
   r.solver = name();
   // The tolerance of fitsBudget, once, so that comparisons inside are exact.
   const double budget = options.budget + toleranceFor(options.budget);
-  AdaptiveDp dp(problem, options, max_pieces, t0);
+  AdaptiveDp dp(problem, options, max_pieces, memory_cap < state_cap, t0);
   double dp_reward = 0.0;
+  bool memory_hit = false;
   try {
     if (cancelled(options)) throw Aborted{"cancelled"};
     const Value root = dp.value(0, 0, budget);
@@ -468,6 +496,7 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
     const SolveResult h = HeuristicSolver().solve(problem, ho);
     r.policy = std::make_shared<const Policy>(policyFromPlan(problem, h.plan));
     r.status = SolveStatus::Feasible;
+    memory_hit = dp.memoryBinds() && a.why == dp.memoryLimitReason();
     r.message =
         "adaptive: " + a.why + " after " + std::to_string(dp.states()) +
         " states; returned the heuristic's one-look plan as a policy (every outcome follows it), not proven optimal";
@@ -491,6 +520,8 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
   r.stats["memo_hits"] = static_cast<double>(dp.hits());
   r.stats["pruned_options"] = static_cast<double>(dp.pruned());
   r.stats["memory_mb"] = static_cast<double>(dp.bytes()) / (1024.0 * 1024.0);
+  r.stats["memory_limit_mb"] = static_cast<double>(options.max_memory_mb);
+  r.stats["memory_limit_hit"] = memory_hit ? 1.0 : 0.0;
   finishResult(problem, options, r);
   r.solve_time_s = elapsed();
   return r;

@@ -21,7 +21,8 @@ namespace osp {
 
 class DmdpMilp {
  public:
-  DmdpMilp(const SearchProblem& problem, std::size_t max_states);
+  /// max_states 0: kDefaultDmdpMaxStates; max_memory_mb as in Dmdp.
+  DmdpMilp(const SearchProblem& problem, std::size_t max_states, std::size_t max_memory_mb = kDefaultMaxMemoryMb);
   ~DmdpMilp();
 
   const Dmdp& dmdp() const { return dmdp_; }

@@ -20,15 +20,22 @@ namespace osp {
 /// Value pieces stored at most (40 bytes each plus the hash table): 1-1.5 GB at the cap.
 constexpr std::size_t kDefaultAdaptiveMaxStates = 20'000'000;
 
+/// Value pieces that fit max_memory_mb (MiB), counted as allocated at worst (192 bytes a piece,
+/// growth included, beyond the table's first 768 KiB); the solver stores at most the smaller of
+/// this and max_states.
+std::size_t adaptiveMemoryCap(std::size_t max_memory_mb);
+
 /// `adaptive`: maximises the expected reward with every outcome branch home within the budget,
 /// then minimises the expected mission time. SolveResult::policy is the policy DAG, `plan` its
 /// all-success branch (a sub-policy reached again with the same state and times is shared, e.g.
 /// after "found" and "out of looks"); stats hold expected_reward, expected_mission_time,
 /// worst_mission_time, expected_looks, branches (all from evaluatePolicy, which re-checks every
 /// branch: a violation is a SolverError), policy_nodes, states, value_pieces, expansions,
-/// memo_hits, pruned_options, memory_mb. Throws ProblemTooLarge above
-/// options.max_states value pieces (default kDefaultAdaptiveMaxStates) or 58 viewpoints; at the
-/// time limit or on cancel returns the heuristic's one-look plan as a policy (Feasible).
+/// memo_hits, pruned_options, memory_mb, memory_limit_mb, memory_limit_hit. Throws
+/// ProblemTooLarge above options.max_states value pieces (default kDefaultAdaptiveMaxStates) or
+/// 58 viewpoints; at the time limit, on cancel or when the pieces fill max_memory_mb
+/// (adaptiveMemoryCap; stats.memory_limit_hit, a message naming max_memory_mb) returns the
+/// heuristic's one-look plan as a policy (Feasible).
 class AdaptiveSolver : public Solver {
  public:
   std::string name() const override { return "adaptive"; }
