@@ -12,9 +12,10 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 }
 }  // namespace
 
-SearchProblem readProblemFile(const std::string& path) {
-  if (endsWith(path, ".sop")) return readSop(path);
-  if (endsWith(path, ".yaml") || endsWith(path, ".yml") || endsWith(path, ".json")) return readProblemYaml(path);
+SearchProblem readProblemFile(const std::string& path, std::size_t max_memory_mb) {
+  if (endsWith(path, ".sop")) return readSop(path, max_memory_mb);
+  if (endsWith(path, ".yaml") || endsWith(path, ".yml") || endsWith(path, ".json"))
+    return readProblemYaml(path, max_memory_mb);
   throw InputError(path + ": unknown problem format (expected .yaml, .yml, .json or .sop)");
 }
 

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -28,11 +29,30 @@ std::string readTextFile(const std::string& path) {
   return ss.str();
 }
 
+void requireFitsMemory(double bytes, std::size_t max_memory_mb, const std::string& what) {
+  const double mib = bytes / (1024.0 * 1024.0);
+  if (mib > static_cast<double>(max_memory_mb)) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, ": needs ~%.0f MiB to load, above max_memory_mb = %zu", std::ceil(mib),
+                  max_memory_mb);
+    throw InputError(what + buf);
+  }
+}
+
+void requireFileFitsMemory(const std::string& path, double bytes_per_byte, std::size_t max_memory_mb) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return;  // not a regular file: the reader says what is wrong
+  requireFitsMemory(static_cast<double>(size) * bytes_per_byte, max_memory_mb,
+                    path + ": " + std::to_string(size) + " bytes");
+}
+
 namespace {
 
 class Reader {
  public:
-  Reader(std::string source, std::string base_dir) : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+  Reader(std::string source, std::string base_dir, std::size_t max_memory_mb)
+      : source_(std::move(source)), base_dir_(std::move(base_dir)), max_memory_mb_(max_memory_mb) {}
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& what) const {
     std::ostringstream os;
@@ -173,6 +193,9 @@ class Reader {
     if (const YAML::Node tf = root["travel_time_file"]) {
       const std::string name = string(tf, "travel_time_file");
       const std::string file = !name.empty() && name[0] != '/' && !base_dir_.empty() ? base_dir_ + "/" + name : name;
+      requireFitsMemory(
+          8.0 * static_cast<double>(nodes) * static_cast<double>(nodes), max_memory_mb_,
+          "travel_time_file: " + file + ": " + std::to_string(nodes) + " x " + std::to_string(nodes) + " travel times");
       p.travelMatrix() = readTravelTimeFile(file, nodes);
       p.finalize();
     } else if (const YAML::Node tt = root["travel_time"]) {
@@ -304,11 +327,19 @@ class Reader {
  private:
   std::string source_;
   std::string base_dir_;
+  std::size_t max_memory_mb_;
 };
+
+void requireTextFitsMemory(const std::string& text, const std::string& source, std::size_t max_memory_mb) {
+  requireFitsMemory(static_cast<double>(text.size()) * kYamlBytesPerTextByte, max_memory_mb,
+                    source + ": " + std::to_string(text.size()) + " bytes of YAML");
+}
 
 }  // namespace
 
-SearchProblem parseProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
+SearchProblem parseProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir,
+                               std::size_t max_memory_mb) {
+  requireTextFitsMemory(text, source, max_memory_mb);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -320,13 +351,15 @@ SearchProblem parseProblemYaml(const std::string& text, const std::string& sourc
     throw InputError(os.str());
   }
   try {
-    return Reader(source, base_dir).problem(root);
+    return Reader(source, base_dir, max_memory_mb).problem(root);
   } catch (const YAML::Exception& e) {
     throw InputError(source + ": malformed problem: " + e.msg);
   }
 }
 
-TeamProblem parseTeamProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
+TeamProblem parseTeamProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir,
+                                 std::size_t max_memory_mb) {
+  requireTextFitsMemory(text, source, max_memory_mb);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -338,7 +371,7 @@ TeamProblem parseTeamProblemYaml(const std::string& text, const std::string& sou
     throw InputError(os.str());
   }
   try {
-    const Reader reader(source, base_dir);
+    const Reader reader(source, base_dir, max_memory_mb);
     if (!root.IsMap() || !root["robots"]) {
       SearchProblem p = reader.problem(root);
       if (!p.budget)
@@ -360,10 +393,11 @@ bool hasRobots(const std::string& text) {
   }
 }
 
-SearchProblem readProblemYaml(const std::string& path) {
+SearchProblem readProblemYaml(const std::string& path, std::size_t max_memory_mb) {
+  requireFileFitsMemory(path, kYamlBytesPerTextByte, max_memory_mb);
   const auto dir_end = path.find_last_of('/');
-  SearchProblem p =
-      parseProblemYaml(readTextFile(path), path, dir_end == std::string::npos ? "." : path.substr(0, dir_end));
+  SearchProblem p = parseProblemYaml(readTextFile(path), path,
+                                     dir_end == std::string::npos ? "." : path.substr(0, dir_end), max_memory_mb);
   if (p.name.empty()) {
     const auto slash = path.find_last_of('/');
     std::string stem = slash == std::string::npos ? path : path.substr(slash + 1);

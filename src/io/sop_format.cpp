@@ -25,8 +25,11 @@ std::string trim(const std::string& s) {
 
 class SopParser {
  public:
-  SopParser(const std::string& text, std::string source)
-      : in_(text), source_(std::move(source)), ends_with_newline_(text.empty() || text.back() == '\n') {}
+  SopParser(const std::string& text, std::string source, std::size_t max_memory_mb)
+      : in_(text),
+        source_(std::move(source)),
+        ends_with_newline_(text.empty() || text.back() == '\n'),
+        max_memory_mb_(max_memory_mb) {}
 
   // At the line being read, or at the header key's line; without a line for a missing key.
   [[noreturn]] void fail(const std::string& what) const {
@@ -168,6 +171,8 @@ class SopParser {
     }
     const std::size_t n = pts.size();
     if (n > kMaxProblemNodes) fail("GTSP_SET_SECTION: " + std::to_string(n) + " viewpoints exceed the limit");
+    requireFitsMemory(8.0 * static_cast<double>(n) * static_cast<double>(n), max_memory_mb_,
+                      source_ + ": the travel-time matrix of " + std::to_string(n) + " nodes");
     std::vector<double>& m = p.travelMatrix();
     m.assign(n * n, 0.0);
     const bool ceil2d = weight == "CEIL_2D";
@@ -185,15 +190,20 @@ class SopParser {
   std::istringstream in_;
   std::string source_;
   bool ends_with_newline_;
+  std::size_t max_memory_mb_;
   std::map<std::string, int> header_line_;
   int line_no_ = 0;
 };
 
 }  // namespace
 
-SearchProblem parseSop(const std::string& text, const std::string& source) { return SopParser(text, source).parse(); }
+SearchProblem parseSop(const std::string& text, const std::string& source, std::size_t max_memory_mb) {
+  return SopParser(text, source, max_memory_mb).parse();
+}
 
-SearchProblem readSop(const std::string& path) { return parseSop(readTextFile(path), path); }
+SearchProblem readSop(const std::string& path, std::size_t max_memory_mb) {
+  return parseSop(readTextFile(path), path, max_memory_mb);
+}
 
 std::map<std::string, BestKnown> parseBestKnownCsv(const std::string& text, const std::string& source) {
   std::map<std::string, BestKnown> best;

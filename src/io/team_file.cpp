@@ -17,12 +17,13 @@ bool isYaml(const std::string& path) {
 }
 }  // namespace
 
-TeamProblem readTeamProblemFile(const std::string& path) {
-  if (endsWith(path, ".txt")) return readTop(path);
+TeamProblem readTeamProblemFile(const std::string& path, std::size_t max_memory_mb) {
+  if (endsWith(path, ".txt")) return readTop(path, max_memory_mb);
   if (isYaml(path)) {
+    requireFileFitsMemory(path, kYamlBytesPerTextByte, max_memory_mb);
     const auto dir_end = path.find_last_of('/');
-    TeamProblem t =
-        parseTeamProblemYaml(readTextFile(path), path, dir_end == std::string::npos ? "." : path.substr(0, dir_end));
+    TeamProblem t = parseTeamProblemYaml(readTextFile(path), path,
+                                         dir_end == std::string::npos ? "." : path.substr(0, dir_end), max_memory_mb);
     if (t.name.empty()) {
       const std::string stem = dir_end == std::string::npos ? path : path.substr(dir_end + 1);
       t.name = stem.substr(0, stem.find_last_of('.'));
@@ -33,10 +34,11 @@ TeamProblem readTeamProblemFile(const std::string& path) {
       path + ": unknown team problem format (expected .txt (TOP), .yaml, .yml or .json; a .sop file with --robots)");
 }
 
-bool isTeamProblemFile(const std::string& path) {
+bool isTeamProblemFile(const std::string& path, std::size_t max_memory_mb) {
   if (endsWith(path, ".txt")) return true;
   if (!isYaml(path)) return false;
   try {
+    requireFileFitsMemory(path, kYamlBytesPerTextByte, max_memory_mb);  // hasRobots parses it all
     return hasRobots(readTextFile(path));
   } catch (const InputError&) {
     return false;  // the one-robot reader says why it cannot read it

@@ -13,7 +13,8 @@ namespace {
 
 class TopParser {
  public:
-  TopParser(const std::string& text, std::string source) : in_(text), source_(std::move(source)) {}
+  TopParser(const std::string& text, std::string source, std::size_t max_memory_mb)
+      : in_(text), source_(std::move(source)), max_memory_mb_(max_memory_mb) {}
 
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(source_ + ":" + std::to_string(line_no_) + ": " + what);
@@ -55,6 +56,8 @@ class TopParser {
     const double n = header("n");
     if (n != std::floor(n) || n < 2 || n > static_cast<double>(kMaxProblemNodes))
       fail("n: expected an integer in [2, " + std::to_string(kMaxProblemNodes) + "], got " + std::to_string(n));
+    requireFitsMemory(8.0 * n * n, max_memory_mb_,
+                      source_ + ": n: the travel times of " + std::to_string(static_cast<long>(n)) + " points");
     const double m = header("m");
     if (m != std::floor(m) || m < 1 || m > 1000) fail("m: expected an integer in [1, 1000], got " + std::to_string(m));
     const double tmax = header("tmax");
@@ -108,14 +111,17 @@ class TopParser {
   std::istringstream in_;
   std::string source_;
   int line_no_ = 0;
+  std::size_t max_memory_mb_;
 };
 
 }  // namespace
 
-TeamProblem parseTop(const std::string& text, const std::string& source) { return TopParser(text, source).parse(); }
+TeamProblem parseTop(const std::string& text, const std::string& source, std::size_t max_memory_mb) {
+  return TopParser(text, source, max_memory_mb).parse();
+}
 
-TeamProblem readTop(const std::string& path) {
-  TeamProblem p = parseTop(readTextFile(path), path);
+TeamProblem readTop(const std::string& path, std::size_t max_memory_mb) {
+  TeamProblem p = parseTop(readTextFile(path), path, max_memory_mb);
   const auto slash = path.find_last_of('/');
   p.name = slash == std::string::npos ? path : path.substr(slash + 1);
   return p;

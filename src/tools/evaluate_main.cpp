@@ -55,13 +55,13 @@ int main(int argc, char** argv) {
       throw osp::InputError("--policy: a team takes replan or open-loop, not '" + policy_name + "'");
     if (app.count("--max-looks")) throw osp::InputError("--max-looks: not for teams");
     osp::TeamProblem team;
-    if (osp::isTeamProblemFile(path)) {
+    if (osp::isTeamProblemFile(path, max_memory_mb)) {
       if (app.count("--robots")) throw osp::InputError("--robots: " + path + " has its robots already");
       if (app.count("--budget"))
         throw osp::InputError("--budget: a team's budgets are per robot (robots[].budget, a TOP file's tmax)");
-      team = osp::readTeamProblemFile(path);
+      team = osp::readTeamProblemFile(path, max_memory_mb);
     } else {
-      const osp::SearchProblem one = osp::readProblemFile(path);
+      const osp::SearchProblem one = osp::readProblemFile(path, max_memory_mb);
       if (budget < 0) {
         if (!one.budget) throw osp::InputError("budget: missing (give 'budget' in " + path + " or --budget)");
         budget = *one.budget;
@@ -101,11 +101,11 @@ int main(int argc, char** argv) {
     bool known = false;
     for (const auto& n : osp::onlinePolicyNames()) known = known || n == policy_name;
     if (!known) throw osp::InputError("--policy: unknown policy '" + policy_name + "' (known: " + policies + ")");
-    if (app.count("--robots") || osp::isTeamProblemFile(path)) return evaluateTeam();
+    if (app.count("--robots") || osp::isTeamProblemFile(path, max_memory_mb)) return evaluateTeam();
     const bool adaptive = policy_name == "adaptive";
     if (solver_name.empty()) solver_name = adaptive ? "adaptive" : "auto";
     if (!(time_limit > 0)) time_limit = adaptive ? 60.0 : 1.0;
-    osp::SearchProblem problem = osp::readProblemFile(path);
+    osp::SearchProblem problem = osp::readProblemFile(path, max_memory_mb);
     if (budget < 0) {
       if (!problem.budget) throw osp::InputError("budget: missing (give 'budget' in " + path + " or --budget)");
       budget = *problem.budget;

@@ -76,13 +76,13 @@ int main(int argc, char** argv) {
   // A team (doc/DESIGN.md section 3a): a TOP file, a problem YAML with robots, or --robots M.
   auto solveTeam = [&]() -> int {
     osp::TeamProblem team;
-    if (osp::isTeamProblemFile(path)) {
+    if (osp::isTeamProblemFile(path, opts.max_memory_mb)) {
       if (app.count("--robots")) throw osp::InputError("--robots: " + path + " has its robots already");
       if (!budget_text.empty())
         throw osp::InputError("--budget: a team's budgets are per robot (robots[].budget, a TOP file's tmax)");
-      team = osp::readTeamProblemFile(path);
+      team = osp::readTeamProblemFile(path, opts.max_memory_mb);
     } else {
-      const osp::SearchProblem one = osp::readProblemFile(path);
+      const osp::SearchProblem one = osp::readProblemFile(path, opts.max_memory_mb);
       double tmax = 0.0;
       if (!budget_text.empty()) {
         tmax = number(budget_text, "--budget");
@@ -122,8 +122,8 @@ int main(int argc, char** argv) {
   };
 
   return osp::runCli("object_search_solve", app, argc, argv, [&]() -> int {
-    if (app.count("--robots") || osp::isTeamProblemFile(path)) return solveTeam();
-    osp::SearchProblem problem = osp::readProblemFile(path);
+    if (app.count("--robots") || osp::isTeamProblemFile(path, opts.max_memory_mb)) return solveTeam();
+    osp::SearchProblem problem = osp::readProblemFile(path, opts.max_memory_mb);
     if (!budget_text.empty()) {
       opts.budget = number(budget_text, "--budget");
       if (opts.budget < 0) throw osp::InputError("--budget: must be >= 0");

@@ -14,6 +14,8 @@
 #include "object_search_planner/io/problem_file.h"
 #include "object_search_planner/io/problem_yaml.h"
 #include "object_search_planner/io/sop_format.h"
+#include "object_search_planner/io/team_file.h"
+#include "object_search_planner/io/top_format.h"
 #include "test_support.h"
 
 using namespace osp;
@@ -166,6 +168,56 @@ TEST(ProblemYaml, BinaryMatrixSideFileRoundTripsAndIsChecked) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/small.travel_time.bin"));
   EXPECT_EQ(readProblemYaml(dir + "/small.yaml").travelMatrix(), p.travelMatrix());
   std::filesystem::remove_all(dir);
+}
+
+// Loading within max_memory_mb, refused before parsing: a YAML by its size (80 bytes of node tree
+// per byte of text; a 76 MB file took 5.6 GB), a binary matrix, an SOP or TOP matrix by the
+// nodes they declare; each message names the file and max_memory_mb. The same files load
+// within a larger limit.
+TEST(ProblemYaml, FilesThatWouldNotLoadWithinMaxMemoryMbAreRefusedBeforeParsing) {
+  const osp::test::TempDir temp("mem");
+  const std::string dir = temp.path().string();
+  const std::string yaml = dir + "/padded.yaml";
+  const std::string text = std::string(kSmall) + "# " + std::string(20'000, 'x') + "\n";  // 20 kB: 1.5 MiB parsed
+  std::ofstream(yaml) << text;
+  EXPECT_TRUE(osp::test::throwsInputError([&] { readProblemYaml(yaml, 1); }, {yaml, "max_memory_mb = 1"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { readProblemFile(yaml, 1); }, {yaml, "max_memory_mb = 1"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseProblemYaml(text, "text.yaml", "", 1); },
+                                          {"text.yaml", "bytes of YAML", "max_memory_mb = 1"}));
+  EXPECT_TRUE(osp::test::throwsInputError([&] { readTeamProblemFile(yaml, 1); }, {yaml, "max_memory_mb = 1"}));
+  EXPECT_FALSE(isTeamProblemFile(yaml, 1));  // not parsed to look for robots either
+  EXPECT_EQ(readProblemYaml(yaml, 2).numViewpoints(), 3u);
+  EXPECT_EQ(readProblemFile(yaml).numViewpoints(), 3u);
+
+  // A binary matrix of 1500 nodes (17 MiB): within the limit the YAML's text needs, not its own.
+  SearchProblem big;
+  for (int i = 0; i < 1499; ++i) big.objects.push_back({"o" + std::to_string(i), 1.0, {{{1.0 * i, 0, 0}, 0.0, 1.0}}});
+  big.finalize(1.0);
+  big.budget = 10;
+  const std::string big_yaml = dir + "/big.yaml";
+  writeProblemYamlFile(big, big_yaml, MatrixEncoding::Binary);
+  const std::size_t limit =
+      static_cast<std::size_t>(std::filesystem::file_size(big_yaml) * kYamlBytesPerTextByte / (1 << 20)) + 2;
+  ASSERT_LT(limit, 17u);
+  EXPECT_TRUE(
+      osp::test::throwsInputError([&] { readProblemYaml(big_yaml, limit); },
+                                  {"travel_time_file", "1500 x 1500", "max_memory_mb = " + std::to_string(limit)}));
+  EXPECT_EQ(readProblemYaml(big_yaml, 64).numNodes(), 1500u);
+
+  // SOP: 400 nodes declared, a 1.2 MiB matrix.
+  std::string sop =
+      "NAME: wide\nTYPE: TSP\nDIMENSION: 400\nTMAX: 10\nSETS: 400\nEDGE_WEIGHT_TYPE: CEIL_2D\n"
+      "NODE_COORD_SECTION\n";
+  for (int i = 1; i <= 400; ++i) sop += std::to_string(i) + " " + std::to_string(i) + ".0 0.0\n";
+  sop += "GTSP_SET_SECTION: set_id set_profit id-vertex-list\n0 0 1\n";
+  for (int i = 2; i <= 400; ++i) sop += std::to_string(i - 1) + " 1 " + std::to_string(i) + "\n";
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseSop(sop, "wide.sop", 1); },
+                                          {"wide.sop", "400 nodes", "max_memory_mb = 1"}));
+  EXPECT_EQ(parseSop(sop, "wide.sop", 2).numNodes(), 400u);
+
+  // TOP: n 400 declared, refused before its points are read.
+  const std::string top = "n 400\nm 2\ntmax 10\n";
+  EXPECT_TRUE(osp::test::throwsInputError([&] { parseTop(top, "wide.txt", 1); }, {"wide.txt", "max_memory_mb = 1"}));
 }
 
 TEST(ProblemYaml, MalformedInputsNameTheField) {

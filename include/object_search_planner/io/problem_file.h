@@ -4,9 +4,11 @@
 #include <string>
 
 #include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/solvers/solver.h"
 
 namespace osp {
 
-SearchProblem readProblemFile(const std::string& path);
+/// Refused before parsing when it would not load within max_memory_mb (readProblemYaml, readSop).
+SearchProblem readProblemFile(const std::string& path, std::size_t max_memory_mb = kDefaultMaxMemoryMb);
 
 }  // namespace osp

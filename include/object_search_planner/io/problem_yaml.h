@@ -6,20 +6,35 @@
 #include <vector>
 
 #include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/core/team.h"
 
 namespace osp {
 
+/// Loading within SolveOptions::max_memory_mb (doc/DESIGN.md section 5), checked before parsing:
+/// yaml-cpp's node tree holds up to kYamlBytesPerTextByte bytes per byte of text (measured: a
+/// 76 MB problem YAML took 5.6 GB, 74 per byte), a travel-time matrix of n nodes 8 n^2 bytes.
+constexpr double kYamlBytesPerTextByte = 80.0;
+/// Throws InputError "<what>: needs ~X MiB to load, above max_memory_mb = N" when bytes exceed
+/// max_memory_mb MiB.
+void requireFitsMemory(double bytes, std::size_t max_memory_mb, const std::string& what);
+/// requireFitsMemory for a file's size times bytes_per_byte, before it is read ("path: N bytes").
+void requireFileFitsMemory(const std::string& path, double bytes_per_byte, std::size_t max_memory_mb);
+
 /// Parses problem text; `source` names the file in error messages. Throws InputError
 /// ("source:line:col: field: what is wrong") for malformed input; the result is validated.
-/// `travel_time_file` names a binary matrix beside the YAML (relative to `base_dir`).
-SearchProblem parseProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir = "");
-SearchProblem readProblemYaml(const std::string& path);
+/// `travel_time_file` names a binary matrix beside the YAML (relative to `base_dir`). Text or a
+/// travel-time file that would not load within max_memory_mb is refused (requireFitsMemory).
+SearchProblem parseProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir = "",
+                               std::size_t max_memory_mb = kDefaultMaxMemoryMb);
+/// parseProblemYaml of a file, refused by its size before it is read (requireFileFitsMemory).
+SearchProblem readProblemYaml(const std::string& path, std::size_t max_memory_mb = kDefaultMaxMemoryMb);
 
 /// The team problem of doc/DESIGN.md section 4 ("Teams"): with `robots: [...]` one robot per
 /// entry; without it, the one-robot problem as a team of one (its budget required). A one-robot
 /// reader (parseProblemYaml) refuses a file with robots, naming the field.
-TeamProblem parseTeamProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir = "");
+TeamProblem parseTeamProblemYaml(const std::string& text, const std::string& source, const std::string& base_dir = "",
+                                 std::size_t max_memory_mb = kDefaultMaxMemoryMb);
 /// True when the text is a YAML mapping with a `robots` key (malformed text: false).
 bool hasRobots(const std::string& text);
 

@@ -7,12 +7,15 @@
 #include <string>
 
 #include "object_search_planner/core/problem.h"
+#include "object_search_planner/core/solvers/solver.h"
 
 namespace osp {
 
-/// Throws InputError ("source:line: what is wrong") for malformed files.
-SearchProblem parseSop(const std::string& text, const std::string& source);
-SearchProblem readSop(const std::string& path);
+/// Throws InputError ("source:line: what is wrong") for malformed files, and before the
+/// travel-time matrix is allocated when it would not fit max_memory_mb (8 bytes per entry).
+SearchProblem parseSop(const std::string& text, const std::string& source,
+                       std::size_t max_memory_mb = kDefaultMaxMemoryMb);
+SearchProblem readSop(const std::string& path, std::size_t max_memory_mb = kDefaultMaxMemoryMb);
 
 /// One row of the benchmark's best_known.csv (file,best_known,bc_upper_bound,bc_time_s,proven_optimal).
 struct BestKnown {

@@ -4,14 +4,17 @@
 
 #include <string>
 
+#include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/core/team.h"
 
 namespace osp {
 
-TeamProblem readTeamProblemFile(const std::string& path);
+/// Files that would not load within max_memory_mb are refused before parsing, naming it.
+TeamProblem readTeamProblemFile(const std::string& path, std::size_t max_memory_mb = kDefaultMaxMemoryMb);
 
 /// True for the files that are teams by themselves: .txt (TOP) and a problem YAML with robots.
-bool isTeamProblemFile(const std::string& path);
+/// (false for a YAML too large to look into within max_memory_mb: the reader then refuses it).
+bool isTeamProblemFile(const std::string& path, std::size_t max_memory_mb = kDefaultMaxMemoryMb);
 
 /// The STOP benchmark's team from a one-robot problem: `robots` identical robots at its start,
 /// each with ceil(tmax / robots) (Nguyen et al. 2025). Throws InputError for robots < 1.

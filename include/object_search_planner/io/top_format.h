@@ -8,14 +8,16 @@
 #include <optional>
 #include <string>
 
+#include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/core/team.h"
 
 namespace osp {
 
 /// Throws InputError ("source:line: what is wrong") for malformed files, e.g. a point count
-/// that disagrees with n.
-TeamProblem parseTop(const std::string& text, const std::string& source);
-TeamProblem readTop(const std::string& path);
+/// that disagrees with n, or n whose travel times (8 n^2 bytes) would not fit max_memory_mb.
+TeamProblem parseTop(const std::string& text, const std::string& source,
+                     std::size_t max_memory_mb = kDefaultMaxMemoryMb);
+TeamProblem readTop(const std::string& path, std::size_t max_memory_mb = kDefaultMaxMemoryMb);
 
 /// One row of shared/benchmarks/top/best_known.csv (instance,best,proven,chao1996).
 struct TopBestKnown {
