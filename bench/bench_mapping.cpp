@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 #include <random>
+#include <sys/resource.h>
 
 #include "object_search_planner/io/planner_params.h"
 #include "object_search_planner/mapping/viewpoint_generator.h"
@@ -14,6 +15,26 @@
 using namespace osp;
 using Clock = std::chrono::steady_clock;
 static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// `count` candidates on traversable cells reachable from `start` (fixed seed).
+static std::vector<Candidate> reachableCandidates(const ProblemBuilder& builder, const Pose2D& start, std::size_t count,
+                                                  unsigned seed) {
+  const OccupancyGrid& g = builder.grid();
+  const auto reach = builder.planner().reachableFrom({start.x, start.y});
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> ux(0, g.width - 1), uy(0, g.height - 1);
+  std::vector<Candidate> cands;
+  while (cands.size() < count) {
+    const int x = ux(rng), y = uy(rng);
+    double wx, wy;
+    g.cellCenter(x, y, wx, wy);
+    if (!builder.traversable()[static_cast<std::size_t>(y) * g.width + x] ||
+        !builder.planner().isReachable(reach, {wx, wy}))
+      continue;
+    cands.push_back({"c" + std::to_string(cands.size()), "obj", wx, wy, 0.8, 0.9, 1.0});
+  }
+  return cands;
+}
 
 // The node's case of issue 25: 5000 candidates, max_viewpoints_total 6000, a 5 s call whose build
 // may use half (2.5 s). Cold (a new builder: sampling and grid searches stop at the deadline) and
@@ -24,22 +45,7 @@ static void deadlineCase(const std::string& map, ProblemBuildOptions opts, std::
   const OccupancyGrid g = readMapServerYaml(map);
   auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, opts.obstacle_height, opts.octomap_resolution));
   const Pose2D start{20.65, 22.85, 0.0};
-  std::vector<Candidate> cands;
-  {
-    const ProblemBuilder probe(g, world, opts);
-    const auto reach = probe.planner().reachableFrom({start.x, start.y});
-    std::mt19937 rng(5000);
-    std::uniform_int_distribution<int> ux(0, g.width - 1), uy(0, g.height - 1);
-    while (cands.size() < 5000) {
-      const int x = ux(rng), y = uy(rng);
-      double wx, wy;
-      g.cellCenter(x, y, wx, wy);
-      if (!probe.traversable()[static_cast<std::size_t>(y) * g.width + x] ||
-          !probe.planner().isReachable(reach, {wx, wy}))
-        continue;
-      cands.push_back({"c" + std::to_string(cands.size()), "obj", wx, wy, 0.8, 0.9, 1.0});
-    }
-  }
+  const std::vector<Candidate> cands = reachableCandidates(ProblemBuilder(g, world, opts), start, 5000, 5000);
   auto run = [&](const ProblemBuilder& builder, const Pose2D& robot, double limit, const char* what) {
     ProblemBuildReport report;
     const auto t0 = Clock::now();
@@ -69,6 +75,34 @@ static void deadlineCase(const std::string& map, ProblemBuildOptions opts, std::
   run(builder, robot, 0.0, "warm");
 }
 
+// Peak memory of a map's planning parts (OcTree, ProblemBuilder: masks, planning grid) per cell
+// on square maps at 0.05 m with 10% of the cells occupied at random (no two walls share a voxel
+// column less than this), the planner's defaults: the constants of mapMemoryBytes.
+static void mapMemoryCase(const ProblemBuildOptions& opts) {
+  std::printf("\n| map | cells | estimate MiB | peak RSS growth MiB |\n|---|---|---|---|\n");
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const long before = ru.ru_maxrss;  // each map is larger than the last: the peak is its own
+  for (int side : {1000, 2000, 3000}) {
+    OccupancyGrid g;
+    g.width = g.height = side;
+    g.resolution = 0.05;
+    g.data.assign(static_cast<std::size_t>(side) * side, 0);
+    std::mt19937 rng(side);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (auto& c : g.data) c = u(rng) < 0.1 ? 100 : 0;
+    const double estimate = mapMemoryBytes(g, opts) / (1 << 20);
+    {
+      auto world =
+          std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, opts.obstacle_height, opts.octomap_resolution));
+      const ProblemBuilder builder(g, world, opts);
+      getrusage(RUSAGE_SELF, &ru);
+    }
+    std::printf("| %dx%d @0.05, 10%% occupied | %d | %.0f | %.0f |\n", side, side, side * side, estimate,
+                (ru.ru_maxrss - before) / 1024.0);
+  }
+}
+
 int main(int argc, char** argv) {
   const std::string root = argc > 1 ? argv[1] : ".";
   const std::string out = argc > 2 ? argv[2] : root + "/bench/results/mapping.csv";
@@ -76,6 +110,10 @@ int main(int argc, char** argv) {
   csv << "map,candidates,load_s,inflation_s,octree_s,viewpoints_s,travel_times_s,viewpoints,total_s\n";
   const std::string map = root + "/test/data/maps/willow_garage/willow-2010-02-18-0.10.yaml";
   const ProblemBuildOptions opts = readBuildOptions(root + "/config/planner.yaml");
+  if (argc > 3 && std::string(argv[3]) == "map-memory") {
+    mapMemoryCase(opts);
+    return 0;
+  }
   if (argc > 3 && std::string(argv[3]) == "deadline") {
     deadlineCase(map, opts, csv);
     return 0;
@@ -124,19 +162,7 @@ int main(int argc, char** argv) {
         std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, opts.obstacle_height, opts.octomap_resolution));
     const ProblemBuilder builder(g, world, opts);
     const Pose2D start{20.65, 22.85, 0.0};
-    const auto reach = builder.planner().reachableFrom({start.x, start.y});
-    std::mt19937 rng(1000);
-    std::uniform_int_distribution<int> ux(0, g.width - 1), uy(0, g.height - 1);
-    std::vector<Candidate> cands;
-    while (cands.size() < 1000) {
-      const int x = ux(rng), y = uy(rng);
-      double wx, wy;
-      g.cellCenter(x, y, wx, wy);
-      if (!builder.traversable()[static_cast<std::size_t>(y) * g.width + x] ||
-          !builder.planner().isReachable(reach, {wx, wy}))
-        continue;
-      cands.push_back({"c" + std::to_string(cands.size()), "obj", wx, wy, 0.8, 0.9, 1.0});
-    }
+    std::vector<Candidate> cands = reachableCandidates(builder, start, 1000, 1000);
     ProblemBuildReport cold;
     auto t0 = Clock::now();
     const SearchProblem p = builder.build(start, cands, Point2{start.x, start.y}, cold);

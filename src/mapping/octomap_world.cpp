@@ -4,10 +4,55 @@
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "object_search_planner/core/errors.h"
 
 namespace osp {
+
+namespace {
+// Many SLAM maps draw walls in the grey between the thresholds (unknown in trinary mode, e.g.
+// Willow Garage): unknown cells within two cells of free space block the view as walls do.
+bool blocksView(const OccupancyGrid& g, int cx, int cy, int occupied_value, bool unknown_boundary_blocks) {
+  const int v = g.at(cx, cy);
+  if (v >= occupied_value) return true;
+  if (v >= 0 || !unknown_boundary_blocks) return false;
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx)
+      if (g.inBounds(cx + dx, cy + dy) && g.at(cx + dx, cy + dy) >= 0 && g.at(cx + dx, cy + dy) < occupied_value)
+        return true;
+  return false;
+}
+}  // namespace
+
+double OctomapWorld::voxelsFromGrid(const OccupancyGrid& g, double obstacle_height, double resolution,
+                                    int occupied_value, bool unknown_boundary_blocks) {
+  validateGrid(g);
+  if (!std::isfinite(obstacle_height) || !(obstacle_height > 0) || !std::isfinite(resolution) || !(resolution > 0))
+    return 0.0;  // fromGrid refuses these
+  const double layers = std::ceil(obstacle_height / resolution);
+  const double ratio = g.resolution / resolution;  // cell side in voxels
+  if (ratio >= 1) {                                // sub x sub columns per blocking cell
+    const double sub = std::ceil(ratio);
+    double blocking = 0;
+    for (int cy = 0; cy < g.height; ++cy)
+      for (int cx = 0; cx < g.width; ++cx) blocking += blocksView(g, cx, cy, occupied_value, unknown_boundary_blocks);
+    return blocking * sub * sub * layers;
+  }
+  // Cells finer than voxels: the columns of k x k cell blocks holding a blocking cell.
+  const int k = std::max(1, static_cast<int>(std::lround(1.0 / ratio)));
+  const std::size_t bw = static_cast<std::size_t>(g.width / k + 1), bh = static_cast<std::size_t>(g.height / k + 1);
+  std::vector<bool> column(bw * bh, false);
+  double columns = 0;
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx) {
+      const std::size_t c = static_cast<std::size_t>(cy / k) * bw + static_cast<std::size_t>(cx / k);
+      if (column[c] || !blocksView(g, cx, cy, occupied_value, unknown_boundary_blocks)) continue;
+      column[c] = true;
+      ++columns;
+    }
+  return columns * layers;
+}
 
 OctomapWorld::OctomapWorld(double resolution) {
   if (!std::isfinite(resolution) || !(resolution > 0))
@@ -28,21 +73,9 @@ OctomapWorld OctomapWorld::fromGrid(const OccupancyGrid& g, double obstacle_heig
     throw InputError("octomap_resolution: " + std::to_string(resolution) + " m is too fine for map cells of " +
                      std::to_string(g.resolution) + " m and obstacle_height " + std::to_string(obstacle_height) + " m");
   const int sub = std::max(1, static_cast<int>(std::ceil(g.resolution / resolution)));
-  // Many SLAM maps draw walls in the grey between the thresholds (unknown in trinary mode, e.g.
-  // Willow Garage): unknown cells within two cells of free space block the view as walls do.
-  auto blocks = [&](int cx, int cy) {
-    const int v = g.at(cx, cy);
-    if (v >= occupied_value) return true;
-    if (v >= 0 || !unknown_boundary_blocks) return false;
-    for (int dy = -2; dy <= 2; ++dy)
-      for (int dx = -2; dx <= 2; ++dx)
-        if (g.inBounds(cx + dx, cy + dy) && g.at(cx + dx, cy + dy) >= 0 && g.at(cx + dx, cy + dy) < occupied_value)
-          return true;
-    return false;
-  };
   for (int cy = 0; cy < g.height; ++cy)
     for (int cx = 0; cx < g.width; ++cx) {
-      if (!blocks(cx, cy)) continue;
+      if (!blocksView(g, cx, cy, occupied_value, unknown_boundary_blocks)) continue;
       for (int sy = 0; sy < sub; ++sy)
         for (int sx = 0; sx < sub; ++sx) {
           const double gx = (cx + (sx + 0.5) / sub) * g.resolution, gy = (cy + (sy + 0.5) / sub) * g.resolution;

@@ -601,4 +601,26 @@ SearchProblem buildSearchProblem(const OccupancyGrid& grid, const OctomapWorld& 
   return builder.build(start, candidates, o.home, report, generated);
 }
 
+double mapMemoryBytes(const OccupancyGrid& grid, const ProblemBuildOptions& o, bool extruded) {
+  validateGrid(grid);
+  const double cells = static_cast<double>(grid.width) * static_cast<double>(grid.height);
+  const double voxels = extruded ? OctomapWorld::voxelsFromGrid(grid, o.obstacle_height, o.octomap_resolution,
+                                                                o.traversability.occupied_value)
+                                 : 0.0;
+  return cells * kMapBytesPerCell + voxels * kOctreeBytesPerVoxel;
+}
+
+void requireMapFitsMemory(const OccupancyGrid& grid, const ProblemBuildOptions& o, std::size_t max_memory_mb,
+                          const std::string& name, bool extruded) {
+  const double mib = mapMemoryBytes(grid, o, extruded) / (1024.0 * 1024.0);
+  if (mib > static_cast<double>(max_memory_mb)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  ": %d x %d cells at %g m (with its OcTree at %g m) need ~%.0f MiB to plan on, above max_memory_mb = "
+                  "%zu (a coarser map or octomap_resolution, or a larger max_memory_mb)",
+                  grid.width, grid.height, grid.resolution, o.octomap_resolution, std::ceil(mib), max_memory_mb);
+    throw InputError(name + buf);
+  }
+}
+
 }  // namespace osp

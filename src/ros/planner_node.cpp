@@ -535,6 +535,8 @@ void PlannerNode::noteRefusal(const std::string& message, bool count_call) {
 }
 
 std::shared_ptr<PlannerNode::World> PlannerNode::makeWorld(const OccupancyGrid& grid, const PlannerParams& p) {
+  // Refused before the OcTree and the masks are built when they would not fit max_memory_mb.
+  requireMapFitsMemory(grid, p.build, static_cast<std::size_t>(p.max_memory_mb), "map");
   auto w = std::make_shared<World>();
   w->octomap =
       std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(grid, p.build.obstacle_height, p.build.octomap_resolution));

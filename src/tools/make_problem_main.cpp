@@ -49,11 +49,17 @@ int main(int argc, char** argv) {
       ->check(osp::inputFile());
   app.add_option("--out", out_path, "problem YAML (default: stdout)");
   app.add_option("--image", image_path, "PNG of the map, candidates, viewpoints and rays");
+  std::size_t max_memory_mb = osp::kDefaultCliMaxMemoryMb;
+  app.add_option("--max-memory-mb", max_memory_mb,
+                 "memory limit in MiB: a map whose planning parts would need more is refused (mapMemoryBytes)")
+      ->check(osp::integerIn(1, 1LL << 30))
+      ->capture_default_str();
   return osp::runCli("object_search_make_problem", app, argc, argv, [&]() -> int {
     std::vector<std::string> warnings;
     const osp::OccupancyGrid grid = osp::readMapServerYaml(map_path, &warnings);
     const osp::ProblemBuildOptions opts =
         params_path.empty() ? osp::ProblemBuildOptions{} : osp::readBuildOptions(params_path);
+    osp::requireMapFitsMemory(grid, opts, max_memory_mb, map_path, octomap_path.empty());
     const osp::CandidatesFile cands = osp::readCandidatesFile(cands_path);
     if (cands.frame_id != "map")
       throw osp::InputError(cands_path + ": frame_id: '" + cands.frame_id +

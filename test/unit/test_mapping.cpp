@@ -557,13 +557,22 @@ TEST(ProblemBuilder, TheViewpointCapKeepsEveryObjectsBestFirst) {
 
 // A build past its deadline still answers: the start and one viewpoint measured, the rest
 // skipped with the reason; with time, everything.
-TEST(ProblemBuilder, ADeadlineStopsSamplingAndGridSearchesWithTheBestFirst) {
-  const OccupancyGrid g = emptyGrid(80, 80);
+// Four candidates in a row on an empty 8 x 8 m map (the deadline tests).
+struct RowOfFour {
+  OccupancyGrid g = emptyGrid(80, 80);
   ProblemBuildOptions o;
-  o.traversability.robot_radius = 0.1;
   std::vector<Candidate> cands;
-  for (int k = 0; k < 4; ++k) cands.push_back({"o" + std::to_string(k), "x", 1.5 + 1.5 * k, 4.0, 0.8, 1.0, 1.0});
-  auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution));
+  std::shared_ptr<OctomapWorld> world;
+  RowOfFour() {
+    o.traversability.robot_radius = 0.1;
+    for (int k = 0; k < 4; ++k) cands.push_back({"o" + std::to_string(k), "x", 1.5 + 1.5 * k, 4.0, 0.8, 1.0, 1.0});
+    world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution));
+  }
+};
+
+TEST(ProblemBuilder, ADeadlineStopsSamplingAndGridSearchesWithTheBestFirst) {
+  const RowOfFour scene;
+  const auto& [g, o, cands, world] = scene;
   const ProblemBuilder late(g, world, o);
   ProblemBuildReport report;
   const SearchProblem p =
@@ -586,12 +595,8 @@ TEST(ProblemBuilder, ADeadlineStopsSamplingAndGridSearchesWithTheBestFirst) {
 // stops in the assembly alone: the start, home and one viewpoint, the best of the first object,
 // with the legs of the full build; a deadline never reached gives the same matrix bit for bit.
 TEST(ProblemBuilder, ADeadlineStopsTheMatrixAssemblyWithTheBestFirst) {
-  const OccupancyGrid g = emptyGrid(80, 80);
-  ProblemBuildOptions o;
-  o.traversability.robot_radius = 0.1;
-  std::vector<Candidate> cands;
-  for (int k = 0; k < 4; ++k) cands.push_back({"o" + std::to_string(k), "x", 1.5 + 1.5 * k, 4.0, 0.8, 1.0, 1.0});
-  auto world = std::make_shared<OctomapWorld>(OctomapWorld::fromGrid(g, o.obstacle_height, o.octomap_resolution));
+  const RowOfFour scene;
+  const auto& [g, o, cands, world] = scene;
   const ProblemBuilder builder(g, world, o);
   const Pose2D start{0.5, 0.5, 0.3};
   const Point2 home{7.0, 1.0};
@@ -630,6 +635,33 @@ TEST(ProblemBuilder, ADeadlineStopsTheMatrixAssemblyWithTheBestFirst) {
   for (const auto& [id, why] : late_report.skipped) EXPECT_NE(why.find("deadline"), std::string::npos) << id << why;
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) EXPECT_EQ(late.travel(a, b), full.travel(a, b)) << a << " -> " << b;
+}
+
+// A map is held to max_memory_mb before its OcTree and masks are built (issue 26: a 10000 x 10000
+// map with 10% obstacles grew the node past 7.8 GB): mapMemoryBytes counts 16 B a cell and 72 B
+// a voxel the OcTree would extrude (a column per voxel column holding a blocking cell).
+TEST(MapMemory, AMapBeyondMaxMemoryMbIsRefusedBeforeItsPartsAreBuilt) {
+  OccupancyGrid fine = emptyGrid(10, 10, 0.05);  // 2 x 2 cells per 0.1 m voxel column
+  setCell(fine, 3, 3);
+  EXPECT_DOUBLE_EQ(OctomapWorld::voxelsFromGrid(fine, 2.0, 0.1), 20.0);
+  setCell(fine, 2, 2);  // the same column
+  EXPECT_DOUBLE_EQ(OctomapWorld::voxelsFromGrid(fine, 2.0, 0.1), 20.0);
+  setCell(fine, 4, 3);  // the next one
+  EXPECT_DOUBLE_EQ(OctomapWorld::voxelsFromGrid(fine, 2.0, 0.1), 40.0);
+  OccupancyGrid coarse = emptyGrid(10, 10, 0.2);  // 2 x 2 columns per cell
+  setCell(coarse, 5, 5);
+  EXPECT_DOUBLE_EQ(OctomapWorld::voxelsFromGrid(coarse, 2.0, 0.1), 80.0);
+
+  ProblemBuildOptions o;
+  EXPECT_DOUBLE_EQ(mapMemoryBytes(fine, o), 100 * kMapBytesPerCell + 40 * kOctreeBytesPerVoxel);
+  EXPECT_DOUBLE_EQ(mapMemoryBytes(fine, o, false), 100 * kMapBytesPerCell);  // an OcTree from a file
+  OccupancyGrid wide = emptyGrid(400, 400);  // 160k cells: 2.4 MiB; then 10% walls: 22 MiB more
+  EXPECT_NO_THROW(requireMapFitsMemory(wide, o, 3, "wide.yaml"));
+  for (int y = 0; y < 400; ++y)
+    for (int x = 0; x < 400; x += 10) setCell(wide, x, y);
+  EXPECT_TRUE(osp::test::throwsInputError([&] { requireMapFitsMemory(wide, o, 3, "wide.yaml"); },
+                                          {"wide.yaml", "400 x 400", "max_memory_mb = 3"}));
+  EXPECT_NO_THROW(requireMapFitsMemory(wide, o, kDefaultMaxMemoryMb, "wide.yaml"));
 }
 
 // Identification models: the default is the formula of viewpoint_generator.h on the view's

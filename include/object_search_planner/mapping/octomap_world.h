@@ -20,6 +20,11 @@ class OctomapWorld {
   /// becomes a column of occupied voxels from 0 to obstacle_height.
   static OctomapWorld fromGrid(const OccupancyGrid& grid, double obstacle_height, double resolution,
                                int occupied_value = kOccupiedValue, bool unknown_boundary_blocks = true);
+  /// About how many voxels fromGrid marks, counted without building the tree (one pass over the
+  /// grid): ceil(obstacle_height / resolution) per voxel column holding a blocking cell (columns
+  /// taken as blocks of cells aligned with the grid). For mapMemoryBytes.
+  static double voxelsFromGrid(const OccupancyGrid& grid, double obstacle_height, double resolution,
+                               int occupied_value = kOccupiedValue, bool unknown_boundary_blocks = true);
   /// Reads a binary (.bt) or full (.ot) OcTree; throws InputError naming the file.
   static OctomapWorld fromFile(const std::string& path);
 

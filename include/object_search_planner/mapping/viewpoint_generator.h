@@ -238,4 +238,17 @@ double turnAngle(const Point2& from, double from_yaw, const Point2& to, std::opt
 /// Throws InputError naming the parameter when an option is out of range.
 void validateBuildOptions(const ProblemBuildOptions& options);
 
+/// What a map costs the planner, counted before its parts are built (doc/DESIGN.md section 5):
+/// kMapBytesPerCell per grid cell (the grid and the node's copy of it, the inflation's distance
+/// transform and masks, the planning grid) and, with `extruded` (the OcTree from the grid, not a
+/// file), kOctreeBytesPerVoxel per voxel of OctomapWorld::voxelsFromGrid. Measured with
+/// `bench_mapping ROOT OUT map-memory` (square maps at 0.05 m, 10% occupied at random, the
+/// defaults: 125, 499 and 1121 MiB of peak RSS for 1, 4 and 9 M cells, 66-67 bytes a voxel).
+constexpr double kMapBytesPerCell = 16.0, kOctreeBytesPerVoxel = 72.0;
+double mapMemoryBytes(const OccupancyGrid& grid, const ProblemBuildOptions& options, bool extruded = true);
+/// Throws InputError "<name>: W x H cells ... need ~X MiB, above max_memory_mb = N" when
+/// mapMemoryBytes exceeds max_memory_mb MiB: the map is refused before anything is built.
+void requireMapFitsMemory(const OccupancyGrid& grid, const ProblemBuildOptions& options, std::size_t max_memory_mb,
+                          const std::string& name, bool extruded = true);
+
 }  // namespace osp
