@@ -10,7 +10,7 @@ base_frame: base_link          # robot frame; map -> base_frame from tf2 is the 
 start_from_tf: true            # false: use ~start (or the map origin)
 solver: auto                   # auto | dp | compact-milp | heuristic | dmdp-milp | adaptive | adaptive-milp
 planning_timeout: 10.0         # [s] wall-clock limit of a whole call: waiting, building, solving, publishing
-max_memory_mb: 1024            # [MiB] memory limit of a solve (the DP stops there with its best plan)
+max_memory_mb: 1024            # [MiB] memory limit of a call: solvers (best plan kept) and the map (refused above it)
 candidate_tf_timeout: 0.05     # [s] how long a candidates message waits for its transform
 replan_on_result: true         # replan with the remaining budget on every ObservationResult
 dump_dir: ""                   # write problem YAML + plan JSON of every plan here ("" = off)

@@ -46,7 +46,9 @@ std::vector<ParamSpec> makeTable() {
        "wall-clock limit of a whole call: waiting, building the problem, solving and publishing",
        OSP_FIELD(planning_timeout)},
       {"max_memory_mb", T::Int, "MiB", kAtLeastOne,
-       "memory limit of a solve (the DP's labels): past it the answer is the best plan found, marked not proven",
+       "memory limit of a call: the solvers' storage (DP labels, adaptive value pieces, DMDP, CBC/CLP children) and "
+       "the map (refused when its planning parts would exceed it); a solver stopped by it answers its best plan, "
+       "marked not proven",
        OSP_FIELD(max_memory_mb)},
       {"candidate_tf_timeout", T::Double, "s", kNonNegative,
        "how long a candidates message waits for its transform (one lookup per message)",
