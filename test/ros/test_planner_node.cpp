@@ -655,6 +655,26 @@ TEST(PlannerNode, ARejectedMapIsReported) {
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("rejected"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("/no_map_here"), std::string::npos) << r.message;
+  // A valid map whose OcTree and masks would exceed max_memory_mb (1024): 4000 x 4000 cells with
+  // a wall every 10th column, ~1340 MiB by mapMemoryBytes. Refused before it is built, saying so.
+  nav_msgs::OccupancyGrid huge;
+  huge.header.frame_id = "map";
+  huge.info.width = huge.info.height = 4000;
+  huge.info.resolution = 0.05f;
+  huge.info.origin.orientation.w = 1.0;
+  huge.data.assign(4000u * 4000u, 0);
+  for (std::size_t y = 0; y < 4000; ++y)
+    for (std::size_t x = 0; x < 4000; x += 10) huge.data[y * 4000 + x] = 100;
+  pub.publish(huge);
+  waitFor(
+      [&] {
+        r = call("/planner_nomap", 60.0);
+        return r.message.find("max_memory_mb") != std::string::npos;
+      },
+      30.0);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("4000 x 4000 cells"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("above max_memory_mb = 1024"), std::string::npos) << r.message;
 }
 
 // The action: feedback while the heuristic runs to its time limit, a result with the plan, and an
