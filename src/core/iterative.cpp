@@ -49,7 +49,7 @@ namespace {
 class IterativeMilp {
  public:
   IterativeMilp(const SearchProblem& p, const SolveOptions& o, const IterativeLimits& limits)
-      : p_(p), o_(o), limits_(limits), milp_(p, o.max_states), deadline_(Deadline::of(o)) {
+      : p_(p), o_(o), limits_(limits), milp_(p, o.max_states, o.max_memory_mb), deadline_(Deadline::of(o)) {
     milp_.setRunControls(o.cancel, cbcFault(o), o.cbc_extra_args);
   }
 
