@@ -51,26 +51,38 @@ if(NOT OSP_CORE_ONLY)
   generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
   catkin_package(
     INCLUDE_DIRS include
-    LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+    LIBRARIES ${PROJECT_NAME}_ros ${PROJECT_NAME}_io ${PROJECT_NAME}_sim ${PROJECT_NAME}_stochastic
+      ${PROJECT_NAME}_perception ${PROJECT_NAME}_mapping ${PROJECT_NAME}_solvers ${PROJECT_NAME}_model
     CATKIN_DEPENDS ${ROS_COMPONENTS} message_runtime)
 else()
   enable_testing()
   set(CATKIN_PACKAGE_BIN_DESTINATION bin)
 endif()
 
-# ---------------------------------------------------------------- core library (no ROS headers)
-add_library(${PROJECT_NAME}_core
+# ---------------------------------------------------------------- core libraries (no ROS headers)
+# The core in layers (doc/DESIGN.md section 2), each linking the layers below it and only the
+# third-party libraries it uses; nothing links upwards:
+#   model <- solvers <- stochastic          model <- mapping <- sim
+#   model <- perception                     solvers + mapping <- io
+# CBC/CLP are private to the solvers: their headers and the CBC driver (src/core/solvers/*.h)
+# stay inside it, and no public header names a Coin type (checked below). The executables, tests
+# and ROS targets link the umbrella ${PROJECT_NAME}_core.
+
+# model: the problem, teams, plans and policies (their exact evaluation); geometry.h, errors.h
+add_library(${PROJECT_NAME}_model
   src/core/problem.cpp
   src/core/team.cpp
-  src/core/solvers/team_solver.cpp
-  src/core/solvers/team_heuristic.cpp
-  src/core/solvers/team_auto.cpp
-  src/core/solvers/team_branch_price.cpp
-  src/core/solvers/solver.cpp
-  src/core/solvers/dp.cpp
+  src/core/stochastic/policy.cpp)
+target_include_directories(${PROJECT_NAME}_model PUBLIC include)
+
+# solvers: every solver makeSolver names (the adaptive ones too), the team solvers, bounds, CBC
+add_library(${PROJECT_NAME}_solvers
+  src/core/isolation.cpp
   src/core/dmdp.cpp
   src/core/iterative.cpp
-  src/core/isolation.cpp
+  src/core/random_problem.cpp
+  src/core/solvers/solver.cpp
+  src/core/solvers/dp.cpp
   src/core/solvers/cbc_milp.cpp
   src/core/solvers/dmdp_milp.cpp
   src/core/solvers/insertion.cpp
@@ -78,23 +90,46 @@ add_library(${PROJECT_NAME}_core
   src/core/solvers/vns_moves.cpp
   src/core/solvers/compact_milp.cpp
   src/core/solvers/bounds.cpp
-  src/core/random_problem.cpp
-  src/core/stochastic/policy.cpp
-  src/core/stochastic/policy_follower.cpp
+  src/core/solvers/team_solver.cpp
+  src/core/solvers/team_heuristic.cpp
+  src/core/solvers/team_auto.cpp
+  src/core/solvers/team_branch_price.cpp
   src/core/stochastic/adaptive.cpp
-  src/core/stochastic/adaptive_milp.cpp
+  src/core/stochastic/adaptive_milp.cpp)
+target_include_directories(${PROJECT_NAME}_solvers PRIVATE src)
+target_link_libraries(${PROJECT_NAME}_solvers PUBLIC ${PROJECT_NAME}_model PRIVATE PkgConfig::CBC)
+
+# stochastic: online policies, following a policy, Monte-Carlo simulation (solvers by name)
+add_library(${PROJECT_NAME}_stochastic
+  src/core/stochastic/policy_follower.cpp
   src/core/stochastic/online_policies.cpp
   src/core/stochastic/simulate.cpp
-  src/core/stochastic/team_simulate.cpp
+  src/core/stochastic/team_simulate.cpp)
+target_link_libraries(${PROJECT_NAME}_stochastic PUBLIC ${PROJECT_NAME}_solvers)
+
+# mapping: grids, OctoMap, viewpoints and travel times -> SearchProblem / TeamProblem
+add_library(${PROJECT_NAME}_mapping
   src/mapping/occupancy_grid.cpp
   src/mapping/grid_paths.cpp
   src/mapping/octomap_world.cpp
   src/mapping/viewpoint_generator.cpp
   src/mapping/sensor_model.cpp
-  src/mapping/motion_model.cpp
+  src/mapping/motion_model.cpp)
+target_include_directories(${PROJECT_NAME}_mapping PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_mapping PUBLIC ${PROJECT_NAME}_model ${OCTOMAP_LIBRARIES}
+  PRIVATE opencv_imgcodecs opencv_imgproc yaml-cpp Threads::Threads)
+
+# perception: colour-histogram detection, candidate fusion, SIFT identification
+add_library(${PROJECT_NAME}_perception
   src/perception/colour_histogram.cpp
   src/perception/sift_identifier.cpp
-  src/perception/candidate_fusion.cpp
+  src/perception/candidate_fusion.cpp)
+target_include_directories(${PROJECT_NAME}_perception PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_perception PUBLIC ${PROJECT_NAME}_model opencv_core opencv_features2d
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d yaml-cpp)
+
+# io: problem and team files (YAML, SOP, TOP), plan JSON, the parameter table and config files
+add_library(${PROJECT_NAME}_io
   src/io/problem_yaml.cpp
   src/io/sop_format.cpp
   src/io/top_format.cpp
@@ -102,15 +137,43 @@ add_library(${PROJECT_NAME}_core
   src/io/plan_json.cpp
   src/io/problem_file.cpp
   src/io/planner_params.cpp
-  src/io/parameter_table.cpp
+  src/io/parameter_table.cpp)
+target_link_libraries(${PROJECT_NAME}_io PUBLIC ${PROJECT_NAME}_solvers ${PROJECT_NAME}_mapping
+  nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+
+# sim: the simulated world and camera, map images, mission reports, the executor's state machine
+add_library(${PROJECT_NAME}_sim
   src/sim/sim_world.cpp
   src/sim/scene_renderer.cpp
   src/sim/mission_report.cpp
   src/sim/map_image.cpp
   src/sim/mission_state_machine.cpp)
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_core PUBLIC
-  PkgConfig::CBC ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(${PROJECT_NAME}_sim PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_mapping opencv_core nlohmann_json::nlohmann_json
+  PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp)
+
+set(OSP_CORE_LAYERS model solvers stochastic mapping perception io sim)
+set(OSP_CORE_LIBRARIES)
+foreach(layer ${OSP_CORE_LAYERS})
+  list(APPEND OSP_CORE_LIBRARIES ${PROJECT_NAME}_${layer})
+  # A shared layer (the catkin build) must resolve every symbol in the layers it links: a
+  # reference upwards fails its link instead of working by luck of the link order.
+  if(BUILD_SHARED_LIBS AND NOT OSP_SANITIZE)
+    target_link_options(${PROJECT_NAME}_${layer} PRIVATE -Wl,--no-undefined)
+  endif()
+endforeach()
+add_library(${PROJECT_NAME}_core INTERFACE)
+target_link_libraries(${PROJECT_NAME}_core INTERFACE ${OSP_CORE_LIBRARIES} Threads::Threads)
+
+# No public header may include a Coin (CBC/CLP/Osi/Cgl) header: CBC is the solvers' private affair.
+file(GLOB_RECURSE OSP_PUBLIC_HEADERS "${CMAKE_CURRENT_SOURCE_DIR}/include/*.h")
+foreach(header ${OSP_PUBLIC_HEADERS})
+  file(STRINGS "${header}" coin_includes REGEX "^#include [<\"]coin/")
+  if(coin_includes)
+    message(FATAL_ERROR "${header} includes a Coin header (${coin_includes}): keep CBC inside the solvers "
+      "library (src/core/solvers/*.h)")
+  endif()
+endforeach()
 
 # ---------------------------------------------------------------- command-line tools
 add_executable(object_search_solve src/tools/solve_main.cpp)
@@ -303,7 +366,7 @@ endif()
 # Everything a user runs or loads: every node and CLI, the launch files and the configs with
 # the data they name (data/: never test/data), the rviz setup and the interface definitions.
 if(NOT OSP_CORE_ONLY)
-  install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  install(TARGETS ${OSP_CORE_LIBRARIES} ${PROJECT_NAME}_ros
     object_search_solve object_search_evaluate object_search_make_problem object_search_params object_search_detect
     object_search_identify object_search_sim_view object_search_planner_node object_search_scenario_publisher
     object_search_detector_node object_search_identifier_node object_search_sim_node object_search_executor_node

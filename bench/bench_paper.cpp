@@ -57,8 +57,7 @@ int main(int argc, char** argv) {
           if (r == n) all_objects_time = t;
           fig2 << n << "," << m << "," << seed << "," << milp.dmdp().states().size() << ","
                << milp.dmdp().actions().size() << "," << r << ","
-               << (s.status == CbcOutcome::Status::Optimal ? "optimal" : "limit") << "," << t << "," << s.seconds
-               << "\n"
+               << (s.status == MilpStatus::Optimal ? "optimal" : "limit") << "," << t << "," << s.seconds << "\n"
                << std::flush;
           if (n == 6 && m == 3 && seed == 1) {
             const auto nodes = nodesOfPlan(p, s.plan);

@@ -114,18 +114,18 @@ class IterativeMilp {
       o_.on_progress({"dmdp-milp", o_.time_limit_s - remaining(), evaluatePlan(p_, sol.plan).reward, std::nullopt});
     IterationRecord it;
     it.min_reward = level;
-    it.solved = sol.status != CbcOutcome::Status::NoSolution;  // a limit, cancel or fault stopped it
+    it.solved = sol.status != MilpStatus::NoSolution;  // a limit, cancel or fault stopped it
     it.solve_time_s = sol.seconds;
     it.mission_time = evaluatePlan(p_, sol.plan).mission_time;
-    it.status = sol.status == CbcOutcome::Status::Optimal    ? SolveStatus::Optimal
-                : sol.status == CbcOutcome::Status::Feasible ? SolveStatus::Feasible
-                                                             : SolveStatus::Infeasible;
+    it.status = sol.status == MilpStatus::Optimal    ? SolveStatus::Optimal
+                : sol.status == MilpStatus::Feasible ? SolveStatus::Feasible
+                                                     : SolveStatus::Infeasible;
     res_.iterations.push_back(it);
     return sol;
   }
 
   static bool hasPlan(const DmdpMilp::Solution& s) {
-    return s.status == CbcOutcome::Status::Optimal || s.status == CbcOutcome::Status::Feasible;
+    return s.status == MilpStatus::Optimal || s.status == MilpStatus::Feasible;
   }
 
   double reachableReward() const {
@@ -157,7 +157,7 @@ class IterativeMilp {
     const double r = tourReward(p_, nodes), t = tourTime(p_, nodes);
     if (!lexBetter(r, t, tourReward(p_, best_), tourTime(p_, best_))) return;
     best_ = std::move(nodes);
-    best_exact_ = s.status == CbcOutcome::Status::Optimal;
+    best_exact_ = s.status == MilpStatus::Optimal;
   }
 
   // A search stopped early (time or work limit) still returns at least the greedy-insertion
@@ -189,14 +189,14 @@ class IterativeMilp {
       std::vector<int> start = best_;
       const bool have_start = extendToReward(p_, start, levels_[i]);
       const DmdpMilp::Solution s = solveAt(levels_[i], have_start ? &start : nullptr);
-      if (s.status == CbcOutcome::Status::Infeasible) break;
+      if (s.status == MilpStatus::Infeasible) break;
       if (!hasPlan(s)) {
         complete = false;
         break;
       }
       const double t = evaluatePlan(p_, s.plan).mission_time;
       if (!fitsBudget(t, o_.budget)) {
-        complete = s.status == CbcOutcome::Status::Optimal;  // a faster plan might exist otherwise
+        complete = s.status == MilpStatus::Optimal;  // a faster plan might exist otherwise
         break;
       }
       accept(s);
@@ -245,7 +245,7 @@ class IterativeMilp {
         have_start = extendToReward(p_, start, level);
       }
       const DmdpMilp::Solution s = solveAt(level, have_start ? &start : nullptr);
-      if (s.status == CbcOutcome::Status::Infeasible) {
+      if (s.status == MilpStatus::Infeasible) {
         hi = mid;
         continue;
       }
@@ -263,7 +263,7 @@ class IterativeMilp {
           break;
         }
       } else {
-        if (s.status != CbcOutcome::Status::Optimal) complete = false;
+        if (s.status != MilpStatus::Optimal) complete = false;
         over_budget.push_back(nodesOfPlan(p_, s.plan));
         hi = mid;
       }
@@ -305,11 +305,11 @@ class IterativeMilp {
       milp_.setObjectiveWeights(1.0, 0.0);
       const std::vector<int> best_reward = nodesOfPlan(p_, most.plan);
       s = solveAt(tourReward(p_, best_reward), &best_reward);
-      if (most.status != CbcOutcome::Status::Optimal) s.status = CbcOutcome::Status::Feasible;
+      if (most.status != MilpStatus::Optimal) s.status = MilpStatus::Feasible;
     }
     milp_.setObjectiveWeights(1.0, 0.0);
     if (hasPlan(s)) accept(s);
-    proven_ = s.status == CbcOutcome::Status::Optimal;
+    proven_ = s.status == MilpStatus::Optimal;
   }
 
   // The CMDP query: the fastest plan with reward >= min_reward, infeasible if over the budget.
@@ -319,20 +319,20 @@ class IterativeMilp {
     const DmdpMilp::Solution s = solveAt(o_.min_reward, have_start ? &start : nullptr);
     res_.status = SolveStatus::Infeasible;
     if (!hasPlan(s)) {
-      res_.message = s.status == CbcOutcome::Status::Infeasible
+      res_.message = s.status == MilpStatus::Infeasible
                          ? "no plan reaches min_reward"
                          : "dmdp-milp: time limit reached before any plan reaching min_reward was found";
       return;
     }
     const double t = evaluatePlan(p_, s.plan).mission_time;
     if (!fitsBudget(t, o_.budget)) {
-      res_.message = s.status == CbcOutcome::Status::Optimal
+      res_.message = s.status == MilpStatus::Optimal
                          ? "the fastest plan reaching min_reward needs more than the budget"
                          : "dmdp-milp: time limit reached; no plan reaching min_reward within the budget was found";
       return;
     }
     res_.plan = s.plan;
-    res_.status = s.status == CbcOutcome::Status::Optimal ? SolveStatus::Optimal : SolveStatus::Feasible;
+    res_.status = s.status == MilpStatus::Optimal ? SolveStatus::Optimal : SolveStatus::Feasible;
     if (res_.status == SolveStatus::Feasible) res_.message = "dmdp-milp: time limit reached; not proven fastest";
   }
 

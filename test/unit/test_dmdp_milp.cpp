@@ -219,7 +219,7 @@ TEST(DmdpLp, RelaxationOfEq4IsAStochasticPolicy) {
     fractional += rel.x[a] > 1e-6 && rel.x[a] < 1 - 1e-6;
   EXPECT_EQ(fractional, 2);  // go to b, stop
   const DmdpMilp::Solution exact = milp.solve(10.0, nullptr, false);
-  ASSERT_EQ(exact.status, CbcOutcome::Status::Optimal);
+  ASSERT_EQ(exact.status, MilpStatus::Optimal);
   EXPECT_NEAR(exact.objective, 3.0, 1e-9);
   const SolveResult dp = solveWith("dp", p, 100.0, 1.5);
   EXPECT_NEAR(dp.mission_time, 3.0, 1e-9);
@@ -235,7 +235,7 @@ TEST(DmdpMilp, WarmStartFromTheDpPlanIsAccepted) {
   milp.setMinReward(dp.reward);
   const std::vector<int> start = nodesOfPlan(p, dp.plan);
   const DmdpMilp::Solution s = milp.solve(10.0, &start, false);
-  ASSERT_EQ(s.status, CbcOutcome::Status::Optimal);
+  ASSERT_EQ(s.status, MilpStatus::Optimal);
   EXPECT_NEAR(evaluatePlan(p, s.plan).mission_time, dp.mission_time, 1e-7);
 }
 

@@ -12,8 +12,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "object_search_planner/core/solvers/cbc_milp.h"
+#include "core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
+#include "core/solvers/subtour_row.h"
 
 namespace osp {
 

@@ -1,4 +1,4 @@
-#include "object_search_planner/core/solvers/cbc_milp.h"
+#include "core/solvers/cbc_milp.h"
 
 #include <coin/CbcModel.hpp>
 #include <coin/CbcSolver.hpp>
@@ -18,7 +18,7 @@
 
 namespace osp {
 
-CbcSettings::Fault cbcFault(const SolveOptions& o) {
+CbcFault cbcFault(const SolveOptions& o) {
   if (o.inject_cbc_fault.empty()) return CbcSettings::Fault::None;
   if (o.inject_cbc_fault == "abort") return CbcSettings::Fault::Abort;
   if (o.inject_cbc_fault == "segfault") return CbcSettings::Fault::Segfault;

@@ -16,7 +16,8 @@
 #include <queue>
 
 #include "object_search_planner/core/errors.h"
-#include "object_search_planner/core/solvers/cbc_milp.h"
+#include "core/solvers/cbc_milp.h"
+#include "core/solvers/subtour_row.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/insertion.h"
 

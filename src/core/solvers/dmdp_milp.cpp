@@ -9,6 +9,7 @@
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/iterative.h"
+#include "core/solvers/cbc_milp.h"
 
 namespace osp {
 
@@ -16,10 +17,12 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
+struct DmdpMilp::Model : OsiClpSolverInterface {};
+
 DmdpMilp::DmdpMilp(const SearchProblem& problem, std::size_t max_states)
     : problem_(problem),
       dmdp_(problem, max_states ? max_states : kDefaultDmdpMaxStates),
-      model_(std::make_unique<OsiClpSolverInterface>()) {
+      model_(std::make_unique<Model>()) {
   const auto& actions = dmdp_.actions();
   const int flow_rows = dmdp_.finalState();  // every state but the final one; states are 0..final-1
   reward_row_ = flow_rows;

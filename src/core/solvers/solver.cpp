@@ -9,7 +9,7 @@
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/isolation.h"
-#include "object_search_planner/core/solvers/cbc_milp.h"
+#include "object_search_planner/core/solvers/milp.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
 #include "object_search_planner/core/solvers/dmdp_milp.h"
 #include "object_search_planner/core/solvers/dp.h"

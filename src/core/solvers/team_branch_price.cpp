@@ -16,7 +16,7 @@
 #include <unordered_map>
 
 #include "object_search_planner/core/errors.h"
-#include "object_search_planner/core/solvers/cbc_milp.h"
+#include "core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 
 // CLP runs in this process: the master is a 0/1 packing matrix with unit right-hand sides and

@@ -14,7 +14,7 @@
 #include <unordered_map>
 
 #include "object_search_planner/core/errors.h"
-#include "object_search_planner/core/solvers/cbc_milp.h"
+#include "core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 
 namespace osp {

@@ -11,8 +11,6 @@
 
 #include <vector>
 
-#include <coin/OsiRowCut.hpp>
-
 #include "object_search_planner/core/solvers/solver.h"
 
 namespace osp {
@@ -44,11 +42,6 @@ struct SubtourCut {
 std::vector<SubtourCut> separateSubtourCuts(std::size_t num_nodes, const std::vector<double>& y,
                                             const std::vector<double>& x, double tolerance = 1e-6,
                                             std::size_t max_cuts = 50);
-
-/// The cut x(delta-(S)) - y_k >= 0 as a row over a model's columns: y_col per node (the start's
-/// unused), arc_col dense n x n, -1 where an arc has no column.
-OsiRowCut subtourRow(std::size_t num_nodes, const std::vector<int>& y_col, const std::vector<int>& arc_col,
-                     const SubtourCut& cut);
 
 /// Smallest g > 0 with every r_i * p_v a multiple of g (so plan rewards differ by >= g), or 0.
 double rewardGranularity(const SearchProblem& problem);

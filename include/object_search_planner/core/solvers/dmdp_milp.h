@@ -12,10 +12,8 @@
 #include <optional>
 
 #include "object_search_planner/core/dmdp.h"
-#include "object_search_planner/core/solvers/cbc_milp.h"
+#include "object_search_planner/core/solvers/milp.h"
 #include "object_search_planner/core/solvers/solver.h"
-
-class OsiClpSolverInterface;
 
 namespace osp {
 
@@ -32,7 +30,7 @@ class DmdpMilp {
   void setObjectiveWeights(double time_weight, double reward_weight);
 
   struct Solution {
-    CbcOutcome::Status status = CbcOutcome::Status::NoSolution;
+    MilpStatus status = MilpStatus::NoSolution;
     Plan plan;  ///< valid when status is Optimal or Feasible
     double objective = 0.0;
     double best_bound = 0.0;
@@ -42,8 +40,7 @@ class DmdpMilp {
   /// Solves MILP.7 with CBC; the plan is the unique path of Theorem 1 (SolverError if not).
   Solution solve(double time_limit_s, const std::vector<int>* start_nodes, bool verbose) const;
   /// Cancel flag, injected fault (tests) and expert CBC arguments passed to every CBC child of solve().
-  void setRunControls(const std::atomic<bool>* cancel, CbcSettings::Fault fault,
-                      std::vector<std::string> extra_args = {}) {
+  void setRunControls(const std::atomic<bool>* cancel, CbcFault fault, std::vector<std::string> extra_args = {}) {
     cancel_ = cancel;
     fault_ = fault;
     extra_args_ = std::move(extra_args);
@@ -67,11 +64,12 @@ class DmdpMilp {
  private:
   const SearchProblem& problem_;
   Dmdp dmdp_;
-  std::unique_ptr<OsiClpSolverInterface> model_;
+  struct Model;  // the CLP model (dmdp_milp.cpp): no Coin type in this header
+  std::unique_ptr<Model> model_;
   int reward_row_ = 0;
   int budget_row_ = 0;
   const std::atomic<bool>* cancel_ = nullptr;
-  CbcSettings::Fault fault_ = CbcSettings::Fault::None;
+  CbcFault fault_ = CbcFault::None;
   std::vector<std::string> extra_args_;
 };
 

@@ -3,11 +3,15 @@
 // wall-clock limit, an optional MIP start and optional extra cut generators. CBC runs in a forked
 // child (core/isolation.h): an assert, a crash or a hang inside it ends that child only, and the
 // caller gets Status::NoSolution with `failure` saying what happened.
+// Internal to the solvers library (not installed): its users are the solvers' sources, and no
+// public header names a Coin type (doc/DESIGN.md section 2).
 #pragma once
 
 #include <atomic>
 #include <string>
 #include <vector>
+
+#include "object_search_planner/core/solvers/milp.h"
 
 class OsiClpSolverInterface;
 class CglCutGenerator;
@@ -31,13 +35,12 @@ struct CbcSettings {
   /// The child's memory beyond the caller's (SolveOptions::max_memory_mb; past it CBC fails and
   /// the solver answers with the best plan it knows).
   std::size_t memory_limit_mb = 1024;
-  /// For tests of the isolation: the child aborts, raises SIGSEGV or hangs before solving.
-  enum class Fault { None, Abort, Segfault, Hang };
+  using Fault = CbcFault;  ///< tests: the child aborts, raises SIGSEGV or hangs before solving
   Fault fault = Fault::None;
 };
 
 struct CbcOutcome {
-  enum class Status { Optimal, Feasible, Infeasible, NoSolution };
+  using Status = MilpStatus;
   Status status = Status::NoSolution;  ///< Feasible / NoSolution: a limit stopped the search
   std::vector<double> x;
   double objective = 0.0;
@@ -47,10 +50,6 @@ struct CbcOutcome {
   std::string failure;   ///< non-empty when CBC's child crashed, hung or was cancelled
   bool crashed = false;  ///< the child died of a signal or an exit (an assert), not a limit or a cancel
 };
-
-struct SolveOptions;
-/// The fault SolveOptions::inject_cbc_fault asks for; throws InputError for an unknown name.
-CbcSettings::Fault cbcFault(const SolveOptions& options);
 
 /// Names every column "x<i>" (needed for MIP starts); call before solveWithCbc.
 void nameColumns(OsiClpSolverInterface& model);
