@@ -81,13 +81,14 @@ void BM_Adaptive(benchmark::State& state) {
   state.counters["states"] = r.stats["states"];
   state.counters["pieces"] = r.stats["value_pieces"];
   state.counters["memory_MB"] = r.stats["memory_mb"];
-  state.counters["E_reward"] = r.stats["expected_reward"];
+  state.counters["E_reward"] = r.policy_summary.value().expected_reward;
   state.counters["one_look"] = one_look.reward;
-  state.counters["worst_s"] = r.stats["worst_mission_time"];
+  state.counters["worst_s"] = r.policy_summary.value().worst_mission_time;
   state.counters["budget_s"] = o.budget;
   rows.push_back({objects, seed, o.budget, seconds, r.stats["states"], r.stats["value_pieces"], r.stats["memory_mb"],
-                  r.stats["expected_reward"], one_look.reward, r.stats["expected_mission_time"],
-                  r.stats["worst_mission_time"], r.stats["policy_nodes"], toString(r.status)});
+                  r.policy_summary.value().expected_reward, one_look.reward,
+                  r.policy_summary.value().expected_mission_time, r.policy_summary.value().worst_mission_time,
+                  static_cast<double>(r.policy_summary.value().policy_nodes), toString(r.status)});
 }
 
 void writeCsv(const std::string& path) {

@@ -59,9 +59,20 @@ nlohmann::json policyNodeJson(const SearchProblem& p, const Policy& pol, int ind
           {"on_failure", policyNodeJson(p, pol, missedBranch(p, n), depth + 1, max_depth)}};
 }
 
-double statOr(const SolveResult& r, const std::string& key, double fallback) {
-  const auto it = r.stats.find(key);
-  return it == r.stats.end() ? fallback : it->second;
+// The "stats" object: the solver's counters and, for a policy, its summary under the names the
+// JSON has always had (numbers as doubles, as the counters are).
+nlohmann::json statsJson(const SolveResult& r) {
+  nlohmann::json s = r.stats;
+  if (const auto& ps = r.policy_summary) {
+    s["expected_reward"] = ps->expected_reward;
+    s["expected_mission_time"] = ps->expected_mission_time;
+    s["worst_mission_time"] = ps->worst_mission_time;
+    s["expected_looks"] = ps->expected_looks;
+    s["policy_nodes"] = static_cast<double>(ps->policy_nodes);
+    s["branches"] = static_cast<double>(ps->branches);
+    if (ps->expected_reward_bound) s["expected_reward_bound"] = *ps->expected_reward_bound;
+  }
+  return s;
 }
 
 void policyLines(const SearchProblem& p, const Policy& pol, int index, int depth, int max_depth,
@@ -127,12 +138,13 @@ nlohmann::json planToJson(const SearchProblem& p, const SolveOptions& o, const S
                      {"solve_time_s", it.solve_time_s}});
     j["iterations"] = its;
   }
-  if (!r.stats.empty()) j["stats"] = r.stats;
+  if (!r.stats.empty() || r.policy_summary) j["stats"] = statsJson(r);
   if (r.policy) {
-    j["expected_reward"] = statOr(r, "expected_reward", 0.0);
-    j["expected_mission_time"] = statOr(r, "expected_mission_time", 0.0);
-    j["worst_mission_time"] = statOr(r, "worst_mission_time", 0.0);
-    j["expected_looks"] = statOr(r, "expected_looks", 0.0);
+    const PolicySummary s = r.policy_summary.value_or(PolicySummary{});
+    j["expected_reward"] = s.expected_reward;
+    j["expected_mission_time"] = s.expected_mission_time;
+    j["worst_mission_time"] = s.worst_mission_time;
+    j["expected_looks"] = s.expected_looks;
     if (o.max_looks != kUnlimitedLooks) j["max_looks"] = o.max_looks;
     std::size_t printed = 0, unfolded = 0;
     const int max_depth = printedDepth(p, *r.policy, kMaxPrintedPolicyNodes, printed, unfolded);
@@ -169,10 +181,10 @@ std::string planToTable(const SearchProblem& p, const SolveOptions& o, const Sol
                 r.solver.c_str(), r.solve_time_s);
   os << buf;
   if (r.policy) {
+    const PolicySummary s = r.policy_summary.value_or(PolicySummary{});
     std::snprintf(buf, sizeof buf,
                   "policy: expected reward %.4g | expected mission %.2f s | worst branch %.2f / %.2f s | %.2f looks\n",
-                  statOr(r, "expected_reward", 0.0), statOr(r, "expected_mission_time", 0.0),
-                  statOr(r, "worst_mission_time", 0.0), o.budget, statOr(r, "expected_looks", 0.0));
+                  s.expected_reward, s.expected_mission_time, s.worst_mission_time, o.budget, s.expected_looks);
     os << buf;
     std::size_t printed = 0, unfolded = 0;
     const int max_depth = printedDepth(p, *r.policy, kMaxPrintedPolicyNodes / 10, printed, unfolded);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 
@@ -36,10 +37,13 @@ void expectConsistent(const SearchProblem& p, const SolveResult& r, double budge
   const PolicyEvaluation ev = evaluatePolicy(p, *r.policy, budget, max_looks);
   ASSERT_TRUE(ev.valid) << what << ": " << ev.error;
   EXPECT_TRUE(fitsBudget(ev.worst_mission_time, budget)) << what;
-  EXPECT_DOUBLE_EQ(r.stats.at("expected_reward"), ev.expected_reward) << what;
-  EXPECT_DOUBLE_EQ(r.stats.at("expected_mission_time"), ev.expected_mission_time) << what;
-  EXPECT_DOUBLE_EQ(r.stats.at("worst_mission_time"), ev.worst_mission_time) << what;
-  EXPECT_DOUBLE_EQ(r.stats.at("expected_looks"), ev.expected_looks) << what;
+  EXPECT_DOUBLE_EQ(r.policy_summary.value().expected_reward, ev.expected_reward) << what;
+  EXPECT_DOUBLE_EQ(r.policy_summary.value().expected_mission_time, ev.expected_mission_time) << what;
+  EXPECT_DOUBLE_EQ(r.policy_summary.value().worst_mission_time, ev.worst_mission_time) << what;
+  EXPECT_DOUBLE_EQ(r.policy_summary.value().expected_looks, ev.expected_looks) << what;
+  EXPECT_EQ(r.policy_summary.value().policy_nodes, r.policy->nodes.size()) << what;
+  EXPECT_EQ(r.policy_summary.value().branches, ev.branches) << what;
+  EXPECT_FALSE(r.policy_summary.value().expected_reward_bound) << what;  // the DP has none to give
   const Plan branch = allSuccessBranch(*r.policy);
   ASSERT_EQ(branch.steps.size(), r.plan.steps.size()) << what;
   for (std::size_t k = 0; k < branch.steps.size(); ++k) {
@@ -82,10 +86,10 @@ TEST(Adaptive, EqualsTheBellmanRecursionOnRandomNonMetricInstances) {
         const SolveResult r = runAdaptive(p, budget, looks);
         EXPECT_EQ(r.status, SolveStatus::Optimal) << what;
         expectConsistent(p, r, budget, looks, what);
-        EXPECT_TRUE(near(r.stats.at("expected_reward"), ref.value.reward))
-            << what << ": " << r.stats.at("expected_reward") << " vs " << ref.value.reward;
-        EXPECT_TRUE(near(r.stats.at("expected_mission_time"), ref.value.time))
-            << what << ": " << r.stats.at("expected_mission_time") << " vs " << ref.value.time;
+        EXPECT_TRUE(near(r.policy_summary.value().expected_reward, ref.value.reward))
+            << what << ": " << r.policy_summary.value().expected_reward << " vs " << ref.value.reward;
+        EXPECT_TRUE(near(r.policy_summary.value().expected_mission_time, ref.value.time))
+            << what << ": " << r.policy_summary.value().expected_mission_time << " vs " << ref.value.time;
         ++compared;
       }
   }
@@ -107,8 +111,8 @@ TEST(Adaptive, EqualsTheBestOfAllPoliciesEnumerated) {
         const test::StochasticValue best = test::bestOf(test::enumerateAllPolicies(p, budget, looks));
         const SolveResult r = runAdaptive(p, budget, looks);
         expectConsistent(p, r, budget, looks, what);
-        EXPECT_TRUE(near(r.stats.at("expected_reward"), best.reward)) << what;
-        EXPECT_TRUE(near(r.stats.at("expected_mission_time"), best.time)) << what;
+        EXPECT_TRUE(near(r.policy_summary.value().expected_reward, best.reward)) << what;
+        EXPECT_TRUE(near(r.policy_summary.value().expected_mission_time, best.time)) << what;
         ++compared;
       }
   }
@@ -128,8 +132,8 @@ TEST(Adaptive, CertainIdentificationIsTheDeterministicOptimum) {
     const test::BruteForceResult bf = test::bruteForce(p, budget);
     const SolveResult r = runAdaptive(p, budget);
     expectConsistent(p, r, budget, kUnlimitedLooks, "trial " + std::to_string(trial));
-    EXPECT_TRUE(near(r.stats.at("expected_reward"), bf.reward)) << trial;
-    EXPECT_TRUE(near(r.stats.at("expected_mission_time"), bf.time)) << trial;
+    EXPECT_TRUE(near(r.policy_summary.value().expected_reward, bf.reward)) << trial;
+    EXPECT_TRUE(near(r.policy_summary.value().expected_mission_time, bf.time)) << trial;
     EXPECT_TRUE(near(r.reward, bf.reward)) << trial;  // the all-success branch is the whole policy
   }
 }
@@ -147,8 +151,8 @@ TEST(Adaptive, OneLookIsTheDeterministicOptimumAsAChain) {
     const test::BruteForceResult bf = test::bruteForce(p, budget);
     const SolveResult r = runAdaptive(p, budget, 1);
     expectConsistent(p, r, budget, 1, "trial " + std::to_string(trial));
-    EXPECT_TRUE(near(r.stats.at("expected_reward"), bf.reward)) << trial;
-    EXPECT_TRUE(near(r.stats.at("expected_mission_time"), bf.time)) << trial;
+    EXPECT_TRUE(near(r.policy_summary.value().expected_reward, bf.reward)) << trial;
+    EXPECT_TRUE(near(r.policy_summary.value().expected_mission_time, bf.time)) << trial;
     EXPECT_EQ(r.policy->nodes.size(), r.plan.steps.size()) << trial;
   }
 }
@@ -166,7 +170,7 @@ TEST(Adaptive, NeverBelowTheDeterministicOptimumAndLooksOnlyHelp) {
     for (int looks : {1, 2, 3}) {
       const SolveResult r = runAdaptive(p, budget, looks);
       expectConsistent(p, r, budget, looks, "trial " + std::to_string(trial));
-      const double value = r.stats.at("expected_reward");
+      const double value = r.policy_summary.value().expected_reward;
       EXPECT_GE(value, bf.reward - 1e-9) << trial;
       EXPECT_GE(value, previous - 1e-9) << trial << " looks " << looks;
       previous = value;
@@ -183,20 +187,20 @@ TEST(Adaptive, EqualRewardGoesToTheLowerExpectedTime) {
   const SolveResult r = runAdaptive(p, 100.0);
   ASSERT_EQ(r.plan.steps.size(), 1u);
   EXPECT_EQ(r.plan.steps[0].viewpoint, 1);
-  EXPECT_TRUE(near(r.stats.at("expected_mission_time"), 2.0));
+  EXPECT_TRUE(near(r.policy_summary.value().expected_mission_time, 2.0));
 
   // Stochastic: the near viewpoint p = 0.5, the far one 0.5 too. Looking near first and far on a
   // miss, or far first and near on a miss, collect the same 0.75; near first is faster on average.
   p.objects[0].viewpoints[0].p_success = 0.5;
   p.objects[0].viewpoints[1].p_success = 0.5;
   const SolveResult s = runAdaptive(p, 100.0);
-  EXPECT_TRUE(near(s.stats.at("expected_reward"), 0.75));
+  EXPECT_TRUE(near(s.policy_summary.value().expected_reward, 0.75));
   ASSERT_FALSE(s.plan.steps.empty());
   EXPECT_EQ(s.plan.steps[0].viewpoint, 1);
-  EXPECT_TRUE(near(s.stats.at("expected_mission_time"), 0.5 * 2.0 + 0.5 * (1.0 + 4.0 + 5.0)));
+  EXPECT_TRUE(near(s.policy_summary.value().expected_mission_time, 0.5 * 2.0 + 0.5 * (1.0 + 4.0 + 5.0)));
   // More reward beats less time: with a budget of 10 both looks fit; with 9.99 only one does.
-  EXPECT_TRUE(near(runAdaptive(p, 10.0).stats.at("expected_reward"), 0.75));
-  EXPECT_TRUE(near(runAdaptive(p, 9.99).stats.at("expected_reward"), 0.5));
+  EXPECT_TRUE(near(runAdaptive(p, 10.0).policy_summary.value().expected_reward, 0.75));
+  EXPECT_TRUE(near(runAdaptive(p, 9.99).policy_summary.value().expected_reward, 0.5));
 }
 
 // A viewpoint whose direct way home is long but which reaches home through another viewpoint:
@@ -214,9 +218,9 @@ TEST(Adaptive, NonMetricWayHomeThroughAnotherViewpoint) {
   p.setTravel(b, a, 50.0);
   const SolveResult r = runAdaptive(p, 3.0);
   expectConsistent(p, r, 3.0, kUnlimitedLooks, "via b");
-  EXPECT_TRUE(near(r.stats.at("expected_reward"), 1.0));  // a then b on every branch
-  EXPECT_TRUE(near(r.stats.at("worst_mission_time"), 3.0));
-  EXPECT_TRUE(near(r.stats.at("expected_reward"), test::bellmanReference(p, 3.0).value.reward));
+  EXPECT_TRUE(near(r.policy_summary.value().expected_reward, 1.0));  // a then b on every branch
+  EXPECT_TRUE(near(r.policy_summary.value().worst_mission_time, 3.0));
+  EXPECT_TRUE(near(r.policy_summary.value().expected_reward, test::bellmanReference(p, 3.0).value.reward));
 }
 
 TEST(Adaptive, RefusesBadInput) {
@@ -290,7 +294,7 @@ TEST(Adaptive, TimeLimitReturnsAValidOneLookPolicy) {
   EXPECT_EQ(r.status, SolveStatus::Feasible);
   EXPECT_NE(r.message.find("time limit"), std::string::npos) << r.message;
   expectConsistent(p, r, o.budget, kUnlimitedLooks, "time limit");
-  EXPECT_GT(r.stats.at("expected_reward"), 0.0);
+  EXPECT_GT(r.policy_summary.value().expected_reward, 0.0);
 }
 
 // The first `objects` objects of an SOP file (integer CEIL_2D times) with their first two
@@ -331,8 +335,8 @@ TEST(Adaptive, IntegerTimeSopInstance) {
   SolveOptions o;
   o.budget = budget;
   const SolveResult one_look = DpSolver().solve(p, o);
-  EXPECT_GE(r.stats.at("expected_reward"), one_look.reward - 1e-9);
-  EXPECT_LE(r.stats.at("worst_mission_time"), budget);
+  EXPECT_GE(r.policy_summary.value().expected_reward, one_look.reward - 1e-9);
+  EXPECT_LE(r.policy_summary.value().worst_mission_time, budget);
 }
 
 }  // namespace
@@ -340,6 +344,40 @@ TEST(Adaptive, IntegerTimeSopInstance) {
 
 namespace osp {
 namespace {
+
+// The typed summary reaches the plan JSON and table as the stats map carried it before: the same
+// keys in "stats" (numbers as doubles) beside the solver's counters, and the top-level fields.
+TEST(AdaptiveJson, TheSummaryIsWrittenUnderItsOldNames) {
+  SearchProblem p;
+  p.objects = {{"a", 1.0, {{{5, 0, 0}, 0.0, 0.5}, {{1, 0, 0}, 0.0, 0.5}}}, {"b", 2.0, {{{0, 3, 0}, 1.0, 0.7}}}};
+  p.finalize();
+  SolveOptions o;
+  o.budget = 30.0;
+  const SolveResult r = runAdaptive(p, o.budget);
+  ASSERT_TRUE(r.policy_summary);
+  const PolicySummary& s = *r.policy_summary;
+  EXPECT_GT(s.branches, 2u);
+  const nlohmann::json j = planToJson(p, o, r);
+  EXPECT_EQ(j["expected_reward"].get<double>(), s.expected_reward);
+  EXPECT_EQ(j["expected_mission_time"].get<double>(), s.expected_mission_time);
+  EXPECT_EQ(j["worst_mission_time"].get<double>(), s.worst_mission_time);
+  EXPECT_EQ(j["expected_looks"].get<double>(), s.expected_looks);
+  const nlohmann::json& st = j.at("stats");
+  EXPECT_TRUE(st.at("expected_reward").is_number_float());
+  EXPECT_EQ(st.at("expected_reward").get<double>(), s.expected_reward);
+  EXPECT_EQ(st.at("expected_mission_time").get<double>(), s.expected_mission_time);
+  EXPECT_EQ(st.at("worst_mission_time").get<double>(), s.worst_mission_time);
+  EXPECT_EQ(st.at("expected_looks").get<double>(), s.expected_looks);
+  EXPECT_TRUE(st.at("policy_nodes").is_number_float());
+  EXPECT_EQ(st.at("policy_nodes").get<double>(), static_cast<double>(s.policy_nodes));
+  EXPECT_EQ(st.at("branches").get<double>(), static_cast<double>(s.branches));
+  EXPECT_FALSE(st.contains("expected_reward_bound"));
+  EXPECT_EQ(st.at("states").get<double>(), r.stats.at("states"));  // the diagnostics stay counters
+  char line[128];
+  std::snprintf(line, sizeof line, "policy: expected reward %.4g | expected mission %.2f s", s.expected_reward,
+                s.expected_mission_time);
+  EXPECT_NE(planToTable(p, o, r).find(line), std::string::npos) << planToTable(p, o, r);
+}
 
 // A DAG whose unfolded tree has 2^20 leaves (both outcomes share the next decision): the JSON
 // stops at a depth that fits and says so, instead of printing a million nodes.

@@ -57,18 +57,21 @@ TEST(AdaptiveMilp, EveryBranchOptimumEqualsTheBellmanRecursion) {
         const SolveResult r = solveAdaptive(p, budget, looks);
         ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
         ASSERT_TRUE(r.policy);
-        EXPECT_TRUE(close(r.stats.at("expected_reward"), ref.value.reward))
-            << r.stats.at("expected_reward") << " vs " << ref.value.reward;
-        EXPECT_TRUE(close(r.stats.at("expected_mission_time"), ref.value.time))
-            << r.stats.at("expected_mission_time") << " vs " << ref.value.time;
+        EXPECT_TRUE(close(r.policy_summary.value().expected_reward, ref.value.reward))
+            << r.policy_summary.value().expected_reward << " vs " << ref.value.reward;
+        EXPECT_TRUE(close(r.policy_summary.value().expected_mission_time, ref.value.time))
+            << r.policy_summary.value().expected_mission_time << " vs " << ref.value.time;
         const PolicyEvaluation ev = evaluatePolicy(p, *r.policy, budget, looks);
         ASSERT_TRUE(ev.valid) << ev.error;
-        EXPECT_TRUE(test::near(ev.expected_reward, r.stats.at("expected_reward")));
-        EXPECT_TRUE(test::near(ev.worst_mission_time, r.stats.at("worst_mission_time")));
+        EXPECT_TRUE(test::near(ev.expected_reward, r.policy_summary.value().expected_reward));
+        EXPECT_TRUE(test::near(ev.worst_mission_time, r.policy_summary.value().worst_mission_time));
         EXPECT_TRUE(fitsBudget(ev.worst_mission_time, budget));
         EXPECT_TRUE(evaluatePlan(p, r.plan).valid);
-        ASSERT_TRUE(r.stats.count("expected_reward_bound"));
-        EXPECT_TRUE(close(r.stats.at("expected_reward_bound"), r.stats.at("expected_reward")));
+        ASSERT_TRUE(r.policy_summary.value().expected_reward_bound.has_value());
+        EXPECT_EQ(r.policy_summary.value().policy_nodes, r.policy->nodes.size());
+        EXPECT_EQ(r.policy_summary.value().branches, ev.branches);
+        EXPECT_TRUE(
+            close(r.policy_summary.value().expected_reward_bound.value(), r.policy_summary.value().expected_reward));
         nontrivial += ref.value.reward > 0 && !ref.policy.empty();
       }
   }
@@ -89,10 +92,10 @@ TEST(AdaptiveMilp, IntegerTimesMergeHistoriesAndStayExact) {
       const test::ReferencePolicy ref = test::bellmanReference(p, budget);
       const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks);
       ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
-      EXPECT_TRUE(close(r.stats.at("expected_reward"), ref.value.reward))
-          << r.stats.at("expected_reward") << " vs " << ref.value.reward;
-      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), ref.value.time))
-          << r.stats.at("expected_mission_time") << " vs " << ref.value.time;
+      EXPECT_TRUE(close(r.policy_summary.value().expected_reward, ref.value.reward))
+          << r.policy_summary.value().expected_reward << " vs " << ref.value.reward;
+      EXPECT_TRUE(close(r.policy_summary.value().expected_mission_time, ref.value.time))
+          << r.policy_summary.value().expected_mission_time << " vs " << ref.value.time;
       EXPECT_TRUE(evaluatePolicy(p, *r.policy, budget).valid);
       merged += r.stats.at("merged_histories") > 0;
     }
@@ -114,10 +117,10 @@ TEST(AdaptiveMilp, WithCertainObservationsTheOptimumIsTheDeterministicOne) {
       const test::BruteForceResult bf = test::bruteForce(p, budget);
       const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks);
       ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
-      EXPECT_TRUE(close(r.stats.at("expected_reward"), bf.reward))
-          << r.stats.at("expected_reward") << " vs " << bf.reward;
-      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), bf.time))
-          << r.stats.at("expected_mission_time") << " vs " << bf.time;
+      EXPECT_TRUE(close(r.policy_summary.value().expected_reward, bf.reward))
+          << r.policy_summary.value().expected_reward << " vs " << bf.reward;
+      EXPECT_TRUE(close(r.policy_summary.value().expected_mission_time, bf.time))
+          << r.policy_summary.value().expected_mission_time << " vs " << bf.time;
       // Every observation succeeds: the all-success branch is the whole mission.
       const PlanEvaluation plan = evaluatePlan(p, r.plan);
       EXPECT_TRUE(close(plan.reward, bf.reward));
@@ -140,16 +143,17 @@ TEST(AdaptiveMilp, ExpectedTimeVariantIsTheBestPolicyWithinTheBudgetInExpectatio
       const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks, true);
       ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
       EXPECT_NE(r.message.find("expected mission time <= budget"), std::string::npos) << r.message;
-      EXPECT_TRUE(close(r.stats.at("expected_reward"), best.reward))
-          << r.stats.at("expected_reward") << " vs " << best.reward;
-      EXPECT_TRUE(close(r.stats.at("expected_mission_time"), best.time))
-          << r.stats.at("expected_mission_time") << " vs " << best.time;
-      EXPECT_GE(r.stats.at("expected_reward"),
-                hard.stats.at("expected_reward") - 1e-6 * (1.0 + hard.stats.at("expected_reward")));
-      EXPECT_LE(r.stats.at("expected_mission_time"), budget + 1e-6 * (1.0 + budget));
+      EXPECT_TRUE(close(r.policy_summary.value().expected_reward, best.reward))
+          << r.policy_summary.value().expected_reward << " vs " << best.reward;
+      EXPECT_TRUE(close(r.policy_summary.value().expected_mission_time, best.time))
+          << r.policy_summary.value().expected_mission_time << " vs " << best.time;
+      EXPECT_GE(
+          r.policy_summary.value().expected_reward,
+          hard.policy_summary.value().expected_reward - 1e-6 * (1.0 + hard.policy_summary.value().expected_reward));
+      EXPECT_LE(r.policy_summary.value().expected_mission_time, budget + 1e-6 * (1.0 + budget));
       const PolicyEvaluation ev = evaluatePolicy(p, *r.policy, kInfBudget);
       ASSERT_TRUE(ev.valid) << ev.error;
-      EXPECT_TRUE(test::near(ev.worst_mission_time, r.stats.at("worst_mission_time")));
+      EXPECT_TRUE(test::near(ev.worst_mission_time, r.policy_summary.value().worst_mission_time));
     }
   }
 }
@@ -166,9 +170,9 @@ TEST(AdaptiveMilp, MinRewardGivesTheFastestPolicyReachingItInExpectation) {
       if (rewardReaches(v.reward, target)) fastest = std::min(fastest, v.time);
     const SolveResult r = solveAdaptive(p, budget, kUnlimitedLooks, false, target);
     ASSERT_EQ(r.status, SolveStatus::Optimal) << r.message;
-    EXPECT_TRUE(close(r.stats.at("expected_mission_time"), fastest))
-        << r.stats.at("expected_mission_time") << " vs " << fastest;
-    EXPECT_GE(r.stats.at("expected_reward"), target - 1e-6 * (1.0 + target));
+    EXPECT_TRUE(close(r.policy_summary.value().expected_mission_time, fastest))
+        << r.policy_summary.value().expected_mission_time << " vs " << fastest;
+    EXPECT_GE(r.policy_summary.value().expected_reward, target - 1e-6 * (1.0 + target));
     // More than any policy collects: infeasible.
     const SolveResult none = solveAdaptive(p, budget, kUnlimitedLooks, false, p.maxReward() + 1.0);
     EXPECT_EQ(none.status, SolveStatus::Infeasible);
@@ -205,7 +209,7 @@ TEST(AdaptiveMilp, RefusesBadInputNamingTheField) {
   EXPECT_NE(capped.message.find("max_states"), std::string::npos) << capped.message;
   o.time_limit_s = 0.01;
   const SolveResult short_limit = AdaptiveMilpSolver().solve(p, o);
-  EXPECT_GE(capped.stats.at("expected_reward"), short_limit.stats.at("expected_reward") - 1e-9);
+  EXPECT_GE(capped.policy_summary.value().expected_reward, short_limit.policy_summary.value().expected_reward - 1e-9);
 }
 
 TEST(AdaptiveMilp, CancelledBeforeStartingAnswersTheHeuristicsPlanAndSaysSo) {

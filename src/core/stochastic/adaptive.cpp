@@ -479,12 +479,7 @@ SolveResult AdaptiveSolver::solve(const SearchProblem& problem, const SolveOptio
     throw SolverError("adaptive: the policy's expected reward " + std::to_string(ev.expected_reward) +
                       " differs from the recursion's " + std::to_string(dp_reward));
   r.plan = allSuccessBranch(*r.policy);
-  r.stats["expected_reward"] = ev.expected_reward;
-  r.stats["expected_mission_time"] = ev.expected_mission_time;
-  r.stats["worst_mission_time"] = ev.worst_mission_time;
-  r.stats["expected_looks"] = ev.expected_looks;
-  r.stats["policy_nodes"] = static_cast<double>(r.policy->nodes.size());
-  r.stats["branches"] = static_cast<double>(ev.branches);
+  r.policy_summary = summarizePolicy(*r.policy, ev);
   r.stats["states"] = static_cast<double>(dp.states());
   r.stats["value_pieces"] = static_cast<double>(dp.pieces());
   r.stats["expansions"] = static_cast<double>(dp.computed());

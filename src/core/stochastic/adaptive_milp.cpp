@@ -391,6 +391,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   SolveResult res;
   res.solver = name();
   res.strategy = expected_mode ? "expected-time" : "every-branch";
+  std::optional<double> reward_bound;  // CBC's bound on the expected reward, when it stopped early
   auto finish = [&](const Policy& policy, SolveStatus status, std::string message) {
     const PolicyEvaluation ev = evaluatePolicy(problem, policy, expected_mode ? kInf : o.budget, o.max_looks);
     if (!ev.valid) throw SolverError("adaptive-milp produced an invalid policy: " + ev.error);
@@ -404,21 +405,18 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
     res.policy = std::make_shared<const Policy>(policy);
     res.plan = allSuccessBranch(policy);
     // As for `adaptive`: reward and mission_time are the all-success plan's, the policy's
-    // expectations are in stats (in expected mode that plan may be over the budget).
+    // expectations are in policy_summary (in expected mode that plan may be over the budget).
     const PlanEvaluation plan = evaluatePlan(problem, res.plan);
     res.reward = plan.reward;
     res.mission_time = plan.mission_time;
-    res.stats["expected_reward"] = ev.expected_reward;
-    res.stats["expected_mission_time"] = ev.expected_mission_time;
-    res.stats["worst_mission_time"] = ev.worst_mission_time;
-    res.stats["expected_looks"] = ev.expected_looks;
-    res.stats["policy_nodes"] = static_cast<double>(policy.nodes.size());
-    res.stats["branches"] = static_cast<double>(ev.branches);
+    res.policy_summary = summarizePolicy(policy, ev);
+    res.policy_summary->expected_reward_bound = reward_bound;
     if (expected_mode)
       message += "; worst branch " + seconds(ev.worst_mission_time) + " s" +
                  (fitsBudget(ev.worst_mission_time, o.budget) ? " (within the budget)" : " (over the budget)");
     res.message = "adaptive-milp (" + mode + "): " + message;
-    if (status == SolveStatus::Optimal && o.min_reward <= 0) res.stats["expected_reward_bound"] = ev.expected_reward;
+    if (status == SolveStatus::Optimal && o.min_reward <= 0)
+      res.policy_summary->expected_reward_bound = ev.expected_reward;
     res.solve_time_s = elapsed();
     if (o.on_progress) o.on_progress({name(), res.solve_time_s, ev.expected_reward, std::nullopt});
     return res;
@@ -506,7 +504,7 @@ SolveResult AdaptiveMilpSolver::solve(const SearchProblem& problem, const SolveO
   if (first.status == CbcOutcome::Status::NoSolution) return fallback(stopReason(first) + " before a solution");
   const Policy first_policy = policyFrom(first.x);
   if (first.status == CbcOutcome::Status::Feasible) {
-    if (!min_reward_mode) res.stats["expected_reward_bound"] = -first.best_bound;
+    if (!min_reward_mode) reward_bound = -first.best_bound;
     return finish(first_policy, SolveStatus::Feasible,
                   stopReason(first) + "; the best policy found, not proven optimal (bound " +
                       std::to_string(-first.best_bound) + ")");

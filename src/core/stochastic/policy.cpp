@@ -214,4 +214,15 @@ Policy policyFromPlan(const SearchProblem& problem, const Plan& plan) {
   return pol;
 }
 
+PolicySummary summarizePolicy(const Policy& policy, const PolicyEvaluation& ev) {
+  PolicySummary s;
+  s.expected_reward = ev.expected_reward;
+  s.expected_mission_time = ev.expected_mission_time;
+  s.worst_mission_time = ev.worst_mission_time;
+  s.expected_looks = ev.expected_looks;
+  s.policy_nodes = policy.nodes.size();
+  s.branches = ev.branches;
+  return s;
+}
+
 }  // namespace osp

@@ -89,6 +89,9 @@ struct SolveResult {
   std::map<std::string, double> stats;  ///< solver-specific counters (labels, nodes, cuts, ...)
   /// Adaptive solvers: the whole policy; `plan` is then its all-success branch.
   std::shared_ptr<const Policy> policy;
+  /// Adaptive solvers: the policy's exact expectations and size (set with `policy`); `reward`
+  /// and `mission_time` are the all-success plan's.
+  std::optional<PolicySummary> policy_summary;
 };
 
 // SolveOptions::max_memory_mb: kDefaultMaxMemoryMb (above) is what a robot can afford beside

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,12 +49,28 @@ struct PolicyEvaluation {
   std::size_t branches = 0;            ///< leaves of the unfolded tree (saturates at SIZE_MAX)
 };
 
+/// What a policy solver (adaptive, adaptive-milp) reports with its policy, typed
+/// (SolveResult::policy_summary): its exact expectations and its size.
+struct PolicySummary {
+  double expected_reward = 0.0;
+  double expected_mission_time = 0.0;  ///< over all outcome branches
+  double worst_mission_time = 0.0;     ///< the longest branch, back home
+  double expected_looks = 0.0;         ///< observations per mission, in expectation
+  std::size_t policy_nodes = 0;        ///< nodes of the DAG (Policy::nodes)
+  std::size_t branches = 0;            ///< leaves of the unfolded tree (saturates at SIZE_MAX)
+  /// Proven upper bound on the expected reward of any policy, when the solver has one.
+  std::optional<double> expected_reward_bound;
+};
+
 /// Checks every branch of the policy against the model (viewpoints exist, each used once on a
 /// branch, identified objects not observed again, at most `max_looks` per object, arrivals
 /// equal the travel times along the branch, every branch home within `budget`) and computes the
 /// exact expectations. `valid` is false with `error` naming the branch's problem otherwise.
 PolicyEvaluation evaluatePolicy(const SearchProblem& problem, const Policy& policy, double budget,
                                 int max_looks = kUnlimitedLooks);
+
+/// The summary of `policy` from its evaluation (no bound).
+PolicySummary summarizePolicy(const Policy& policy, const PolicyEvaluation& evaluation);
 
 /// The latest time any branch below `node` (inclusive) is back home, from the arrivals stored in
 /// the policy; branches of probability 0 (after a certain success) are not counted. -1 = home now.
