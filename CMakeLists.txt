@@ -162,8 +162,10 @@ foreach(layer ${OSP_CORE_LAYERS})
     target_link_options(${PROJECT_NAME}_${layer} PRIVATE -Wl,--no-undefined)
   endif()
 endforeach()
+# The umbrella: every layer, plus what the old single core target gave its users (the CLIs, tests
+# and nodes call OpenCV and yaml-cpp themselves), CBC excepted.
 add_library(${PROJECT_NAME}_core INTERFACE)
-target_link_libraries(${PROJECT_NAME}_core INTERFACE ${OSP_CORE_LIBRARIES} Threads::Threads)
+target_link_libraries(${PROJECT_NAME}_core INTERFACE ${OSP_CORE_LIBRARIES} ${OpenCV_LIBS} yaml-cpp Threads::Threads)
 
 # No public header may include a Coin (CBC/CLP/Osi/Cgl) header: CBC is the solvers' private affair.
 file(GLOB_RECURSE OSP_PUBLIC_HEADERS "${CMAKE_CURRENT_SOURCE_DIR}/include/*.h")
