@@ -1,4 +1,4 @@
-// The arc model of one tour (core/solvers/detail/arc_model.h) that compact-milp and the LP bounds
+// The arc model of one tour (src/core/solvers/arc_model.h, internal) that compact-milp and the LP bounds
 // share: its column numbering, its degree rows, the GSECs at integer points and from the lazy
 // generator, and the LP cut loop closing a subtour that the LP alone would take.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "object_search_planner/core/solvers/detail/arc_model.h"
+#include "core/solvers/arc_model.h"
 
 using namespace osp;
 

@@ -1,4 +1,4 @@
-#include "object_search_planner/core/solvers/detail/arc_model.h"
+#include "core/solvers/arc_model.h"
 
 #include <coin/CoinPackedMatrix.hpp>
 #include <coin/OsiCuts.hpp>
@@ -49,7 +49,7 @@ double maxFlowMinCut(std::size_t n, const std::vector<double>& cap_in, int s, in
 
 }  // namespace
 
-// separateSubtourCuts and subtourRow are declared in compact_milp.h (public: the tests call them).
+// separateSubtourCuts is declared in compact_milp.h (public: the tests call it), subtourRow in arc_model.h.
 std::vector<SubtourCut> separateSubtourCuts(std::size_t n, const std::vector<double>& y, const std::vector<double>& x,
                                             double tol, std::size_t max_cuts) {
   std::vector<SubtourCut> cuts;

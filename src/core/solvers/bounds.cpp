@@ -8,10 +8,10 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/solvers/arc_model.h"
+#include "core/solvers/cbc_milp.h"
 #include "object_search_planner/core/deadline.h"
-#include "object_search_planner/core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
-#include "object_search_planner/core/solvers/detail/arc_model.h"
 
 namespace osp {
 

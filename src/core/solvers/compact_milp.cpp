@@ -10,8 +10,8 @@
 
 #include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
-#include "object_search_planner/core/solvers/cbc_milp.h"
-#include "object_search_planner/core/solvers/detail/arc_model.h"
+#include "core/solvers/arc_model.h"
+#include "core/solvers/cbc_milp.h"
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/insertion.h"
 

@@ -2,11 +2,13 @@
 // (compact_milp.cpp: a node per viewpoint) and the two LP bounds (bounds.cpp: a node per
 // object): the columns (y per node, x per arc), the degree rows, the time row, the GSECs as a
 // lazy CBC cut generator and as rows, and the LP cut loop. Node 0 is the start and home. Not a
-// stable interface: for those two files and their tests.
+// stable interface: for those two files and their tests. Internal to the solvers library (not
+// installed): no public header names a Coin type.
 #pragma once
 
 #include <coin/CglCutGenerator.hpp>
 #include <coin/OsiClpSolverInterface.hpp>
+#include <coin/OsiRowCut.hpp>
 
 #include <cstddef>
 #include <utility>
@@ -15,6 +17,15 @@
 #include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/solvers/bounds.h"
 #include "object_search_planner/core/solvers/compact_milp.h"
+
+namespace osp {
+
+/// The cut x(delta-(S)) - y_k >= 0 as a row over a model's columns: y_col per node (the start's
+/// unused), arc_col dense n x n, -1 where an arc has no column.
+OsiRowCut subtourRow(std::size_t num_nodes, const std::vector<int>& y_col, const std::vector<int>& arc_col,
+                     const SubtourCut& cut);
+
+}  // namespace osp
 
 namespace osp::arc {
 
