@@ -150,7 +150,8 @@ TEST(DmdpMilp, TheoremOnePathPropertyIsChecked) {
 TEST(DmdpMilpProperty, EveryStrategyEqualsTheDp) {
   std::mt19937 rng(424242);
   int compared = 0;
-  for (int trial = 0; trial < 120; ++trial) {
+  const int trials = trialsFor(120, 20);
+  for (int trial = 0; trial < trials; ++trial) {
     RandomSpec spec;
     spec.max_objects = trial % 10 == 0 ? 5 : 4;
     spec.max_viewpoints = 3;
@@ -164,7 +165,7 @@ TEST(DmdpMilpProperty, EveryStrategyEqualsTheDp) {
     for (double b : budgets) {
       const SolveResult dp = solveWith("dp", p, b);
       for (const std::string& strategy : iterativeStrategies()) {
-        const SolveResult m = solveWith("dmdp-milp", p, b, 0.0, 60.0, true, strategy);
+        const SolveResult m = solveWith("dmdp-milp", p, b, 0.0, kGuardSeconds, true, strategy);
         ASSERT_EQ(m.status, SolveStatus::Optimal) << "trial " << trial << " " << strategy;
         EXPECT_TRUE(near(m.reward, dp.reward))
             << "trial " << trial << " " << strategy << " budget " << b << ": " << m.reward << " vs dp " << dp.reward;
@@ -175,7 +176,7 @@ TEST(DmdpMilpProperty, EveryStrategyEqualsTheDp) {
       }
     }
   }
-  EXPECT_GE(compared, 1400);
+  EXPECT_GE(compared, trials * 1400 / 120);
 }
 
 TEST(DmdpMilpProperty, MinRewardQueryEqualsTheDp) {
@@ -272,7 +273,8 @@ TEST(DmdpMilp, WarmStartFromTheDpPlanIsAccepted) {
 // solved one MILP per level from the top (190+ on a 6 x 4 mission before its time limit).
 TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkipsLevels) {
   int walked_far = 0;  // cases where the log bound is below one MILP per level >= the optimum
-  for (unsigned seed = 1; seed <= 3; ++seed) {
+  const unsigned seeds = static_cast<unsigned>(trialsFor(3, 1));
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
     const int shapes[3][2] = {{5, 3}, {4, 4}, {5, 4}};
     const SearchProblem p = weightedMission(shapes[seed - 1][0], shapes[seed - 1][1], seed);
     const std::vector<double> levels = achievableRewardLevels(p);
@@ -284,7 +286,7 @@ TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkips
       ASSERT_EQ(dp.status, SolveStatus::Optimal);
       const std::size_t above = levelsAtOrAbove(levels, dp.reward);
       for (const std::string& strategy : iterativeStrategies()) {
-        const SolveResult m = solveWith("dmdp-milp", p, budget, 0.0, 60.0, true, strategy);
+        const SolveResult m = solveWith("dmdp-milp", p, budget, 0.0, kGuardSeconds, true, strategy);
         const std::string what = "seed " + std::to_string(seed) + " budget " + std::to_string(budget) + " " + strategy;
         ASSERT_EQ(m.status, SolveStatus::Optimal) << what;
         EXPECT_TRUE(near(m.reward, dp.reward)) << what << ": " << m.reward << " vs dp " << dp.reward;
@@ -299,7 +301,7 @@ TEST(DmdpMilpProperty, WeightedRewardsEveryStrategyEqualsTheDpAndDescendingSkips
       }
     }
   }
-  EXPECT_GE(walked_far, 5);  // the instances do exercise the skipping
+  EXPECT_GE(walked_far, seeds == 3 ? 5 : 1);  // the instances do exercise the skipping
 }
 
 // Stopped early by a work limit (k MILPs), every strategy returns a valid plan within the
@@ -314,12 +316,15 @@ TEST(DmdpMilpProperty, StoppedEarlyKeepsTheBestPlanOfAnyIteration) {
   for (const std::string& strategy : iterativeStrategies()) {
     double previous = 0.0;
     bool reached_optimum = false;
-    for (std::size_t k : {1, 2, 3, 4, 6, 8, 11, 16, 22, 30, 40}) {
+    const std::vector<std::size_t> ks = kUnderSanitizer
+                                            ? std::vector<std::size_t>{1, 4, 16, 40}
+                                            : std::vector<std::size_t>{1, 2, 3, 4, 6, 8, 11, 16, 22, 30, 40};
+    for (std::size_t k : ks) {
       if (reached_optimum) break;
       SolveOptions o;
       o.budget = budget;
       o.strategy = strategy;
-      o.time_limit_s = 60;
+      o.time_limit_s = kGuardSeconds;
       IterativeLimits limits;
       limits.max_milps = k;
       SolveResult r = solveIterativeMilp(p, o, limits);

@@ -134,6 +134,28 @@ inline bool near(double a, double b) { return std::abs(a - b) <= 1e-7 * (1.0 + s
 
 // ---------------------------------------------------------------- solving
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define OSP_TEST_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) && !defined(OSP_TEST_SANITIZED)
+#define OSP_TEST_SANITIZED 1
+#endif
+/// Under AddressSanitizer (scripts/test --sanitize) every CBC child costs 10-20 times its plain
+/// time (copy-on-write faults on the sanitizer's heap after the fork): the heaviest property
+/// tests run a share of their instances there, the same code paths, fewer random draws.
+#ifdef OSP_TEST_SANITIZED
+inline constexpr bool kUnderSanitizer = true;
+#else
+inline constexpr bool kUnderSanitizer = false;
+#endif
+inline int trialsFor(int plain, int sanitized) { return kUnderSanitizer ? sanitized : plain; }
+/// A time limit that is a guard against a hang, never the stop: a test of work limits or of
+/// exactness must not depend on the machine's speed (a sanitized run on a loaded machine took
+/// over 60 s for one iterative call).
+inline constexpr double kGuardSeconds = 3600.0;
+
 /// Solves with the named solver; everything not given is SolveOptions' default.
 /// stop_on_stagnation: the heuristic stops on iterations, not the clock (CPU-independent).
 inline SolveResult solveWith(const std::string& solver, const SearchProblem& p, double budget, double min_reward = 0.0,
