@@ -11,6 +11,7 @@ of its largest solver child (CBC/CLP; /diagnostics, "peak memory of a solver chi
   bench/node_latency.py [--counts 10,100,500,1000,2000] [--timeout 10 | --timeouts 10,30]
                         [--budget 600] [--seed 1] [--solver auto | --solvers auto,heuristic,dp]
                         [--no-replans] [--table latency|memory] [--map MAP.yaml --start X,Y]
+                        [--param NAME=VALUE ...]
                         [--out bench/results/node_latency.csv]
 
 --table memory writes the peak-memory table (one row per count, solver and timeout) instead of
@@ -215,6 +216,8 @@ def main():
     ap.add_argument("--start", default="-0.38,0.98", help="with --map: the robot's start x,y (default: the "
                     "office map's, config/candidates/office.yaml)")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                    help="a planner parameter over config/planner.yaml, e.g. max_viewpoints_total=6000 (repeatable)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "node_latency.csv"))
     a = ap.parse_args()
     counts = [int(c) for c in a.counts.split(",")]
@@ -279,6 +282,11 @@ def main():
                                    env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "planner.yaml"), "/" + name],
                            env=env, check=True)
+            for item in a.param:
+                key, _, value = item.partition("=")
+                if not key or not value:
+                    sys.exit("node_latency: --param wants NAME=VALUE, got '%s'" % item)
+                subprocess.run(["rosparam", "set", "/%s/%s" % (name, key), value], env=env, check=True)
             log_path = os.path.join(tmp, name + ".log")
             log = open(log_path, "w")
             planner = subprocess.Popen([os.path.join(BIN, "object_search_planner_node"), "__name:=" + name,
