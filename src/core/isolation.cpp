@@ -143,6 +143,10 @@ IsolatedRun runIsolated(const std::function<std::string()>& work, double timeout
   if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) || bytes.empty()) {
     run.outcome = IsolatedRun::Outcome::Crashed;
     run.error = describeStatus(status);
+    // Libraries that do not check malloc (CBC) dereference the null a refused allocation returns.
+    if (memory_limit_mb > 0 && WIFSIGNALED(status) && (WTERMSIG(status) == SIGSEGV || WTERMSIG(status) == SIGBUS))
+      run.error += "; its memory was limited to " + std::to_string(memory_limit_mb) +
+                   " MiB (max_memory_mb): an allocation refused there may be the cause";
     return run;
   }
   if (bytes[0] == 'E') {

@@ -121,6 +121,9 @@ OccupancyGrid readMapServerYaml(const std::string& yaml_path, std::vector<std::s
     std::streambuf* const cerr_buf = std::cerr.rdbuf(decoder_says.rdbuf());
     try {
       img = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception& e) {  // e.g. a header claiming more pixels than OpenCV reads
+      std::cerr.rdbuf(cerr_buf);
+      throw InputError(yaml_path + ": image: cannot read " + image.string() + " (OpenCV: " + e.err + ")");
     } catch (...) {
       std::cerr.rdbuf(cerr_buf);
       throw;

@@ -211,6 +211,20 @@ TEST(DmdpMilp, MinRewardAboveTheTotalIsInfeasible) {
   EXPECT_FALSE(r.message.empty());
 }
 
+// Each of Alg. 1's CBC children is held to max_memory_mb (they had 1 GiB whatever it was).
+TEST(DmdpMilp, EveryCbcChildIsHeldToMaxMemoryMb) {
+  if (kUnderSanitizer) GTEST_SKIP() << "AddressSanitizer's shadow memory: RLIMIT_DATA cannot bound the child";
+  const SearchProblem p = uniformProblem(3, 2, 8);
+  SolveOptions o;
+  o.budget = 1000.0;
+  o.max_memory_mb = 1;
+  const SolveResult tight = makeSolver("dmdp-milp")->solve(p, o);
+  EXPECT_NE(tight.status, SolveStatus::Optimal);
+  EXPECT_NE(tight.message.find("max_memory_mb"), std::string::npos) << tight.message;
+  o.max_memory_mb = kDefaultMaxMemoryMb;
+  EXPECT_EQ(makeSolver("dmdp-milp")->solve(p, o).status, SolveStatus::Optimal);
+}
+
 TEST(DmdpMilp, UnknownStrategyIsAnInputError) {
   const SearchProblem p = uniformProblem(2, 1, 3);
   EXPECT_THROW(solveWith("dmdp-milp", p, 10.0, 0.0, 60.0, true, "sideways"), InputError);

@@ -149,6 +149,15 @@ TEST(MapServer, MalformedFilesNameTheField) {
   testing::internal::CaptureStderr();
   expectError("image: cut.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "cannot read");
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  // A header claiming 10^10 pixels: OpenCV throws (its pixel cap), the one-line error names the file.
+  std::ofstream(d / "lie.pgm") << "P5 100000 100000 255\n" << std::string(1000, '\0');
+  expectError("image: lie.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "cannot read");
+  EXPECT_TRUE(test::throwsInputError(
+      [&] {
+        std::ofstream(d / "bad.yaml") << "image: lie.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n";
+        readMapServerYaml((d / "bad.yaml").string());
+      },
+      {"lie.pgm", "OpenCV"}));
   EXPECT_THROW(readMapServerYaml("/nonexistent/map.yaml"), InputError);
 }
 

@@ -60,6 +60,24 @@ TEST(Isolation, TheChildsMemoryLimitHolds) {
   EXPECT_TRUE(free_run.ok()) << free_run.error;
 }
 
+// CBC does not check malloc: under a tight max_memory_mb it dies of SIGSEGV, and the caller
+// hears that the limit may be why (a 16 MiB compact-milp said only "Segmentation fault").
+TEST(RunIsolated, ASegfaultUnderAMemoryLimitNamesTheLimit) {
+#if defined(__SANITIZE_ADDRESS__) || defined(OSP_TEST_UNDER_ASAN)
+  GTEST_SKIP() << "AddressSanitizer reports a SIGSEGV itself and aborts";
+#endif
+  auto work = []() -> std::string {
+    std::raise(SIGSEGV);
+    return "unreachable";
+  };
+  const IsolatedRun limited = runIsolated(work, 30.0, nullptr, 64);
+  EXPECT_EQ(limited.outcome, IsolatedRun::Outcome::Crashed);
+  EXPECT_NE(limited.error.find("limited to 64 MiB (max_memory_mb)"), std::string::npos) << limited.error;
+  const IsolatedRun free_run = runIsolated(work, 30.0);
+  EXPECT_EQ(free_run.outcome, IsolatedRun::Outcome::Crashed);
+  EXPECT_EQ(free_run.error.find("max_memory_mb"), std::string::npos) << free_run.error;
+}
+
 TEST(RunIsolated, AnAbortEndsTheChildOnly) {
   const IsolatedRun r = runIsolated([]() -> std::string { std::abort(); }, 30.0);
   EXPECT_EQ(r.outcome, IsolatedRun::Outcome::Crashed);

@@ -8,6 +8,7 @@
 #include "object_search_planner/core/solvers/heuristic.h"
 #include "object_search_planner/core/solvers/team_solver.h"
 #include "object_search_planner/core/stochastic/team_simulate.h"
+#include "object_search_planner/core/solvers/team_branch_price.h"
 #include "object_search_planner/core/team.h"
 #include "object_search_planner/io/top_format.h"
 #include "team_reference.h"
@@ -353,6 +354,47 @@ TEST(TeamAuto, TeamsGetTheHeuristicThenTheExactSolverWhenRegistered) {
     for (std::size_t k = 0; k < a.plan.tours.size(); ++k) EXPECT_EQ(steps(a.plan.tours[k]), steps(h.plan.tours[k]));
     EXPECT_NE(a.auto_choice.find("no exact team solver"), std::string::npos) << a.auto_choice;
   }
+}
+
+// Above branch-price's size auto does not split its limit for a solver that would refuse: the
+// heuristic keeps it all (a 3000-point team used a quarter of it and left two robots idle).
+TEST(TeamAuto, AboveBranchPricesSizeTheHeuristicKeepsTheWholeLimit) {
+  std::mt19937 rng(23);
+  test::RandomSpec spec;
+  spec.max_objects = 300;
+  spec.max_viewpoints = 1;
+  SearchProblem p;
+  do p = test::randomProblem(rng, spec);
+  while (p.numObjects() <= BranchPriceLimits{}.max_objects);
+  const TeamProblem t = identicalRobots(p, 3, test::generousBudget(p) / 6);
+  const TeamSolveResult a = makeTeamSolver("auto")->solve(t, capped(3));
+  expectConsistent(t, a);
+  EXPECT_NE(a.auto_choice.find("above branch-price's"), std::string::npos) << a.auto_choice;
+  const TeamSolveResult h = makeTeamSolver("heuristic")->solve(t, capped(3));
+  ASSERT_EQ(a.plan.tours.size(), h.plan.tours.size());
+  for (std::size_t k = 0; k < a.plan.tours.size(); ++k) EXPECT_EQ(steps(a.plan.tours[k]), steps(h.plan.tours[k]));
+}
+
+// An unreachable min_reward: infeasible with empty tours, as for one robot (doc/tools.md).
+TEST(TeamSolvers, AnUnreachableMinRewardIsInfeasibleWithEmptyTours) {
+  std::mt19937 rng(29);
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const TeamProblem t = test::randomTeam(rng, 5, 3);
+    // Between the optimum and the total: below what the objects hold, above what the budgets allow.
+    const double best = test::bruteForceTeam(t).reward;
+    if (best >= t.maxReward() - 1e-6) continue;
+    ++checked;
+    TeamSolveOptions o = capped(30);
+    o.base.min_reward = 0.5 * (best + t.maxReward());
+    for (const char* solver : {"heuristic", "auto"}) {
+      const TeamSolveResult r = makeTeamSolver(solver)->solve(t, o);
+      EXPECT_EQ(r.status, SolveStatus::Infeasible) << solver << " trial " << trial;
+      for (const Plan& tour : r.plan.tours) EXPECT_TRUE(tour.steps.empty()) << solver << " trial " << trial;
+      EXPECT_EQ(r.reward, 0.0) << solver;
+    }
+  }
+  EXPECT_GE(checked, 10);
 }
 
 // ---------------------------------------------------------------- team missions (team_simulate.h)

@@ -22,7 +22,8 @@ struct DmdpMilp::Model : OsiClpSolverInterface {};
 DmdpMilp::DmdpMilp(const SearchProblem& problem, std::size_t max_states, std::size_t max_memory_mb)
     : problem_(problem),
       dmdp_(problem, max_states ? max_states : kDefaultDmdpMaxStates, max_memory_mb),
-      model_(std::make_unique<Model>()) {
+      model_(std::make_unique<Model>()),
+      max_memory_mb_(max_memory_mb) {
   const auto& actions = dmdp_.actions();
   const int flow_rows = dmdp_.finalState();  // every state but the final one; states are 0..final-1
   reward_row_ = flow_rows;
@@ -129,6 +130,7 @@ DmdpMilp::Solution DmdpMilp::solve(double time_limit_s, const std::vector<int>* 
   settings.preprocess = false;
   if (start_nodes) settings.start = occupationOf(*start_nodes);
   settings.cancel = cancel_;
+  settings.memory_limit_mb = max_memory_mb_;
   settings.fault = fault_;
   settings.extra_args = extra_args_;
   const CbcOutcome out = solveWithCbc(*model_, settings);

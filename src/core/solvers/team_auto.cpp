@@ -4,6 +4,7 @@
 
 #include "object_search_planner/core/deadline.h"
 #include "object_search_planner/core/errors.h"
+#include "object_search_planner/core/solvers/team_branch_price.h"
 
 namespace osp {
 
@@ -30,20 +31,24 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
   const Deadline deadline(options.base.time_limit_s);
   const std::vector<std::string> names = teamSolverNames();
   // branch-price maximises the reward: the least-time query (min_reward) is the heuristic's alone.
-  const bool exact =
-      options.base.min_reward <= 0 && std::find(names.begin(), names.end(), kExactTeamSolver) != names.end();
+  // Above branch-price's size it would refuse: the heuristic keeps the whole limit.
+  const bool too_large = problem.numObjects() > BranchPriceLimits{}.max_objects;
+  const bool exact = options.base.min_reward <= 0 && !too_large &&
+                     std::find(names.begin(), names.end(), kExactTeamSolver) != names.end();
   TeamSolveOptions h = options;
   if (exact) {
     h.base.time_limit_s = options.base.time_limit_s * kHeuristicShare;
     h.base.stop_on_stagnation = true;
   }
   TeamSolveResult best = makeTeamSolver("heuristic")->solve(problem, h);
-  best.auto_choice = "heuristic (" + std::to_string(problem.numRobots()) + " robots, " +
-                     std::to_string(problem.numObjects()) + " objects" +
-                     (exact                         ? ""
-                      : options.base.min_reward > 0 ? "; a min_reward query"
-                                                    : "; no exact team solver registered") +
-                     ")";
+  best.auto_choice =
+      "heuristic (" + std::to_string(problem.numRobots()) + " robots, " + std::to_string(problem.numObjects()) +
+      " objects" +
+      (exact                         ? ""
+       : options.base.min_reward > 0 ? "; a min_reward query"
+       : too_large ? "; above branch-price's " + std::to_string(BranchPriceLimits{}.max_objects) + " objects"
+                   : "; no exact team solver registered") +
+      ")";
   const double left = deadline.secondsLeft();  // read once: the exact solve needs a limit > 0
   if (exact && left > 0 && !cancelled(options.base)) {
     TeamSolveOptions e = options;
@@ -64,6 +69,22 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
       best.bound = bound ? std::optional<double>(std::max(*bound, best.reward)) : best.bound;
     } catch (const ProblemTooLarge& refused) {
       best.auto_choice += std::string("; ") + kExactTeamSolver + " refused: " + refused.what();
+      // The exact solver's share goes back to the heuristic, from its plan.
+      const double rest = deadline.secondsLeft();
+      if (rest > 0 && !cancelled(options.base)) {
+        TeamSolveOptions more = options;
+        more.base.time_limit_s = rest;
+        if (best.status != SolveStatus::Infeasible) more.initial_team_plan = best.plan;
+        TeamSolveResult again = makeTeamSolver("heuristic")->solve(problem, more);
+        if (again.status != SolveStatus::Infeasible &&
+            (best.status == SolveStatus::Infeasible ||
+             lexBetter(again.reward, again.mission_time, best.reward, best.mission_time))) {
+          again.auto_choice = best.auto_choice + "; the heuristic again for the time left";
+          best = std::move(again);
+        } else {
+          best.auto_choice += "; the heuristic again for the time left found no better plan";
+        }
+      }
     }
   }
   best.solver = name();

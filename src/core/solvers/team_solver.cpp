@@ -57,6 +57,9 @@ std::unique_ptr<TeamSolver> makeTeamSolver(const std::string& name) {
 }
 
 void finishTeamResult(const TeamProblem& p, const TeamSolveOptions& o, TeamSolveResult& r) {
+  // An unreachable min_reward is answered with empty tours, as for one robot (doc/tools.md).
+  if (r.status == SolveStatus::Infeasible && o.base.min_reward > 0)
+    for (Plan& tour : r.plan.tours) tour.steps.clear();
   const TeamPlanEvaluation ev = evaluateTeamPlan(p, r.plan);
   if (!ev.valid) throw SolverError(r.solver + " returned an invalid team plan: " + ev.error);
   r.reward = ev.reward;

@@ -72,6 +72,7 @@ class DmdpMilp {
   const std::atomic<bool>* cancel_ = nullptr;
   CbcFault fault_ = CbcFault::None;
   std::vector<std::string> extra_args_;
+  std::size_t max_memory_mb_ = kDefaultMaxMemoryMb;  // each CBC child's (CbcSettings::memory_limit_mb)
 };
 
 /// `--solver dmdp-milp`: Alg. 1 over MILP.7 (strategy from SolveOptions::strategy).
