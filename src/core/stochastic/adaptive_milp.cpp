@@ -65,9 +65,11 @@ class HistoryMdp {
     // Shortest travel home from every node (Floyd-Warshall; the matrix may be non-metric).
     const int n = static_cast<int>(p.numNodes());
     std::vector<double> d = p.travelMatrix();
-    for (int k = 0; k < n; ++k)
+    for (int k = 0; k < n; ++k) {
+      if (stop_()) throw Stopped{};  // O(n^3): 3000 viewpoints took 15 s past a 0.001 s limit
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) d[i * n + j] = std::min(d[i * n + j], d[i * n + k] + d[k * n + j]);
+    }
     shortest_home_.resize(n);
     for (int i = 0; i < n; ++i) shortest_home_[i] = d[i * n];
     root_ = explore(0, 0.0, 1.0);
