@@ -98,10 +98,23 @@ P readTableKeys(const YAML::Node& r, const std::string& path, std::vector<std::s
 }
 
 // The file's mapping, or its `section` when it has one (a file of several nodes' parameters).
+// yaml-cpp keeps the first of two equal keys: a bad value behind a good one would pass --check.
+void requireUniqueKeys(const YAML::Node& map, const std::string& path) {
+  std::set<std::string> seen;
+  for (const auto& kv : map)
+    if (kv.first.IsScalar() && !seen.insert(kv.first.Scalar()).second)
+      throw InputError(path + ":" + std::to_string(kv.first.Mark().line + 1) + ": " + kv.first.Scalar() +
+                       ": duplicate key");
+}
+
 YAML::Node nodeSection(const std::string& path, const char* section) {
   YAML::Node r = load(path);
   if (!r.IsMap()) throw InputError(path + ": expected a mapping of parameters");
-  if (r[section] && r[section].IsMap()) r = r[section];
+  requireUniqueKeys(r, path);
+  if (r[section] && r[section].IsMap()) {
+    r = r[section];
+    requireUniqueKeys(r, path);
+  }
   return r;
 }
 

@@ -253,6 +253,8 @@ TEST(ParameterTable, YamlErrorsNameTheKeyAndLine) {
   EXPECT_NE(yamlError("planning_timeout: 0\n").find("planning_timeout: must be in (0, 1000000]"), std::string::npos);
   EXPECT_NE(yamlError("planning_timeout: 1e10\n").find("planning_timeout: must be in (0, 1000000]"), std::string::npos);
   EXPECT_NE(yamlError("start_from_tf: maybe\n").find("start_from_tf: wrong type"), std::string::npos);
+  // A bad value behind a good one under the same key (yaml-cpp reads the first): refused.
+  EXPECT_NE(yamlError("speed: 0.5\nspeed: -3\n").find(":2: speed: duplicate key"), std::string::npos);
   // Across fields: min_range above max_range.
   EXPECT_NE(yamlError("min_range: 3.0\n").find("min_range: must be in [0, max_range]"), std::string::npos);
   // Keys of other nodes are allowed by the reader and listed.
