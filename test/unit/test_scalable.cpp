@@ -72,7 +72,8 @@ TEST(CompactMilpProperty, EqualsTheDp) {
 // must still be at least the optimum.
 TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
   int unfinished = 0;
-  for (int trial = 0; trial < 60; ++trial) {
+  const int trials = trialsFor(60, 15);
+  for (int trial = 0; trial < trials; ++trial) {
     const SearchProblem p = floorMission(8 + trial % 5, 3, 20.0, trial % 2 == 0, 500 + trial);
     const double b = gridMissionBudget(p);
     const SolveResult dp = solveWith("dp", p, b);
@@ -86,7 +87,7 @@ TEST(CompactMilpProperty, BoundOfAnUnfinishedSearchIsValid) {
     unfinished += m.status == SolveStatus::Feasible && *m.bound < knapsackRewardBound(p, b) - 1e-9;
   }
   RecordProperty("unfinished_with_cbc_bound", unfinished);
-  EXPECT_GE(unfinished, 10);  // the test exercises the CBC bound, not only the knapsack fallback
+  EXPECT_GE(unfinished, trials / 6);  // the test exercises the CBC bound, not only the knapsack fallback
 }
 
 TEST(CompactMilpProperty, MinRewardQueryEqualsTheDp) {
@@ -145,7 +146,8 @@ TEST(HeuristicProperty, NeverBeatsTheDpAndMostlyMatchesIt) {
 // 4 of this loop before the fix). Every removal now ends with the budget repaired.
 TEST(HeuristicProperty, NeverOverTheBudgetAfterRemovalsOnNonMetricTimes) {
   int runs = 0;
-  for (unsigned seed = 1; seed <= 12; ++seed) {
+  const unsigned seeds = static_cast<unsigned>(trialsFor(12, 3));
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
     std::mt19937 rng(seed);
     RandomSpec spec;
     spec.max_objects = 6;
@@ -167,7 +169,7 @@ TEST(HeuristicProperty, NeverOverTheBudgetAfterRemovalsOnNonMetricTimes) {
       }
     }
   }
-  EXPECT_EQ(runs, 12 * 40 * 4);
+  EXPECT_EQ(runs, static_cast<int>(seeds) * 40 * 4);
 }
 
 // 28pr136_T40_p2's optimum drops two visited objects for one unvisited one; the VNS without
