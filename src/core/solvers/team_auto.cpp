@@ -69,22 +69,6 @@ TeamSolveResult TeamAutoSolver::solve(const TeamProblem& problem, const TeamSolv
       best.bound = bound ? std::optional<double>(std::max(*bound, best.reward)) : best.bound;
     } catch (const ProblemTooLarge& refused) {
       best.auto_choice += std::string("; ") + kExactTeamSolver + " refused: " + refused.what();
-      // The exact solver's share goes back to the heuristic, from its plan.
-      const double rest = deadline.secondsLeft();
-      if (rest > 0 && !cancelled(options.base)) {
-        TeamSolveOptions more = options;
-        more.base.time_limit_s = rest;
-        if (best.status != SolveStatus::Infeasible) more.initial_team_plan = best.plan;
-        TeamSolveResult again = makeTeamSolver("heuristic")->solve(problem, more);
-        if (again.status != SolveStatus::Infeasible &&
-            (best.status == SolveStatus::Infeasible ||
-             lexBetter(again.reward, again.mission_time, best.reward, best.mission_time))) {
-          again.auto_choice = best.auto_choice + "; the heuristic again for the time left";
-          best = std::move(again);
-        } else {
-          best.auto_choice += "; the heuristic again for the time left found no better plan";
-        }
-      }
     }
   }
   best.solver = name();
