@@ -35,16 +35,9 @@ TEST(RunIsolated, LargePayloadsArriveWhole) {
 // issue 26: a CBC child grew to 10 GB in the node whose max_memory_mb was 1024. The child's
 // allocations past the limit fail (here: a work that touches 256 MiB under a 64 MiB limit), the
 // caller hears why, and the same work without a limit succeeds.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define OSP_TEST_UNDER_ASAN 1
-#endif
-#endif
 TEST(Isolation, TheChildsMemoryLimitHolds) {
-#if defined(__SANITIZE_ADDRESS__) || defined(OSP_TEST_UNDER_ASAN)
   // AddressSanitizer's shadow memory counts as terabytes of data: RLIMIT_DATA cannot bound it.
-  GTEST_SKIP() << "not under AddressSanitizer";
-#endif
+  if (test::kUnderSanitizer) GTEST_SKIP() << "not under AddressSanitizer";
   auto work = [] {
     std::vector<char> big(std::size_t{256} << 20, 1);
     return std::string(1, big[12345]);
@@ -63,9 +56,7 @@ TEST(Isolation, TheChildsMemoryLimitHolds) {
 // CBC does not check malloc: under a tight max_memory_mb it dies of SIGSEGV, and the caller
 // hears that the limit may be why (a 16 MiB compact-milp said only "Segmentation fault").
 TEST(RunIsolated, ASegfaultUnderAMemoryLimitNamesTheLimit) {
-#if defined(__SANITIZE_ADDRESS__) || defined(OSP_TEST_UNDER_ASAN)
-  GTEST_SKIP() << "AddressSanitizer reports a SIGSEGV itself and aborts";
-#endif
+  if (test::kUnderSanitizer) GTEST_SKIP() << "AddressSanitizer reports a SIGSEGV itself and aborts";
   auto work = []() -> std::string {
     std::raise(SIGSEGV);
     return "unreachable";
