@@ -45,8 +45,9 @@ set(ROS_COMPONENTS
 if(NOT OSP_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS} message_generation rostest)
   add_message_files(FILES
-    CandidateObject.msg CandidateObjectArray.msg Viewpoint.msg ViewpointPlan.msg ObservationResult.msg)
-  add_service_files(FILES PlanSearch.srv Identify.srv)
+    CandidateObject.msg CandidateObjectArray.msg Viewpoint.msg ViewpointPlan.msg ObservationResult.msg
+    RobotRequest.msg TeamPlan.msg)
+  add_service_files(FILES PlanSearch.srv Identify.srv PlanTeam.srv RobotLost.srv)
   add_action_files(FILES PlanSearch.action)
   generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
   catkin_package(
@@ -142,18 +143,24 @@ add_library(${PROJECT_NAME}_io
 target_link_libraries(${PROJECT_NAME}_io PUBLIC ${PROJECT_NAME}_solvers ${PROJECT_NAME}_mapping
   nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 
-# sim: the simulated world and camera, map images, mission reports, the executor's state machine
+# sim: the simulated world and camera, map images, mission reports
 add_library(${PROJECT_NAME}_sim
   src/sim/sim_world.cpp
   src/sim/scene_renderer.cpp
   src/sim/mission_report.cpp
-  src/sim/map_image.cpp
-  src/sim/mission_state_machine.cpp)
+  src/sim/map_image.cpp)
 target_include_directories(${PROJECT_NAME}_sim PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_mapping opencv_core nlohmann_json::nlohmann_json
   PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp)
 
-set(OSP_CORE_LAYERS model solvers stochastic mapping perception io sim)
+# session: a mission as the planner and the executors see it (PlanningSession: candidates, results,
+# robots, team replans; MissionStateMachine: one executor's decisions), ROS-free
+add_library(${PROJECT_NAME}_session
+  src/session/planning_session.cpp
+  src/session/mission_state_machine.cpp)
+target_link_libraries(${PROJECT_NAME}_session PUBLIC ${PROJECT_NAME}_stochastic ${PROJECT_NAME}_mapping)
+
+set(OSP_CORE_LAYERS model solvers stochastic mapping perception io sim session)
 set(OSP_CORE_LIBRARIES)
 foreach(layer ${OSP_CORE_LAYERS})
   list(APPEND OSP_CORE_LIBRARIES ${PROJECT_NAME}_${layer})

@@ -162,6 +162,7 @@ std::shared_ptr<const ProblemBuilder::Poses> ProblemBuilder::posesOf(const Candi
       sp.viewpoint.pose = {x, y, std::atan2(c.y - y, c.x - x)};
       sp.viewpoint.observe_time = P.observe_time;
       sp.viewpoint.p_success = std::min(1.0, p);
+      sp.viewpoint.sample = static_cast<int>(out->sampled) - 1;
       sp.bearing = s.bearing;
       sp.eye = view.eye;
       sp.cell = planning_cell;

@@ -35,7 +35,7 @@
 #include "object_search_planner/ros/conversions.h"
 #include "object_search_planner/ros/node_params.h"
 #include "object_search_planner/sim/mission_report.h"
-#include "object_search_planner/sim/mission_state_machine.h"
+#include "object_search_planner/session/mission_state_machine.h"
 
 namespace osp {
 namespace {

@@ -126,10 +126,13 @@ class IdentifierNode::Impl {
   }
 
   ObservationResult identify(const std::string& object_id, const std::string& label_in, int& inliers,
-                             std::string& message) {
+                             std::string& message, const std::string& robot_id = "",
+                             const std::string& viewpoint_id = "") {
     ObservationResult r;
     r.header.stamp = ros::Time::now();
     r.object_id = object_id;
+    r.robot_id = robot_id;
+    r.viewpoint_id = viewpoint_id;
     const std::string label = labelOf(object_id, label_in);
     sensor_msgs::Image::ConstPtr img;
     {
@@ -179,7 +182,8 @@ class IdentifierNode::Impl {
 
   bool onIdentify(object_search_planner::Identify::Request& req, object_search_planner::Identify::Response& res) {
     int inliers = 0;
-    const ObservationResult r = identify(req.object_id, req.label, inliers, res.message);
+    const ObservationResult r =
+        identify(req.object_id, req.label, inliers, res.message, req.robot_id, req.viewpoint_id);
     res.result = r.result;
     res.inliers = inliers;
     return true;
@@ -207,7 +211,7 @@ class IdentifierNode::Impl {
       done_.insert(v.object_id);
       int inliers = 0;
       std::string message;
-      identify(v.object_id, "", inliers, message);
+      identify(v.object_id, "", inliers, message, "", v.viewpoint_id);
       break;
     }
   }

@@ -2,7 +2,7 @@
 // that arrive at the wrong moment.
 #include <gtest/gtest.h>
 
-#include "object_search_planner/sim/mission_state_machine.h"
+#include "object_search_planner/session/mission_state_machine.h"
 
 using namespace osp;
 using Type = MissionCommand::Type;

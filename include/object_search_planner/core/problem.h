@@ -18,6 +18,9 @@ struct Viewpoint {
   Pose2D pose;
   double observe_time = 0.0;  ///< seconds spent observing, >= 0
   double p_success = 1.0;     ///< identification probability, in (0, 1]
+  /// Its pose's index among the candidate's sampled poses (ProblemBuilder; stable while the map
+  /// and the candidate stay): what a view id names. -1 when the viewpoint is not from a map.
+  int sample = -1;
 };
 
 struct SearchObject {

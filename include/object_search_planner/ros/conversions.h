@@ -11,7 +11,7 @@
 #include "object_search_planner/core/problem.h"
 #include "object_search_planner/core/solvers/solver.h"
 #include "object_search_planner/mapping/viewpoint_generator.h"
-#include "object_search_planner/sim/mission_state_machine.h"
+#include "object_search_planner/session/mission_state_machine.h"
 
 namespace osp {
 

@@ -1,4 +1,4 @@
-#include "object_search_planner/sim/mission_state_machine.h"
+#include "object_search_planner/session/mission_state_machine.h"
 
 #include <utility>
 
