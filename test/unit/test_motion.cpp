@@ -7,24 +7,11 @@
 #include "object_search_planner/mapping/motion_model.h"
 #include "object_search_planner/mapping/occupancy_grid.h"
 #include "object_search_planner/mapping/viewpoint_generator.h"
+#include "office_fixture.h"
 #include "test_support.h"
 
 namespace osp {
 namespace {
-
-struct Office {
-  OccupancyGrid grid;
-  ProblemBuildOptions options;
-  CandidatesFile candidates;
-  std::shared_ptr<OctomapWorld> world;
-  Office() {
-    grid = readMapServerYaml(std::string(OSP_TEST_DATA_DIR) + "/maps/turtlebot3_office_real/map_office_raw.yaml");
-    options = readBuildOptions(std::string(OSP_CONFIG_DIR) + "/planner.yaml");
-    candidates = readCandidatesFile(std::string(OSP_CONFIG_DIR) + "/candidates/office.yaml");
-    world = std::make_shared<OctomapWorld>(
-        OctomapWorld::fromGrid(grid, options.obstacle_height, options.octomap_resolution));
-  }
-};
 
 RobotSpec robotAt(const std::string& id, const Pose2D& start, const ProblemBuildOptions& o) {
   RobotSpec r;

@@ -56,7 +56,8 @@ struct RobotPlanOut {
   double budget_left = 0.0;  ///< at the plan's origin
 };
 
-enum class RobotStatus { Active, Lost };
+/// Lost: dropped out (a fault; reported in TeamPlan.lost_robots). Done: ended its mission (home).
+enum class RobotStatus { Active, Lost, Done };
 
 struct RobotSession {
   std::string id;
@@ -89,7 +90,7 @@ struct TeamRobotRequest {
 struct TeamAnswer {
   bool success = false;
   std::string message;  ///< why not, or notes (lost robots, skipped candidates, not proven optimal)
-  SolveStatus status = SolveStatus::NotSolved;
+  std::string status = "not solved";  ///< optimal | feasible | infeasible | not solved (TeamPlan.status)
   std::string solver;
   double origin = 0.0;  ///< session time the plans' times count from
   std::vector<RobotPlanOut> plans;  ///< one per robot of the mission, in call order (lost: empty)
@@ -135,15 +136,36 @@ class PlanningSession {
   /// counts towards losing the robot. The robot's goal for that object is done.
   std::string onResult(const ObservationEvent& event);
 
-  /// The robot drops out; returns the objects it had in its plan (open again). Idempotent.
-  std::vector<std::string> loseRobot(const std::string& robot_id, const std::string& reason);
+  /// The robot drops out (`done`: it ended its mission); returns the objects it had in its plan
+  /// (open again). Idempotent; "" robot ids and unknown robots return nothing.
+  std::vector<std::string> loseRobot(const std::string& robot_id, const std::string& reason, bool done = false);
   /// Robots whose pose is older than options.robot_timeout at `now`: lost (their ids).
   std::vector<std::string> loseSilentRobots(double now);
 
-  /// The team plan from the state at `now`, built on `builder` within `deadline` (half of it for
-  /// the build) with the team solver `solver`. Robots on their way keep their goal; the plans are
-  /// stored as the robots' plans. The answer's message says which robots are lost and which
-  /// objects they gave back (since the last plan).
+  /// What a team replan starts from, copied out of the session at `now`: the active robots'
+  /// starts (a kept goal's pose) and budgets left, the goals they keep, the open candidates.
+  struct TeamJob {
+    double now = 0.0;
+    std::vector<std::size_t> robot_index;  ///< into robots(): the active robots, in order
+    std::vector<RobotSpec> specs;          ///< speeds unset (planTeamJob takes the builder's)
+    std::vector<std::optional<PlannedView>> goals;  ///< the goal each keeps, times from `now`
+    std::vector<double> goal_wait;                  ///< s from now until it leaves its goal
+    std::vector<Candidate> open;
+    std::vector<std::string> lost, given_back;  ///< since the last plan
+    std::set<std::string> failed_views;
+    std::vector<std::pair<std::string, Pose2D>> failed_poses;
+  };
+  /// Takes the job (robots silent for robot_timeout are lost first). Under the caller's lock.
+  TeamJob prepareTeam(double now);
+  /// Builds and solves a job on `builder` within `deadline` (at most half of it for the build)
+  /// with the team solver `solver`; touches no session state (run it without the lock).
+  static TeamAnswer planTeamJob(const TeamJob& job, const ProblemBuilder& builder, const std::string& solver,
+                                TeamSolveOptions options, Deadline deadline);
+  /// Stores the answer's plans as the robots' plans, less what results reported meanwhile
+  /// (objects finished, views failed, goals reached): the next replan starts from them. Under
+  /// the caller's lock.
+  void commitTeam(const TeamJob& job, TeamAnswer& answer);
+  /// prepareTeam + planTeamJob + commitTeam (one thread).
   TeamAnswer planTeam(const ProblemBuilder& builder, const std::string& solver, TeamSolveOptions options,
                       Deadline deadline, double now);
 
@@ -152,17 +174,6 @@ class PlanningSession {
   const std::set<std::string>& finished() const { return finished_; }
   /// Forgets results, robots and plans (~reset); the candidates stay.
   void reset();
-
-  /// The team problem's robots and open candidates at `now` (what planTeam builds from); public
-  /// for tests. `goals[k]`: the goal robot k keeps (null: none).
-  struct TeamInput {
-    std::vector<int> robot_index;  ///< into robots(): the active robots, in order
-    std::vector<RobotSpec> specs;  ///< their starts (the kept goal's pose) and budgets left
-    std::vector<const PlannedView*> goals;
-    std::vector<double> goal_wait;  ///< s from now until it leaves its goal
-    std::vector<Candidate> open;
-  };
-  TeamInput teamInput(double now) const;
 
  private:
   SessionOptions options_;
