@@ -14,7 +14,7 @@ MissionPlan plan(std::vector<std::string> ids, double mission_time = 100) {
   MissionPlan p;
   double t = 0;
   for (auto& id : ids) {
-    p.viewpoints.push_back({id, t + 10, t + 15});
+    p.viewpoints.push_back({id, t + 10, t + 15, ""});
     t += 15;
   }
   p.mission_time = mission_time;
@@ -330,4 +330,171 @@ TEST(MissionStateMachine, OpenCandidatesCountsTheUnfinished) {
   m.onObservation("cup_1", ObservationOutcome::Rejected, 80);
   EXPECT_EQ(m.openCandidates(), 2);
   EXPECT_STREQ(toString(ObservationOutcome::Failed), "failed");
+}
+
+// ---- team mode (issue 24): plans from the team planner, UNREACHED, lost, leaving the team
+
+namespace {
+
+MissionPlan teamPlan(std::vector<std::pair<std::string, std::string>> views, double mission_time = 100) {
+  MissionPlan p;
+  double t = 0;
+  for (auto& [object, view] : views) {
+    p.viewpoints.push_back({object, t + 10, t + 15, view});
+    t += 15;
+  }
+  p.mission_time = mission_time;
+  return p;
+}
+
+}  // namespace
+
+TEST(MissionStateMachineTeam, OneRobotModeAsksPlanSearchAndLeavesNoTeam) {
+  MissionStateMachine m;
+  EXPECT_FALSE(m.team());
+  const MissionCommand c = m.start(100);
+  EXPECT_EQ(c.source, MissionCommand::Source::PlanSearch);
+  m.onPlan(plan({"a"}), 90);
+  const MissionCommand failed = m.onDriveFailed(80);
+  EXPECT_EQ(failed.type, Type::RequestPlan);
+  EXPECT_TRUE(failed.unreached_viewpoint.empty() && failed.unreached_object.empty())
+      << "no UNREACHED in one-robot mode";
+  const MissionCommand home = m.onPlan(plan({}), 70);
+  EXPECT_EQ(home.type, Type::DriveHome);
+  EXPECT_FALSE(home.leave_team);
+}
+
+TEST(MissionStateMachineTeam, LeadCallsPlanTeamOnceThenWaitsForReplans) {
+  MissionStateMachine m;
+  m.setTeam(/*lead=*/true);
+  EXPECT_TRUE(m.team());
+  const MissionCommand first = m.start(100);
+  EXPECT_EQ(first.type, Type::RequestPlan);
+  EXPECT_EQ(first.source, MissionCommand::Source::TeamCall);
+  const MissionCommand drive = m.onPlan(teamPlan({{"a", "a#0"}, {"b", "b#2"}}), 95);
+  EXPECT_EQ(drive.type, Type::DriveToViewpoint);
+  EXPECT_EQ(drive.object_id, "a");
+  m.onArrived();
+  const MissionCommand next = m.onObservation("a", ObservationOutcome::Identified, 80);
+  EXPECT_EQ(next.type, Type::RequestPlan);
+  EXPECT_EQ(next.source, MissionCommand::Source::TeamWait) << "plan_team only once: the planner replans the team";
+  EXPECT_FALSE(next.stale);
+}
+
+TEST(MissionStateMachineTeam, NonLeadWaitsForItsFirstPlan) {
+  MissionStateMachine m;
+  m.setTeam(/*lead=*/false);
+  EXPECT_EQ(m.start(100).source, MissionCommand::Source::TeamWait);
+}
+
+TEST(MissionStateMachineTeam, SetTeamAfterStartChangesNothing) {
+  MissionStateMachine m;
+  m.start(100);
+  m.setTeam(true);
+  EXPECT_FALSE(m.team());
+}
+
+TEST(MissionStateMachineTeam, APlanStartingWhereThisRobotAlreadyLookedIsStale) {
+  MissionStateMachine m;
+  m.setTeam(false);
+  m.start(100);
+  m.onPlan(teamPlan({{"a", "a#0"}, {"b", "b#0"}}), 95);
+  m.onArrived();
+  m.onObservation("a", ObservationOutcome::Failed, 80);
+  // A replan made for another robot's result before this robot's: it still starts at a#0.
+  const MissionCommand stale = m.onPlan(teamPlan({{"a", "a#0"}, {"b", "b#0"}}), 79);
+  EXPECT_EQ(stale.type, Type::RequestPlan);
+  EXPECT_TRUE(stale.stale);
+  EXPECT_EQ(stale.source, MissionCommand::Source::TeamWait);
+  EXPECT_EQ(m.state(), State::Planning);
+  // The failed look used up a#0 only: another viewpoint of a is a fresh plan.
+  const MissionCommand again = m.onPlan(teamPlan({{"a", "a#3"}}), 78);
+  EXPECT_EQ(again.type, Type::DriveToViewpoint);
+  EXPECT_EQ(again.object_id, "a");
+}
+
+TEST(MissionStateMachineTeam, APlanStartingAtADecidedObjectIsStaleWhateverItsViewpoint) {
+  MissionStateMachine m;
+  m.setTeam(false);
+  m.start(100);
+  m.onPlan(teamPlan({{"a", "a#0"}}), 95);
+  m.onArrived();
+  m.onObservation("a", ObservationOutcome::Rejected, 80);
+  EXPECT_TRUE(m.onPlan(teamPlan({{"a", "a#1"}}), 79).stale);
+  const MissionCommand ok = m.onPlan(teamPlan({{"b", "b#1"}}), 78);
+  EXPECT_EQ(ok.type, Type::DriveToViewpoint);
+  EXPECT_EQ(ok.object_id, "b");
+  EXPECT_FALSE(ok.stale);
+}
+
+TEST(MissionStateMachineTeam, AStalePlanWithTheBudgetSpentGoesHome) {
+  MissionStateMachine m;
+  m.setTeam(false);
+  m.start(100);
+  m.onPlan(teamPlan({{"a", "a#0"}}), 95);
+  m.onArrived();
+  m.onObservation("a", ObservationOutcome::Identified, 1);
+  const MissionCommand c = m.onPlan(teamPlan({{"a", "a#0"}}), -1);
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_FALSE(c.stale);
+  EXPECT_TRUE(c.leave_team);
+}
+
+TEST(MissionStateMachineTeam, FailedDriveReportsUnreachedAndTwoInARowEndTheMission) {
+  MissionStateMachine m;
+  m.setTeam(false);
+  m.start(100);
+  m.onPlan(teamPlan({{"a", "a#1"}, {"b", "b#0"}}), 95);
+  const MissionCommand first = m.onDriveFailed(90);
+  EXPECT_EQ(first.type, Type::RequestPlan);
+  EXPECT_EQ(first.source, MissionCommand::Source::TeamWait);
+  EXPECT_EQ(first.unreached_object, "a");
+  EXPECT_EQ(first.unreached_viewpoint, "a#1");
+  EXPECT_TRUE(m.onPlan(teamPlan({{"a", "a#1"}}), 89).stale) << "the unreached viewpoint is used up";
+  m.onPlan(teamPlan({{"b", "b#0"}}), 88);
+  const MissionCommand second = m.onDriveFailed(80);
+  EXPECT_EQ(second.type, Type::DriveHome) << "the planner counts the robot lost: no plan will come";
+  EXPECT_EQ(second.unreached_object, "b");
+  EXPECT_EQ(second.unreached_viewpoint, "b#0");
+  EXPECT_TRUE(second.leave_team);
+  EXPECT_EQ(second.reason.rfind("lost", 0), 0u) << second.reason;
+}
+
+TEST(MissionStateMachineTeam, ALookBetweenFailedDrivesResetsTheLostCount) {
+  MissionStateMachine m;
+  m.setTeam(false);
+  m.start(100);
+  m.onPlan(teamPlan({{"a", "a#0"}}), 95);
+  m.onDriveFailed(90);
+  m.onPlan(teamPlan({{"b", "b#0"}}), 88);
+  m.onArrived();
+  m.onObservation("b", ObservationOutcome::Identified, 80);
+  m.onPlan(teamPlan({{"c", "c#0"}}), 78);
+  EXPECT_EQ(m.onDriveFailed(70).type, Type::RequestPlan) << "not two in a row";
+}
+
+TEST(MissionStateMachineTeam, GoingHomeLeavesTheTeamAndNoSecondRound) {
+  MissionStateMachine m;
+  m.setTeam(true);
+  m.setCandidates({"a"});
+  m.start(100);
+  const MissionCommand home = m.onPlan(teamPlan({}, 4), 95);
+  EXPECT_EQ(home.type, Type::DriveHome);
+  EXPECT_TRUE(home.leave_team);
+  EXPECT_TRUE(home.planned_home_drive.has_value());
+  m.setCandidates({"a", "new"});  // seen on the way home: a second round alone, not in a team
+  const MissionCommand done = m.onHomeDriveDone(true, 80);
+  EXPECT_EQ(done.type, Type::Finish);
+  EXPECT_EQ(done.reason, "plan empty");
+}
+
+TEST(MissionStateMachineTeam, NoPlanGoesHomeAndLeavesTheTeam) {
+  MissionStateMachine m;
+  m.setTeam(false);
+  m.start(100);
+  const MissionCommand c = m.onNoPlan("no team plan");
+  EXPECT_EQ(c.type, Type::DriveHome);
+  EXPECT_EQ(c.reason, "no team plan");
+  EXPECT_TRUE(c.leave_team);
+  EXPECT_TRUE(c.unreached_object.empty());
 }

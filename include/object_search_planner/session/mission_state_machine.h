@@ -4,6 +4,10 @@
 // outputs are commands the caller carries out (plan request, drive, observe, drive home, finish).
 // Events that do not fit the current state (a plan nobody asked for, an observation of another
 // object) change nothing and return a `None` command. Not thread-safe: one caller at a time.
+// Team mode (setTeam, before start): plans come from the team planner (the lead's first request
+// calls plan_team, every other request waits for the planner's replan after this robot's last
+// result), a failed drive is reported as UNREACHED, two in a row end the mission (the planner
+// counts the robot lost), a robot going home leaves the team, and there is no second round.
 #pragma once
 
 #include <map>
@@ -25,12 +29,19 @@ struct MissionPlan {
     std::string object_id;
     double arrival_time = 0;    ///< s from the plan's start
     double departure_time = 0;  ///< s from the plan's start
+    std::string viewpoint_id;   ///< the planner's Viewpoint.viewpoint_id ("" = none)
   };
   std::vector<Viewpoint> viewpoints;
   double mission_time = 0;  ///< s, home included
 };
 
 struct MissionCommand {
+  /// RequestPlan: where the plan comes from.
+  enum class Source {
+    PlanSearch,  ///< one robot: call plan_search
+    TeamCall,    ///< team lead, first request: call plan_team for the whole team
+    TeamWait     ///< team: wait for the planner's plan for this robot made after its last result
+  };
   enum class Type {
     None,              ///< the event changed nothing: carry on with what you were doing
     RequestPlan,       ///< ask for a plan within budget_left, excluding `exclude`
@@ -47,6 +58,13 @@ struct MissionCommand {
   std::vector<std::string> exclude;  ///< RequestPlan: objects finished (sorted)
   std::string reason;                ///< DriveHome, Finish: "plan empty" | "budget spent" | the caller's no-plan reason
   std::optional<double> planned_home_drive;  ///< DriveHome: s, when the plan says
+  Source source = Source::PlanSearch;        ///< RequestPlan
+  bool stale =
+      false;  ///< RequestPlan (TeamWait): the plan just given predates this robot's last result; wait for a newer one
+  /// Team mode, RequestPlan or DriveHome after a failed drive: first publish an UNREACHED
+  /// result for this viewpoint (and its object).
+  std::string unreached_object, unreached_viewpoint;
+  bool leave_team = false;  ///< Team mode, DriveHome: tell the planner this robot is out (robot_lost, `reason`)
 };
 
 class MissionStateMachine {
@@ -57,9 +75,17 @@ class MissionStateMachine {
   /// it, or after max_failures_per_object failed observations.
   explicit MissionStateMachine(int max_failures_per_object = 2);
 
+  /// Team mode (call before start): `lead` calls plan_team for the team at its first request.
+  void setTeam(bool lead);
+  bool team() const { return team_; }
+  /// Drives that failed in a row before a team robot gives up (the planner's lost rule).
+  static constexpr int kUnreachedInARowLost = 2;
+
   /// The mission clock starts: first round, first plan request (or home when budget_left <= 0).
   MissionCommand start(double budget_left);
-  /// A plan came back (an unsuccessful plan call counts as an empty plan).
+  /// A plan came back (an unsuccessful plan call counts as an empty plan). In team mode, a plan
+  /// that starts at a viewpoint this robot has used (looked from or failed to reach) or at an
+  /// object it identified or rejected predates its last result: RequestPlan (TeamWait, stale).
   MissionCommand onPlan(const MissionPlan& plan, double budget_left);
   /// No plan will come (planner unavailable, shut down): home, with this reason.
   MissionCommand onNoPlan(const std::string& reason);
@@ -92,6 +118,7 @@ class MissionStateMachine {
   MissionCommand requestPlan(double budget_left);
   MissionCommand goHome(const std::string& reason);
   bool newCandidates() const;
+  bool stalePlan(const MissionPlan& plan) const;
 
   int max_failures_;
   State state_ = State::Idle;
@@ -109,6 +136,10 @@ class MissionStateMachine {
   std::vector<std::string> candidates_;
   std::set<std::string> finished_, known_at_last_plan_;
   std::map<std::string, int> failures_;
+  bool team_ = false, lead_ = false;
+  bool team_planned_ = false;  ///< a team plan has arrived (the lead's plan_team call is done)
+  int unreached_in_a_row_ = 0;
+  std::set<std::string> used_viewpoints_, decided_;  ///< team mode: for stalePlan
 };
 
 }  // namespace osp
