@@ -279,6 +279,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_stochastic_sim test/unit/test_stochastic_sim.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   osp_unit_test(test_params test/unit/test_params.cpp)
+  osp_unit_test(test_team_report test/unit/test_team_report.cpp)
   target_compile_definitions(test_params PRIVATE OSP_README="${OSP_SOURCE_DIR}/doc/ros.md"
     OSP_PARAMS_CLI="$<TARGET_FILE:object_search_params>")
   add_dependencies(test_params object_search_params)

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "object_search_planner/core/errors.h"
 #include "object_search_planner/sim/map_image.h"
 
 namespace osp {
@@ -128,6 +129,7 @@ std::vector<TruthRow> matchTruth(const MissionLog& log, const SimWorld& world, d
 nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
   nlohmann::json j;
   j["world"] = log.world;
+  if (!log.robot_id.empty()) j["robot_id"] = log.robot_id, j["start_time"] = log.start_time;  // team mode only
   j["start"] = poseJson(log.start);
   j["budget"] = log.budget;
   j["look_around_time"] = log.look_around_time;
@@ -208,31 +210,10 @@ nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
   return j;
 }
 
-std::string formatMissionReport(const MissionLog& log, const SimWorld* world) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1);
-  s << "=== Mission report: " << log.world << " ===\n";
-  const int identified = countResults(log, "identified"), rejected = countResults(log, "rejected"),
-            failed = countResults(log, "failed");
-  s << "time used      " << log.time_used << " s of a " << log.budget << " s budget ("
-    << (log.budget > 0 ? 100 * log.time_used / log.budget : 0) << "%), plus " << log.look_around_time
-    << " s looking around first\n";
-  s << "driven         " << log.distance << " m, " << (log.returned_home ? "back home" : "NOT back home") << " ("
-    << log.end_reason << ")\n";
-  s << "candidates     " << log.candidates.size() << " proposed; " << log.observations.size()
-    << " observed: " << identified << " identified, " << rejected << " rejected, " << failed << " failed\n";
-  const SecondLooks again = secondLooks(log);
-  s << "second looks   " << again.taken << " (at objects a look had missed): " << again.identified << " identified, "
-    << again.rejected << " rejected, " << again.failed << " failed\n";
-  if (log.planner_restarts_waited)
-    s << "planner        waited " << log.planner_restarts_waited << " time(s) for plan_search to come back\n";
-  s << "\nplans (" << log.plans.size() << "):\n";
-  s << "     t [s]  budget left  open  viewpoints  planned [s]  call [s]  status\n";
-  for (const auto& p : log.plans)
-    s << std::setw(10) << p.time << std::setw(13) << p.budget_left << std::setw(6) << p.candidates_open << std::setw(12)
-      << p.viewpoints << std::setw(13) << p.mission_time << std::setprecision(3) << std::setw(10) << p.call_seconds
-      << std::setprecision(1) << "  " << p.status
-      << (p.message.empty() || p.message == "optimal" ? "" : " (" + p.message + ")") << "\n";
+namespace {
+
+// The legs table and the mission's planned-vs-executed lines (nothing without legs).
+void appendLegTable(std::ostringstream& s, const MissionLog& log) {
   if (!log.legs.empty()) {
     const MissionTiming t = missionTiming(log);
     s << "\nplanned vs executed time (" << log.legs.size() << " legs; error = executed - planned):\n";
@@ -270,29 +251,68 @@ std::string formatMissionReport(const MissionLog& log, const SimWorld* world) {
     if (t.legs_unknown)
       s << "  ? = no planned time: the drive home is planned only when the last plan followed had one viewpoint left\n";
   }
+}
+
+// The comparison with the simulator's truth.
+void appendTruth(std::ostringstream& s, const MissionLog& log, const SimWorld& world) {
+  s << "\ntruth (" << world.objects.size() << " objects):\n";
+  s << "  object          role    candidate        error [m]  result\n";
+  int targets = 0, found = 0, decoys_ok = 0, decoys = 0;
+  for (const TruthRow& r : matchTruth(log, world)) {
+    s << "  " << std::left << std::setw(16) << r.object_id << std::setw(8) << (r.decoy ? "decoy" : "target")
+      << std::setw(17) << (r.candidate.empty() ? "-" : r.candidate) << std::right << std::setprecision(2)
+      << std::setw(9) << (r.candidate.empty() ? 0.0 : r.error) << std::setprecision(1) << "  " << r.result << "\n";
+    if (r.decoy)
+      ++decoys, decoys_ok += r.result != "identified";
+    else
+      ++targets, found += r.result == "identified";
+  }
+  s << "targets identified " << found << "/" << targets << "; decoys not identified " << decoys_ok << "/" << decoys
+    << "\n";
+}
+
+}  // namespace
+
+std::string formatMissionReport(const MissionLog& log, const SimWorld* world) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1);
+  s << "=== Mission report: " << log.world << " ===\n";
+  const int identified = countResults(log, "identified"), rejected = countResults(log, "rejected"),
+            failed = countResults(log, "failed");
+  s << "time used      " << log.time_used << " s of a " << log.budget << " s budget ("
+    << (log.budget > 0 ? 100 * log.time_used / log.budget : 0) << "%), plus " << log.look_around_time
+    << " s looking around first\n";
+  s << "driven         " << log.distance << " m, " << (log.returned_home ? "back home" : "NOT back home") << " ("
+    << log.end_reason << ")\n";
+  s << "candidates     " << log.candidates.size() << " proposed; " << log.observations.size()
+    << " observed: " << identified << " identified, " << rejected << " rejected, " << failed << " failed\n";
+  const SecondLooks again = secondLooks(log);
+  s << "second looks   " << again.taken << " (at objects a look had missed): " << again.identified << " identified, "
+    << again.rejected << " rejected, " << again.failed << " failed\n";
+  if (log.planner_restarts_waited)
+    s << "planner        waited " << log.planner_restarts_waited << " time(s) for plan_search to come back\n";
+  s << "\nplans (" << log.plans.size() << "):\n";
+  s << "     t [s]  budget left  open  viewpoints  planned [s]  call [s]  status\n";
+  for (const auto& p : log.plans)
+    s << std::setw(10) << p.time << std::setw(13) << p.budget_left << std::setw(6) << p.candidates_open << std::setw(12)
+      << p.viewpoints << std::setw(13) << p.mission_time << std::setprecision(3) << std::setw(10) << p.call_seconds
+      << std::setprecision(1) << "  " << p.status
+      << (p.message.empty() || p.message == "optimal" ? "" : " (" + p.message + ")") << "\n";
+  appendLegTable(s, log);
   s << "\nobservations:\n";
   for (const auto& o : log.observations)
     s << std::setw(10) << o.time << "  " << std::left << std::setw(16) << o.object_id << std::right << o.result << "\n";
-  if (world) {
-    s << "\ntruth (" << world->objects.size() << " objects):\n";
-    s << "  object          role    candidate        error [m]  result\n";
-    int targets = 0, found = 0, decoys_ok = 0, decoys = 0;
-    for (const TruthRow& r : matchTruth(log, *world)) {
-      s << "  " << std::left << std::setw(16) << r.object_id << std::setw(8) << (r.decoy ? "decoy" : "target")
-        << std::setw(17) << (r.candidate.empty() ? "-" : r.candidate) << std::right << std::setprecision(2)
-        << std::setw(9) << (r.candidate.empty() ? 0.0 : r.error) << std::setprecision(1) << "  " << r.result << "\n";
-      if (r.decoy)
-        ++decoys, decoys_ok += r.result != "identified";
-      else
-        ++targets, found += r.result == "identified";
-    }
-    s << "targets identified " << found << "/" << targets << "; decoys not identified " << decoys_ok << "/" << decoys
-      << "\n";
-  }
+  if (world) appendTruth(s, log, *world);
   return s.str();
 }
 
-cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimWorld* world) {
+namespace {
+
+// drawMission's picture for one or more robots: `log` gives the candidates and their results,
+// `paths` the trajectories, viewpoints and starts, each in its colour. One path: the picture of
+// one robot (legend "observed from", "driven path"); more: a legend line per robot.
+cv::Mat drawLogs(const OccupancyGrid& grid, const MissionLog& log, const std::vector<const MissionLog*>& paths,
+                 const std::vector<cv::Scalar>& colours, const SimWorld* world, const std::string& caption) {
   // Crop to the known part of the map, scale to about 900 px.
   int x0 = grid.width, y0 = grid.height, x1 = -1, y1 = -1;
   for (int y = 0; y < grid.height; ++y)
@@ -313,11 +333,11 @@ cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimW
     return cv::Point(static_cast<int>((gx - x0) * scale), static_cast<int>((y1 + 1 - gy) * scale));
   };
   const int r = std::max(4, static_cast<int>(0.15 / grid.resolution * scale));
-  const cv::Scalar blue(200, 90, 20), green(40, 170, 40), red(40, 40, 220), orange(0, 140, 255), purple(160, 40, 160),
-      black(0, 0, 0);
-  for (std::size_t i = 1; i < log.trajectory.size(); ++i)
-    cv::line(img, toPx(log.trajectory[i - 1].x, log.trajectory[i - 1].y),
-             toPx(log.trajectory[i].x, log.trajectory[i].y), blue, 2, cv::LINE_AA);
+  const cv::Scalar green(40, 170, 40), red(40, 40, 220), orange(0, 140, 255), purple(160, 40, 160), black(0, 0, 0);
+  for (std::size_t k = 0; k < paths.size(); ++k)
+    for (std::size_t i = 1; i < paths[k]->trajectory.size(); ++i)
+      cv::line(img, toPx(paths[k]->trajectory[i - 1].x, paths[k]->trajectory[i - 1].y),
+               toPx(paths[k]->trajectory[i].x, paths[k]->trajectory[i].y), colours[k], 2, cv::LINE_AA);
   if (world)
     for (const auto& o : world->objects) {
       const cv::Point p = toPx(o.position.x, o.position.y);
@@ -340,9 +360,14 @@ cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimW
       cv::line(img, p + cv::Point(-r - 3, r + 3), p + cv::Point(r + 3, -r - 3), black, 2, cv::LINE_AA);
     }
   }
-  for (const auto& o : log.observations)
-    cv::drawMarker(img, toPx(o.where.x, o.where.y), blue, cv::MARKER_TRIANGLE_UP, 2 * r, 2);
-  cv::circle(img, toPx(log.start.x, log.start.y), r + 2, green, cv::FILLED, cv::LINE_AA);
+  for (std::size_t k = 0; k < paths.size(); ++k)
+    for (const auto& o : paths[k]->observations)
+      cv::drawMarker(img, toPx(o.where.x, o.where.y), colours[k], cv::MARKER_TRIANGLE_UP, 2 * r, 2);
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const cv::Point p = toPx(paths[k]->start.x, paths[k]->start.y);
+    cv::circle(img, p, r + 2, green, cv::FILLED, cv::LINE_AA);
+    if (paths.size() > 1) cv::circle(img, p, r + 4, colours[k], 2, cv::LINE_AA);
+  }
   // Legend.
   const int lx = img.cols - legend + 8;
   int ly = 20;
@@ -368,13 +393,233 @@ cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimW
   entry("candidate", purple, 2);
   entry("identified", green, 3);
   entry("rejected", black, 7);
-  entry("observed from", blue, 6);
-  entry("driven path", blue, 4);
+  if (paths.size() == 1) {
+    entry("observed from", colours[0], 6);
+    entry("driven path", colours[0], 4);
+  } else {
+    entry("observed from", black, 6);
+    for (std::size_t k = 0; k < paths.size(); ++k) entry("path " + paths[k]->robot_id, colours[k], 4);
+  }
   entry("start / home", green, 5);
+  cv::putText(img, caption, cv::Point(lx, ly + 10), cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  return img;
+}
+
+}  // namespace
+
+cv::Scalar robotColour(std::size_t k) {
+  static const cv::Scalar palette[] = {{200, 90, 20},  {170, 150, 0}, {30, 80, 150},
+                                       {180, 60, 230}, {90, 90, 90},  {0, 120, 120}};
+  return palette[k % (sizeof(palette) / sizeof(palette[0]))];
+}
+
+cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimWorld* world) {
   std::ostringstream t;
   t << std::fixed << std::setprecision(0) << log.time_used << " / " << log.budget << " s";
-  cv::putText(img, t.str(), cv::Point(lx, ly + 10), cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
-  return img;
+  return drawLogs(grid, log, {&log}, {robotColour(0)}, world, t.str());
+}
+
+cv::Mat drawTeamMission(const OccupancyGrid& grid, const TeamMission& team, const SimWorld* world) {
+  const MissionLog merged = mergeTeamLog(team);
+  std::vector<const MissionLog*> paths;
+  std::vector<cv::Scalar> colours;
+  for (std::size_t k = 0; k < team.robots.size(); ++k)
+    paths.push_back(&team.robots[k]), colours.push_back(robotColour(k));
+  std::ostringstream t;
+  t << std::fixed << std::setprecision(0) << "makespan " << teamSummary(team).makespan << " s";
+  return drawLogs(grid, merged, paths, colours, world, t.str());
+}
+
+namespace {
+
+// j[key] as T, or `fallback` when absent or null; another type throws InputError naming the key.
+template <typename T>
+T field(const nlohmann::json& j, const char* key, T fallback) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return fallback;
+  try {
+    return it->get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(std::string("mission JSON: field '") + key + "' has the wrong type (" + it->type_name() + ")");
+  }
+}
+
+const nlohmann::json& sub(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json empty = nlohmann::json::object();
+  const auto it = j.find(key);
+  return it == j.end() || it->is_null() ? empty : *it;
+}
+
+const nlohmann::json& list(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json empty = nlohmann::json::array();
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return empty;
+  if (!it->is_array()) throw InputError(std::string("mission JSON: field '") + key + "' is not a list");
+  return *it;
+}
+
+Pose2D poseFrom(const nlohmann::json& j) { return {field(j, "x", 0.0), field(j, "y", 0.0), field(j, "yaw", 0.0)}; }
+
+}  // namespace
+
+MissionLog missionFromJson(const nlohmann::json& j) {
+  if (!j.is_object()) throw InputError("mission JSON: not an object");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  MissionLog log;
+  log.world = field<std::string>(j, "world", "");
+  log.robot_id = field<std::string>(j, "robot_id", "");
+  log.start_time = field(j, "start_time", 0.0);
+  log.start = poseFrom(sub(j, "start"));
+  log.budget = field(j, "budget", 0.0);
+  log.look_around_time = field(j, "look_around_time", 0.0);
+  log.time_used = field(j, "time_used", 0.0);
+  log.distance = field(j, "distance", 0.0);
+  log.returned_home = field(j, "returned_home", false);
+  log.end_reason = field<std::string>(j, "end_reason", "");
+  log.planner_restarts_waited = field(j, "planner_restarts_waited", 0);
+  for (const auto& p : list(j, "trajectory")) {
+    if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError("mission JSON: field 'trajectory' holds a point that is not [x, y]");
+    log.trajectory.push_back({p[0].get<double>(), p[1].get<double>(), 0.0});
+  }
+  for (const auto& c : list(j, "candidates"))
+    log.candidates.push_back({field<std::string>(c, "id", ""),
+                              field<std::string>(c, "label", ""),
+                              {field(c, "x", 0.0), field(c, "y", 0.0), field(c, "z", 0.0)}});
+  for (const auto& o : list(j, "observations"))
+    log.observations.push_back({field<std::string>(o, "object_id", ""), field<std::string>(o, "result", ""),
+                                field(o, "time", 0.0), poseFrom(sub(o, "where"))});
+  for (const auto& p : list(j, "plans")) {
+    MissionLog::PlanRecord r;
+    r.time = field(p, "time", 0.0);
+    r.budget_left = field(p, "budget_left", 0.0);
+    r.viewpoints = field(p, "viewpoints", 0);
+    r.candidates_open = field(p, "candidates_open", 0);
+    r.mission_time = field(p, "mission_time", 0.0);
+    r.expected_reward = field(p, "expected_reward", 0.0);
+    r.call_seconds = field(p, "call_seconds", 0.0);
+    r.status = field<std::string>(p, "status", "");
+    r.solver = field<std::string>(p, "solver", "");
+    r.message = field<std::string>(p, "message", "");
+    log.plans.push_back(r);
+  }
+  for (const auto& l : list(j, "legs")) {
+    MissionLog::Leg leg;
+    leg.object_id = field<std::string>(l, "object_id", "");
+    leg.plan = field(l, "plan", -1);
+    leg.start = field(l, "start", 0.0);
+    leg.replan = field(l, "replan", 0.0);
+    leg.planned_drive = field(sub(l, "planned"), "drive", nan);
+    leg.planned_observe = field(sub(l, "planned"), "observe", nan);
+    leg.drive = field(sub(l, "executed"), "drive", 0.0);
+    leg.observe = field(sub(l, "executed"), "observe", 0.0);
+    leg.distance = field(l, "distance", 0.0);
+    leg.reached = field(l, "reached", true);
+    log.legs.push_back(leg);
+  }
+  return log;
+}
+
+MissionLog mergeTeamLog(const TeamMission& team) {
+  MissionLog m;
+  double t0 = std::numeric_limits<double>::infinity();
+  bool timed = !team.robots.empty();
+  for (const auto& r : team.robots) timed = timed && r.start_time > 0, t0 = std::min(t0, r.start_time);
+  std::set<std::string> ids;
+  for (const auto& r : team.robots) {
+    if (m.world.empty()) m.world = r.world;
+    for (const auto& c : r.candidates)
+      if (ids.insert(c.id).second) m.candidates.push_back(c);
+    for (auto o : r.observations) {
+      if (timed) o.time += r.start_time - t0;
+      m.observations.push_back(o);
+    }
+  }
+  std::stable_sort(m.observations.begin(), m.observations.end(),
+                   [](const MissionLog::Observation& a, const MissionLog::Observation& b) { return a.time < b.time; });
+  return m;
+}
+
+TeamSummary teamSummary(const TeamMission& team) {
+  TeamSummary t;
+  t.robots = static_cast<int>(team.robots.size());
+  const MissionLog merged = mergeTeamLog(team);
+  t.candidates = static_cast<int>(merged.candidates.size());
+  std::set<std::string> looked;
+  for (const auto& o : merged.observations) looked.insert(o.object_id);
+  for (const auto& id : looked) {
+    const std::string r = lastResult(merged, id);
+    t.identified += r == "identified", t.rejected += r == "rejected", t.failed += r == "failed";
+  }
+  bool timed = !team.robots.empty();
+  double t0 = std::numeric_limits<double>::infinity(), end = -t0;
+  for (const auto& r : team.robots) timed = timed && r.start_time > 0, t0 = std::min(t0, r.start_time);
+  for (const auto& r : team.robots) {
+    const double e = timed ? r.start_time + r.time_used - t0 : r.time_used;
+    if (e > end) end = e, t.makespan_robot = r.robot_id;
+    t.distance += r.distance;
+    t.all_home = t.all_home && r.returned_home;
+    for (const auto& l : r.legs) t.unreached += !l.reached && !l.object_id.empty();
+  }
+  t.makespan = team.robots.empty() ? 0.0 : end;
+  return t;
+}
+
+nlohmann::json teamToJson(const TeamMission& team, const SimWorld* world) {
+  const TeamSummary t = teamSummary(team);
+  nlohmann::json j;
+  j["world"] = team.robots.empty() ? "" : team.robots.front().world;
+  j["team"] = {{"robots", t.robots},         {"candidates", t.candidates},
+               {"identified", t.identified}, {"rejected", t.rejected},
+               {"failed", t.failed},         {"unreached", t.unreached},
+               {"makespan", t.makespan},     {"makespan_robot", t.makespan_robot},
+               {"distance", t.distance},     {"all_home", t.all_home}};
+  j["missing"] = team.missing;
+  j["robots"] = nlohmann::json::array();
+  for (const auto& r : team.robots) j["robots"].push_back(missionToJson(r, world));
+  if (world) {
+    j["truth"] = nlohmann::json::array();
+    for (const TruthRow& r : matchTruth(mergeTeamLog(team), *world))
+      j["truth"].push_back({{"object_id", r.object_id},
+                            {"label", r.label},
+                            {"role", r.decoy ? "decoy" : "target"},
+                            {"candidate", r.candidate},
+                            {"error", r.error},
+                            {"result", r.result}});
+  }
+  return j;
+}
+
+std::string formatTeamReport(const TeamMission& team, const SimWorld* world) {
+  const TeamSummary t = teamSummary(team);
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1);
+  s << "=== Team mission report: " << (team.robots.empty() ? std::string("-") : team.robots.front().world) << ", "
+    << t.robots + team.missing.size() << " robots ===\n";
+  s << "identified     " << t.identified << " of " << t.candidates << " candidates (distinct, last look by any robot); "
+    << t.rejected << " rejected, " << t.failed << " failed; " << t.unreached << " viewpoint(s) unreached\n";
+  s << "makespan       " << t.makespan << " s (to the end of " << (t.makespan_robot.empty() ? "-" : t.makespan_robot)
+    << "); driven " << t.distance << " m over the team; " << (t.all_home ? "all back home" : "NOT all back home")
+    << "\n";
+  for (const auto& id : team.missing) s << "missing        " << id << ": no report\n";
+  s << "\nrobot           budget [s]  used [s]  driven [m]  seen  observed  identified  rejected  failed  unreached  "
+       "home  end\n";
+  for (const auto& r : team.robots) {
+    int unreached = 0;
+    for (const auto& l : r.legs) unreached += !l.reached && !l.object_id.empty();
+    s << std::left << std::setw(16) << r.robot_id << std::right << std::setw(10) << r.budget << std::setw(10)
+      << r.time_used << std::setw(12) << r.distance << std::setw(6) << r.candidates.size() << std::setw(10)
+      << r.observations.size() << std::setw(12) << countResults(r, "identified") << std::setw(10)
+      << countResults(r, "rejected") << std::setw(8) << countResults(r, "failed") << std::setw(11) << unreached
+      << std::setw(6) << (r.returned_home ? "yes" : "no") << "  " << r.end_reason << "\n";
+  }
+  for (const auto& r : team.robots) {
+    s << "\n--- " << r.robot_id << " ---";
+    if (r.legs.empty()) s << "\nno legs\n";
+    appendLegTable(s, r);
+  }
+  if (world) appendTruth(s, mergeTeamLog(team), *world);
+  return s.str();
 }
 
 }  // namespace osp

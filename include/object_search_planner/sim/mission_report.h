@@ -50,6 +50,8 @@ struct MissionLog {
   };
 
   std::string world;
+  std::string robot_id;   ///< team mode: this robot's id ("" = one robot; mission.json as before)
+  double start_time = 0;  ///< team mode: ROS time [s] the mission clock started (for the makespan)
   Pose2D start;
   double budget = 0;            ///< s, from the first plan on
   double look_around_time = 0;  ///< s before the first plan
@@ -108,5 +110,39 @@ nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world);
 std::string formatMissionReport(const MissionLog& log, const SimWorld* world);
 /// Map, true objects (targets squares, decoys diamonds), candidates, trajectory, results.
 cv::Mat drawMission(const OccupancyGrid& grid, const MissionLog& log, const SimWorld* world);
+
+/// The log back from missionToJson (what a team robot publishes); absent fields keep their
+/// defaults, a field of the wrong type throws InputError naming it.
+MissionLog missionFromJson(const nlohmann::json& j);
+
+/// A team mission: one log per robot that reported, and the ids of those that did not.
+struct TeamMission {
+  std::vector<MissionLog> robots;
+  std::vector<std::string> missing;  ///< robot ids without a report
+};
+/// The team's figures: distinct candidates identified by any robot, the makespan (first mission
+/// clock start to the last robot's end; the longest time_used when start times are unknown).
+struct TeamSummary {
+  int robots = 0;
+  int candidates = 0;  ///< distinct ids proposed to any robot
+  int identified = 0;  ///< distinct candidates whose last look (by any robot) identified them
+  int rejected = 0, failed = 0, unreached = 0;
+  double makespan = 0;         ///< s
+  std::string makespan_robot;  ///< the robot that ended last
+  double distance = 0;         ///< m, over the team
+  bool all_home = true;
+};
+TeamSummary teamSummary(const TeamMission& team);
+/// One log of the whole team for the comparison with the truth: the candidates of every robot
+/// (each id once) and every observation in time order (mission clocks aligned by start_time).
+MissionLog mergeTeamLog(const TeamMission& team);
+nlohmann::json teamToJson(const TeamMission& team, const SimWorld* world);
+/// Per robot: candidates seen and identified, time used, planned vs executed per leg and for its
+/// mission; the team: identified, makespan; with `world`, the comparison with the truth.
+std::string formatTeamReport(const TeamMission& team, const SimWorld* world);
+/// drawMission for the team: each robot's path and viewpoints in its own colour (robotColour).
+cv::Mat drawTeamMission(const OccupancyGrid& grid, const TeamMission& team, const SimWorld* world);
+/// BGR colour of the k-th robot of a team picture (distinct for k < 6, then repeating).
+cv::Scalar robotColour(std::size_t k);
 
 }  // namespace osp
