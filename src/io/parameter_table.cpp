@@ -195,6 +195,20 @@ std::vector<ParamSpecOf<ExecutorParams>> makeExecutorTable() {
       {"output_dir", T::String, "", kAny, "write mission.json, mission.png, mission_report.txt here (\"\" = off)",
        OSP_FIELD(output_dir)},
       {"shutdown_when_done", T::Bool, "", kAny, "end the process after the mission", OSP_FIELD(shutdown_when_done)},
+      {"robot_id", T::String, "", kAny,
+       "team mode: this robot's id in the team planner's plans and results (\"\" = one robot, `plan_service`)",
+       OSP_FIELD(robot_id)},
+      {"team_lead", T::Bool, "", kAny,
+       "team mode: call `plan_team` for `team_robots` after the look-around; write the team report at the end",
+       OSP_FIELD(team_lead)},
+      {"team_plan_wait", T::Double, "s", kNonNegative,
+       "team mode: how long a plan newer than this robot's last result is waited for before going home",
+       OSP_FIELD(team_plan_wait)},
+      {"planner_ns", T::String, "", kAny, "team mode: the planner's node (`~plan_team`, `~robot_lost`, `~<id>/plan`)",
+       OSP_FIELD(planner_ns)},
+      {"team_report_wait", T::Double, "s", kNonNegative,
+       "team lead: how long the other robots' reports are waited for after its own mission",
+       OSP_FIELD(team_report_wait)},
   };
 }
 
@@ -302,7 +316,7 @@ const std::vector<std::string>& listParamNames<PlannerParams>() {
 
 template <>
 const std::vector<std::string>& listParamNames<ExecutorParams>() {
-  static const std::vector<std::string> names;
+  static const std::vector<std::string> names = {"team_robots", "team_budgets"};
   return names;
 }
 

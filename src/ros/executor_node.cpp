@@ -6,6 +6,10 @@
 // mission.json / mission.png. It owns the mission's state, so a planner that restarts mid-mission
 // loses nothing: the executor waits for plan_search to come back and goes on.
 // What to do next is MissionStateMachine's decision; this file carries its commands out.
+// Team mode (~robot_id set, issue 24): plans come from the team planner (the lead calls
+// ~plan_team once; then every robot waits for its ~<id>/plan made after its last result), a
+// failed drive is published as UNREACHED on /observation_results, the report goes to
+// output_dir/<id>/, and the lead writes the team's report into output_dir.
 #include "object_search_planner/ros/executor_node.h"
 
 #include <actionlib/client/simple_action_client.h>
@@ -15,19 +19,24 @@
 #include <object_search_planner/Identify.h>
 #include <object_search_planner/ObservationResult.h>
 #include <object_search_planner/PlanSearch.h>
+#include <object_search_planner/PlanTeam.h>
+#include <object_search_planner/RobotLost.h>
 #include <ros/package.h>
 #include <std_msgs/String.h>
 #include <tf2/utils.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
+#include <map>
 #include <optional>
 
 #include "object_search_planner/core/errors.h"
@@ -47,7 +56,8 @@ using Command = MissionCommand::Type;
 MissionPlan toMissionPlan(const msgs::ViewpointPlan& plan) {
   MissionPlan p;
   p.mission_time = plan.mission_time;
-  for (const auto& v : plan.viewpoints) p.viewpoints.push_back({v.object_id, v.arrival_time, v.departure_time});
+  for (const auto& v : plan.viewpoints)
+    p.viewpoints.push_back({v.object_id, v.arrival_time, v.departure_time, v.viewpoint_id});
   return p;
 }
 
@@ -62,6 +72,11 @@ class ExecutorNode::Impl {
         move_base_("move_base", true) {
     warnUnknownPrivateParams<ExecutorParams>(pnh, "object_search_executor");
     mission_ = MissionStateMachine(p_.max_failures_per_object);
+    if (!p_.robot_id.empty()) setUpTeam(pnh);
+    if (p_.robot_id.empty() && p_.team_lead) {
+      ROS_FATAL("object_search_executor: bad parameter: team_lead: true needs a robot_id");
+      throw InputError("team_lead: true needs a robot_id");
+    }
     if (!p_.world_file.empty()) world_ = readSimWorld(p_.world_file, ros::package::getPath("object_search_planner"));
     report_pub_ = pnh.advertise<std_msgs::String>("report", 1, true);
     cand_sub_ = nh_.subscribe("candidates", 1, &Impl::onCandidates, this);
@@ -71,8 +86,52 @@ class ExecutorNode::Impl {
 
   bool shutdownWhenDone() const { return p_.shutdown_when_done; }
 
+  // Team mode: the lists, the planner's plan for this robot, the results topic, the lead's view
+  // of the other robots' reports.
+  void setUpTeam(ros::NodeHandle& pnh) {
+    mission_.setTeam(p_.team_lead);
+    auto bad = [](const std::string& what) {
+      ROS_FATAL("object_search_executor: bad parameter: %s", what.c_str());
+      throw InputError(what);
+    };
+    if (pnh.hasParam("team_robots") && !pnh.getParam("team_robots", team_robots_))
+      bad("team_robots: expected a list of robot ids");
+    if (team_robots_.empty()) team_robots_ = {p_.robot_id};
+    for (std::size_t k = 0; k < team_robots_.size(); ++k)
+      if (team_robots_[k].empty() || std::count(team_robots_.begin(), team_robots_.end(), team_robots_[k]) > 1)
+        bad("team_robots: ids must be non-empty and unique ('" + team_robots_[k] + "')");
+    if (p_.team_lead && std::find(team_robots_.begin(), team_robots_.end(), p_.robot_id) == team_robots_.end())
+      bad("team_robots: the lead's robot_id '" + p_.robot_id + "' is not in it");
+    if (pnh.hasParam("team_budgets")) {
+      if (!pnh.getParam("team_budgets", team_budgets_)) bad("team_budgets: expected a list of numbers (s)");
+      if (team_budgets_.size() != team_robots_.size())
+        bad("team_budgets: " + std::to_string(team_budgets_.size()) + " budgets for " +
+            std::to_string(team_robots_.size()) + " team_robots");
+      for (double b : team_budgets_)
+        if (!std::isfinite(b) || b <= 0) bad("team_budgets: every budget must be finite and > 0");
+    }
+    result_pub_ = nh_.advertise<msgs::ObservationResult>("/observation_results", 10);
+    const std::string plan_topic = p_.planner_ns + "/" + p_.robot_id + "/plan";
+    team_plan_sub_ = nh_.subscribe(plan_topic, 1, &Impl::onTeamPlan, this);
+    if (!p_.team_lead) return;
+    std::string name = ros::this_node::getName();
+    name = name.substr(name.rfind('/') + 1);
+    for (const std::string& id : team_robots_) {
+      if (id == p_.robot_id) continue;
+      auto cb =
+          boost::function<void(const std_msgs::String::ConstPtr&)>([this, id](const std_msgs::String::ConstPtr& m) {
+            std::lock_guard<std::mutex> l(mutex_);
+            team_reports_[id] = m->data;
+          });
+      report_subs_.push_back(nh_.subscribe<std_msgs::String>("/" + id + "/" + name + "/report", 1, cb));
+    }
+  }
+
+  bool team() const { return !p_.robot_id.empty(); }
+
   void run() {
     log_.world = world_ ? world_->name : "robot";
+    log_.robot_id = p_.robot_id;
     log_.budget = p_.budget;
     ROS_INFO("executor: waiting for move_base and %s", p_.plan_service.c_str());
     while (ros::ok() && !move_base_.waitForServer(ros::Duration(1.0))) {}
@@ -88,6 +147,7 @@ class ExecutorNode::Impl {
     ros::Duration(p_.settle_time).sleep();
     log_.look_around_time = (ros::Time::now() - look_start).toSec();
     mission_start_ = ros::Time::now();
+    log_.start_time = mission_start_.toSec();
     if (!p_.plan) {
       log_.end_reason = "look-around only (~plan false)";
       finish();
@@ -96,6 +156,8 @@ class ExecutorNode::Impl {
     leg_end_ = mission_start_;
     MissionCommand cmd = withMission([&](MissionStateMachine& m) { return m.start(budgetLeft()); });
     while (ros::ok() && cmd.type != Command::Finish && cmd.type != Command::None) {
+      if (!cmd.unreached_object.empty())
+        publishResult(cmd.unreached_object, cmd.unreached_viewpoint, msgs::ObservationResult::UNREACHED);
       switch (cmd.type) {
         case Command::RequestPlan: cmd = requestPlan(cmd); break;
         case Command::DriveToViewpoint: cmd = runLeg(cmd); break;
@@ -107,6 +169,7 @@ class ExecutorNode::Impl {
     Pose2D last;
     if (currentPose(last)) recordPose(last);
     finish();
+    if (team() && p_.team_lead) writeTeamReport();
   }
 
  private:
@@ -136,7 +199,7 @@ class ExecutorNode::Impl {
     }
     const MissionCommand observe_cmd = withMission([](MissionStateMachine& m) { return m.onArrived(); });
     ros::Duration(p_.observe_settle_time).sleep();  // a frame from the final pose
-    const ObservationOutcome outcome = observe(observe_cmd.object_id);
+    const ObservationOutcome outcome = observe(observe_cmd.object_id, v.viewpoint_id);
     leg.observe = (ros::Time::now() - arrived_at).toSec();
     endLeg(leg, d0);
     return withMission(
@@ -146,6 +209,7 @@ class ExecutorNode::Impl {
   MissionCommand driveHome(const MissionCommand& cmd) {
     log_.end_reason = cmd.reason;
     ROS_INFO("executor: going home (%s)", log_.end_reason.c_str());
+    if (cmd.leave_team) leaveTeam(cmd.reason);
     const double d0 = distanceDriven();
     MissionLog::Leg home = startLeg("", cmd.planned_home_drive.value_or(std::numeric_limits<double>::quiet_NaN()), 0.0);
     home.plan = cmd.plan_index;
@@ -288,9 +352,16 @@ class ExecutorNode::Impl {
   }
 
   // Asks the identifier; an unavailable identifier is a failed observation. Logged in the report.
-  ObservationOutcome observe(const std::string& object_id) {
+  ObservationOutcome observe(const std::string& object_id, const std::string& viewpoint_id) {
     msgs::Identify srv;
     srv.request.object_id = object_id;
+    if (team()) {
+      srv.request.robot_id = p_.robot_id;
+      srv.request.viewpoint_id = viewpoint_id;
+      // The identifier stamps its result at the look's end, after this: a replan that includes
+      // it is stamped at or after plan_after_.
+      plan_after_ = ros::Time::now();
+    }
     ObservationOutcome outcome = ObservationOutcome::Failed;
     if (ros::service::waitForService(p_.identify_service, ros::Duration(p_.identify_wait)) &&
         ros::service::call(p_.identify_service, srv)) {
@@ -298,6 +369,8 @@ class ExecutorNode::Impl {
       ROS_INFO("executor: %s %s (%s)", object_id.c_str(), toString(outcome), srv.response.message.c_str());
     } else {
       ROS_WARN("executor: %s: identifier %s unavailable", object_id.c_str(), p_.identify_service.c_str());
+      // Nobody else tells the team planner; without a result it would not replan for this robot.
+      if (team()) publishResult(object_id, viewpoint_id, msgs::ObservationResult::FAILED);
     }
     Pose2D where;
     currentPose(where);
@@ -317,6 +390,7 @@ class ExecutorNode::Impl {
   }
 
   MissionCommand requestPlan(const MissionCommand& first) {
+    if (first.source != MissionCommand::Source::PlanSearch) return requestTeamPlan(first);
     // A plan that no longer fits when it arrives (the call took longer than reserved) is asked
     // for again with what is left; then, still too long, it is not followed.
     constexpr int kAttempts = 3;
@@ -376,16 +450,20 @@ class ExecutorNode::Impl {
   }
 
   void record(const msgs::PlanSearch& srv, double seconds, double left) {
+    record(srv.response.plan, srv.response.success, srv.response.message, seconds, left);
+  }
+
+  void record(const msgs::ViewpointPlan& plan, bool success, const std::string& message, double seconds, double left) {
     MissionLog::PlanRecord r;
     r.time = (ros::Time::now() - mission_start_).toSec();
     r.budget_left = left;
-    r.viewpoints = static_cast<int>(srv.response.plan.viewpoints.size());
-    r.mission_time = srv.response.plan.mission_time;
-    r.expected_reward = srv.response.plan.expected_reward;
+    r.viewpoints = static_cast<int>(plan.viewpoints.size());
+    r.mission_time = plan.mission_time;
+    r.expected_reward = plan.expected_reward;
     r.call_seconds = seconds;
-    r.status = srv.response.success ? srv.response.plan.status : "no plan";
-    r.solver = srv.response.plan.solver;
-    r.message = srv.response.message;
+    r.status = success ? plan.status : "no plan";
+    r.solver = plan.solver;
+    r.message = message;
     {
       std::lock_guard<std::mutex> l(mutex_);
       r.candidates_open = mission_.openCandidates();
@@ -401,7 +479,7 @@ class ExecutorNode::Impl {
     const std::string text = formatMissionReport(log_, w);
     std::cout << "\n" << text << std::flush;
     const nlohmann::json j = missionToJson(log_, w);
-    const std::string& dir = p_.output_dir;
+    const std::string dir = team() && !p_.output_dir.empty() ? p_.output_dir + "/" + p_.robot_id : p_.output_dir;
     if (!dir.empty()) {
       try {
         std::filesystem::create_directories(dir);
@@ -421,6 +499,178 @@ class ExecutorNode::Impl {
     report_pub_.publish(s);
   }
 
+  // ---- team mode
+
+  void onTeamPlan(const msgs::ViewpointPlan::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    latest_team_plan_ = *m;
+  }
+
+  void publishResult(const std::string& object_id, const std::string& viewpoint_id, std::uint8_t result) {
+    msgs::ObservationResult r;
+    r.header.stamp = ros::Time::now();
+    r.header.frame_id = p_.map_frame;
+    r.object_id = object_id;
+    r.robot_id = p_.robot_id;
+    r.viewpoint_id = viewpoint_id;
+    r.result = result;
+    result_pub_.publish(r);
+    plan_after_ = r.header.stamp;
+    ROS_INFO("executor: published %s for %s (%s)",
+             result == msgs::ObservationResult::UNREACHED ? "UNREACHED" : "FAILED", object_id.c_str(),
+             viewpoint_id.c_str());
+  }
+
+  // RequestPlan in team mode: the lead's plan_team call, or the wait for the planner's replan.
+  MissionCommand requestTeamPlan(const MissionCommand& cmd) {
+    const bool got = cmd.source == MissionCommand::Source::TeamCall ? callPlanTeam() : waitForTeamPlan(cmd);
+    if (!got) return withMission([](MissionStateMachine& m) { return m.onNoPlan("no team plan"); });
+    const MissionCommand next =
+        withMission([&](MissionStateMachine& m) { return m.onPlan(toMissionPlan(current_plan_), budgetLeft()); });
+    if (next.type != Command::DriveToViewpoint) return next;
+    // Its times count from its origin; the planner owns the team's budgets, the budget here is hard.
+    const double left = current_plan_.mission_time - (ros::Time::now() - current_plan_.header.stamp).toSec();
+    if (fitsBudget(left, budgetLeft() - p_.budget_reserve)) return next;
+    ROS_WARN("executor: the team plan needs %.1f s more, %.1f s are left: going home", left, budgetLeft());
+    return withMission([](MissionStateMachine& m) { return m.abandonPlan("team plan does not fit the budget left"); });
+  }
+
+  // Robot k's budget for the plan: its own (team_budgets) or the lead's, less what the lead has
+  // used and the same reserves as plannableBudget.
+  double teamBudget(std::size_t k) const {
+    if (team_budgets_.empty()) return std::max(1e-3, plannableBudget());
+    const double left = team_budgets_[k] - (ros::Time::now() - mission_start_).toSec();
+    return std::max(1e-3, left - longest_call_ - p_.budget_reserve - p_.budget_margin * left);
+  }
+
+  bool callPlanTeam() {
+    const std::string service = p_.planner_ns + "/plan_team";
+    msgs::PlanTeam srv;
+    for (std::size_t k = 0; k < team_robots_.size(); ++k) {
+      msgs::RobotRequest r;
+      r.id = team_robots_[k];
+      r.time_budget = teamBudget(k);
+      // The robots are at their starts after the look-around: a plan that ends where the robot is
+      // ends at home. The lead knows its home exactly.
+      if (r.id == p_.robot_id) {
+        r.base_frame = p_.base_frame;
+        r.return_home = true;
+        r.home.x = home_.x;
+        r.home.y = home_.y;
+      }
+      srv.request.robots.push_back(r);
+    }
+    srv.request.planning_timeout = p_.planning_timeout;
+    ROS_INFO("executor: plan_team for %zu robots", team_robots_.size());
+    if (!ros::service::waitForService(service, ros::Duration(p_.planner_wait))) {
+      ROS_WARN("executor: %s unavailable after %.0f s", service.c_str(), p_.planner_wait);
+      return false;
+    }
+    const ros::WallTime t0 = ros::WallTime::now();
+    const ros::Time t0_ros = ros::Time::now();
+    const double left = budgetLeft();
+    if (!ros::service::call(service, srv)) {
+      ROS_WARN("executor: %s failed", service.c_str());
+      return false;
+    }
+    longest_call_ = std::max(longest_call_, (ros::Time::now() - t0_ros).toSec());
+    current_plan_ = msgs::ViewpointPlan();  // an unsuccessful call: the empty plan
+    current_plan_.header.stamp = ros::Time::now();
+    const auto& ids = srv.response.plan.robot_ids;
+    const auto mine = std::find(ids.begin(), ids.end(), p_.robot_id);
+    if (srv.response.success && mine != ids.end() && std::size_t(mine - ids.begin()) < srv.response.plan.plans.size())
+      current_plan_ = srv.response.plan.plans[mine - ids.begin()];
+    else
+      ROS_INFO("executor: no team plan: %s", srv.response.message.c_str());
+    record(current_plan_, srv.response.success, srv.response.message, (ros::WallTime::now() - t0).toSec(), left);
+    return true;
+  }
+
+  // The planner's plan for this robot stamped at or after plan_after_ (its last result; ros::Time()
+  // = any), waited for up to planner_wait (the first) or team_plan_wait.
+  bool waitForTeamPlan(const MissionCommand& cmd) {
+    if (cmd.stale) plan_after_ = current_plan_.header.stamp + ros::Duration(0, 1);
+    const bool first = plan_after_.isZero();
+    const double wait = first ? p_.planner_wait : p_.team_plan_wait;
+    const ros::WallTime t0 = ros::WallTime::now();
+    const double left = budgetLeft();
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> l(mutex_);
+        if (latest_team_plan_ && latest_team_plan_->header.stamp >= plan_after_) {
+          current_plan_ = *latest_team_plan_;
+          break;
+        }
+      }
+      if (!ros::ok()) return false;
+      if ((ros::WallTime::now() - t0).toSec() > wait) {
+        ROS_WARN("executor: no plan on %s/%s/plan newer than %.2f within %.0f s", p_.planner_ns.c_str(),
+                 p_.robot_id.c_str(), plan_after_.toSec(), wait);
+        return false;
+      }
+      ros::WallDuration(0.02).sleep();
+    }
+    record(current_plan_, true, cmd.stale ? "after a stale plan" : "", (ros::WallTime::now() - t0).toSec(), left);
+    return true;
+  }
+
+  void leaveTeam(const std::string& reason) {
+    const std::string service = p_.planner_ns + "/robot_lost";
+    msgs::RobotLost srv;
+    srv.request.robot_id = p_.robot_id;
+    srv.request.reason = "executor going home: " + reason;
+    if (ros::service::waitForService(service, ros::Duration(1.0)) && ros::service::call(service, srv))
+      ROS_INFO("executor: left the team (%s): %s", reason.c_str(), srv.response.message.c_str());
+    else
+      ROS_WARN("executor: %s unavailable; the planner may still plan for this robot", service.c_str());
+  }
+
+  // The lead, after its own mission: every robot's report (bounded wait), then the team's.
+  void writeTeamReport() {
+    const ros::WallTime t0 = ros::WallTime::now();
+    auto have = [&] {
+      std::lock_guard<std::mutex> l(mutex_);
+      return team_reports_.size() + 1 >= team_robots_.size();
+    };
+    ROS_INFO("executor: waiting up to %.0f s for the team's reports", p_.team_report_wait);
+    while (ros::ok() && !have() && (ros::WallTime::now() - t0).toSec() < p_.team_report_wait)
+      ros::WallDuration(0.1).sleep();
+    std::lock_guard<std::mutex> l(mutex_);
+    TeamMission team;
+    for (const std::string& id : team_robots_) {
+      if (id == p_.robot_id) {
+        team.robots.push_back(log_);
+        continue;
+      }
+      const auto it = team_reports_.find(id);
+      if (it == team_reports_.end()) {
+        team.missing.push_back(id);
+        continue;
+      }
+      try {
+        team.robots.push_back(missionFromJson(nlohmann::json::parse(it->second)));
+        if (team.robots.back().robot_id.empty()) team.robots.back().robot_id = id;
+      } catch (const std::exception& e) {
+        ROS_WARN("executor: %s's report unreadable: %s", id.c_str(), e.what());
+        team.missing.push_back(id);
+      }
+    }
+    const SimWorld* w = world_ ? &*world_ : nullptr;
+    const std::string text = formatTeamReport(team, w);
+    std::cout << "\n" << text << std::flush;
+    const std::string& dir = p_.output_dir;
+    if (dir.empty()) return;
+    try {
+      std::filesystem::create_directories(dir);
+      std::ofstream(dir + "/mission.json") << teamToJson(team, w).dump(2) << "\n";
+      std::ofstream(dir + "/mission_report.txt") << text;
+      if (grid_.width > 0) cv::imwrite(dir + "/mission.png", drawTeamMission(grid_, team, w));
+      ROS_INFO("executor: wrote the team's %s/mission.json, mission.png, mission_report.txt", dir.c_str());
+    } catch (const std::exception& e) {
+      ROS_ERROR("executor: output_dir %s: %s", dir.c_str(), e.what());
+    }
+  }
+
   ros::NodeHandle nh_;
   const ExecutorParams p_;
   tf2_ros::Buffer tf_;
@@ -428,6 +678,15 @@ class ExecutorNode::Impl {
   MoveBaseClient move_base_;
   ros::Publisher report_pub_;
   ros::Subscriber cand_sub_, map_sub_;
+  // Team mode.
+  std::vector<std::string> team_robots_;
+  std::vector<double> team_budgets_;
+  ros::Publisher result_pub_;
+  ros::Subscriber team_plan_sub_;
+  std::vector<ros::Subscriber> report_subs_;
+  std::optional<msgs::ViewpointPlan> latest_team_plan_;  // under mutex_
+  std::map<std::string, std::string> team_reports_;      // id -> JSON, under mutex_
+  ros::Time plan_after_;                                 // the last result's time (mission thread)
   ros::Timer traj_timer_;
   double longest_call_ = 0;  // ROS seconds of the longest plan_search call so far
   std::optional<SimWorld> world_;

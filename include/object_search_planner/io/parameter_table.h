@@ -60,6 +60,12 @@ struct ExecutorParams {
   std::string world_file;
   std::string output_dir;
   bool shutdown_when_done = true;
+  // Team mode (issue 24); the lists `team_robots` and `team_budgets` are outside the table.
+  std::string robot_id;  ///< "" = one robot (plan_search)
+  bool team_lead = false;
+  double team_plan_wait = 15.0;  ///< s
+  std::string planner_ns = "/object_search_planner";
+  double team_report_wait = 60.0;  ///< s
 };
 
 /// Every private parameter of object_search_identifier_node that is one value (`object_files`,
@@ -129,7 +135,7 @@ const ParamSpecOf<P>* findParamOf(const std::string& name);
 /// findParamOf<PlannerParams>.
 const ParamSpec* findParam(const std::string& name);
 /// The names P's node reads besides its table (lists): `start` for the planner, `object_files`
-/// for the identifier, none for the executor.
+/// for the identifier, `team_robots` and `team_budgets` for the executor.
 template <typename P>
 const std::vector<std::string>& listParamNames();
 template <>
