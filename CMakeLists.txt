@@ -204,7 +204,7 @@ target_link_libraries(object_search_params ${PROJECT_NAME}_core)
 # ---------------------------------------------------------------- ROS library and nodes
 if(NOT OSP_CORE_ONLY)
   # Every node's class; the src/nodes/*_main.cpp only construct and spin them.
-  add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp src/ros/planner_node.cpp
+  add_library(${PROJECT_NAME}_ros src/ros/conversions.cpp src/ros/planner_node.cpp src/ros/planner_team.cpp
     src/ros/parameter_reconfigure.cpp src/ros/planner_diagnostics.cpp
     src/ros/executor_node.cpp src/ros/identifier_node.cpp src/ros/detector_node.cpp src/ros/sim_node.cpp
     src/ros/scenario_publisher_node.cpp)
@@ -313,6 +313,12 @@ if(NOT OSP_CORE_ONLY AND CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/planner.test DEPENDENCIES test_planner_node)
   add_rostest(test/ros/planner_bag.test DEPENDENCIES test_planner_node)
   add_rostest(test/ros/planner_stress.test DEPENDENCIES test_planner_node)
+  add_executable(test_planner_team EXCLUDE_FROM_ALL test/ros/test_planner_team.cpp)
+  target_link_libraries(test_planner_team ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(test_planner_team PRIVATE ${catkin_INCLUDE_DIRS})
+  add_dependencies(test_planner_team ${PROJECT_NAME}_generate_messages_cpp object_search_planner_node)
+  add_dependencies(tests test_planner_team)
+  add_rostest(test/ros/planner_team.test DEPENDENCIES test_planner_team)
   add_executable(test_planner_reconfigure EXCLUDE_FROM_ALL test/ros/test_planner_reconfigure.cpp)
   target_link_libraries(test_planner_reconfigure ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(test_planner_reconfigure PRIVATE ${catkin_INCLUDE_DIRS})

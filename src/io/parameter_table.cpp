@@ -6,6 +6,7 @@
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/solver.h"
+#include "object_search_planner/core/solvers/team_solver.h"
 
 namespace osp {
 
@@ -22,6 +23,14 @@ void checkSolver(const std::string& name) {
   makeSolver(name);
   if (name == "dmdp-lp")
     throw InputError("solver: dmdp-lp is an offline diagnostic (object_search_solve), not a planner node solver");
+}
+
+void checkTeamSolver(const std::string& name) {
+  try {
+    makeTeamSolver(name);
+  } catch (const InputError& e) {
+    throw InputError(std::string("team_solver: ") + e.what());
+  }
 }
 
 void checkCbcFault(const std::string& fault) {
@@ -67,6 +76,12 @@ std::vector<ParamSpec> makePlannerTable() {
        OSP_FIELD(adaptive_viewpoints_per_object)},
       {"max_looks", T::Int, "", kNonNegative,
        "`adaptive`/`adaptive-milp`: observations of one object at most (0 = no cap)", OSP_FIELD(max_looks)},
+      {"team_solver", T::String, "", kAny, "the team solver of a `plan_team` call whose `solver` is \"\"",
+       OSP_FIELD(team_solver), checkTeamSolver, "auto, heuristic, branch-price"},
+      {"robot_timeout", T::Double, "s", kNonNegative,
+       "a team robot whose pose (tf `map_frame` -> its base frame) is older than this is lost: its objects go to "
+       "the others (0 = never)",
+       OSP_FIELD(robot_timeout)},
       {"speed", T::Double, "m/s", kPositive,
        "travel time = grid path length / speed + turn / `angular_speed`; the length is never below the straight line",
        OSP_FIELD(build.speed)},

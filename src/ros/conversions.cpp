@@ -8,6 +8,8 @@
 
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
+#include "object_search_planner/session/planning_session.h"
+
 namespace osp {
 
 geometry_msgs::Pose toPoseMsg(const Pose2D& pose, double z) {
@@ -27,6 +29,7 @@ object_search_planner::Viewpoint toViewpointMsg(const SearchProblem& p, int obj,
   const Viewpoint& v = p.objects[obj].viewpoints[vp];
   object_search_planner::Viewpoint vm;
   vm.object_id = p.objects[obj].id;
+  vm.viewpoint_id = viewIdOf(vm.object_id, v);
   vm.pose = toPoseMsg(v.pose);
   vm.observe_time = v.observe_time;
   vm.p_success = v.p_success;

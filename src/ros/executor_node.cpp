@@ -619,6 +619,7 @@ class ExecutorNode::Impl {
     msgs::RobotLost srv;
     srv.request.robot_id = p_.robot_id;
     srv.request.reason = "executor going home: " + reason;
+    srv.request.done = reason.rfind("lost", 0) != 0;  // "lost: ..." is a fault; anything else ends its mission
     if (ros::service::waitForService(service, ros::Duration(1.0)) && ros::service::call(service, srv))
       ROS_INFO("executor: left the team (%s): %s", reason.c_str(), srv.response.message.c_str());
     else

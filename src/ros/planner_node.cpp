@@ -72,6 +72,11 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   cloud_sub_ = nh_.subscribe("cloud", 1, &PlannerNode::onCloud, this);
   plan_srv_ = pnh_.advertiseService("plan_search", &PlannerNode::onPlanSearch, this);
   reset_srv_ = pnh_.advertiseService("reset", &PlannerNode::onReset, this);
+  team_pub_ = pnh_.advertise<msgs::TeamPlan>("team_plan", 1, true);
+  team_srv_ = pnh_.advertiseService("plan_team", &PlannerNode::onPlanTeam, this);
+  lost_srv_ = pnh_.advertiseService("robot_lost", &PlannerNode::onRobotLost, this);
+  state_.session.setOptions(SessionOptions{params_.robot_timeout});
+  team_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { onTeamTimer(); });
   action_ = std::make_unique<actionlib::SimpleActionServer<msgs::PlanSearchAction>>(
       pnh_, "search", [this](const msgs::PlanSearchGoalConstPtr& g) { onSearchGoal(g); }, false);
   action_->start();
@@ -187,6 +192,7 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
     ROS_WARN_THROTTLE(5, "candidates: dropped %zu candidate(s): %s", dropped.size(), reason.c_str());
   std::lock_guard<std::mutex> l(state_mutex_);
   state_.candidates = std::move(out);
+  state_.session.setCandidates(state_.candidates);
   state_.dropped_candidates = std::move(dropped);
   state_.dropped_reason = reason;
   state_.health.candidates = state_.candidates.size();
@@ -196,6 +202,7 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
 void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
   std::optional<ServedPolicy> served;  // the policy foresaw this outcome: publish its next plan
   msgs::ViewpointPlan next;
+  bool team_result = false;  // a team robot's: replans the team
   {
     std::lock_guard<std::mutex> l(state_mutex_);
     // A result for an id the planner does not know (not in the last candidates message) says
@@ -205,18 +212,32 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
       ROS_WARN("observation_results: unknown candidate id '%s' ignored", msg->object_id.c_str());
       return;
     }
-    if (msg->result == msgs::ObservationResult::IDENTIFIED || msg->result == msgs::ObservationResult::REJECTED) {
-      state_.finished_objects.insert(msg->object_id);
-    } else if (msg->result == msgs::ObservationResult::FAILED) {
-      // That view did not work: the viewpoint planned for this object is used up.
+    ObservationEvent e;
+    e.robot_id = msg->robot_id;
+    e.object_id = msg->object_id;
+    e.view_id = msg->viewpoint_id;
+    e.time = (msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp).toSec();
+    switch (msg->result) {
+      case msgs::ObservationResult::IDENTIFIED: e.kind = ResultKind::Identified; break;
+      case msgs::ObservationResult::REJECTED: e.kind = ResultKind::Rejected; break;
+      case msgs::ObservationResult::FAILED: e.kind = ResultKind::Failed; break;
+      case msgs::ObservationResult::UNREACHED: e.kind = ResultKind::Unreached; break;
+      default:
+        ROS_WARN_THROTTLE(5, "observation_results: unknown result %d for '%s' ignored", msg->result,
+                          msg->object_id.c_str());
+        return;
+    }
+    team_result = !msg->robot_id.empty() && state_.team && state_.session.teamActive();
+    // A one-robot result without a view id is about the viewpoint planned for its object.
+    if (!team_result && e.view_id.empty())
       for (const auto& v : state_.last_plan)
-        if (v.object_id == msg->object_id) state_.failed_views.push_back({v.object_id, fromPoseMsg(v.pose)});
-    } else {
-      ROS_WARN_THROTTLE(5, "observation_results: unknown result %d for '%s' ignored", msg->result,
-                        msg->object_id.c_str());
+        if (v.object_id == msg->object_id) e.where = fromPoseMsg(v.pose);
+    const std::string ignored = state_.session.onResult(e);
+    if (!ignored.empty()) {
+      ROS_WARN("observation_results: %s: ignored", ignored.c_str());
       return;
     }
-    if (state_.policy) {
+    if (state_.policy && !team_result) {
       ServedPolicy& sp = *state_.policy;
       const bool left = msg->result != msgs::ObservationResult::FAILED;
       const int observed = sp.follower->current();
@@ -243,7 +264,13 @@ void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {
     }
   }
   policy_cv_.notify_all();
-  ROS_INFO("object_search_planner: %s %s", msg->object_id.c_str(), observationResultToString(msg->result));
+  ROS_INFO("object_search_planner: %s%s %s", msg->robot_id.empty() ? "" : (msg->robot_id + ": ").c_str(),
+           msg->object_id.c_str(),
+           msg->result == msgs::ObservationResult::UNREACHED ? "unreached" : observationResultToString(msg->result));
+  if (team_result) {
+    requestTeamReplan();
+    return;
+  }
   if (served) {
     // The outcome is in the policy: its next decisions go out at once, no replan.
     const SearchProblem& p = served->follower->problem();
@@ -293,10 +320,13 @@ void PlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
 
 bool PlannerNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   std::lock_guard<std::mutex> l(state_mutex_);
-  res.message = "forgot " + std::to_string(state_.finished_objects.size()) + " identified/rejected objects, " +
-                std::to_string(state_.failed_views.size()) + " failed views and the last request";
-  state_.finished_objects.clear();
-  state_.failed_views.clear();
+  res.message = "forgot " + std::to_string(state_.session.finished().size()) + " identified/rejected objects, " +
+                std::to_string(state_.session.failedViewCount()) + " failed views, " +
+                (state_.team ? "the team mission (" + std::to_string(state_.session.robots().size()) + " robots), "
+                             : std::string()) +
+                "and the last request";
+  state_.session.reset();
+  state_.team.reset();
   state_.have_last_request = false;
   state_.policy.reset();
   ++state_.resets;  // a solve in progress keeps none of its state when it returns
@@ -430,8 +460,25 @@ void PlannerNode::onSearchGoal(const msgs::PlanSearchGoalConstPtr& goal) {
 void PlannerNode::replanLoop() {
   for (;;) {
     std::unique_lock<std::mutex> l(replan_mutex_);
-    replan_cv_.wait(l, [&] { return replan_pending_ || stopping_; });
+    replan_cv_.wait(l, [&] { return replan_pending_ || team_replan_pending_ || stopping_; });
     if (stopping_) return;
+    if (team_replan_pending_) {
+      team_replan_pending_ = false;
+      l.unlock();
+      std::optional<TeamRequest> team;
+      {
+        std::lock_guard<std::mutex> sl(state_mutex_);
+        team = state_.team;
+      }
+      if (!team) continue;  // ~reset since
+      const double timeout = team->timeout > 0 ? team->timeout : params().planning_timeout;
+      const auto deadline =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
+      replan_cancel_ = false;
+      const TeamAnswer a = planTeamNow(*team, deadline, &replan_cancel_, true);
+      if (!a.success) ROS_WARN("object_search_planner: team replan: %s", a.message.c_str());
+      continue;
+    }
     replan_pending_ = false;
     l.unlock();
     PlanRequest r;
@@ -529,6 +576,7 @@ void PlannerNode::applyParams(const PlannerParams& next) {
   {
     std::lock_guard<std::mutex> l(state_mutex_);
     current = state_.world;
+    state_.session.setOptions(SessionOptions{next.robot_timeout});
   }
   if (!build_changed || !current) return;
   // The cached viewpoints and grid distances were measured with the old parameters.
@@ -598,8 +646,8 @@ PlannerNode::Snapshot PlannerNode::snapshotState(const PlanRequest& req) {
     candidates = state_.candidates;
     dropped = state_.dropped_candidates;
     dropped_reason = state_.dropped_reason;
-    finished = state_.finished_objects;
-    snap.failed_views = state_.failed_views;
+    finished = state_.session.finished();
+    snap.session = std::make_shared<const PlanningSession>(state_.session);
     resets = state_.resets;
   }
   if (!map_error.empty()) snap.notes += " [" + map_error + "]";
@@ -639,11 +687,9 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
     throw Refusal(std::string("cannot build the problem: ") + e.what() + snap.notes);
   }
   // Viewpoints whose observation failed are used up.
-  if (!snap.failed_views.empty())
+  if (snap.session && snap.session->failedViewCount() > 0)
     b.problem = withoutViewpoints(b.problem, [&](int obj, const Viewpoint& v) {
-      for (const auto& [id, pose] : snap.failed_views)
-        if (id == b.problem.objects[obj].id && std::hypot(pose.x - v.pose.x, pose.y - v.pose.y) < 0.05) return true;
-      return false;
+      return snap.session->viewFailed(b.problem.objects[obj].id, v);
     });
   // The adaptive solvers' state space grows ~2^viewpoints: each object keeps its most probable.
   if (isAdaptive(req.solver.empty() ? params().solver : req.solver)) {
@@ -894,7 +940,7 @@ std::string PlannerNode::newCandidateFor(const ServedPolicy& sp, const std::set<
   std::set<std::string> known;
   for (const SearchObject& o : sp.follower->problem().objects) known.insert(o.id);
   for (const Candidate& c : state_.candidates)
-    if (!known.count(c.id) && !state_.finished_objects.count(c.id) && !exclude.count(c.id))
+    if (!known.count(c.id) && !state_.session.finished().count(c.id) && !exclude.count(c.id))
       return "a new candidate '" + c.id + "'";
   return "";
 }
@@ -919,7 +965,7 @@ std::optional<PlannerNode::PlanOutcome> PlannerNode::answerFromPolicy(const Plan
   } else {
     for (const PlanStep& s : sp.last.remaining.steps) {
       const std::string& id = sp.follower->problem().objects[s.object].id;
-      if (req.exclude.count(id) || state_.finished_objects.count(id)) why = "'" + id + "' is finished";
+      if (req.exclude.count(id) || state_.session.finished().count(id)) why = "'" + id + "' is finished";
     }
     if (why.empty()) why = newCandidateFor(sp, req.exclude);
   }

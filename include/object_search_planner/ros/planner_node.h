@@ -10,6 +10,9 @@
 #include <object_search_planner/ObservationResult.h>
 #include <object_search_planner/PlanSearch.h>
 #include <object_search_planner/PlanSearchAction.h>
+#include <object_search_planner/PlanTeam.h>
+#include <object_search_planner/RobotLost.h>
+#include <object_search_planner/TeamPlan.h>
 #include <object_search_planner/ViewpointPlan.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -34,6 +37,7 @@
 #include "object_search_planner/mapping/viewpoint_generator.h"
 #include "object_search_planner/ros/parameter_reconfigure.h"
 #include "object_search_planner/ros/planner_diagnostics.h"
+#include "object_search_planner/session/planning_session.h"
 
 namespace osp {
 
@@ -88,6 +92,13 @@ class PlannerNode {
     PolicyFollower::Decision last;  ///< what the policy does next
   };
 
+  /// What a team call asked for, kept for the replans it starts (doc/ros.md, "Teams").
+  struct TeamRequest {
+    std::string solver;
+    double timeout = 0.0;                          ///< 0 = ~planning_timeout
+    std::map<std::string, std::string> base_frame;  ///< per robot; "" = its pose is the request's start
+  };
+
   // Everything the callbacks share; one owner, one mutex (state_mutex_).
   struct State {
     std::shared_ptr<const World> world;
@@ -95,8 +106,10 @@ class PlannerNode {
     std::vector<Candidate> candidates;
     std::vector<std::string> dropped_candidates;  ///< last message: ids without a transform, duplicates, bad rewards
     std::string dropped_reason;                   ///< a summary: counts and the first few ids
-    std::set<std::string> finished_objects;       ///< IDENTIFIED or REJECTED
-    std::vector<std::pair<std::string, Pose2D>> failed_views;
+    /// Results (objects finished, views failed) and the team mission's robots: the rules are
+    /// the session's (ROS-free); the node converts messages.
+    PlanningSession session;
+    std::optional<TeamRequest> team;  ///< set by a plan_team call until ~reset
     std::vector<msgs::Viewpoint> last_plan;  ///< the plan last published on ~plan
     ros::Time last_call;                     ///< ROS time: simulated time in simulation
     PlanRequest last_request;
@@ -123,6 +136,21 @@ class PlannerNode {
   void onSearchGoal(const msgs::PlanSearchGoalConstPtr& goal);
   void replanLoop();
 
+  // Teams (planner_team.cpp): plan_team starts a mission; every result of one of its robots, a
+  // robot lost or silent, replans the whole team in the background.
+  bool onPlanTeam(msgs::PlanTeam::Request& req, msgs::PlanTeam::Response& res);
+  bool onRobotLost(msgs::RobotLost::Request& req, msgs::RobotLost::Response& res);
+  void onTeamTimer();
+  /// One team plan within `deadline`: waits for the solver, prepares under state_mutex_, builds
+  /// and solves without it, commits and publishes. The answer says why when it has no plan.
+  TeamAnswer planTeamNow(const TeamRequest& request, Clock::time_point deadline, const std::atomic<bool>* cancel,
+                         bool background_replan);
+  /// tf -> the session's robot poses (a robot without a base frame is kept alive at its start).
+  void updateTeamPoses();
+  void publishTeam(const World& world, const TeamAnswer& answer, const std::map<std::string, Pose2D>& from);
+  msgs::TeamPlan teamPlanMsg(const TeamAnswer& answer) const;
+  void requestTeamReplan();
+
   /// "" when the request is well formed (checked before waiting for a solve in progress).
   std::string validate(const PlanRequest& request) const;
 
@@ -134,7 +162,7 @@ class PlannerNode {
   struct Snapshot {
     std::shared_ptr<const World> world;
     std::vector<Candidate> open;  ///< neither identified, rejected nor excluded by the request
-    std::vector<std::pair<std::string, Pose2D>> failed_views;
+    std::shared_ptr<const PlanningSession> session;  ///< its results (failed views) at the snapshot
     Pose2D start;
     std::string notes;    ///< said with every answer of this call
     unsigned resets = 0;  ///< State::resets when taken
@@ -200,7 +228,11 @@ class PlannerNode {
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber map_sub_, cand_sub_, obs_sub_, cloud_sub_;
   ros::Publisher plan_pub_, path_pub_, marker_pub_;
-  ros::ServiceServer plan_srv_, reset_srv_;
+  ros::ServiceServer plan_srv_, reset_srv_, team_srv_, lost_srv_;
+  ros::Publisher team_pub_;
+  std::mutex robot_pubs_mutex_;
+  std::map<std::string, std::pair<ros::Publisher, ros::Publisher>> robot_pubs_;  ///< ~<id>/plan, ~<id>/plan_path
+  ros::WallTimer team_timer_;
   std::unique_ptr<actionlib::SimpleActionServer<msgs::PlanSearchAction>> action_;
 
   // Parameters: read in the constructor from the table in io/parameter_table.h, replaced whole by
@@ -235,7 +267,7 @@ class PlannerNode {
 
   std::mutex replan_mutex_;
   std::condition_variable replan_cv_;
-  bool replan_pending_ = false, stopping_ = false;
+  bool replan_pending_ = false, team_replan_pending_ = false, stopping_ = false;
   std::thread replan_thread_;
 };
 

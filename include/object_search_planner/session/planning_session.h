@@ -114,6 +114,7 @@ struct SessionOptions {
 class PlanningSession {
  public:
   explicit PlanningSession(SessionOptions options = {}) : options_(options) {}
+  void setOptions(const SessionOptions& options) { options_ = options; }
 
   /// The candidates now (the last candidates message, in the map frame).
   void setCandidates(std::vector<Candidate> candidates) { candidates_ = std::move(candidates); }
@@ -172,6 +173,7 @@ class PlanningSession {
   /// A view that failed (the one-robot path filters its problem with it too).
   bool viewFailed(const std::string& object_id, const Viewpoint& viewpoint) const;
   const std::set<std::string>& finished() const { return finished_; }
+  std::size_t failedViewCount() const { return failed_views_.size() + failed_poses_.size(); }
   /// Forgets results, robots and plans (~reset); the candidates stay.
   void reset();
 
