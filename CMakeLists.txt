@@ -148,7 +148,8 @@ add_library(${PROJECT_NAME}_sim
   src/sim/sim_world.cpp
   src/sim/scene_renderer.cpp
   src/sim/mission_report.cpp
-  src/sim/map_image.cpp)
+  src/sim/map_image.cpp
+  src/sim/sim_robots.cpp)
 target_include_directories(${PROJECT_NAME}_sim PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_mapping opencv_core nlohmann_json::nlohmann_json
   PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp)
@@ -279,6 +280,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_stochastic_sim test/unit/test_stochastic_sim.cpp)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   osp_unit_test(test_params test/unit/test_params.cpp)
+  osp_unit_test(test_team_sim test/unit/test_team_sim.cpp)
   target_compile_definitions(test_params PRIVATE OSP_README="${OSP_SOURCE_DIR}/doc/ros.md"
     OSP_PARAMS_CLI="$<TARGET_FILE:object_search_params>")
   add_dependencies(test_params object_search_params)
