@@ -393,3 +393,22 @@ if(NOT OSP_CORE_ONLY)
   install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
   install(DIRECTORY launch config rviz data msg srv action DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 endif()
+
+# ---------------------------------------------------------------- issue 24: the team's simulator side
+# The fusion node (several detectors' candidates -> one set) and the multi-robot simulator rostest.
+if(NOT OSP_CORE_ONLY)
+  add_executable(object_search_fusion_node src/nodes/fusion_main.cpp src/ros/fusion_node.cpp)
+  target_link_libraries(object_search_fusion_node ${PROJECT_NAME}_ros)
+  add_dependencies(object_search_fusion_node ${PROJECT_NAME}_generate_messages_cpp)
+  install(TARGETS object_search_fusion_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  if(CATKIN_ENABLE_TESTING)
+    add_executable(test_team_sim_node EXCLUDE_FROM_ALL test/ros/test_team_sim_node.cpp)
+    target_link_libraries(test_team_sim_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
+    target_include_directories(test_team_sim_node PRIVATE ${catkin_INCLUDE_DIRS})
+    add_dependencies(test_team_sim_node ${PROJECT_NAME}_generate_messages_cpp object_search_sim_node
+      object_search_fusion_node object_search_detector_node object_search_identifier_node)
+    add_dependencies(tests test_team_sim_node)
+    add_rostest(test/ros/team_sim.test DEPENDENCIES test_team_sim_node)
+    add_rostest(test/ros/team_launch.test DEPENDENCIES test_team_sim_node)
+  endif()
+endif()
