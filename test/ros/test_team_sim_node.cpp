@@ -196,25 +196,32 @@ TEST(TeamFusion, MergesTwoRobotsCandidatesWithStableIds) {
 
 TEST(TeamLaunch, PerRobotDetectorsFeedOneFusedSetAndIdentifiersServeTheirNamespace) {
   ros::NodeHandle nh;
-  std::map<std::string, osp_test::Shared<int>> got;
+  std::map<std::string, osp_test::Shared<int>> count;  // candidates in a robot's latest set, -1: none yet
   std::vector<ros::Subscriber> subs;
   for (const auto& id : g_robots) {
-    auto* g = &got[id];
-    subs.push_back(nh.subscribe<CandidatesMsg>(
-        "/" + id + "/candidates", 5, [g](const CandidatesMsg::ConstPtr&) { g->update([](int& n) { ++n; }); }));
+    auto* c = &count[id];
+    c->set(-1);
+    subs.push_back(nh.subscribe<CandidatesMsg>("/" + id + "/candidates", 5, [c](const CandidatesMsg::ConstPtr& m) {
+      c->set(static_cast<int>(m->candidates.size()));
+    }));
   }
   osp_test::Shared<CandidatesMsg::ConstPtr> fused;
   ros::Subscriber sub =
       nh.subscribe<CandidatesMsg>("/candidates", 5, [&fused](const CandidatesMsg::ConstPtr& m) { fused.set(m); });
   for (const auto& id : g_robots) {
-    EXPECT_TRUE(osp_test::waitFor([&] { return got[id].get() > 0; }, 60.0)) << id << ": its detector publishes nothing";
+    EXPECT_TRUE(osp_test::waitFor([&] { return count[id].get() >= 0; }, 60.0))
+        << id << ": its detector publishes nothing";
     EXPECT_TRUE(ros::service::waitForService("/" + id + "/object_search_identifier/identify", ros::Duration(30.0)))
         << id;
   }
-  // Both robots face the start's way, 0.8 m apart: every object seen gets one fused candidate,
-  // and the fused set is never smaller than either robot's own.
-  ASSERT_TRUE(osp_test::waitFor([&] { return fused.get() != nullptr; }, 60.0));
+  ASSERT_TRUE(osp_test::waitFor([&] { return fused.get() != nullptr; }, 60.0)) << "no fused /candidates";
   EXPECT_EQ(fused.get()->header.frame_id, "map");
+  // The fused set holds every robot's candidates (merged, never dropped): never fewer than any
+  // one robot's own set once the fusion node has seen it.
+  for (const auto& id : g_robots)
+    EXPECT_TRUE(osp_test::waitFor(
+        [&] { return fused.get() && static_cast<int>(fused.get()->candidates.size()) >= count[id].get(); }, 30.0))
+        << id;
 }
 
 int main(int argc, char** argv) {
