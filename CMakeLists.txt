@@ -148,7 +148,8 @@ add_library(${PROJECT_NAME}_sim
   src/sim/sim_world.cpp
   src/sim/scene_renderer.cpp
   src/sim/mission_report.cpp
-  src/sim/map_image.cpp)
+  src/sim/map_image.cpp
+  src/sim/sim_robots.cpp)
 target_include_directories(${PROJECT_NAME}_sim PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_mapping opencv_core nlohmann_json::nlohmann_json
   PRIVATE opencv_imgproc opencv_imgcodecs yaml-cpp)
@@ -281,6 +282,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_cli test/unit/test_cli.cpp)
   osp_unit_test(test_params test/unit/test_params.cpp)
   osp_unit_test(test_team_report test/unit/test_team_report.cpp)
+  osp_unit_test(test_team_sim test/unit/test_team_sim.cpp)
   target_compile_definitions(test_params PRIVATE OSP_README="${OSP_SOURCE_DIR}/doc/ros.md"
     OSP_PARAMS_CLI="$<TARGET_FILE:object_search_params>")
   add_dependencies(test_params object_search_params)
@@ -398,4 +400,23 @@ if(NOT OSP_CORE_ONLY)
     RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
   install(DIRECTORY launch config rviz data msg srv action DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+endif()
+
+# ---------------------------------------------------------------- issue 24: the team's simulator side
+# The fusion node (several detectors' candidates -> one set) and the multi-robot simulator rostest.
+if(NOT OSP_CORE_ONLY)
+  add_executable(object_search_fusion_node src/nodes/fusion_main.cpp src/ros/fusion_node.cpp)
+  target_link_libraries(object_search_fusion_node ${PROJECT_NAME}_ros)
+  add_dependencies(object_search_fusion_node ${PROJECT_NAME}_generate_messages_cpp)
+  install(TARGETS object_search_fusion_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  if(CATKIN_ENABLE_TESTING)
+    add_executable(test_team_sim_node EXCLUDE_FROM_ALL test/ros/test_team_sim_node.cpp)
+    target_link_libraries(test_team_sim_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} GTest::gtest)
+    target_include_directories(test_team_sim_node PRIVATE ${catkin_INCLUDE_DIRS})
+    add_dependencies(test_team_sim_node ${PROJECT_NAME}_generate_messages_cpp object_search_sim_node
+      object_search_fusion_node object_search_detector_node object_search_identifier_node)
+    add_dependencies(tests test_team_sim_node)
+    add_rostest(test/ros/team_sim.test DEPENDENCIES test_team_sim_node)
+    add_rostest(test/ros/team_launch.test DEPENDENCIES test_team_sim_node)
+  endif()
 endif()
