@@ -88,19 +88,25 @@ bool PlannerNode::onPlanTeam(msgs::PlanTeam::Request& req, msgs::PlanTeam::Respo
   }
   const double timeout = team.timeout > 0 ? team.timeout : p.planning_timeout;
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
+  std::string refused;  // said after the lock: refuse() takes state_mutex_ (diagnostics)
   {
     std::lock_guard<std::mutex> l(state_mutex_);
-    if (!state_.world) return refuse("no map received yet on " + map_sub_.getTopic());
-    if (state_.candidates.empty()) return refuse("no candidates received yet on " + cand_sub_.getTopic());
-    try {
-      state_.session.startTeam(robots, {req.exclude_objects.begin(), req.exclude_objects.end()},
-                               ros::Time::now().toSec());
-    } catch (const InputError& e) {
-      return refuse(e.what());
+    if (!state_.world) {
+      refused = "no map received yet on " + map_sub_.getTopic();
+    } else if (state_.candidates.empty()) {
+      refused = "no candidates received yet on " + cand_sub_.getTopic();
+    } else {
+      try {
+        state_.session.startTeam(robots, {req.exclude_objects.begin(), req.exclude_objects.end()},
+                                 ros::Time::now().toSec());
+        state_.team = team;
+        state_.policy.reset();  // a one-robot policy does not survive a team mission
+      } catch (const InputError& e) {
+        refused = e.what();
+      }
     }
-    state_.team = team;
-    state_.policy.reset();  // a one-robot policy does not survive a team mission
   }
+  if (!refused.empty()) return refuse(refused);
   // A one-robot replan must not publish over the team's plans.
   {
     std::lock_guard<std::mutex> l(replan_mutex_);
