@@ -590,6 +590,8 @@ class ExecutorNode::Impl {
   // = any), waited for up to planner_wait (the first) or team_plan_wait.
   bool waitForTeamPlan(const MissionCommand& cmd) {
     if (cmd.stale) plan_after_ = current_plan_.header.stamp + ros::Duration(0, 1);
+    const bool idle = cmd.stale && current_plan_.viewpoints.empty();  // an empty plan: nothing to do yet
+    const double idle_home_drive = current_plan_.mission_time;
     const bool first = plan_after_.isZero();
     const double wait = first ? p_.planner_wait : p_.team_plan_wait;
     const ros::WallTime t0 = ros::WallTime::now();
@@ -603,6 +605,12 @@ class ExecutorNode::Impl {
         }
       }
       if (!ros::ok()) return false;
+      // Waiting idle after an empty plan spends budget (simulated time runs on): no longer than
+      // what is left beyond its drive home.
+      if (idle && budgetLeft() <= idle_home_drive + p_.budget_reserve) {
+        ROS_INFO("executor: idle until the budget left (%.1f s) is the drive home: no new plan came", budgetLeft());
+        return false;
+      }
       if ((ros::WallTime::now() - t0).toSec() > wait) {
         ROS_WARN("executor: no plan on %s/%s/plan newer than %.2f within %.0f s", p_.planner_ns.c_str(),
                  p_.robot_id.c_str(), plan_after_.toSec(), wait);

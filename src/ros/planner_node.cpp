@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <unordered_set>
 
 #include "object_search_planner/core/errors.h"
 #include "object_search_planner/core/solvers/bounds.h"
@@ -190,13 +191,23 @@ void PlannerNode::onCandidates(const msgs::CandidateObjectArray::ConstPtr& msg) 
   for (const auto& w : why) reason += (reason.empty() ? "" : "; ") + w;
   if (!dropped.empty())
     ROS_WARN_THROTTLE(5, "candidates: dropped %zu candidate(s): %s", dropped.size(), reason.c_str());
-  std::lock_guard<std::mutex> l(state_mutex_);
-  state_.candidates = std::move(out);
-  state_.session.setCandidates(state_.candidates);
-  state_.dropped_candidates = std::move(dropped);
-  state_.dropped_reason = reason;
-  state_.health.candidates = state_.candidates.size();
-  state_.health.dropped_candidates = state_.dropped_candidates.size();
+  bool new_for_the_team = false;  // a team mission replans when a candidate appears
+  {
+    std::lock_guard<std::mutex> l(state_mutex_);
+    if (state_.team && state_.session.teamActive()) {
+      std::unordered_set<std::string> known;
+      for (const Candidate& c : state_.candidates) known.insert(c.id);
+      for (const Candidate& c : out)
+        if (!known.count(c.id)) new_for_the_team = true;
+    }
+    state_.candidates = std::move(out);
+    state_.session.setCandidates(state_.candidates);
+    state_.dropped_candidates = std::move(dropped);
+    state_.dropped_reason = reason;
+    state_.health.candidates = state_.candidates.size();
+    state_.health.dropped_candidates = state_.dropped_candidates.size();
+  }
+  if (new_for_the_team) requestTeamReplan();
 }
 
 void PlannerNode::onObservation(const msgs::ObservationResult::ConstPtr& msg) {

@@ -65,6 +65,15 @@ MissionCommand MissionStateMachine::onPlan(const MissionPlan& plan, double budge
       return c;
     }
   }
+  if (team_ && plan.viewpoints.empty() && budget_left > plan.mission_time) {
+    // Nothing for this robot now; the team's next replan (a result, a new candidate, a robot
+    // lost) may give it objects: wait for a newer plan while budget is left (the executor's
+    // wait is bounded by team_plan_wait, then it goes home).
+    MissionCommand c = requestPlan(budget_left);
+    c.stale = c.type == MissionCommand::Type::RequestPlan;
+    c.reason = "plan empty";
+    return c;
+  }
   const bool first = first_plan_of_round_;
   first_plan_of_round_ = false;
   if (plan.viewpoints.empty()) {

@@ -239,7 +239,7 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
   const std::size_t m = job.specs.size();
   std::vector<Plan> tours(m);
   TeamProblem problem;
-  if (!job.open.empty()) {
+  {  // with no open candidate too: the legs home are what an empty plan's mission time says
     std::vector<RobotSpec> specs = job.specs;
     for (RobotSpec& s : specs) {
       s.speed = builder.options().speed;
@@ -312,7 +312,7 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
       out.mission_time = wait + pe.mission_time;
     } else {
       // No tour: from the kept goal (or from where it is) straight home.
-      out.mission_time = wait + (problem.numObjects() > 0 ? problem.travel(static_cast<int>(j), 0, 0) : 0.0);
+      out.mission_time = wait + problem.travel(static_cast<int>(j), 0, 0);
     }
     a.expected_reward += out.expected_reward;
     a.objects += out.views.size();

@@ -478,7 +478,13 @@ TEST(MissionStateMachineTeam, GoingHomeLeavesTheTeamAndNoSecondRound) {
   m.setTeam(true);
   m.setCandidates({"a"});
   m.start(100);
-  const MissionCommand home = m.onPlan(teamPlan({}, 4), 95);
+  // An empty plan with budget left: wait for the team's next replan (a newer plan).
+  const MissionCommand wait = m.onPlan(teamPlan({}, 4), 95);
+  EXPECT_EQ(wait.type, Type::RequestPlan);
+  EXPECT_TRUE(wait.stale) << "a plan newer than the empty one";
+  EXPECT_EQ(wait.source, MissionCommand::Source::TeamWait);
+  // Empty again with no more budget than the drive home: home, out of the team.
+  const MissionCommand home = m.onPlan(teamPlan({}, 4), 4);
   EXPECT_EQ(home.type, Type::DriveHome);
   EXPECT_TRUE(home.leave_team);
   EXPECT_TRUE(home.planned_home_drive.has_value());

@@ -290,6 +290,22 @@ TEST(PlanningSession, RandomMissionsOfThreeRobotsNeverAssignAnObjectTwice) {
   }
 }
 
+TEST(PlanningSession, WithNothingLeftAnEmptyPlanStillSaysTheDriveHome) {
+  Team t;
+  const Pose2D away = t.far(0);
+  TeamRobotRequest r = robotRequest("a", 400, away);
+  r.home = Point2{t.start().x, t.start().y};
+  std::set<std::string> all;
+  for (const Candidate& c : t.office.candidates.candidates) all.insert(c.id);
+  t.session.startTeam({r}, all, 0.0);  // every candidate excluded
+  const TeamAnswer a = t.plan(0.0);
+  ASSERT_TRUE(a.success) << a.message;
+  ASSERT_EQ(a.plans.size(), 1u);
+  EXPECT_TRUE(a.plans[0].views.empty());
+  const double straight = std::hypot(away.x - t.start().x, away.y - t.start().y) / t.office.options.speed;
+  EXPECT_GE(a.plans[0].mission_time, straight) << "the drive home from where it is";
+}
+
 TEST(PlanningSession, BadTeamCallsAreNamed) {
   PlanningSession s;
   EXPECT_TRUE(test::throwsInputError([&] { s.startTeam({}, {}, 0); }, {"robots"}));
