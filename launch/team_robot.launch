@@ -62,7 +62,9 @@
       <param name="output_dir" value="$(arg output_dir)"/>
       <param name="look_around" value="$(arg look_around)"/>
       <param name="shutdown_when_done" value="$(eval arg('lead') and arg('executor_required'))"/>
-      <!-- move_base: relative, so /<id>/move_base -->
+      <!-- move_base: relative, so /<id>/move_base; the map and the fused candidates are the team's -->
+      <remap from="map" to="/map"/>
+      <remap from="candidates" to="/candidates"/>
     </node>
   </group>
 </launch>

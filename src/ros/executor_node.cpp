@@ -489,7 +489,8 @@ class ExecutorNode::Impl {
           cv::imwrite(dir + "/mission.png", drawMission(grid_, log_, w));
         else
           ROS_WARN("executor: no map received; mission.png not written");
-        ROS_INFO("executor: wrote %s/mission.json, mission.png, mission_report.txt", dir.c_str());
+        ROS_INFO("executor: wrote %s/mission.json, %smission_report.txt", dir.c_str(),
+                 grid_.width > 0 ? "mission.png, " : "");
       } catch (const std::exception& e) {
         ROS_ERROR("executor: output_dir %s: %s", dir.c_str(), e.what());
       }
@@ -674,7 +675,8 @@ class ExecutorNode::Impl {
       std::ofstream(dir + "/mission.json") << teamToJson(team, w).dump(2) << "\n";
       std::ofstream(dir + "/mission_report.txt") << text;
       if (grid_.width > 0) cv::imwrite(dir + "/mission.png", drawTeamMission(grid_, team, w));
-      ROS_INFO("executor: wrote the team's %s/mission.json, mission.png, mission_report.txt", dir.c_str());
+      ROS_INFO("executor: wrote the team's %s/mission.json, %smission_report.txt", dir.c_str(),
+               grid_.width > 0 ? "mission.png, " : "");
     } catch (const std::exception& e) {
       ROS_ERROR("executor: output_dir %s: %s", dir.c_str(), e.what());
     }

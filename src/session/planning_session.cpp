@@ -291,7 +291,9 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
       out.kept_goal = true;
       out.expected_reward += job.goals[j]->reward * job.goals[j]->p_success;
     }
-    if (problem.numObjects() > 0 && j < eval.robots.size() && eval.robots[j].valid) {
+    // An empty tour's mission time is 0 by the model (doc/DESIGN.md section 3: the robot stays);
+    // mid-mission it drives home from where it is, and that is what its executor must budget.
+    if (problem.numObjects() > 0 && j < eval.robots.size() && eval.robots[j].valid && !tours[j].steps.empty()) {
       const PlanEvaluation& pe = eval.robots[j];
       for (std::size_t s = 0; s < tours[j].steps.size(); ++s) {
         const PlanStep& st = tours[j].steps[s];

@@ -304,6 +304,31 @@ TEST(PlanningSession, WithNothingLeftAnEmptyPlanStillSaysTheDriveHome) {
   EXPECT_TRUE(a.plans[0].views.empty());
   const double straight = std::hypot(away.x - t.start().x, away.y - t.start().y) / t.office.options.speed;
   EXPECT_GE(a.plans[0].mission_time, straight) << "the drive home from where it is";
+  // The same when the only open candidate has no viewpoint (outside the map: skipped).
+  Candidate outside;
+  outside.id = "outside";
+  outside.x = outside.y = 1e3;
+  std::vector<Candidate> with_outside = t.office.candidates.candidates;
+  with_outside.push_back(outside);
+  t.session.setCandidates(with_outside);
+  const TeamAnswer b = t.plan(1.0);
+  ASSERT_TRUE(b.success) << b.message;
+  EXPECT_NE(b.message.find("outside"), std::string::npos) << b.message;
+  EXPECT_GE(b.plans[0].mission_time, straight) << "the drive home from where it is";
+  // And when an object is open but out of its budget's reach: an empty tour, still the drive home.
+  PlanningSession tight;
+  tight.setCandidates(t.office.candidates.candidates);
+  TeamRobotRequest poor = robotRequest("a", 1.5 * straight, away);
+  poor.home = Point2{t.start().x, t.start().y};
+  tight.startTeam({poor}, {}, 0.0);
+  TeamSolveOptions o;
+  o.max_iterations = 30;
+  o.base.stop_on_stagnation = true;
+  const TeamAnswer c = tight.planTeam(t.builder, "heuristic", o, Deadline(600.0), 0.0);
+  ASSERT_TRUE(c.success) << c.message;
+  if (c.plans[0].views.empty()) {
+    EXPECT_GE(c.plans[0].mission_time, straight) << "an empty tour drives home";
+  }
 }
 
 TEST(PlanningSession, BadTeamCallsAreNamed) {
