@@ -1,4 +1,4 @@
-// PlanningSession (doc/DESIGN.md section 7) without ROS: team plans on the office map, results
+// PlanningSession (doc/DESIGN.md section 9) without ROS: team plans on the office map, results
 // from one robot replanning the others, goals kept, lost robots giving their objects back, failed
 // views matched by id, budgets per robot.
 #include "object_search_planner/session/planning_session.h"

@@ -1,4 +1,4 @@
-// A mission as the planner sees it, ROS-free (doc/DESIGN.md section 7): the candidates, the
+// A mission as the planner sees it, ROS-free (doc/DESIGN.md section 9): the candidates, the
 // results (objects finished, views failed, keyed by view id), and for a team each robot's
 // RobotSession (pose, budget left, current goal, plan). The planner node converts messages and
 // calls it; the rules live here and are unit-tested without a ROS master:
