@@ -336,6 +336,7 @@ if(NOT OSP_CORE_ONLY AND CATKIN_ENABLE_TESTING)
   add_dependencies(tests test_mission_node)
   add_rostest(test/ros/mission_bag.test DEPENDENCIES test_mission_node)
   add_rostest(test/ros/mission.test DEPENDENCIES test_mission_node)
+  add_rostest(test/ros/mission_team.test DEPENDENCIES test_mission_node)
   add_rostest(test/ros/mission_tiny_budget.test DEPENDENCIES test_mission_node)
   foreach(budget 18 20 25)  # several missions: the budget must hold on every one
     add_rostest(test/ros/mission_tight_budget.test ARGS budget:=${budget} DEPENDENCIES test_mission_node)

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
@@ -208,6 +209,47 @@ TEST(Mission, TinyBudgetKeepsTheRobotHome) {
   EXPECT_TRUE(r["observations"].empty());
   EXPECT_LT(r["distance"].get<double>(), 0.05);
   EXPECT_TRUE(r["returned_home"].get<bool>());
+}
+
+// Three robots in one world (demo.launch robots:=3): every robot's report arrives, each kept its
+// own budget and came home, no object was identified by two robots, and the team looked.
+TEST(Mission, ATeamOfThreeKeepsEveryBudget) {
+  ros::NodeHandle nh;
+  const std::vector<std::string> ids{"robot_0", "robot_1", "robot_2"};
+  std::mutex m;
+  std::map<std::string, std::string> reports;
+  std::vector<ros::Subscriber> subs;
+  for (const std::string& id : ids)
+    subs.push_back(nh.subscribe<std_msgs::String>(
+        "/" + id + "/object_search_executor/report", 1,
+        boost::function<void(const std_msgs::String::ConstPtr&)>([&, id](const std_msgs::String::ConstPtr& s) {
+          std::lock_guard<std::mutex> l(m);
+          reports[id] = s->data;
+        })));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> l(m);
+        return reports.size() == ids.size();
+      },
+      g_timeout))
+      << "not every robot reported";
+  std::map<std::string, std::string> identified_by;
+  std::size_t looks = 0;
+  for (const std::string& id : ids) {
+    const nlohmann::json r = nlohmann::json::parse(reports[id]);
+    EXPECT_TRUE(r["returned_home"].get<bool>()) << id;
+    EXPECT_LE(r["time_used"].get<double>(), g_budget) << id << ": " << r["timing"].dump();
+    for (const auto& p : r["plans"])
+      EXPECT_LE(p["mission_time"].get<double>(), p["budget_left"].get<double>() + 1e-6) << id;
+    for (const auto& o : r["observations"]) {
+      ++looks;
+      if (o["result"] != "identified") continue;
+      const std::string object = o["object_id"].get<std::string>();
+      EXPECT_FALSE(identified_by.count(object)) << object << " identified by " << identified_by[object] << " and " << id;
+      identified_by[object] = id;
+    }
+  }
+  EXPECT_GT(looks, 0u) << "the team looked at something";
 }
 
 }  // namespace
