@@ -52,6 +52,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
   echo
   cat bench/results/node_memory_dp60.md
   echo
+  cat bench/README.nodeteam.md
+  echo
+  cat bench/results/node_team.md
+  echo
   echo "## Map to problem (bench_mapping)"
   echo
   cat bench/results/mapping.md

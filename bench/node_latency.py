@@ -11,17 +11,26 @@ of its largest solver child (CBC/CLP; /diagnostics, "peak memory of a solver chi
   bench/node_latency.py [--counts 10,100,500,1000,2000] [--timeout 10 | --timeouts 10,30]
                         [--budget 600] [--seed 1] [--solver auto | --solvers auto,heuristic,dp]
                         [--no-replans] [--table latency|memory] [--map MAP.yaml --start X,Y]
-                        [--param NAME=VALUE ...]
+                        [--param NAME=VALUE ...] [--robots 1,3,5]
                         [--out bench/results/node_latency.csv]
 
 --table memory writes the peak-memory table (one row per count, solver and timeout) instead of
 the latency one. --map plans on a real map (e.g. data/maps/turtlebot3_office_real/map_office_raw.yaml)
 with candidates drawn in its free space, at least 0.3 m from anything not free.
 
+--robots M1,M2,... measures team calls instead (issue 24): per robots count M and candidate count
+a fresh node gets one plan_team call for robot_0..robot_<M-1> (use_start: robot_0 at the
+candidates' start, the others drawn from --seed in free cells 8 m apart; time_budget --budget
+each; solver --solver/--solvers, where auto is the default ~team_solver), then two background
+replans: an IDENTIFIED ObservationResult for robot_0's first planned viewpoint (robot_id,
+viewpoint_id) published on /observation_results, timed until the latched ~team_plan with a larger
+`replans` arrives. Peak RSS covers all three; the team table replaces the latency one.
+
 Needs a built workspace (scripts/build); runs its own roscore on a free port.
 """
 import argparse
 import csv
+import math
 import os
 import random
 import re
@@ -202,6 +211,134 @@ def write_markdown(rows, path):
                 r["replan_latency_s"], r["replan_build_s"], r.get("replan2_build_s", "nan"), note))
 
 
+def team_starts(g, start, count, rng):
+    """Robot starts: robot_0 at the candidates' start, the others drawn (from --seed) in free cells
+    0.3 m from anything not free and at least 8 m from every other start (fewer tries: 4 m)."""
+    starts = [(start[0], start[1], 0.0)]
+    tries = 0
+    while len(starts) < count:
+        tries += 1
+        x = rng.uniform(g.ox + 0.5, g.ox + g.w * g.res - 0.5)
+        y = rng.uniform(g.oy + 0.5, g.oy + g.h * g.res - 0.5)
+        sep = 8.0 if tries < 5000 else 4.0
+        if free_far_from_walls(g, x, y, 0.3) and all(math.hypot(x - sx, y - sy) >= sep for sx, sy, _ in starts):
+            starts.append((round(x, 2), round(y, 2), round(rng.uniform(-math.pi, math.pi), 3)))
+    return starts
+
+
+def team_runs(a, rospy, launch, child_peak, stop, rows, counts, solvers, timeouts, robots_counts, starts):
+    """--robots: per robots count M, candidate count, solver and timeout a fresh node, one plan_team
+    call for robot_0..robot_<M-1> (use_start, budget --budget each), then two background replans:
+    an IDENTIFIED ObservationResult for robot_0's first planned viewpoint (robot_id, viewpoint_id)
+    on /observation_results, timed from the publish to the latched ~team_plan whose `replans` grew."""
+    import threading
+    from geometry_msgs.msg import Pose
+    from object_search_planner.msg import ObservationResult, RobotRequest, TeamPlan
+    from object_search_planner.srv import PlanTeam, PlanTeamRequest
+    obs_pub = rospy.Publisher("/observation_results", ObservationResult, queue_size=10)
+    runs = [(m, c, s, t) for m in robots_counts for c in counts for s in solvers for t in timeouts]
+    for run, (m, count, solver, timeout) in enumerate(runs):
+        h = launch(run, count)
+        name, planner = h["name"], h["planner"]
+        got = {"plan": None}
+        cv = threading.Condition()
+
+        def on_plan(msg):
+            with cv:
+                got["plan"] = msg
+                cv.notify_all()
+
+        sub = rospy.Subscriber("/%s/team_plan" % name, TeamPlan, on_plan)
+        for _ in range(100):  # the node's subscription to our results publisher
+            if obs_pub.get_num_connections() > 0:
+                break
+            time.sleep(0.1)
+        robots = []
+        for k in range(m):
+            pose = Pose()
+            pose.position.x, pose.position.y = starts[k][0], starts[k][1]
+            pose.orientation.z, pose.orientation.w = math.sin(starts[k][2] / 2), math.cos(starts[k][2] / 2)
+            robots.append(RobotRequest(id="robot_%d" % k, time_budget=a.budget, use_start=True, start=pose))
+        call = rospy.ServiceProxy("/%s/plan_team" % name, PlanTeam)
+        base_rss = peak_rss_mb(planner.pid)
+        t0 = time.monotonic()
+        r = call(PlanTeamRequest(robots=robots, solver=solver, planning_timeout=timeout))
+        latency = time.monotonic() - t0
+        first_rss = peak_rss_mb(planner.pid)
+        row = {"robots": m, "candidates": count, "solver": solver, "timeout_s": timeout, "budget_s": a.budget,
+               "latency_s": round(latency, 3), "within_timeout_plus_1s": latency <= timeout + 1.0,
+               "success": r.success, "status": r.plan.status, "planned_objects": r.plan.objects,
+               "makespan_s": round(r.plan.makespan, 1), "expected_reward": round(r.plan.expected_reward, 3),
+               "robots_with_views": sum(1 for p in r.plan.plans if p.viewpoints),
+               "first_call_peak_rss_mb": round(first_rss, 1), "rss_before_call_mb": round(base_rss, 1)}
+        plan = r.plan
+        for k in (1, 2):  # two background replans
+            lat, res = float("nan"), None
+            ids = list(plan.robot_ids)
+            order = [ids.index("robot_0")] if "robot_0" in ids else []
+            order += [i for i in range(len(ids)) if i not in order]
+            views = [(ids[i], plan.plans[i].viewpoints[0]) for i in order if plan.plans[i].viewpoints]
+            if r.success and views:
+                robot, v = views[0]  # robot_0's first viewpoint (another robot's if robot_0 has none)
+                before = plan.replans
+                obs = ObservationResult(object_id=v.object_id, robot_id=robot, viewpoint_id=v.viewpoint_id,
+                                        result=ObservationResult.IDENTIFIED)
+                obs.header.stamp = rospy.Time.now()
+                t1 = time.monotonic()
+                obs_pub.publish(obs)
+                with cv:
+                    cv.wait_for(lambda: got["plan"] is not None and got["plan"].replans > before,
+                                timeout=timeout + 30.0)
+                    if got["plan"] is not None and got["plan"].replans > before:
+                        lat, res = time.monotonic() - t1, got["plan"]
+            row["replan%d_s" % k] = round(lat, 3)
+            row["replan%d_within" % k] = lat <= timeout + 1.0
+            row["replan%d_status" % k] = res.status if res else "no plan"
+            row["replan%d_objects" % k] = res.objects if res else 0
+            row["replan%d_makespan_s" % k] = round(res.makespan, 1) if res else float("nan")
+            if res is None:
+                break
+            plan = res
+        for k in (1, 2):
+            row.setdefault("replan%d_s" % k, float("nan"))
+            row.setdefault("replan%d_within" % k, False)
+            row.setdefault("replan%d_status" % k, "not run")
+            row.setdefault("replan%d_objects" % k, 0)
+            row.setdefault("replan%d_makespan_s" % k, float("nan"))
+        called = time.monotonic()
+        row["peak_rss_mb"] = round(peak_rss_mb(planner.pid), 1)
+        row["child_peak_rss_mb"] = child_peak(name, called)
+        child = row["child_peak_rss_mb"] if row["child_peak_rss_mb"] == row["child_peak_rss_mb"] else 0.0
+        row["under_1gb"] = row["peak_rss_mb"] + child < 1024.0
+        row["memory_limit_hit"] = "memory limit" in r.message
+        row["message"] = r.message[:200]
+        sub.unregister()
+        text = stop(h)
+        row["warnings"] = len(re.findall(r"WARN", text))
+        rows.append(row)
+        print(row, flush=True)
+
+
+def write_team_markdown(rows, path):
+    with open(path, "w") as f:
+        f.write("| robots | candidates | solver | first call s | within timeout + 1 s | status | objects planned "
+                "| robots with views | makespan s | replan 1 s | replan 2 s | replans within timeout + 1 s "
+                "| replan objects | node peak RSS MB | solver child peak MB | node + child < 1 GB | note |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            note = r["message"].split("[", 1)[1].rstrip("]").replace("] [", "; ") if "[" in r["message"] else ""
+            if not r["success"]:
+                note = r["message"]
+            within = r["replan1_within"] and r["replan2_within"]
+            f.write("| %d | %d | %s | %.2f | %s | %s | %d | %d/%d | %.0f | %.2f | %.2f | %s | %s, %s | %.0f | %s | %s | %s |\n" % (
+                r["robots"], r["candidates"], r["solver"], r["latency_s"],
+                "yes" if r["within_timeout_plus_1s"] else "**no**", r["status"], r["planned_objects"],
+                r["robots_with_views"], r["robots"], r["makespan_s"], r["replan1_s"], r["replan2_s"],
+                "yes" if within else "**no**", r["replan1_objects"], r["replan2_objects"], r["peak_rss_mb"],
+                "%.0f" % r["child_peak_rss_mb"] if r["child_peak_rss_mb"] == r["child_peak_rss_mb"] else "?",
+                "yes" if r["under_1gb"] else "**no**", note[:120].replace("|", "/")))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--counts", default="10,100,500,1000,2000")
@@ -218,9 +355,12 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                     help="a planner parameter over config/planner.yaml, e.g. max_viewpoints_total=6000 (repeatable)")
+    ap.add_argument("--robots", default="", help="team calls (plan_team) with these robot counts, e.g. 1,3,5: "
+                    "per count of robots and candidates one call, then two background replans (team table)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "node_latency.csv"))
     a = ap.parse_args()
     counts = [int(c) for c in a.counts.split(",")]
+    robots_counts = [int(m) for m in a.robots.split(",")] if a.robots else []
     solvers = a.solvers.split(",") if a.solvers else [a.solver]
     timeouts = [float(t) for t in a.timeouts.split(",")] if a.timeouts else [a.timeout]
     if not os.path.exists(os.path.join(BIN, "object_search_planner_node")):
@@ -271,13 +411,12 @@ def main():
         cand_files = {}
         for count in counts:
             cand_files[count] = write_candidates(tmp, grid, count, rng, start)
-        runs = [(c, s, t) for c in counts for s in solvers for t in timeouts]
-        for run, (count, solver, timeout) in enumerate(runs):
-            cands = cand_files[count]
+        def launch(run, count):
+            """A scenario publisher and a fresh planner node for one run, ready (map and candidates in)."""
             ns = "/bench_%d" % run
             name = "planner_%d" % run
             pub = subprocess.Popen([os.path.join(BIN, "object_search_scenario_publisher"), "__name:=scenario_%d" % run,
-                                    "_map_yaml:=" + map_yaml, "_candidates_file:=" + cands, "_rate:=0.2",
+                                    "_map_yaml:=" + map_yaml, "_candidates_file:=" + cand_files[count], "_rate:=0.2",
                                     "map:=%s/map" % ns, "candidates:=%s/candidates" % ns],
                                    env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "planner.yaml"), "/" + name],
@@ -303,6 +442,34 @@ def main():
                 if "no map" not in r.message and "no candidates" not in r.message:
                     break
                 time.sleep(0.5)
+            return {"name": name, "planner": planner, "pub": pub, "log": log, "log_path": log_path, "call": call}
+
+        def child_peak(name, called):
+            """The node's /diagnostics (once a second) after the calls: its largest solver child."""
+            deadline = time.monotonic() + 10
+            while time.monotonic() < deadline:
+                got = [v for k, v in diagnostics.items() if k.startswith(name + ":")]
+                if got and got[0][0] > called + 0.1:
+                    return float(got[0][1].get("peak memory of a solver child [MB]", "nan"))
+                time.sleep(0.2)
+            return float("nan")
+
+        def stop(h):
+            """Ends the run's processes; the node's log (its stdout is flushed when it ends)."""
+            for p in (h["planner"], h["pub"]):
+                p.terminate()
+                p.wait()
+            h["log"].close()
+            with open(h["log_path"]) as f:
+                return f.read()
+
+        if robots_counts:
+            team_runs(a, rospy, launch, child_peak, stop, rows, counts, solvers, timeouts, robots_counts,
+                      team_starts(grid, start, max(robots_counts), rng))
+        runs = [] if robots_counts else [(c, s, t) for c in counts for s in solvers for t in timeouts]
+        for run, (count, solver, timeout) in enumerate(runs):
+            h = launch(run, count)
+            name, planner, call = h["name"], h["planner"], h["call"]
             base_rss = peak_rss_mb(planner.pid)
             t0 = time.monotonic()
             r = call(PlanSearchRequest(time_budget=a.budget, planning_timeout=timeout, solver=solver))
@@ -327,15 +494,7 @@ def main():
                                        exclude_objects=second))
                 replan2_latency = time.monotonic() - t2
                 rss = max(rss, peak_rss_mb(planner.pid))
-            # The node's /diagnostics (once a second) after the calls: its largest solver child.
-            child = float("nan")
-            deadline = time.monotonic() + 10
-            while time.monotonic() < deadline:
-                got = [v for k, v in diagnostics.items() if k.startswith(name + ":")]
-                if got and got[0][0] > called + 0.1:
-                    child = float(got[0][1].get("peak memory of a solver child [MB]", "nan"))
-                    break
-                time.sleep(0.2)
+            child = child_peak(name, called)
             rows.append({"candidates": count, "solver": solver, "timeout_s": timeout, "budget_s": a.budget,
                          "latency_s": round(latency, 3),
                          "within_timeout_plus_1s": latency <= timeout + 1.0, "success": r.success,
@@ -348,12 +507,7 @@ def main():
                          "replan_latency_s": round(replan_latency, 3), "replan_success": r2_success,
                          "replan2_build_s": float("nan"), "replan2_latency_s": round(replan2_latency, 3),
                          "message": r.message[:160]})
-            for p in (planner, pub):
-                p.terminate()
-                p.wait()
-            log.close()
-            with open(log_path) as f:  # the node's stdout is flushed when it ends
-                text = f.read()
+            text = stop(h)
             built = re.findall(r"built in ([0-9.]+) s .*?, solved in ([0-9.]+) s", text)
             if len(built) >= 3:
                 rows[-1]["build_s"], rows[-1]["solve_s"] = float(built[-3][0]), float(built[-3][1])
@@ -371,7 +525,10 @@ def main():
         w.writeheader()
         w.writerows(rows)
     md = os.path.splitext(a.out)[0] + ".md"
-    (write_memory_markdown if a.table == "memory" else write_markdown)(rows, md)
+    if robots_counts:
+        write_team_markdown(rows, md)
+    else:
+        (write_memory_markdown if a.table == "memory" else write_markdown)(rows, md)
     print("wrote", a.out, "and", md)
 
 
