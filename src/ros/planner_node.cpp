@@ -699,9 +699,8 @@ PlannerNode::BuiltProblem PlannerNode::buildProblem(const PlanRequest& req, Snap
   }
   // Viewpoints whose observation failed are used up.
   if (snap.session && snap.session->failedViewCount() > 0)
-    b.problem = withoutViewpoints(b.problem, [&](int obj, const Viewpoint& v) {
-      return snap.session->viewFailed(b.problem.objects[obj].id, v);
-    });
+    b.problem = withoutViewpoints(
+        b.problem, [&](int obj, const Viewpoint& v) { return snap.session->viewFailed(b.problem.objects[obj].id, v); });
   // The adaptive solvers' state space grows ~2^viewpoints: each object keeps its most probable.
   if (isAdaptive(req.solver.empty() ? params().solver : req.solver)) {
     const std::size_t keep = static_cast<std::size_t>(params().adaptive_viewpoints_per_object);

@@ -150,7 +150,8 @@ TeamAnswer PlannerNode::planTeamNow(const TeamRequest& team, Clock::time_point d
     // What is left of the deadline, less a reserve for publishing the plans and their paths.
     constexpr double kPublishReserve = 0.3;
     const double left = std::chrono::duration<double>(deadline - Clock::now()).count() - kPublishReserve;
-    a = PlanningSession::planTeamJob(job, *world->builder, team.solver, options, Deadline(std::max(0.05, left), cancel));
+    a = PlanningSession::planTeamJob(job, *world->builder, team.solver, options,
+                                     Deadline(std::max(0.05, left), cancel));
     if (background_replan && replan_cancel_) throw Refusal("team replan superseded by a call; nothing published");
     std::map<std::string, Pose2D> from;
     {

@@ -279,8 +279,8 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
     a.status = toString(SolveStatus::Optimal);  // nothing to plan but the goals kept
   }
   a.success = a.status != toString(SolveStatus::Infeasible);
-  const TeamPlanEvaluation eval = problem.numObjects() > 0 ? evaluateTeamPlan(problem, TeamPlan{tours})
-                                                           : TeamPlanEvaluation{};
+  const TeamPlanEvaluation eval =
+      problem.numObjects() > 0 ? evaluateTeamPlan(problem, TeamPlan{tours}) : TeamPlanEvaluation{};
   for (std::size_t j = 0; j < m; ++j) {
     RobotPlanOut out;
     out.robot_id = job.specs[j].id;
@@ -376,8 +376,8 @@ void PlanningSession::commitTeam(const TeamJob& job, TeamAnswer& a) {
   a.replans = plans_++;
 }
 
-TeamAnswer PlanningSession::planTeam(const ProblemBuilder& builder, const std::string& solver,
-                                     TeamSolveOptions options, Deadline deadline, double now) {
+TeamAnswer PlanningSession::planTeam(const ProblemBuilder& builder, const std::string& solver, TeamSolveOptions options,
+                                     Deadline deadline, double now) {
   const TeamJob job = prepareTeam(now);
   TeamAnswer a = planTeamJob(job, builder, solver, options, deadline);
   commitTeam(job, a);

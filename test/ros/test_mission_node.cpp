@@ -245,7 +245,8 @@ TEST(Mission, ATeamOfThreeKeepsEveryBudget) {
       ++looks;
       if (o["result"] != "identified") continue;
       const std::string object = o["object_id"].get<std::string>();
-      EXPECT_FALSE(identified_by.count(object)) << object << " identified by " << identified_by[object] << " and " << id;
+      EXPECT_FALSE(identified_by.count(object))
+          << object << " identified by " << identified_by[object] << " and " << id;
       identified_by[object] = id;
     }
   }

@@ -386,7 +386,8 @@ int main(int argc, char** argv) {
       [] {
         msgs::PlanSearch s;
         s.request.time_budget = 1.0;
-        return ros::service::call(kPlanner + "/plan_search", s) && s.response.message.find("no map") == std::string::npos &&
+        return ros::service::call(kPlanner + "/plan_search", s) &&
+               s.response.message.find("no map") == std::string::npos &&
                s.response.message.find("no candidates") == std::string::npos;
       },
       60.0);

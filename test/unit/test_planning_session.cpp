@@ -153,7 +153,8 @@ TEST(PlanningSession, ARobotLostMidLegGivesItsObjectsBack) {
   std::set<std::string> planned;
   for (const RobotPlanOut& p : again.plans)
     for (const PlannedView& v : p.views) planned.insert(v.object_id);
-  for (const std::string& id : had) EXPECT_TRUE(planned.count(id)) << id << " went to another robot (budgets are ample)";
+  for (const std::string& id : had)
+    EXPECT_TRUE(planned.count(id)) << id << " went to another robot (budgets are ample)";
   // The news is said once.
   EXPECT_EQ(t.plan(6.0).message.find("given back"), std::string::npos);
 }
@@ -267,7 +268,8 @@ TEST(PlanningSession, RandomMissionsOfThreeRobotsNeverAssignAnObjectTwice) {
       now = std::max(now, next->plan_origin + goal.departure);
       std::map<std::string, std::string> goals_before;  // the others' goals, to be kept
       for (const RobotSession& r : t.session.robots())
-        if (r.id != who && r.goal() && r.plan_origin + r.goal()->departure > now) goals_before[r.id] = r.goal()->view_id;
+        if (r.id != who && r.goal() && r.plan_origin + r.goal()->departure > now)
+          goals_before[r.id] = r.goal()->view_id;
       ObservationEvent e;
       e.robot_id = who;
       e.object_id = goal.object_id;
@@ -336,14 +338,19 @@ TEST(PlanningSession, BadTeamCallsAreNamed) {
   EXPECT_TRUE(test::throwsInputError([&] { s.startTeam({}, {}, 0); }, {"robots"}));
   EXPECT_TRUE(test::throwsInputError([&] { s.startTeam({robotRequest("", 10, {})}, {}, 0); }, {"robots[0].id"}));
   EXPECT_TRUE(test::throwsInputError(
-      [&] { s.startTeam({robotRequest("a", 10, {}), robotRequest("a", 10, {})}, {}, 0); }, {"robots[1].id", "twice"}));
-  EXPECT_TRUE(test::throwsInputError([&] { s.startTeam({robotRequest("a", -1, {})}, {}, 0); },
-                                     {"robots[0].time_budget"}));
+      [&] {
+        s.startTeam({robotRequest("a", 10, {}), robotRequest("a", 10, {})}, {}, 0);
+      },
+      {"robots[1].id", "twice"}));
+  EXPECT_TRUE(
+      test::throwsInputError([&] { s.startTeam({robotRequest("a", -1, {})}, {}, 0); }, {"robots[0].time_budget"}));
   EXPECT_TRUE(test::throwsInputError(
       [&] { s.startTeam({robotRequest("a", std::numeric_limits<double>::quiet_NaN(), {})}, {}, 0); },
       {"robots[0].time_budget"}));
   EXPECT_TRUE(test::throwsInputError(
-      [&] { s.startTeam({robotRequest("a", 10, {std::numeric_limits<double>::infinity(), 0, 0})}, {}, 0); },
+      [&] {
+        s.startTeam({robotRequest("a", 10, {std::numeric_limits<double>::infinity(), 0, 0})}, {}, 0);
+      },
       {"robots[0]", "start"}));
   EXPECT_FALSE(s.teamActive());
   // No team: a team plan says so instead of planning.

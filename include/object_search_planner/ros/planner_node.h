@@ -95,7 +95,7 @@ class PlannerNode {
   /// What a team call asked for, kept for the replans it starts (doc/ros.md, "Teams").
   struct TeamRequest {
     std::string solver;
-    double timeout = 0.0;                          ///< 0 = ~planning_timeout
+    double timeout = 0.0;                           ///< 0 = ~planning_timeout
     std::map<std::string, std::string> base_frame;  ///< per robot; "" = its pose is the request's start
   };
 
@@ -109,7 +109,7 @@ class PlannerNode {
     /// Results (objects finished, views failed) and the team mission's robots: the rules are
     /// the session's (ROS-free); the node converts messages.
     PlanningSession session;
-    std::optional<TeamRequest> team;  ///< set by a plan_team call until ~reset
+    std::optional<TeamRequest> team;         ///< set by a plan_team call until ~reset
     std::vector<msgs::Viewpoint> last_plan;  ///< the plan last published on ~plan
     ros::Time last_call;                     ///< ROS time: simulated time in simulation
     PlanRequest last_request;
@@ -161,7 +161,7 @@ class PlannerNode {
   /// What one call works on, copied from state_ so the solve runs without state_mutex_.
   struct Snapshot {
     std::shared_ptr<const World> world;
-    std::vector<Candidate> open;  ///< neither identified, rejected nor excluded by the request
+    std::vector<Candidate> open;                     ///< neither identified, rejected nor excluded by the request
     std::shared_ptr<const PlanningSession> session;  ///< its results (failed views) at the snapshot
     Pose2D start;
     std::string notes;    ///< said with every answer of this call

@@ -61,11 +61,11 @@ enum class RobotStatus { Active, Lost, Done };
 
 struct RobotSession {
   std::string id;
-  double budget = 0.0;          ///< s, from mission_start
-  double mission_start = 0.0;   ///< session time of the team call
-  std::optional<Point2> home;   ///< unset: the plan ends where the robot is
-  Pose2D pose;                  ///< last known
-  double pose_time = 0.0;       ///< when `pose` was last updated
+  double budget = 0.0;            ///< s, from mission_start
+  double mission_start = 0.0;     ///< session time of the team call
+  std::optional<Point2> home;     ///< unset: the plan ends where the robot is
+  Pose2D pose;                    ///< last known
+  double pose_time = 0.0;         ///< when `pose` was last updated
   std::vector<PlannedView> plan;  ///< views not yet reported, in order; plan[0] is its goal
   double plan_origin = 0.0;       ///< session time the plan's times count from
   RobotStatus status = RobotStatus::Active;
@@ -89,10 +89,10 @@ struct TeamRobotRequest {
 
 struct TeamAnswer {
   bool success = false;
-  std::string message;  ///< why not, or notes (lost robots, skipped candidates, not proven optimal)
+  std::string message;                ///< why not, or notes (lost robots, skipped candidates, not proven optimal)
   std::string status = "not solved";  ///< optimal | feasible | infeasible | not solved (TeamPlan.status)
   std::string solver;
-  double origin = 0.0;  ///< session time the plans' times count from
+  double origin = 0.0;              ///< session time the plans' times count from
   std::vector<RobotPlanOut> plans;  ///< one per robot of the mission, in call order (lost: empty)
   double expected_reward = 0.0;     ///< over the plans, kept goals included
   double makespan = 0.0;            ///< s from origin, the latest end
@@ -147,8 +147,8 @@ class PlanningSession {
   /// starts (a kept goal's pose) and budgets left, the goals they keep, the open candidates.
   struct TeamJob {
     double now = 0.0;
-    std::vector<std::size_t> robot_index;  ///< into robots(): the active robots, in order
-    std::vector<RobotSpec> specs;          ///< speeds unset (planTeamJob takes the builder's)
+    std::vector<std::size_t> robot_index;           ///< into robots(): the active robots, in order
+    std::vector<RobotSpec> specs;                   ///< speeds unset (planTeamJob takes the builder's)
     std::vector<std::optional<PlannedView>> goals;  ///< the goal each keeps, times from `now`
     std::vector<double> goal_wait;                  ///< s from now until it leaves its goal
     std::vector<Candidate> open;
@@ -180,8 +180,8 @@ class PlanningSession {
  private:
   SessionOptions options_;
   std::vector<Candidate> candidates_;
-  std::set<std::string> finished_;                    ///< identified or rejected
-  std::set<std::string> failed_views_;                ///< view ids
+  std::set<std::string> finished_;                            ///< identified or rejected
+  std::set<std::string> failed_views_;                        ///< view ids
   std::vector<std::pair<std::string, Pose2D>> failed_poses_;  ///< views without an id
   std::vector<RobotSession> robots_;
   std::set<std::string> exclude_;
