@@ -158,6 +158,7 @@ target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_mapping opencv_
 # robots, team replans; MissionStateMachine: one executor's decisions), ROS-free
 add_library(${PROJECT_NAME}_session
   src/session/planning_session.cpp
+  src/session/online_plan.cpp
   src/session/mission_state_machine.cpp)
 target_link_libraries(${PROJECT_NAME}_session PUBLIC ${PROJECT_NAME}_stochastic ${PROJECT_NAME}_mapping)
 
@@ -276,6 +277,7 @@ if(OSP_CORE_ONLY OR CATKIN_ENABLE_TESTING)
   osp_unit_test(test_policy test/unit/test_policy.cpp)
   osp_unit_test(test_mission_state_machine test/unit/test_mission_state_machine.cpp)
   osp_unit_test(test_planning_session test/unit/test_planning_session.cpp)
+  osp_unit_test(test_online_plan test/unit/test_online_plan.cpp)
   osp_unit_test(test_adaptive test/unit/test_adaptive.cpp)
   osp_unit_test(test_adaptive_milp test/unit/test_adaptive_milp.cpp)
   osp_unit_test(test_stochastic_sim test/unit/test_stochastic_sim.cpp)

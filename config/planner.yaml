@@ -16,6 +16,7 @@ replan_on_result: true         # replan with the remaining budget on every Obser
 dump_dir: ""                   # write problem YAML + plan JSON of every plan here ("" = off)
 adaptive_viewpoints_per_object: 3  # adaptive / adaptive-milp keep each object's most probable viewpoints
 max_looks: 0                   # adaptive / adaptive-milp: observations of one object at most (0 = no cap)
+online_policy: replan          # replan | replan-multi: a plan may look at an object again after a miss
 team_solver: auto              # auto | heuristic | branch-price: plan_team calls whose solver is ""
 robot_timeout: 10.0            # [s] a team robot without a pose (tf) this long is lost: its objects go to the others
 inject_cbc_fault: ""           # tests only: abort | segfault | hang in every CBC child

@@ -33,6 +33,15 @@ void checkTeamSolver(const std::string& name) {
   }
 }
 
+// The policies the node serves (session/online_plan.h); rollout decides one look at a time and
+// open-loop never replans: object_search_evaluate's.
+void checkOnlinePolicy(const std::string& name) {
+  if (name != "replan" && name != "replan-multi")
+    throw InputError("online_policy: '" + name +
+                     "' is not served by the node (replan, replan-multi; rollout and open-loop are "
+                     "object_search_evaluate policies)");
+}
+
 void checkCbcFault(const std::string& fault) {
   SolveOptions o;
   o.inject_cbc_fault = fault;
@@ -76,6 +85,11 @@ std::vector<ParamSpec> makePlannerTable() {
        OSP_FIELD(adaptive_viewpoints_per_object)},
       {"max_looks", T::Int, "", kNonNegative,
        "`adaptive`/`adaptive-milp`: observations of one object at most (0 = no cap)", OSP_FIELD(max_looks)},
+      {"online_policy", T::String, "", kAny,
+       "what a call plans after results: `replan` (one look per object: the solver's plan) or `replan-multi` (a "
+       "route that may look at an object again, each look worth its marginal gain; adaptive solvers and "
+       "min_reward calls plan as `replan`)",
+       OSP_FIELD(online_policy), checkOnlinePolicy, "replan, replan-multi"},
       {"team_solver", T::String, "", kAny, "the team solver of a `plan_team` call whose `solver` is \"\"",
        OSP_FIELD(team_solver), checkTeamSolver, "auto, heuristic, branch-price"},
       {"robot_timeout", T::Double, "s", kNonNegative,

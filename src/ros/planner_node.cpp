@@ -21,6 +21,7 @@
 #include "object_search_planner/ros/conversions.h"
 #include "object_search_planner/ros/node_params.h"
 #include "object_search_planner/ros/planner_diagnostics.h"
+#include "object_search_planner/session/online_plan.h"
 #include "object_search_planner/sim/map_image.h"
 
 namespace osp {
@@ -538,10 +539,15 @@ PlannerNode::PlanOutcome PlannerNode::plan(const PlanRequest& req, Clock::time_p
     BuiltProblem built = buildProblem(req, snap, deadline);
     out.home = built.home;
     const double build_s = std::chrono::duration<double>(Clock::now() - t_call).count();
-    Solved solved = solve(req, built.problem, snap.notes, deadline, cancel);
-    if (background_replan && replan_cancel_)
-      throw Refusal("replan superseded by a plan_search call; nothing published");
-    publishOutcome(snap, built, solved, t_call, build_s, out);
+    const std::string solver_name = req.solver.empty() ? params().solver : req.solver;
+    if (params().online_policy == "replan-multi" && !isAdaptive(solver_name) && req.min_reward <= 0) {
+      serveMultiLook(req, snap, built, deadline, background_replan, out);
+    } else {
+      Solved solved = solve(req, built.problem, snap.notes, deadline, cancel);
+      if (background_replan && replan_cancel_)
+        throw Refusal("replan superseded by a plan_search call; nothing published");
+      publishOutcome(snap, built, solved, t_call, build_s, out);
+    }
   } catch (const Refusal& r) {
     out.success = false;
     out.message = r.what();
@@ -800,6 +806,59 @@ PlannerNode::Solved PlannerNode::solve(const PlanRequest& req, const SearchProbl
 
 // The answer: the plan message, then (when there is a plan) ~plan, its path and markers, the
 // dump and one log line. A what-if query without a plan leaves ~plan as it was.
+// ~online_policy replan-multi: the multi-look route from here (session/online_plan.h). The robot
+// takes its first look; the next result replans, so the node runs the replan-multi policy.
+void PlannerNode::serveMultiLook(const PlanRequest& req, const Snapshot& snap, const BuiltProblem& built,
+                                 Clock::time_point deadline, bool background_replan, PlanOutcome& out) {
+  const SearchProblem& problem = built.problem;
+  OnlinePolicyOptions o;
+  o.budget = req.budget;
+  o.solver = req.solver.empty() ? params().solver : req.solver;
+  constexpr double kPublishReserve = 0.3;
+  o.time_limit_s = std::max(0.05, std::chrono::duration<double>(deadline - Clock::now()).count() - kPublishReserve);
+  o.max_memory_mb = static_cast<std::size_t>(params().max_memory_mb);
+  if (params().max_looks > 0) o.max_looks = params().max_looks;
+  OnlineRoute route;
+  try {
+    route = multiLookRoute(problem, o);
+  } catch (const std::exception& e) {
+    throw Refusal(std::string("replan-multi: ") + e.what() + snap.notes);
+  }
+  if (background_replan && replan_cancel_) throw Refusal("replan superseded by a plan_search call; nothing published");
+  msgs::ViewpointPlan m;
+  m.header.frame_id = params().map_frame;
+  m.header.stamp = ros::Time::now();
+  Plan steps;
+  std::set<int> objects;
+  for (std::size_t k = 0; k < route.nodes.size(); ++k) {
+    const int obj = problem.objectOf(route.nodes[k]), vp = problem.viewpointIndexOf(route.nodes[k]);
+    m.viewpoints.push_back(toViewpointMsg(problem, obj, vp, route.arrival[k]));
+    steps.steps.push_back({obj, vp});
+    objects.insert(obj);
+  }
+  m.time_budget = req.budget;
+  m.mission_time = route.mission_time;
+  m.expected_reward = route.value;
+  m.objects = static_cast<std::uint32_t>(objects.size());
+  m.solver = "replan-multi/" + o.solver;
+  m.status = toString(SolveStatus::Feasible);  // a multi-look route is not proven optimal
+  out.success = true;
+  out.plan = m;
+  char head[200];
+  std::snprintf(head, sizeof head,
+                "replan-multi: %zu looks at %zu objects, expected reward %.3f (a miss may be followed by another "
+                "look; not proven optimal)",
+                route.nodes.size(), objects.size(), route.value);
+  out.message = head + snap.notes;
+  {
+    std::lock_guard<std::mutex> l(state_mutex_);
+    state_.last_plan = m.viewpoints;
+    state_.policy.reset();
+  }
+  publish(*snap.world, problem, steps, problem.start, m, out.home);
+  ROS_INFO("object_search_planner: %s, %.1f / %.1f s", head, route.mission_time, req.budget);
+}
+
 void PlannerNode::publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved,
                                  Clock::time_point t_call, double build_s, PlanOutcome& out) {
   const SearchProblem& problem = built.problem;

@@ -166,6 +166,28 @@ TEST(PlannerNode, PlansWithinTheBudgetAndMatchesTheOfflineOptimum) {
   EXPECT_EQ(chosen, static_cast<int>(r.plan.viewpoints.size()));
 }
 
+// ~online_policy replan-multi: a route that may look at an object again, within the budget, worth
+// at least the one-look optimum of the same call (the exact DP's plan of the normal planner).
+TEST(PlannerNode, ReplanMultiLooksAgainWithinTheBudget) {
+  waitUntilReady("/planner_multi", true);
+  for (double budget : {40.0, 120.0}) {
+    const PlanSearch::Response one = call(g_planner, budget, "dp");
+    const PlanSearch::Response multi = call("/planner_multi", budget, "dp");
+    ASSERT_TRUE(one.success) << one.message;
+    ASSERT_TRUE(multi.success) << multi.message;
+    EXPECT_EQ(multi.plan.solver, "replan-multi/dp");
+    EXPECT_EQ(multi.plan.status, "feasible");
+    EXPECT_LE(multi.plan.mission_time, budget * (1 + 1e-9));
+    EXPECT_GE(multi.plan.expected_reward, one.plan.expected_reward - 1e-6) << multi.message;
+    for (const auto& v : multi.plan.viewpoints) EXPECT_FALSE(v.viewpoint_id.empty());
+    double t = 0;
+    for (const auto& v : multi.plan.viewpoints) {
+      EXPECT_GE(v.arrival_time, t - 1e-9);
+      t = v.departure_time;
+    }
+  }
+}
+
 TEST(PlannerNode, BadRequestsFailWithAMessageAndTheNodeStaysAlive) {
   for (double b : {0.0, -5.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     const PlanSearch::Response r = call(g_planner, b);

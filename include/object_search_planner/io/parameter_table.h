@@ -30,6 +30,7 @@ struct PlannerParams {
   std::string dump_dir;
   int adaptive_viewpoints_per_object = 3;  ///< adaptive solvers keep each object's best ones
   int max_looks = 0;                       ///< adaptive solvers: looks per object, 0 = no cap
+  std::string online_policy = "replan";    ///< replan | replan-multi (session/online_plan.h)
   std::string team_solver = "auto";        ///< plan_team calls whose `solver` is ""
   double robot_timeout = 10.0;             ///< s: a team robot without a pose this long is lost (0 = never)
   ProblemBuildOptions build;

@@ -202,6 +202,9 @@ class PlannerNode {
                Clock::time_point deadline, const std::atomic<bool>* cancel);
   void publishOutcome(const Snapshot& snap, const BuiltProblem& built, Solved& solved, Clock::time_point t_call,
                       double build_s, PlanOutcome& out);
+  /// ~online_policy replan-multi: the multi-look route (looks again after a miss) instead of solve().
+  void serveMultiLook(const PlanRequest& request, const Snapshot& snap, const BuiltProblem& built,
+                      Clock::time_point deadline, bool background_replan, PlanOutcome& out);
 
   /// The next plan from the served policy, when the last observation was one it foresaw and the
   /// rest of it fits the request's budget; nullopt = solve (the policy is dropped, said in the log).
