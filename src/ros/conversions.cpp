@@ -104,4 +104,13 @@ ObservationOutcome fromObservationResult(std::uint8_t result) {
 
 const char* observationResultToString(std::uint8_t result) { return toString(fromObservationResult(result)); }
 
+std_msgs::ColorRGBA toColorMsg(const cv::Scalar& bgr, float alpha) {
+  std_msgs::ColorRGBA c;
+  c.r = static_cast<float>(bgr[2] / 255.0);
+  c.g = static_cast<float>(bgr[1] / 255.0);
+  c.b = static_cast<float>(bgr[0] / 255.0);
+  c.a = alpha;
+  return c;
+}
+
 }  // namespace osp

@@ -31,15 +31,7 @@ namespace {
 bool isAdaptive(const std::string& solver) { return solver == "adaptive" || solver == "adaptive-milp"; }
 
 // The same colour per object as the mission drawings (sim/map_image.h).
-std_msgs::ColorRGBA colour(int i, float alpha = 1.0f) {
-  const cv::Scalar bgr = objectColour(i);
-  std_msgs::ColorRGBA c;
-  c.r = static_cast<float>(bgr[2] / 255.0);
-  c.g = static_cast<float>(bgr[1] / 255.0);
-  c.b = static_cast<float>(bgr[0] / 255.0);
-  c.a = alpha;
-  return c;
-}
+std_msgs::ColorRGBA colour(int i, float alpha = 1.0f) { return toColorMsg(objectColour(i), alpha); }
 
 // "3 x: a, b, c" with the first few ids only: a message of 100,000 candidates made 5 MB answers.
 constexpr std::size_t kIdsShown = 5;

@@ -15,15 +15,7 @@
 namespace osp {
 namespace {
 
-std_msgs::ColorRGBA robotColourMsg(std::size_t k, float alpha = 1.0f) {
-  const cv::Scalar bgr = robotColour(k);
-  std_msgs::ColorRGBA c;
-  c.r = static_cast<float>(bgr[2] / 255.0);
-  c.g = static_cast<float>(bgr[1] / 255.0);
-  c.b = static_cast<float>(bgr[0] / 255.0);
-  c.a = alpha;
-  return c;
-}
+std_msgs::ColorRGBA robotColourMsg(std::size_t k, float alpha = 1.0f) { return toColorMsg(robotColour(k), alpha); }
 
 std::string defaultBaseFrame(const std::string& id) { return id + "/base_link"; }
 

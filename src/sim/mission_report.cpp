@@ -126,6 +126,23 @@ std::vector<TruthRow> matchTruth(const MissionLog& log, const SimWorld& world, d
   return rows;
 }
 
+namespace {
+
+// The truth table of a mission's JSON: one row per world object.
+nlohmann::json truthJson(const std::vector<TruthRow>& rows) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const TruthRow& r : rows)
+    a.push_back({{"object_id", r.object_id},
+                 {"label", r.label},
+                 {"role", r.decoy ? "decoy" : "target"},
+                 {"candidate", r.candidate},
+                 {"error", r.error},
+                 {"result", r.result}});
+  return a;
+}
+
+}  // namespace
+
 nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
   nlohmann::json j;
   j["world"] = log.world;
@@ -198,14 +215,7 @@ nlohmann::json missionToJson(const MissionLog& log, const SimWorld* world) {
   j["trajectory"] = nlohmann::json::array();
   for (const auto& p : log.trajectory) j["trajectory"].push_back({p.x, p.y});
   if (world) {
-    j["truth"] = nlohmann::json::array();
-    for (const TruthRow& r : matchTruth(log, *world))
-      j["truth"].push_back({{"object_id", r.object_id},
-                            {"label", r.label},
-                            {"role", r.decoy ? "decoy" : "target"},
-                            {"candidate", r.candidate},
-                            {"error", r.error},
-                            {"result", r.result}});
+    j["truth"] = truthJson(matchTruth(log, *world));
   }
   return j;
 }
@@ -578,14 +588,7 @@ nlohmann::json teamToJson(const TeamMission& team, const SimWorld* world) {
   j["robots"] = nlohmann::json::array();
   for (const auto& r : team.robots) j["robots"].push_back(missionToJson(r, world));
   if (world) {
-    j["truth"] = nlohmann::json::array();
-    for (const TruthRow& r : matchTruth(mergeTeamLog(team), *world))
-      j["truth"].push_back({{"object_id", r.object_id},
-                            {"label", r.label},
-                            {"role", r.decoy ? "decoy" : "target"},
-                            {"candidate", r.candidate},
-                            {"error", r.error},
-                            {"result", r.result}});
+    j["truth"] = truthJson(matchTruth(mergeTeamLog(team), *world));
   }
   return j;
 }

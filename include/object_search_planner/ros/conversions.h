@@ -5,6 +5,9 @@
 #include <object_search_planner/CandidateObject.h>
 #include <object_search_planner/ObservationResult.h>
 #include <object_search_planner/ViewpointPlan.h>
+#include <std_msgs/ColorRGBA.h>
+
+#include <opencv2/core.hpp>
 
 #include "object_search_planner/mapping/occupancy_grid.h"
 
@@ -39,5 +42,8 @@ const char* observationResultToString(std::uint8_t result);
 /// nav_msgs/OccupancyGrid <-> the core grid (throws InputError naming the topic's fields).
 OccupancyGrid fromGridMsg(const nav_msgs::OccupancyGrid& msg);
 nav_msgs::OccupancyGrid toGridMsg(const OccupancyGrid& grid, const std::string& frame_id);
+
+/// An OpenCV BGR colour (the drawings' palettes) as a marker colour.
+std_msgs::ColorRGBA toColorMsg(const cv::Scalar& bgr, float alpha = 1.0f);
 
 }  // namespace osp

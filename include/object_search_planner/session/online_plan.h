@@ -21,8 +21,8 @@ struct OnlineRoute {
   std::vector<int> nodes;
   std::vector<double> arrival, departure;  ///< per look
   double mission_time = 0.0;               ///< home included (0 for no look)
-  double value = 0.0;  ///< expected reward of the route observed open loop (openLoopValue)
-  int rounds = 0;      ///< planMultiLook's rounds
+  double value = 0.0;                      ///< expected reward of the route observed open loop (openLoopValue)
+  int rounds = 0;                          ///< planMultiLook's rounds
 };
 
 /// The times of `nodes` on `problem` (no budget check).
