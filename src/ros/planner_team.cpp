@@ -2,9 +2,10 @@
 // robots; a result of any of them, a robot lost (robot_lost, UNREACHED twice, no pose for
 // robot_timeout s) replans the whole team in the background. The rules are PlanningSession's;
 // this file converts messages, looks poses up in tf and publishes.
-#include <ros/names.h>
 #include <tf2/utils.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "object_search_planner/core/errors.h"
@@ -48,11 +49,14 @@ bool PlannerNode::onPlanTeam(msgs::PlanTeam::Request& req, msgs::PlanTeam::Respo
   for (std::size_t k = 0; k < req.robots.size(); ++k) {
     const msgs::RobotRequest& r = req.robots[k];
     const std::string field = "robots[" + std::to_string(k) + "]";
-    std::string bad_name;
-    // Robot ids name topics (~<id>/plan) and frames: they must be ROS names.
-    if (r.id.empty() || !ros::names::validate(r.id, bad_name) || r.id.front() == '/')
-      return refuse(field + ".id: '" + r.id + "' is not a relative ROS name (e.g. robot_0)" +
-                    (bad_name.empty() ? "" : ": " + bad_name));
+    // Robot ids name topics (~<id>/plan) and frames (<id>/base_link): one plain name, a letter
+    // then letters, digits and '_' ("r1/" and "r1" would share a topic; "~r1" is private).
+    const bool plain = !r.id.empty() && std::isalpha(static_cast<unsigned char>(r.id.front())) &&
+                       std::all_of(r.id.begin(), r.id.end(),
+                                   [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+    if (!plain)
+      return refuse(field + ".id: '" + r.id +
+                    "' is not a plain ROS name (a letter, then letters, digits and '_': e.g. robot_0)");
     if (!std::isfinite(r.time_budget) || !(r.time_budget > 0))
       return refuse(field + ".time_budget: must be a finite number > 0 (robot '" + r.id + "')");
     TeamRobotRequest t;
@@ -81,6 +85,11 @@ bool PlannerNode::onPlanTeam(msgs::PlanTeam::Request& req, msgs::PlanTeam::Respo
   const double timeout = team.timeout > 0 ? team.timeout : p.planning_timeout;
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
   std::string refused;  // said after the lock: refuse() takes state_mutex_ (diagnostics)
+  // The mission this call replaces, kept until the new one has a plan: a call refused while
+  // building (a start off the map) must not end the robots' mission in progress.
+  std::optional<PlanningSession> previous_session;
+  std::optional<TeamRequest> previous_team;
+  unsigned resets = 0;
   {
     std::lock_guard<std::mutex> l(state_mutex_);
     if (!state_.world) {
@@ -89,6 +98,9 @@ bool PlannerNode::onPlanTeam(msgs::PlanTeam::Request& req, msgs::PlanTeam::Respo
       refused = "no candidates received yet on " + cand_sub_.getTopic();
     } else {
       try {
+        previous_session = state_.session;
+        previous_team = state_.team;
+        resets = state_.resets;
         state_.session.startTeam(robots, {req.exclude_objects.begin(), req.exclude_objects.end()},
                                  ros::Time::now().toSec());
         state_.team = team;
@@ -105,6 +117,19 @@ bool PlannerNode::onPlanTeam(msgs::PlanTeam::Request& req, msgs::PlanTeam::Respo
     replan_pending_ = false;
   }
   const TeamAnswer a = planTeamNow(team, deadline, nullptr, false);
+  if (!a.success) {
+    std::lock_guard<std::mutex> l(state_mutex_);
+    if (resets == state_.resets && previous_session) {
+      state_.session = *previous_session;
+      state_.team = previous_team;
+      if (state_.team) {
+        res.message = a.message + " (the team mission in progress goes on)";
+        res.success = false;
+        res.plan = teamPlanMsg(a);
+        return true;
+      }
+    }
+  }
   res.success = a.success;
   res.message = a.message;
   res.plan = teamPlanMsg(a);
@@ -153,7 +178,11 @@ TeamAnswer PlannerNode::planTeamNow(const TeamRequest& team, Clock::time_point d
       for (const RobotSession& r : state_.session.robots()) from[r.id] = r.pose;
       ++state_.health.calls;
     }
-    if (a.success) publishTeam(*world, a, from);
+    if (a.success) {
+      publishTeam(*world, a, from);
+    } else if (job.specs.empty()) {
+      team_pub_.publish(teamPlanMsg(a));  // every robot is out: say so on the latched topic
+    }
     ROS_INFO("object_search_planner: team plan %u: %s", a.replans, a.message.c_str());
   } catch (const Refusal& r) {
     a.success = false;

@@ -1,6 +1,7 @@
 #include "object_search_planner/session/planning_session.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "object_search_planner/core/errors.h"
@@ -26,6 +27,18 @@ bool failedIn(const std::set<std::string>& ids, const std::vector<std::pair<std:
   return std::any_of(poses.begin(), poses.end(), [&](const auto& f) {
     return f.first == object_id && std::hypot(f.second.x - v.pose.x, f.second.y - v.pose.y) < kSamePoseM;
   });
+}
+
+// The k of "robots[k]" in a build error (the robot it names), or npos.
+std::size_t robotIndexIn(const std::string& message) {
+  const std::string key = "robots[";
+  const std::size_t at = message.find(key);
+  if (at == std::string::npos) return std::string::npos;
+  std::size_t k = 0, i = at + key.size();
+  if (i >= message.size() || !std::isdigit(static_cast<unsigned char>(message[i]))) return std::string::npos;
+  for (; i < message.size() && std::isdigit(static_cast<unsigned char>(message[i])); ++i)
+    k = 10 * k + (message[i] - '0');
+  return k;
 }
 
 std::string joined(const std::vector<std::string>& ids) {
@@ -97,6 +110,8 @@ std::string PlanningSession::onResult(const ObservationEvent& e) {
   // A robot out of the mission may still report its last look: the result counts, no plan changes.
   if (robot && robot->status != RobotStatus::Active) robot = nullptr;
 
+  if (!e.view_id.empty() && e.view_id.rfind(e.object_id + "#", 0) != 0)
+    return "viewpoint_id '" + e.view_id + "' is not a view of '" + e.object_id + "'";
   // The view the result is about: the one it names, else the robot's planned view of that object.
   std::string view_id = e.view_id;
   std::optional<Pose2D> where = e.where;
@@ -215,6 +230,7 @@ PlanningSession::TeamJob PlanningSession::prepareTeam(double now) {
   }
   for (const Candidate& c : candidates_)
     if (!finished_.count(c.id) && !exclude_.count(c.id) && !taken.count(c.id)) job.open.push_back(c);
+  job.first = plans_ == 0;
   job.lost = lost_since_last_plan_;
   job.given_back = given_back_since_last_plan_;
   job.failed_views = failed_views_;
@@ -237,23 +253,41 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
     return a;
   }
   const std::size_t m = job.specs.size();
-  std::vector<Plan> tours(m);
+  // The robots planned: a robot whose pose the map refuses (off the map, in an obstacle: a
+  // localisation jump) is left out of this replan, named, instead of stalling the whole team.
+  std::vector<std::size_t> kept(m);
+  for (std::size_t j = 0; j < m; ++j) kept[j] = j;
   TeamProblem problem;
-  {  // with no open candidate too: the legs home are what an empty plan's mission time says
-    std::vector<RobotSpec> specs = job.specs;
-    for (RobotSpec& s : specs) {
-      s.speed = builder.options().speed;
-      s.angular_speed = builder.options().angular_speed;
+  const Deadline build = deadline.within(kBuildShare * deadline.secondsLeft());
+  for (;;) {  // with no open candidate too: the legs home are what an empty plan's mission time says
+    std::vector<RobotSpec> specs;
+    for (std::size_t j : kept) {
+      specs.push_back(job.specs[j]);
+      specs.back().speed = builder.options().speed;
+      specs.back().angular_speed = builder.options().angular_speed;
     }
     try {
-      const Deadline build = deadline.within(kBuildShare * deadline.secondsLeft());
+      a.report = ProblemBuildReport{};
       problem = builder.buildTeam(specs, job.open, {}, a.report, nullptr, build.end());
+      break;
+    } catch (const InputError& e) {
+      const std::size_t q = robotIndexIn(e.what());
+      if (job.first || q >= kept.size() || kept.size() == 1) {
+        a.message = std::string("cannot build the team problem: ") + e.what() + notes;
+        return a;
+      }
+      std::string why = e.what();
+      why = why.substr(why.find(':') + 1);
+      notes += " [" + job.specs[kept[q]].id + " not planned this time:" + why + "]";
+      kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(q));
     } catch (const std::exception& e) {
       a.message = std::string("cannot build the team problem: ") + e.what() + notes;
       return a;
     }
-    for (const auto& [id, why] : a.report.skipped) notes += " [skipped " + id + ": " + why + "]";
-    for (const std::string& w : a.report.warnings) notes += " [" + w + "]";
+  }
+  for (const auto& [id, why] : a.report.skipped) notes += " [skipped " + id + ": " + why + "]";
+  for (const std::string& w : a.report.warnings) notes += " [" + w + "]";
+  {
     // Failed views are used up.
     std::vector<char> used(problem.numNodes(), 0), done(problem.numObjects(), 0);
     bool any_used = false;
@@ -261,8 +295,9 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
       for (std::size_t v = 0; v < problem.objects[i].viewpoints.size(); ++v)
         if (failedIn(job.failed_views, job.failed_poses, problem.objects[i].id, problem.objects[i].viewpoints[v]))
           used[problem.node(static_cast<int>(i), static_cast<int>(v))] = 1, any_used = true;
-    if (any_used) problem = restartedTeam(problem, std::vector<RobotState>(m), done, used).problem;
+    if (any_used) problem = restartedTeam(problem, std::vector<RobotState>(kept.size()), done, used).problem;
   }
+  std::vector<Plan> tours(kept.size());
   if (problem.numObjects() > 0) {
     options.base.time_limit_s = std::max(0.01, deadline.secondsLeft() - kComposeReserveS);
     if (!options.base.cancel) options.base.cancel = deadline.cancelFlag();
@@ -273,7 +308,7 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
       return a;
     }
     a.status = toString(a.result.status);
-    if (a.result.plan.tours.size() == m) tours = a.result.plan.tours;
+    if (a.result.plan.tours.size() == kept.size()) tours = a.result.plan.tours;
     if (!a.result.message.empty()) notes += " [" + a.result.message + "]";
   } else {
     a.status = toString(SolveStatus::Optimal);  // nothing to plan but the goals kept
@@ -285,6 +320,12 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
     RobotPlanOut out;
     out.robot_id = job.specs[j].id;
     out.budget_left = job.specs[j].budget + job.goal_wait[j];
+    const auto at = std::find(kept.begin(), kept.end(), j);
+    if (at == kept.end()) {  // not planned this time: no plan until its pose is on the map again
+      a.plans.push_back(std::move(out));
+      continue;
+    }
+    const std::size_t q = static_cast<std::size_t>(at - kept.begin());
     const double wait = job.goal_wait[j];
     if (job.goals[j]) {
       out.views.push_back(*job.goals[j]);
@@ -293,10 +334,10 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
     }
     // An empty tour's mission time is 0 by the model (doc/DESIGN.md section 3: the robot stays);
     // mid-mission it drives home from where it is, and that is what its executor must budget.
-    if (problem.numObjects() > 0 && j < eval.robots.size() && eval.robots[j].valid && !tours[j].steps.empty()) {
-      const PlanEvaluation& pe = eval.robots[j];
-      for (std::size_t s = 0; s < tours[j].steps.size(); ++s) {
-        const PlanStep& st = tours[j].steps[s];
+    if (problem.numObjects() > 0 && q < eval.robots.size() && eval.robots[q].valid && !tours[q].steps.empty()) {
+      const PlanEvaluation& pe = eval.robots[q];
+      for (std::size_t s = 0; s < tours[q].steps.size(); ++s) {
+        const PlanStep& st = tours[q].steps[s];
         const SearchObject& o = problem.objects[st.object];
         const Viewpoint& v = o.viewpoints[st.viewpoint];
         PlannedView pv;
@@ -314,7 +355,7 @@ TeamAnswer PlanningSession::planTeamJob(const TeamJob& job, const ProblemBuilder
       out.mission_time = wait + pe.mission_time;
     } else {
       // No tour: from the kept goal (or from where it is) straight home.
-      out.mission_time = wait + problem.travel(static_cast<int>(j), 0, 0);
+      out.mission_time = wait + problem.travel(static_cast<int>(q), 0, 0);
     }
     a.expected_reward += out.expected_reward;
     a.objects += out.views.size();
@@ -345,6 +386,8 @@ void PlanningSession::commitTeam(const TeamJob& job, TeamAnswer& a) {
                                      }),
                       out.views.end());
       out.kept_goal = out.kept_goal && !out.views.empty() && out.views.front().view_id == goal_view;
+      out.expected_reward = 0.0;
+      for (const PlannedView& v : out.views) out.expected_reward += v.reward * v.p_success;
       r.plan = out.views;
       r.plan_origin = job.now;
     }
@@ -361,6 +404,9 @@ void PlanningSession::commitTeam(const TeamJob& job, TeamAnswer& a) {
     }
   }
   a.plans = std::move(all);
+  a.objects = 0;
+  a.expected_reward = 0.0;
+  for (const RobotPlanOut& p : a.plans) a.objects += p.views.size(), a.expected_reward += p.expected_reward;
   a.lost_robots.clear();
   for (const RobotSession& r : robots_)
     if (r.status == RobotStatus::Lost) a.lost_robots.push_back(r.id);

@@ -277,9 +277,11 @@ TEST(PlannerTeam, BadTeamCallsNameTheField) {
   req = twoRobots(100, 100);
   req.robots[1].id = "robot_0";
   expectRefused(req, "robots[1]");
-  req = twoRobots(100, 100);
-  req.robots[0].id = "has space";
-  expectRefused(req, "robots[0].id");
+  for (const std::string bad : {"has space", "~r1", "r1/", "/r1", "1r"}) {
+    req = twoRobots(100, 100);
+    req.robots[0].id = bad;
+    expectRefused(req, "robots[0].id");
+  }
   for (double b : {-1.0, 0.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     req = twoRobots(100, b);
     expectRefused(req, "robots[1].time_budget");
@@ -293,11 +295,19 @@ TEST(PlannerTeam, BadTeamCallsNameTheField) {
   req = twoRobots(100, 100);
   req.planning_timeout = -1;
   expectRefused(req, "planning_timeout");
+  // A call refused while building (a start outside the map) leaves the mission in progress.
+  ASSERT_TRUE(callTeam(twoRobots(100, 100)).success);
   req = twoRobots(100, 100);
+  req.robots[1].id = "robot_9";
   req.robots[1].start.position.x = 1e6;  // outside the map
   const msgs::PlanTeam::Response outside = callTeam(req);
   EXPECT_FALSE(outside.success);
   EXPECT_NE(outside.message.find("robots[1]"), std::string::npos) << outside.message;
+  msgs::RobotLost lost;
+  lost.request.robot_id = "robot_1";
+  lost.request.done = true;
+  ASSERT_TRUE(ros::service::call(kPlanner + "/robot_lost", lost));
+  EXPECT_TRUE(lost.response.success) << "the mission of robot_0 and robot_1 goes on: " << lost.response.message;
 }
 
 // Results of three robots, team calls and one-robot calls from several threads at once: every

@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 
+#include "object_search_planner/mapping/occupancy_grid.h"
 #include "office_fixture.h"
 #include "test_support.h"
 
@@ -331,6 +332,43 @@ TEST(PlanningSession, WithNothingLeftAnEmptyPlanStillSaysTheDriveHome) {
   if (c.plans[0].views.empty()) {
     EXPECT_GE(c.plans[0].mission_time, straight) << "an empty tour drives home";
   }
+}
+
+TEST(PlanningSession, ARobotWhosePoseTheMapRefusesIsLeftOutNotTheTeam) {
+  Team t;
+  // b's pose is in a wall (a localisation jump, a map update): a is planned, b is named.
+  const OccupancyGrid& g = t.builder.grid();
+  Pose2D wall;
+  bool found = false;
+  for (int y = 0; y < g.height && !found; ++y)
+    for (int x = 0; x < g.width && !found; ++x)
+      if (g.at(x, y) >= kOccupiedValue) {
+        g.cellCenter(x, y, wall.x, wall.y);
+        found = true;
+      }
+  ASSERT_TRUE(found);
+  // In the call, a start in a wall is bad input, named.
+  t.session.startTeam({robotRequest("a", 300, t.start()), robotRequest("b", 300, wall)}, {}, 0.0);
+  const TeamAnswer call = t.plan(0.0);
+  EXPECT_FALSE(call.success);
+  EXPECT_NE(call.message.find("robots[1]"), std::string::npos) << call.message;
+  // In a replan, b (a budget too small for any look: no goal kept) is left out, a goes on.
+  t.session.startTeam({robotRequest("a", 300, t.start()), robotRequest("b", 0.5, t.far(0))}, {}, 0.0);
+  ASSERT_TRUE(t.plan(0.0).success);
+  ASSERT_EQ(t.session.robot("b")->goal(), nullptr);
+  t.session.updatePose("b", wall, 0.1);
+  const TeamAnswer a = t.plan(0.1);
+  ASSERT_TRUE(a.success) << a.message;
+  EXPECT_NE(a.message.find("b not planned this time"), std::string::npos) << a.message;
+  EXPECT_TRUE(planOf(a, "b").views.empty());
+  EXPECT_FALSE(planOf(a, "a").views.empty());
+  expectSound(a, t.session);
+  // A result whose view is another object's is refused, not recorded.
+  ObservationEvent e;
+  e.robot_id = "a";
+  e.object_id = t.office.candidates.candidates.front().id;
+  e.view_id = "someone_else#3";
+  EXPECT_NE(t.session.onResult(e).find("not a view of"), std::string::npos);
 }
 
 TEST(PlanningSession, BadTeamCallsAreNamed) {

@@ -152,6 +152,9 @@ class PlanningSession {
     std::vector<std::optional<PlannedView>> goals;  ///< the goal each keeps, times from `now`
     std::vector<double> goal_wait;                  ///< s from now until it leaves its goal
     std::vector<Candidate> open;
+    /// The mission's first plan (the call): a robot the map refuses is bad input then; in a
+    /// replan it is left out of that replan, named.
+    bool first = true;
     std::vector<std::string> lost, given_back;  ///< since the last plan
     std::set<std::string> failed_views;
     std::vector<std::pair<std::string, Pose2D>> failed_poses;
