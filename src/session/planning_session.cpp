@@ -138,7 +138,6 @@ std::string PlanningSession::onResult(const ObservationEvent& e) {
       break;
   }
   if (robot) {
-    ++robot->looks;
     robot->unreached_in_a_row = e.kind == ResultKind::Unreached ? robot->unreached_in_a_row + 1 : 0;
     auto it = std::find_if(robot->plan.begin(), robot->plan.end(),
                            [&](const PlannedView& v) { return v.object_id == e.object_id; });

@@ -72,7 +72,6 @@ struct RobotSession {
   std::string lost_reason;
   int unreached_in_a_row = 0;
   std::vector<std::string> identified;  ///< objects it identified, in order
-  int looks = 0;                        ///< results it reported (any kind)
 
   double budgetLeft(double now) const { return budget - (now - mission_start); }
   /// The view it is heading to or looking from (the first of its plan), if any.
