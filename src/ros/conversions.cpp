@@ -104,6 +104,22 @@ ObservationOutcome fromObservationResult(std::uint8_t result) {
 
 const char* observationResultToString(std::uint8_t result) { return toString(fromObservationResult(result)); }
 
+nav_msgs::Path gridPathMsg(const GridPlanner& planner, const std::vector<Point2>& stops,
+                           const std_msgs::Header& header) {
+  nav_msgs::Path path;
+  path.header = header;
+  for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
+    const auto leg = planner.path(stops[i], stops[i + 1]);
+    for (std::size_t k = i == 0 ? 0 : 1; k < leg.size(); ++k) {
+      geometry_msgs::PoseStamped ps;
+      ps.header = header;
+      ps.pose = toPoseMsg({leg[k].x, leg[k].y, 0.0});
+      path.poses.push_back(ps);
+    }
+  }
+  return path;
+}
+
 std_msgs::ColorRGBA toColorMsg(const cv::Scalar& bgr, float alpha) {
   std_msgs::ColorRGBA c;
   c.r = static_cast<float>(bgr[2] / 255.0);

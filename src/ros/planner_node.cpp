@@ -935,24 +935,13 @@ void PlannerNode::publish(const World& world, const SearchProblem& p, const Plan
                           const msgs::ViewpointPlan& plan, const Point2& home) {
   plan_pub_.publish(plan);
   // The path through the grid, from -> viewpoints -> home.
-  nav_msgs::Path path;
-  path.header = plan.header;
   std::vector<Point2> stops{{from.x, from.y}};
   for (const auto& s : steps.steps) {
     const Pose2D& v = p.objects[s.object].viewpoints[s.viewpoint].pose;
     stops.push_back({v.x, v.y});
   }
   if (stops.size() > 1) stops.push_back(home);
-  for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
-    const auto leg = world.builder->planner().path(stops[i], stops[i + 1]);
-    for (std::size_t k = i == 0 ? 0 : 1; k < leg.size(); ++k) {
-      geometry_msgs::PoseStamped ps;
-      ps.header = path.header;
-      ps.pose = toPoseMsg({leg[k].x, leg[k].y, 0.0});
-      path.poses.push_back(ps);
-    }
-  }
-  path_pub_.publish(path);
+  path_pub_.publish(gridPathMsg(world.builder->planner(), stops, plan.header));
   // Markers: every viewpoint coloured per object, chosen ones larger with their order.
   visualization_msgs::MarkerArray markers;
   visualization_msgs::Marker clear;

@@ -343,21 +343,11 @@ void PlannerNode::publishTeam(const World& world, const TeamAnswer& a, const std
     }
     pubs.first.publish(m.plans[k]);
     // The path through the grid: from where the robot is, through its viewpoints, to its home.
-    nav_msgs::Path path;
-    path.header = m.header;
     std::vector<Point2> stops;
     if (from.count(id)) stops.push_back({from.at(id).x, from.at(id).y});
     for (const msgs::Viewpoint& v : m.plans[k].viewpoints) stops.push_back({v.pose.position.x, v.pose.position.y});
     if (stops.size() > 1 && homes.count(id)) stops.push_back(homes.at(id));
-    for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
-      const auto leg = world.builder->planner().path(stops[i], stops[i + 1]);
-      for (std::size_t j = i == 0 ? 0 : 1; j < leg.size(); ++j) {
-        geometry_msgs::PoseStamped ps;
-        ps.header = path.header;
-        ps.pose = toPoseMsg({leg[j].x, leg[j].y, 0.0});
-        path.poses.push_back(ps);
-      }
-    }
+    const nav_msgs::Path path = gridPathMsg(world.builder->planner(), stops, m.header);
     pubs.second.publish(path);
     // Markers in the robot's colour: its path, its viewpoints with their order.
     visualization_msgs::Marker line;

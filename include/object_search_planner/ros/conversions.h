@@ -2,6 +2,7 @@
 #pragma once
 
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <object_search_planner/CandidateObject.h>
 #include <object_search_planner/ObservationResult.h>
 #include <object_search_planner/ViewpointPlan.h>
@@ -42,6 +43,11 @@ const char* observationResultToString(std::uint8_t result);
 /// nav_msgs/OccupancyGrid <-> the core grid (throws InputError naming the topic's fields).
 OccupancyGrid fromGridMsg(const nav_msgs::OccupancyGrid& msg);
 nav_msgs::OccupancyGrid toGridMsg(const OccupancyGrid& grid, const std::string& frame_id);
+
+/// The grid paths through `stops` in order (a plan's path: from the robot, its viewpoints, home),
+/// one pose per planning cell; empty for fewer than two stops.
+nav_msgs::Path gridPathMsg(const GridPlanner& planner, const std::vector<Point2>& stops,
+                           const std_msgs::Header& header);
 
 /// An OpenCV BGR colour (the drawings' palettes) as a marker colour.
 std_msgs::ColorRGBA toColorMsg(const cv::Scalar& bgr, float alpha = 1.0f);
