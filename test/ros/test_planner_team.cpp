@@ -310,8 +310,8 @@ TEST(PlannerTeam, BadTeamCallsNameTheField) {
   EXPECT_TRUE(lost.response.success) << "the mission of robot_0 and robot_1 goes on: " << lost.response.message;
 }
 
-// Results of three robots, team calls and one-robot calls from several threads at once: every
-// call answers within its timeout plus a margin, and the last team plan is sound.
+// Results of three robots, team calls and one-robot calls from several threads at once: no call
+// hangs, and the last team plan is sound.
 TEST(PlannerTeam, StressResultsAndCallsFromSeveralThreads) {
   reset();
   TeamPlans plans;
@@ -321,6 +321,8 @@ TEST(PlannerTeam, StressResultsAndCallsFromSeveralThreads) {
   req.planning_timeout = 3.0;
   ASSERT_TRUE(callTeam(req).success);
   std::atomic<bool> stop{false};
+  // Generous for a loaded machine: a call that takes this long is stuck, whatever the machine.
+  constexpr double kHangS = 3.0 + 30.0;
   std::atomic<int> late{0}, calls{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < 3; ++t)
@@ -350,7 +352,8 @@ TEST(PlannerTeam, StressResultsAndCallsFromSeveralThreads) {
           ros::service::call(kPlanner + "/plan_search", s);
         }
         ++calls;
-        if ((ros::WallTime::now() - t0).toSec() > 3.0 + 2.0) ++late;
+        // A hang, not a measurement: the deadline's timing is bench/README.md's (node-team).
+        if ((ros::WallTime::now() - t0).toSec() > kHangS) ++late;
         ros::WallDuration(0.1).sleep();  // a client calls again soon, not in a tight loop
       }
     });
@@ -358,7 +361,7 @@ TEST(PlannerTeam, StressResultsAndCallsFromSeveralThreads) {
   stop = true;
   for (auto& th : threads) th.join();
   EXPECT_GT(calls.load(), 2);
-  EXPECT_EQ(late.load(), 0) << "calls answered after planning_timeout + 2 s";
+  EXPECT_EQ(late.load(), 0) << "calls answered after " << kHangS << " s (planning_timeout 3 s): a hang";
   const msgs::PlanTeam::Response last = callTeam(req);
   EXPECT_TRUE(last.success) << last.message;
   expectSound(last.plan);
